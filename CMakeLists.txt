@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(voussoir VERSION 0.1.0 LANGUAGES CXX)
+
+# voussoir: masonry shell structures with discrete equivalence classes.
+# Dependencies come from Debian packages only (see scripts/setup).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VOUSSOIR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VOUSSOIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# The certified double-double arithmetic in geometry/ relies on every floating-point
+# operation being rounded as written: no contraction into fused multiply-adds.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(lib/voussoir)
+add_subdirectory(tools)
+
+if(VOUSSOIR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VOUSSOIR_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

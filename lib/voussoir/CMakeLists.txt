@@ -1,0 +1,17 @@
+# The voussoir library: one folder per pipeline stage (see docs/architecture.md).
+add_library(voussoir
+  geometry/convex_polytope.cpp
+  geometry/polytope_clip.cpp
+  geometry/polytope_hull.cpp
+  geometry/polytope_kernel.cpp
+  geometry/rational.cpp
+  io/atomic_file.cpp
+  io/input_error.cpp
+  io/obj.cpp
+  mesh/topology.cpp
+)
+add_library(voussoir::voussoir ALIAS voussoir)
+target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(voussoir
+  PUBLIC fmt::fmt gmpxx gmp
+  PRIVATE CGAL::CGAL Eigen3::Eigen Boost::headers TBB::tbb nlohmann_json::nlohmann_json mpfr)

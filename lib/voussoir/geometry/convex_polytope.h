@@ -1,0 +1,96 @@
+// Exact convex polytopes: construction from halfspaces or points, intersection, dimension
+// and volume, all decided exactly.
+//
+// Model: every plane is known exactly — either from double coefficients taken as exact
+// rationals, or as the plane through three double points — and every vertex is either an
+// input point or the intersection of three such planes. Combinatorial decisions (which
+// side of a plane a vertex lies on) use a floating-point filter with a rigorous error bound
+// and fall back to exact rational arithmetic (GMP) when the filter cannot decide, so the
+// face structure is always the exact one, degenerate contacts included. Volumes are
+// computed as certified double-double enclosures and, when the enclosure does not pin down
+// the nearest double, exactly.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "voussoir/geometry/certified.h"
+#include "voussoir/geometry/rational.h"
+#include "voussoir/geometry/vec3.h"
+#include "voussoir/mesh/poly_mesh.h"
+
+namespace voussoir {
+
+namespace detail {
+struct PolytopeData;
+}
+
+/// The closed halfspace {x : normal · x + offset <= 0}. Coefficients are taken exactly.
+struct Halfspace {
+  Vec3 normal;
+  double offset = 0;
+};
+
+/// An exact convex polytope of dimension -1 (empty), 0 (point), 1 (segment), 2 (polygon)
+/// or 3 (solid). Immutable; copies are cheap (shared representation).
+class ConvexPolytope {
+ public:
+  /// The empty set.
+  ConvexPolytope();
+  explicit ConvexPolytope(std::shared_ptr<const detail::PolytopeData> data);
+
+  /// -1 for the empty set, else the dimension of the affine hull.
+  int dimension() const;
+  bool is_empty() const { return dimension() < 0; }
+
+  /// Number of vertices (0 for the empty set).
+  std::size_t vertex_count() const;
+  /// A double approximation of vertex i: exact for input points, otherwise within a few
+  /// units in the last place of the exact rational vertex.
+  Vec3 vertex(std::size_t i) const;
+  /// The exact coordinates of vertex i.
+  std::array<Rational, 3> exact_vertex(std::size_t i) const;
+
+  /// Number of faces: the facets of a solid, 1 for a polygon, 0 otherwise.
+  std::size_t face_count() const;
+  /// Vertex indices of face f in cyclic order (counter-clockwise seen from outside for a
+  /// solid).
+  const std::vector<int>& face(std::size_t f) const;
+
+  /// The faces as a polygon mesh with double vertex approximations (solid or polygon).
+  PolyMesh to_mesh() const;
+
+  const detail::PolytopeData& data() const { return *data_; }
+
+ private:
+  std::shared_ptr<const detail::PolytopeData> data_;
+};
+
+/// The intersection of the given halfspaces. Throws std::invalid_argument if it is
+/// unbounded (or its coordinates exceed 2^200). Empty and lower-dimensional intersections
+/// are valid results.
+ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces);
+
+/// The convex hull of a finite point set (exact; any dimension). Throws
+/// std::invalid_argument for an empty set or a non-finite coordinate.
+ConvexPolytope convex_hull(std::span<const Vec3> points);
+
+/// The intersection a ∩ b, exact, of any dimensions.
+ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b);
+
+/// True if the point lies in the closed polytope (decided exactly).
+bool contains(const ConvexPolytope& p, Vec3 point);
+
+/// The volume, correctly rounded to the nearest double (0 below dimension 3).
+double volume(const ConvexPolytope& p);
+
+/// A certified double-double enclosure of the volume (exact 0 below dimension 3).
+certified::ApproxDD volume_enclosure(const ConvexPolytope& p);
+
+/// The exact volume as a rational number.
+Rational exact_volume(const ConvexPolytope& p);
+
+}  // namespace voussoir

@@ -1,0 +1,25 @@
+// Internal: clipping of exact polytopes by planes, and halfspace descriptions.
+#pragma once
+
+#include <vector>
+
+#include "voussoir/geometry/detail/polytope_data.h"
+
+namespace voussoir::detail {
+
+/// Replaces `poly` by its intersection with the halfspace of plane `q` (an index into
+/// poly.planes). Works in every dimension; the result may have a lower dimension.
+void clip(PolytopeData& poly, int q);
+
+/// Planes whose halfspaces intersect to exactly `poly` (for dimension >= 0): the facets of a
+/// solid; for lower dimensions also the opposite halfspaces of the supporting planes and
+/// end caps.
+std::vector<PlaneRec> halfspace_description(const PolytopeData& poly);
+
+/// Drops vertices not referenced by any face (dim >= 2) and renumbers.
+void compact_vertices(PolytopeData& poly, const std::vector<char>& keep);
+
+/// The axis-aligned box [-b, b]^3 as a solid (planes 0..5, corners as points).
+PolytopeData box(double b);
+
+}  // namespace voussoir::detail

@@ -1,0 +1,112 @@
+// Internal representation of exact convex polytopes (not part of the public API).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "voussoir/geometry/certified.h"
+#include "voussoir/geometry/rational.h"
+#include "voussoir/geometry/vec3.h"
+
+namespace voussoir::detail {
+
+/// Exact coefficients of the halfspace a x + b y + c z + d <= 0.
+struct ExactPlane {
+  Rational a, b, c, d;
+};
+
+/// Exact coordinates of a point.
+struct ExactPoint {
+  Rational x, y, z;
+};
+
+/// A plane known exactly. The halfspace it bounds is {x : a x + b y + c z + d <= 0}, with the
+/// normal (a, b, c) pointing out of the polytope.
+struct PlaneRec {
+  enum class Kind : std::uint8_t {
+    kCoefficients,  ///< (a, b, c) = pts[0], d = pts[1].x, exactly
+    kThreePoints,   ///< through pts[0..2]; normal (pts[1]-pts[0]) x (pts[2]-pts[0])
+    kExact,         ///< coefficients held in `exact`
+  };
+  Kind kind = Kind::kCoefficients;
+  bool negated = false;  ///< the opposite halfspace (all coefficients negated)
+  std::array<Vec3, 3> pts{};
+  /// Filter data: |a - a*|, |b - b*|, |c - c*| <= en and |d - d*| <= ed.
+  double a = 0, b = 0, c = 0, d = 0, en = 0, ed = 0;
+  /// Exact coefficients (always set for kExact; a cache otherwise).
+  std::shared_ptr<const ExactPlane> exact;
+};
+
+/// A vertex: an input point (exact double coordinates) or the intersection of three planes.
+struct VertexRec {
+  enum class Kind : std::uint8_t { kPoint, kPlanes };
+  Kind kind = Kind::kPoint;
+  std::array<int, 3> planes{-1, -1, -1};  ///< indices into PolytopeData::planes (kPlanes)
+  Vec3 p;                                ///< exact (kPoint) or approximate coordinates
+  double err = 0;                        ///< bound on |p_i - exact_i| for each coordinate
+  std::shared_ptr<const ExactPoint> exact;  ///< cache of the exact coordinates (kPlanes)
+};
+
+/// One face: its supporting plane and its vertices in cyclic order (counter-clockwise seen
+/// from outside, i.e. from the positive side of the plane, for solids).
+struct FaceRec {
+  int plane = -1;
+  std::vector<int> cycle;
+};
+
+/// A convex polytope of dimension -1..3.
+///  - dim 3: `faces` are the facets.
+///  - dim 2: `faces[0]` is the polygon (plane = supporting plane); `edge_planes[k]` is a
+///    plane through the edge cycle[k] -> cycle[k+1], distinct from the supporting plane.
+///  - dim 1: `vertices[0]`, `vertices[1]` are the endpoints; `edge_planes` holds two distinct
+///    planes through the line.
+///  - dim 0: `vertices[0]` is the point.
+struct PolytopeData {
+  int dim = -1;
+  std::vector<PlaneRec> planes;
+  std::vector<VertexRec> vertices;
+  std::vector<FaceRec> faces;
+  std::vector<int> edge_planes;
+};
+
+// ---- planes -------------------------------------------------------------------------
+
+/// The plane n · x + d = 0 with exact double coefficients.
+PlaneRec coefficient_plane(Vec3 n, double d);
+/// The plane through three points, oriented so that they appear counter-clockwise from the
+/// positive side. The points must not be collinear.
+PlaneRec three_point_plane(Vec3 p0, Vec3 p1, Vec3 p2);
+/// A plane with exact rational coefficients.
+PlaneRec exact_coefficient_plane(const ExactPlane& e);
+/// The same plane bounding the opposite halfspace.
+PlaneRec negated(const PlaneRec& p);
+/// Exact coefficients (from the cache if present).
+ExactPlane exact_plane(const PlaneRec& p);
+/// Fills the exact cache of a plane.
+void cache_exact(PlaneRec& p);
+/// Certified double-double coefficients a, b, c, d.
+std::array<certified::ApproxDD, 4> plane_dd(const PlaneRec& p);
+
+// ---- vertices -----------------------------------------------------------------------
+
+VertexRec point_vertex(Vec3 p);
+/// The vertex where planes i, j, k of `poly` meet. They must meet in a single point.
+VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k);
+/// Exact coordinates (from the cache if present).
+ExactPoint exact_point(const PolytopeData& poly, const VertexRec& v);
+/// Certified double-double coordinates.
+std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
+                                             std::vector<std::optional<std::array<certified::ApproxDD, 4>>>& plane_cache);
+
+// ---- predicates ---------------------------------------------------------------------
+
+/// Sign of plane `pl` evaluated at vertex `v` of `poly`: -1 inside, 0 on, +1 outside.
+/// May fill exact caches of the plane and vertex (hence the mutable polytope).
+int side(PolytopeData& poly, int pl, int v);
+/// As side(), with a plane that is not (yet) part of the polytope and a read-only polytope.
+int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v);
+
+}  // namespace voussoir::detail

@@ -1,0 +1,33 @@
+// Edge topology of a polygon mesh: interior and boundary edges, face adjacency.
+#pragma once
+
+#include <vector>
+
+#include "voussoir/mesh/poly_mesh.h"
+
+namespace voussoir {
+
+/// One undirected edge of a polygon mesh.
+/// `face[0]` traverses it from `v[0]` to `v[1]` as its side `side[0]` (the side from the
+/// face's vertex `side` to vertex `side + 1`). `face[1]` is the other face (-1 on the boundary).
+struct MeshEdge {
+  int v[2] = {-1, -1};
+  int face[2] = {-1, -1};
+  int side[2] = {-1, -1};
+  bool is_boundary() const { return face[1] < 0; }
+};
+
+/// Edges of a mesh, in order of first appearance (face by face, side by side).
+struct MeshTopology {
+  std::vector<MeshEdge> edges;
+  /// face_edges[f][k] = index of the edge on side k of face f (vertex k to vertex k+1).
+  std::vector<std::vector<int>> face_edges;
+  int interior_edge_count = 0;
+  int boundary_edge_count = 0;
+};
+
+/// Builds the edge topology of `mesh`. Throws std::invalid_argument naming the edge and the
+/// faces when an edge is shared by more than two faces (non-manifold edge).
+MeshTopology build_topology(const PolyMesh& mesh);
+
+}  // namespace voussoir

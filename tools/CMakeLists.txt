@@ -1,0 +1,3 @@
+add_executable(voussoir_cli voussoir.cpp)
+set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
+target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
