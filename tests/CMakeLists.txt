@@ -3,11 +3,13 @@ include(GoogleTest)
 
 # Default suite: every test here runs in CI and must stay well under 15 minutes in total.
 add_executable(voussoir_tests
+  geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
+  geometry/nef_agreement_test.cpp
   io/obj_test.cpp
   mesh/topology_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main)
+target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)

@@ -1,3 +1,3 @@
-add_executable(voussoir_cli voussoir.cpp)
+add_executable(voussoir_cli voussoir.cpp evaluate_command.cpp)
 set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
-target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb)

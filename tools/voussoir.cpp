@@ -1,1 +1,56 @@
-int main() { return 0; }
+// voussoir: masonry shell structures with discrete equivalence classes.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "commands.h"
+#include "voussoir/io/input_error.h"
+
+namespace voussoir::cli {
+
+void ensure_not_an_input(const std::filesystem::path& output,
+                         const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  for (const auto& in : inputs) {
+    if (std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, in, ec))
+      throw InputError(output.string(), 0, "refusing to overwrite an input file");
+  }
+}
+
+}  // namespace voussoir::cli
+
+int main(int argc, char** argv) {
+  using namespace voussoir;
+  CLI::App app{
+      "voussoir — masonry shell structures with discrete equivalence classes.\n"
+      "Builds and evaluates shells of convex elements that share few template shapes\n"
+      "(Chen et al., SIGGRAPH 2023), with exact contact/gap/overlap metrics."};
+  app.set_version_flag("--version", "voussoir 0.1.0");
+  app.require_subcommand(1);
+  std::map<CLI::App*, cli::Runner> runners;
+  CLI::App* evaluate = nullptr;
+  {
+    const auto r = cli::add_evaluate_command(app);
+    evaluate = app.get_subcommands({}).back();
+    runners[evaluate] = r;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : cli::kBadInput;
+  }
+  try {
+    for (auto* sub : app.get_subcommands())
+      if (auto it = runners.find(sub); it != runners.end()) return it->second();
+    return cli::kBadInput;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "voussoir: error: {}\n", e.what());
+    return cli::kBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "voussoir: internal error: {}\n", e.what());
+    return cli::kInternalError;
+  }
+}

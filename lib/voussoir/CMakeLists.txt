@@ -1,6 +1,8 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
   geometry/convex_polytope.cpp
+  geometry/exact_vector.cpp
+  geometry/orientation.cpp
   geometry/polytope_clip.cpp
   geometry/polytope_hull.cpp
   geometry/polytope_kernel.cpp
@@ -8,10 +10,14 @@ add_library(voussoir
   io/atomic_file.cpp
   io/input_error.cpp
   io/obj.cpp
+  mesh/polygon.cpp
   mesh/topology.cpp
+  metrics/metrics.cpp
+  metrics/report.cpp
+  shell/structure.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
 target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(voussoir
-  PUBLIC fmt::fmt gmpxx gmp
-  PRIVATE CGAL::CGAL Eigen3::Eigen Boost::headers TBB::tbb nlohmann_json::nlohmann_json mpfr)
+  PUBLIC fmt::fmt gmpxx gmp mpfr
+  PRIVATE CGAL::CGAL Eigen3::Eigen Boost::headers TBB::tbb nlohmann_json::nlohmann_json)

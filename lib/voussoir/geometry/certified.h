@@ -82,6 +82,7 @@ inline ApproxD operator-(ApproxD a) { return {-a.v, a.e}; }
 inline ApproxD operator-(ApproxD a, ApproxD b) { return a + (-b); }
 inline ApproxD operator*(ApproxD a, ApproxD b) {
   const double p = a.v * b.v;
+  if ((a.v == 0 && a.e == 0) || (b.v == 0 && b.e == 0)) return {0.0, 0};
   const double err = std::fabs(a.v) * b.e + std::fabs(b.v) * a.e + a.e * b.e + kU * std::fabs(p);
   return {p, err * kInflate + kTiny};
 }
@@ -89,6 +90,7 @@ inline ApproxD operator*(ApproxD a, ApproxD b) {
 inline std::optional<ApproxD> divide(ApproxD a, ApproxD b) {
   const double blow = (std::fabs(b.v) - b.e * kInflate) * (1 - 4 * kU);
   if (!(blow > 0)) return std::nullopt;
+  if (a.v == 0 && a.e == 0) return ApproxD(0.0);  // exactly zero
   const double q = a.v / b.v;
   const double err = (a.e + std::fabs(q) * b.e) * kInflate / blow + kU * std::fabs(q);
   return ApproxD(q, err * kInflate + kTiny);
@@ -147,8 +149,12 @@ struct ApproxDD {
   }
 };
 
+/// True if x is a plain double known exactly.
+inline bool is_exact_double(const ApproxDD& x) { return x.e == 0 && x.v.lo == 0; }
+
 inline ApproxDD operator+(const ApproxDD& a, const ApproxDD& b) {
   const DD s = dd_add(a.v, b.v);
+  if (is_exact_double(a) && is_exact_double(b)) return {s, 0};  // two_sum is error-free
   const double err = a.e + b.e + 8 * kU2 * s.abs_bound();
   return {s, err * kInflate + kTiny};
 }
@@ -156,6 +162,9 @@ inline ApproxDD operator-(const ApproxDD& a) { return {dd_neg(a.v), a.e}; }
 inline ApproxDD operator-(const ApproxDD& a, const ApproxDD& b) { return a + (-b); }
 inline ApproxDD operator*(const ApproxDD& a, const ApproxDD& b) {
   const DD p = dd_mul(a.v, b.v);
+  // two_prod is error-free unless the product's rounding error underflows.
+  if (is_exact_double(a) && is_exact_double(b) && std::fabs(p.hi) >= 0x1p-968) return {p, 0};
+  if ((is_exact_double(a) && a.v.hi == 0) || (is_exact_double(b) && b.v.hi == 0)) return {DD(0.0), 0};
   const double ma = a.v.abs_bound(), mb = b.v.abs_bound();
   const double err = ma * b.e + mb * a.e + a.e * b.e + 16 * kU2 * ma * mb;
   return {p, err * kInflate + kTiny};
@@ -165,6 +174,7 @@ inline ApproxDD operator*(const ApproxDD& a, const ApproxDD& b) {
 inline std::optional<ApproxDD> divide(const ApproxDD& a, const ApproxDD& b) {
   const double bmag = std::fabs(b.v.hi) * (1 - 4 * kU);
   if (!(bmag > b.e * kInflate) || b.v.hi == 0) return std::nullopt;
+  if (is_exact_double(a) && a.v.hi == 0) return ApproxDD(0.0);  // exactly zero
   const double blow = (bmag - b.e * kInflate) * (1 - 4 * kU);  // lower bound on |b|, |b*|
   // Quotient of the centres: two Newton-like correction steps, then an a-posteriori bound
   // from the certified residual a - q b (a, b taken as exact here).

@@ -27,8 +27,9 @@ std::size_t ConvexPolytope::vertex_count() const { return data_->vertices.size()
 Vec3 ConvexPolytope::vertex(std::size_t i) const { return data_->vertices.at(i).p; }
 
 std::array<Rational, 3> ConvexPolytope::exact_vertex(std::size_t i) const {
-  const detail::ExactPoint e = detail::exact_point(*data_, data_->vertices.at(i));
-  return {e.x, e.y, e.z};
+  const detail::ExactPoint& e = detail::exact_point(*data_, data_->vertices.at(i));
+  return {detail::exact_coordinate(e, 0), detail::exact_coordinate(e, 1),
+          detail::exact_coordinate(e, 2)};
 }
 
 std::size_t ConvexPolytope::face_count() const {
@@ -57,6 +58,25 @@ ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
     if (r->dim < 0) return ConvexPolytope();
   }
   return ConvexPolytope(std::move(r));
+}
+
+std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const ConvexPolytope& b) {
+  if (a.dimension() < 3) return {};
+  if (b.dimension() < 3) return {a};
+  // Piece k = a ∩ {outside facet k of b} ∩ {inside facets 0..k-1 of b}.
+  const std::vector<detail::PlaneRec> facets = detail::halfspace_description(b.data());
+  std::vector<ConvexPolytope> pieces;
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    auto r = std::make_shared<PolytopeData>(a.data());
+    r->planes.push_back(detail::negated(facets[k]));
+    detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
+    for (std::size_t j = 0; j < k && r->dim == 3; ++j) {
+      r->planes.push_back(facets[j]);
+      detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
+    }
+    if (r->dim == 3) pieces.emplace_back(std::move(r));
+  }
+  return pieces;
 }
 
 ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces) {
@@ -136,24 +156,50 @@ ApproxDD volume_enclosure(const ConvexPolytope& p) {
 
 Rational exact_volume(const ConvexPolytope& p) {
   if (p.dimension() < 3) return Rational(0);
+  // Homogeneous integer vertices (x/w, y/w, z/w): the fan's tetrahedra are 4x4 integer
+  // determinants over products of w's, summed over the common denominator
+  // w_o * prod(w_v, v != o) without any gcd until the final fraction.
   const PolytopeData& d = p.data();
-  std::vector<detail::ExactPoint> x;
-  x.reserve(d.vertices.size());
-  for (const auto& v : d.vertices) x.push_back(detail::exact_point(d, v));
+  std::vector<const detail::ExactPoint*> xp;
+  xp.reserve(d.vertices.size());
+  for (const auto& v : d.vertices) xp.push_back(&detail::exact_point(d, v));
+  auto x = [&](int i) -> const detail::ExactPoint& { return *xp[i]; };
   const int o = d.faces[0].cycle[0];
-  Rational sum(0);
+  mpz_class common(1);  // prod over v != o of w_v
+  for (int v = 0; v < static_cast<int>(xp.size()); ++v)
+    if (v != o) common *= x(v).w;
+  auto det4 = [&](int a, int b, int c) {
+    // det of rows [X Y Z W] for o, a, b, c, expanded along the W column is the same as
+    // W-weighted 3x3 minors; compute via differences scaled to a common w.
+    const auto& P = x(o);
+    const auto& A = x(a);
+    const auto& B = x(b);
+    const auto& C = x(c);
+    // (A/wa - P/wp) * wa*wp = A*wp - P*wa, etc.
+    const mpz_class ax = A.x * P.w - P.x * A.w, ay = A.y * P.w - P.y * A.w, az = A.z * P.w - P.z * A.w;
+    const mpz_class bx = B.x * P.w - P.x * B.w, by = B.y * P.w - P.y * B.w, bz = B.z * P.w - P.z * B.w;
+    const mpz_class cx = C.x * P.w - P.x * C.w, cy = C.y * P.w - P.y * C.w, cz = C.z * P.w - P.z * C.w;
+    // det3 of the differences = this / (wa wb wc wp^3)
+    return mpz_class(ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx));
+  };
+  mpz_class sum(0);
   for (const auto& f : d.faces) {
     const auto& c = f.cycle;
     if (std::find(c.begin(), c.end(), o) != c.end()) continue;
-    const Rational ax = x[c[0]].x - x[o].x, ay = x[c[0]].y - x[o].y, az = x[c[0]].z - x[o].z;
     for (std::size_t k = 1; k + 1 < c.size(); ++k) {
-      const auto &B = x[c[k]], &D = x[c[k + 1]];
-      const Rational bx = B.x - x[o].x, by = B.y - x[o].y, bz = B.z - x[o].z;
-      const Rational dx = D.x - x[o].x, dy = D.y - x[o].y, dz = D.z - x[o].z;
-      sum += ax * (by * dz - bz * dy) + ay * (bz * dx - bx * dz) + az * (bx * dy - by * dx);
+      // term = det4 / (wa wb wc wp^3); over the denominator common * wp^3 it is
+      // det4 * common / (wa wb wc).
+      mpz_class rest = common;
+      mpz_divexact(rest.get_mpz_t(), rest.get_mpz_t(), x(c[0]).w.get_mpz_t());
+      mpz_divexact(rest.get_mpz_t(), rest.get_mpz_t(), x(c[k]).w.get_mpz_t());
+      mpz_divexact(rest.get_mpz_t(), rest.get_mpz_t(), x(c[k + 1]).w.get_mpz_t());
+      sum += det4(c[0], c[k], c[k + 1]) * rest;
     }
   }
-  return sum / 6;
+  const mpz_class wp = x(o).w;
+  Rational v(sum, common * wp * wp * wp * 6);
+  v.canonicalize();
+  return v;
 }
 
 double volume(const ConvexPolytope& p) {

@@ -81,6 +81,11 @@ ConvexPolytope convex_hull(std::span<const Vec3> points);
 /// The intersection a ∩ b, exact, of any dimensions.
 ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b);
 
+/// Convex pieces covering the closure of a \ b, with pairwise disjoint interiors: their
+/// volumes add up to vol(a) - vol(a ∩ b) with no cancellation, and an empty or
+/// lower-dimensional difference yields no pieces. (Solid pieces only.)
+std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const ConvexPolytope& b);
+
 /// True if the point lies in the closed polytope (decided exactly).
 bool contains(const ConvexPolytope& p, Vec3 point);
 

@@ -277,9 +277,11 @@ namespace {
 PlaneRec axis_plane_through(const PolytopeData& poly, const VertexRec& v, int k) {
   Vec3 n{k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0};
   if (v.kind == VertexRec::Kind::kPoint) return coefficient_plane(n, -v.p[k]);
-  const ExactPoint e = exact_point(poly, v);
-  const Rational& c = k == 0 ? e.x : (k == 1 ? e.y : e.z);
-  return exact_coefficient_plane({Rational(n.x), Rational(n.y), Rational(n.z), -c});
+  // x_k = X_k / W  <=>  W x_k - X_k = 0 (W > 0).
+  const ExactPoint& e = exact_point(poly, v);
+  const mpz_class zero(0);
+  return exact_coefficient_plane({k == 0 ? e.w : zero, k == 1 ? e.w : zero, k == 2 ? e.w : zero,
+                                  -(k == 0 ? e.x : (k == 1 ? e.y : e.z))});
 }
 
 }  // namespace

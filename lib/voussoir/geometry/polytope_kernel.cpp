@@ -1,7 +1,10 @@
 // Planes, vertices and the side-of-plane predicate of the exact polytope kernel.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
+#include "voussoir/geometry/detail/orientation.h"
 #include "voussoir/geometry/detail/polytope_data.h"
 
 namespace voussoir::detail {
@@ -20,28 +23,43 @@ AVec cross(const AVec& a, const AVec& b) {
 }
 ApproxD dot(const AVec& a, const AVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
-struct QVec {
-  Rational x, y, z;
+/// Integer vectors for the exact fallback.
+struct ZVec {
+  mpz_class x, y, z;
 };
-QVec qsub(Vec3 a, Vec3 b) {
-  return {Rational(a.x) - Rational(b.x), Rational(a.y) - Rational(b.y),
-          Rational(a.z) - Rational(b.z)};
-}
-QVec qcross(const QVec& a, const QVec& b) {
+ZVec zcross(const ZVec& a, const ZVec& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-Rational qdot(const QVec& a, const QVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+mpz_class zdot(const ZVec& a, const ZVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
-/// A rational as a certified double-double (truncated twice, then renormalised).
-ApproxDD to_dd(const Rational& q) {
-  const double h = q.get_d();
-  const Rational r = q - Rational(h);
-  const double l = r.get_d();
-  certified::DD v;
-  certified::two_sum(h, l, v.hi, v.lo);
-  // |q - (h + l)| = |r - l| < ulp(l) <= 2^-52 |l|.
-  return ApproxDD(v, std::fabs(l) * 0x1p-51 + certified::kTiny);
+/// Doubles as integers times one common power of two: values[i] = out[i] * 2^exponent.
+long to_common_integers(std::initializer_list<double> values, std::vector<mpz_class>& out) {
+  long lowest = std::numeric_limits<long>::max();
+  std::vector<std::pair<double, long>> parts;  // (53-bit integer mantissa, exponent)
+  for (double v : values) {
+    int e = 0;
+    const double f = std::frexp(v, &e);  // v = f 2^e, 0.5 <= |f| < 1
+    const double m = std::ldexp(f, 53);  // an integer
+    parts.emplace_back(m, static_cast<long>(e) - 53);
+    if (v != 0) lowest = std::min(lowest, static_cast<long>(e) - 53);
+  }
+  if (lowest == std::numeric_limits<long>::max()) lowest = 0;
+  out.clear();
+  for (const auto& [m, e] : parts) {
+    mpz_class z(m);
+    if (m != 0) mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - lowest));
+    out.push_back(std::move(z));
+  }
+  return lowest;
 }
+
+mpz_class pow2(long k) {
+  mpz_class z(1);
+  mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(k));
+  return z;
+}
+
+ApproxDD to_dd(const Rational& q) { return to_enclosure(q); }
 
 ApproxD to_approx(const Rational& q) {
   const double h = q.get_d();  // truncation: error below one ulp of h
@@ -67,6 +85,7 @@ PlaneRec coefficient_plane(Vec3 n, double d) {
     throw std::invalid_argument("halfspace normal must be non-zero");
   PlaneRec p;
   p.kind = PlaneRec::Kind::kCoefficients;
+  p.exact = std::make_shared<LazyExact<ExactPlane>>();
   p.pts[0] = n;
   p.pts[1] = {d, 0, 0};
   set_approx(p, n.x, n.y, n.z, d);
@@ -76,6 +95,7 @@ PlaneRec coefficient_plane(Vec3 n, double d) {
 PlaneRec three_point_plane(Vec3 p0, Vec3 p1, Vec3 p2) {
   PlaneRec p;
   p.kind = PlaneRec::Kind::kThreePoints;
+  p.exact = std::make_shared<LazyExact<ExactPlane>>();
   p.pts = {p0, p1, p2};
   const AVec n = cross(sub(p1, p0), sub(p2, p0));
   const ApproxD d = -dot(n, AVec{p0.x, p0.y, p0.z});
@@ -87,41 +107,62 @@ PlaneRec exact_coefficient_plane(const ExactPlane& e) {
   if (e.a == 0 && e.b == 0 && e.c == 0) throw std::invalid_argument("plane normal is zero");
   PlaneRec p;
   p.kind = PlaneRec::Kind::kExact;
-  p.exact = std::make_shared<const ExactPlane>(e);
-  set_approx(p, to_approx(e.a), to_approx(e.b), to_approx(e.c), to_approx(e.d));
+  p.exact = std::make_shared<LazyExact<ExactPlane>>();
+  p.exact->get([&] { return e; });
+  // Approximations of a positive multiple: scale into double range.
+  const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.b.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.c.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
+  const long shift = std::max(0L, bits - 60);
+  auto scaled = [&](const mpz_class& z) {
+    Rational q(z);
+    mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(shift));
+    return to_approx(q);
+  };
+  set_approx(p, scaled(e.a), scaled(e.b), scaled(e.c), scaled(e.d));
   return p;
 }
 
 PlaneRec negated(const PlaneRec& p) {
-  PlaneRec q = p;
+  PlaneRec q = p;  // shares the exact cache, which holds the un-negated plane
   q.negated = !p.negated;
   q.a = -p.a;
   q.b = -p.b;
   q.c = -p.c;
   q.d = -p.d;
-  if (p.exact) {
-    const ExactPlane& e = *p.exact;
-    q.exact = std::make_shared<const ExactPlane>(ExactPlane{-e.a, -e.b, -e.c, -e.d});
-  }
   return q;
 }
 
-ExactPlane exact_plane(const PlaneRec& p) {
-  if (p.exact) return *p.exact;
+namespace {
+
+ExactPlane compute_exact_plane(const PlaneRec& p) {
   ExactPlane e;
+  std::vector<mpz_class> z;
   if (p.kind == PlaneRec::Kind::kCoefficients) {
-    e = {Rational(p.pts[0].x), Rational(p.pts[0].y), Rational(p.pts[0].z), Rational(p.pts[1].x)};
-  } else {  // kThreePoints (kExact always has its cache)
-    const QVec n = qcross(qsub(p.pts[1], p.pts[0]), qsub(p.pts[2], p.pts[0]));
-    const QVec p0{Rational(p.pts[0].x), Rational(p.pts[0].y), Rational(p.pts[0].z)};
-    e = {n.x, n.y, n.z, -qdot(n, p0)};
+    to_common_integers({p.pts[0].x, p.pts[0].y, p.pts[0].z, p.pts[1].x}, z);
+    e = {z[0], z[1], z[2], z[3]};
+  } else {  // kThreePoints (kExact planes are filled on creation)
+    const Vec3 &p0 = p.pts[0], &p1 = p.pts[1], &p2 = p.pts[2];
+    const long k = to_common_integers({p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, p2.x, p2.y, p2.z}, z);
+    const ZVec P0{z[0], z[1], z[2]}, P1{z[3], z[4], z[5]}, P2{z[6], z[7], z[8]};
+    // points = P 2^k: normal N 2^(2k), offset -N.P0 2^(3k); divide by 2^(2k) and clear 2^k.
+    const ZVec n = zcross({P1.x - P0.x, P1.y - P0.y, P1.z - P0.z}, {P2.x - P0.x, P2.y - P0.y, P2.z - P0.z});
+    mpz_class d = -zdot(n, P0);
+    if (k >= 0) {
+      e = {n.x, n.y, n.z, d * pow2(k)};
+    } else {
+      const mpz_class s = pow2(-k);
+      e = {n.x * s, n.y * s, n.z * s, d};
+    }
   }
-  if (p.negated) e = {-e.a, -e.b, -e.c, -e.d};
   return e;
 }
 
-void cache_exact(PlaneRec& p) {
-  if (!p.exact) p.exact = std::make_shared<const ExactPlane>(exact_plane(p));
+}  // namespace
+
+const ExactPlane& exact_plane(const PlaneRec& p) {
+  return p.exact->get([&] { return compute_exact_plane(p); });
 }
 
 std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
@@ -148,9 +189,22 @@ std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
         for (auto& x : r) x = -x;
       return r;
     }
-    case PlaneRec::Kind::kExact:
-      // The cache already carries the sign.
-      return {to_dd(p.exact->a), to_dd(p.exact->b), to_dd(p.exact->c), to_dd(p.exact->d)};
+    case PlaneRec::Kind::kExact: {
+      // Scale a positive multiple into double range (the sign is applied below).
+      const ExactPlane& e = exact_plane(p);
+      const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
+                                                    mpz_sizeinbase(e.b.get_mpz_t(), 2),
+                                                    mpz_sizeinbase(e.c.get_mpz_t(), 2),
+                                                    mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
+      const long shift = std::max(0L, bits - 60);
+      auto scaled = [&](const mpz_class& z) {
+        Rational q(z);
+        mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(shift));
+        return to_dd(q);
+      };
+      r = {scaled(e.a), scaled(e.b), scaled(e.c), scaled(e.d)};
+      break;
+    }
   }
   if (p.negated)
     for (auto& x : r) x = -x;
@@ -160,6 +214,7 @@ std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
 VertexRec point_vertex(Vec3 p) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPoint;
+  v.exact = std::make_shared<LazyExact<ExactPoint>>();
   v.p = p;
   return v;
 }
@@ -167,13 +222,20 @@ VertexRec point_vertex(Vec3 p) {
 namespace {
 
 ExactPoint solve_exact(const ExactPlane& p1, const ExactPlane& p2, const ExactPlane& p3) {
-  const QVec n1{p1.a, p1.b, p1.c}, n2{p2.a, p2.b, p2.c}, n3{p3.a, p3.b, p3.c};
-  const QVec c23 = qcross(n2, n3), c31 = qcross(n3, n1), c12 = qcross(n1, n2);
-  const Rational det = qdot(n1, c23);
-  if (det == 0) throw std::logic_error("polytope kernel: three planes do not meet in a point");
-  return {-(p1.d * c23.x + p2.d * c31.x + p3.d * c12.x) / det,
-          -(p1.d * c23.y + p2.d * c31.y + p3.d * c12.y) / det,
-          -(p1.d * c23.z + p2.d * c31.z + p3.d * c12.z) / det};
+  const ZVec n1{p1.a, p1.b, p1.c}, n2{p2.a, p2.b, p2.c}, n3{p3.a, p3.b, p3.c};
+  const ZVec c23 = zcross(n2, n3), c31 = zcross(n3, n1), c12 = zcross(n1, n2);
+  ExactPoint r{-(p1.d * c23.x + p2.d * c31.x + p3.d * c12.x),
+               -(p1.d * c23.y + p2.d * c31.y + p3.d * c12.y),
+               -(p1.d * c23.z + p2.d * c31.z + p3.d * c12.z), zdot(n1, c23)};
+  if (r.w == 0) throw std::logic_error("polytope kernel: three planes do not meet in a point");
+  if (r.w < 0) r = {-r.x, -r.y, -r.z, -r.w};
+  return r;
+}
+
+Rational coordinate(const ExactPoint& p, int k) {
+  Rational q(k == 0 ? p.x : (k == 1 ? p.y : p.z), p.w);
+  q.canonicalize();
+  return q;
 }
 
 }  // namespace
@@ -181,6 +243,7 @@ ExactPoint solve_exact(const ExactPlane& p1, const ExactPlane& p2, const ExactPl
 VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPlanes;
+  v.exact = std::make_shared<LazyExact<ExactPoint>>();
   v.planes = {i, j, k};
   const PlaneRec &p1 = poly.planes[i], &p2 = poly.planes[j], &p3 = poly.planes[k];
   const AVec n1{ApproxD(p1.a, p1.en), ApproxD(p1.b, p1.en), ApproxD(p1.c, p1.en)};
@@ -200,20 +263,32 @@ VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
     return v;
   }
   // Ill-conditioned: compute exactly and round.
-  const ExactPoint e = solve_exact(exact_plane(p1), exact_plane(p2), exact_plane(p3));
-  v.exact = std::make_shared<const ExactPoint>(e);
-  v.p = {round_to_nearest(e.x), round_to_nearest(e.y), round_to_nearest(e.z)};
+  const ExactPoint& e =
+      v.exact->get([&] { return solve_exact(exact_plane(p1), exact_plane(p2), exact_plane(p3)); });
+  v.p = {round_to_nearest(coordinate(e, 0)), round_to_nearest(coordinate(e, 1)),
+         round_to_nearest(coordinate(e, 2))};
   v.err = std::fmax(std::fabs(v.p.x), std::fmax(std::fabs(v.p.y), std::fabs(v.p.z))) * 0x1p-52 +
           certified::kTiny;
   return v;
 }
 
-ExactPoint exact_point(const PolytopeData& poly, const VertexRec& v) {
-  if (v.kind == VertexRec::Kind::kPoint) return {Rational(v.p.x), Rational(v.p.y), Rational(v.p.z)};
-  if (v.exact) return *v.exact;
-  return solve_exact(exact_plane(poly.planes[v.planes[0]]), exact_plane(poly.planes[v.planes[1]]),
-                     exact_plane(poly.planes[v.planes[2]]));
+const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
+  return v.exact->get([&]() -> ExactPoint {
+    if (v.kind == VertexRec::Kind::kPoint) {
+      std::vector<mpz_class> z;
+      const long k = to_common_integers({v.p.x, v.p.y, v.p.z}, z);
+      if (k >= 0) {
+        const mpz_class s = pow2(k);
+        return {z[0] * s, z[1] * s, z[2] * s, mpz_class(1)};
+      }
+      return {z[0], z[1], z[2], pow2(-k)};
+    }
+    return solve_exact(exact_plane(poly.planes[v.planes[0]]), exact_plane(poly.planes[v.planes[1]]),
+                       exact_plane(poly.planes[v.planes[2]]));
+  });
 }
+
+Rational exact_coordinate(const ExactPoint& p, int k) { return coordinate(p, k); }
 
 std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
                                   std::vector<std::optional<std::array<ApproxDD, 4>>>& cache) {
@@ -239,7 +314,7 @@ std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
     const auto q = certified::divide(num, det);
     if (!q) {
       const ExactPoint e = exact_point(poly, v);
-      return {to_dd(e.x), to_dd(e.y), to_dd(e.z)};
+      return {to_dd(coordinate(e, 0)), to_dd(coordinate(e, 1)), to_dd(coordinate(e, 2))};
     }
     r[t] = *q;
   }
@@ -255,25 +330,31 @@ std::optional<int> filtered_side(const PlaneRec& pl, const VertexRec& v) {
   return s.sign();
 }
 
-int exact_side(const ExactPlane& e, const ExactPoint& x) {
-  return sgn(e.a * x.x + e.b * x.y + e.c * x.z + e.d);
+int exact_side(const PlaneRec& plane, const ExactPoint& x) {
+  const ExactPlane& e = exact_plane(plane);
+  const mpz_class s = e.a * x.x + e.b * x.y + e.c * x.z + e.d * x.w;  // w > 0
+  return plane.negated ? -sgn(s) : sgn(s);
+}
+
+/// The exact predicate for the common case of an input point against a plane through three
+/// input points; nullopt for other kinds.
+std::optional<int> point_side(const PlaneRec& plane, const VertexRec& v) {
+  if (plane.kind != PlaneRec::Kind::kThreePoints || v.kind != VertexRec::Kind::kPoint)
+    return std::nullopt;
+  const int s = orient3d(plane.pts[0], plane.pts[1], plane.pts[2], v.p);
+  return plane.negated ? -s : s;
 }
 
 }  // namespace
 
-int side(PolytopeData& poly, int pl, int vi) {
-  PlaneRec& plane = poly.planes[pl];
-  VertexRec& v = poly.vertices[vi];
-  if (auto s = filtered_side(plane, v)) return *s;
-  cache_exact(plane);
-  if (v.kind == VertexRec::Kind::kPlanes && !v.exact)
-    v.exact = std::make_shared<const ExactPoint>(exact_point(poly, v));
-  return exact_side(*plane.exact, exact_point(poly, v));
-}
-
 int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v) {
   if (auto s = filtered_side(plane, v)) return *s;
-  return exact_side(exact_plane(plane), exact_point(poly, v));
+  if (auto s = point_side(plane, v)) return *s;
+  return exact_side(plane, exact_point(poly, v));
+}
+
+int side(const PolytopeData& poly, int pl, int vi) {
+  return side_of(poly.planes[pl], poly, poly.vertices[vi]);
 }
 
 }  // namespace voussoir::detail

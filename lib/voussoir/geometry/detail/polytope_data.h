@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <atomic>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -13,14 +15,39 @@
 
 namespace voussoir::detail {
 
-/// Exact coefficients of the halfspace a x + b y + c z + d <= 0.
+/// Exact integer coefficients of the halfspace a x + b y + c z + d <= 0, up to a positive
+/// factor (exact arithmetic without fractions: no gcd on every operation).
 struct ExactPlane {
-  Rational a, b, c, d;
+  mpz_class a, b, c, d;
 };
 
-/// Exact coordinates of a point.
+/// Exact homogeneous integer coordinates of a point: (x/w, y/w, z/w) with w > 0.
 struct ExactPoint {
-  Rational x, y, z;
+  mpz_class x, y, z, w;
+};
+
+/// Exact data computed on first use and shared by every copy of the record that owns it
+/// (thread-safe: copies of one polytope may be used from several threads).
+template <class T>
+class LazyExact {
+ public:
+  /// The value, computing it with `make` on first use.
+  template <class Make>
+  const T& get(Make&& make) {
+    if (!ready_.load(std::memory_order_acquire)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!ready_.load(std::memory_order_relaxed)) {
+        value_ = make();
+        ready_.store(true, std::memory_order_release);
+      }
+    }
+    return value_;
+  }
+
+ private:
+  std::atomic<bool> ready_{false};
+  std::mutex mutex_;
+  T value_;
 };
 
 /// A plane known exactly. The halfspace it bounds is {x : a x + b y + c z + d <= 0}, with the
@@ -29,15 +56,15 @@ struct PlaneRec {
   enum class Kind : std::uint8_t {
     kCoefficients,  ///< (a, b, c) = pts[0], d = pts[1].x, exactly
     kThreePoints,   ///< through pts[0..2]; normal (pts[1]-pts[0]) x (pts[2]-pts[0])
-    kExact,         ///< coefficients held in `exact`
+    kExact,         ///< integer coefficients held in `exact`
   };
   Kind kind = Kind::kCoefficients;
   bool negated = false;  ///< the opposite halfspace (all coefficients negated)
   std::array<Vec3, 3> pts{};
   /// Filter data: |a - a*|, |b - b*|, |c - c*| <= en and |d - d*| <= ed.
   double a = 0, b = 0, c = 0, d = 0, en = 0, ed = 0;
-  /// Exact coefficients (always set for kExact; a cache otherwise).
-  std::shared_ptr<const ExactPlane> exact;
+  /// Exact coefficients of the plane without `negated` applied (lazily computed).
+  std::shared_ptr<LazyExact<ExactPlane>> exact;
 };
 
 /// A vertex: an input point (exact double coordinates) or the intersection of three planes.
@@ -47,7 +74,7 @@ struct VertexRec {
   std::array<int, 3> planes{-1, -1, -1};  ///< indices into PolytopeData::planes (kPlanes)
   Vec3 p;                                ///< exact (kPoint) or approximate coordinates
   double err = 0;                        ///< bound on |p_i - exact_i| for each coordinate
-  std::shared_ptr<const ExactPoint> exact;  ///< cache of the exact coordinates (kPlanes)
+  std::shared_ptr<LazyExact<ExactPoint>> exact;  ///< exact coordinates (lazily computed)
 };
 
 /// One face: its supporting plane and its vertices in cyclic order (counter-clockwise seen
@@ -79,14 +106,12 @@ PlaneRec coefficient_plane(Vec3 n, double d);
 /// The plane through three points, oriented so that they appear counter-clockwise from the
 /// positive side. The points must not be collinear.
 PlaneRec three_point_plane(Vec3 p0, Vec3 p1, Vec3 p2);
-/// A plane with exact rational coefficients.
+/// A plane with exact integer coefficients.
 PlaneRec exact_coefficient_plane(const ExactPlane& e);
 /// The same plane bounding the opposite halfspace.
 PlaneRec negated(const PlaneRec& p);
-/// Exact coefficients (from the cache if present).
-ExactPlane exact_plane(const PlaneRec& p);
-/// Fills the exact cache of a plane.
-void cache_exact(PlaneRec& p);
+/// Exact coefficients of the plane *without* its `negated` flag applied (computed once).
+const ExactPlane& exact_plane(const PlaneRec& p);
 /// Certified double-double coefficients a, b, c, d.
 std::array<certified::ApproxDD, 4> plane_dd(const PlaneRec& p);
 
@@ -95,8 +120,10 @@ std::array<certified::ApproxDD, 4> plane_dd(const PlaneRec& p);
 VertexRec point_vertex(Vec3 p);
 /// The vertex where planes i, j, k of `poly` meet. They must meet in a single point.
 VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k);
-/// Exact coordinates (from the cache if present).
-ExactPoint exact_point(const PolytopeData& poly, const VertexRec& v);
+/// Exact coordinates (computed once).
+const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v);
+/// Coordinate k of an exact point as a rational.
+Rational exact_coordinate(const ExactPoint& p, int k);
 /// Certified double-double coordinates.
 std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
                                              std::vector<std::optional<std::array<certified::ApproxDD, 4>>>& plane_cache);
@@ -104,8 +131,7 @@ std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const Ver
 // ---- predicates ---------------------------------------------------------------------
 
 /// Sign of plane `pl` evaluated at vertex `v` of `poly`: -1 inside, 0 on, +1 outside.
-/// May fill exact caches of the plane and vertex (hence the mutable polytope).
-int side(PolytopeData& poly, int pl, int v);
+int side(const PolytopeData& poly, int pl, int v);
 /// As side(), with a plane that is not (yet) part of the polytope and a read-only polytope.
 int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v);
 

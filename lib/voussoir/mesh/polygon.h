@@ -1,0 +1,24 @@
+// Small measurements of polygons given as vertex loops.
+#pragma once
+
+#include <span>
+
+#include "voussoir/geometry/vec3.h"
+
+namespace voussoir {
+
+/// Twice the vector area of a closed loop (Newell's method): parallel to the normal of a
+/// planar polygon, with length twice its area; orientation follows the loop.
+Vec3 vector_area2(std::span<const Vec3> loop);
+
+/// Unit normal of a loop by Newell's method (the best-fit direction for non-planar loops).
+Vec3 newell_normal(std::span<const Vec3> loop);
+
+/// Average of the loop's vertices.
+Vec3 vertex_centroid(std::span<const Vec3> loop);
+
+/// Largest distance of a loop vertex from the plane through its vertex centroid with its
+/// Newell normal.
+double planarity_deviation(std::span<const Vec3> loop);
+
+}  // namespace voussoir

@@ -1,0 +1,400 @@
+// The contact / gap / overlap evaluator.
+//
+// Exactness: volumes come from exact polytopes as certified double-double enclosures; each
+// reported ratio (and average) is formed from those enclosures and rounded only when the
+// enclosure pins down the nearest double — otherwise the same quantity is recomputed with
+// exact rationals. Angles are computed from exact normal vectors in MPFR and correctly
+// rounded (geometry/exact_vector.h).
+#include "voussoir/metrics/metrics.h"
+
+#include <mpfr.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+
+#include "voussoir/geometry/exact_vector.h"
+#include "voussoir/mesh/polygon.h"
+
+namespace voussoir {
+
+std::string_view to_string(MetricDefinition d) {
+  return d == MetricDefinition::kRigorous ? "rigorous" : "upstream";
+}
+
+std::optional<MetricDefinition> parse_metric_definition(std::string_view s) {
+  if (s == "rigorous") return MetricDefinition::kRigorous;
+  if (s == "upstream") return MetricDefinition::kUpstream;
+  return std::nullopt;
+}
+
+namespace {
+
+using certified::ApproxDD;
+
+struct Mpfr {
+  mpfr_t v;
+  explicit Mpfr(mpfr_prec_t p) { mpfr_init2(v, p); }
+  ~Mpfr() { mpfr_clear(v); }
+  Mpfr(const Mpfr&) = delete;
+  Mpfr& operator=(const Mpfr&) = delete;
+};
+
+/// The parts of a contact's errors before normalisation.
+struct ContactRaw {
+  double contact_deg = 0;
+  ExactVec3 contact_u, contact_w;  ///< the two vectors whose angle is the contact error
+  ApproxDD overlap_volume;
+  ApproxDD gap_volume;
+  /// Exact (gap, overlap) volumes, when the enclosures were not tight enough.
+  std::optional<std::pair<Rational, Rational>> exact;
+};
+
+ExactVec3 negate(ExactVec3 v) {
+  for (auto& x : v) x = -x;
+  return v;
+}
+
+std::vector<Vec3> concat(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  std::vector<Vec3> r = a;
+  r.insert(r.end(), b.begin(), b.end());
+  return r;
+}
+
+/// Approximate angle in degrees between unit vectors.
+double approx_angle_deg(Vec3 a, Vec3 b) {
+  return std::atan2(norm(cross(a, b)), dot(a, b)) * 180 / std::numbers::pi;
+}
+
+// ---- the "upstream" gap body -------------------------------------------------------------
+
+/// The cap vertex nearest to p.
+Vec3 nearest_vertex(const std::vector<Vec3>& loop, Vec3 p) {
+  Vec3 best = loop[0];
+  double bd = std::numeric_limits<double>::infinity();
+  for (const Vec3& q : loop) {
+    const double d = dot(q - p, q - p);
+    if (d < bd) bd = d, best = q;
+  }
+  return best;
+}
+
+/// Triangles of the closed hexahedron between two facing faces, as the authors' code builds
+/// it: corners on the upper caps U = [U1(f), U1(t), U2(t), U2(f)] and lower caps L likewise;
+/// quads fan-triangulated from their last corner.
+std::vector<std::array<Vec3, 3>> upstream_gap_triangles(const Structure& s, const Contact& c) {
+  const Element& e1 = s.elements[c.element[0]];
+  const Element& e2 = s.elements[c.element[1]];
+  const Vec3 up = newell_normal(e1.faces[e1.top].loop);
+  const bool e2_same = dot(newell_normal(e2.faces[e2.top].loop), up) >=
+                       dot(newell_normal(e2.faces[e2.bottom].loop), up);
+  const auto& u1 = e1.faces[e1.top].loop;
+  const auto& l1 = e1.faces[e1.bottom].loop;
+  const auto& u2 = e2.faces[e2_same ? e2.top : e2.bottom].loop;
+  const auto& l2 = e2.faces[e2_same ? e2.bottom : e2.top].loop;
+  const Vec3 f = c.ends[0], t = c.ends[1];
+  const std::array<Vec3, 4> U{nearest_vertex(u1, f), nearest_vertex(u1, t), nearest_vertex(u2, t),
+                              nearest_vertex(u2, f)};
+  const std::array<Vec3, 4> L{nearest_vertex(l1, f), nearest_vertex(l1, t), nearest_vertex(l2, t),
+                              nearest_vertex(l2, f)};
+  std::vector<std::array<Vec3, 4>> quads;
+  for (int i = 1; i <= 3; ++i) quads.push_back({U[i], U[i - 1], L[i - 1], L[i]});
+  quads.push_back({U[0], U[3], L[3], L[0]});
+  quads.push_back({U[0], U[1], U[2], U[3]});
+  quads.push_back({L[3], L[2], L[1], L[0]});
+  std::vector<std::array<Vec3, 3>> tris;
+  for (const auto& q : quads) {
+    tris.push_back({q[3], q[0], q[1]});
+    tris.push_back({q[3], q[1], q[2]});
+  }
+  return tris;
+}
+
+/// 6 × signed volume of a closed triangulated surface, as a certified enclosure.
+ApproxDD six_signed_volume_dd(const std::vector<std::array<Vec3, 3>>& tris) {
+  const Vec3 o = tris[0][0];
+  auto diff = [](double a, double b) {
+    certified::DD d;
+    certified::two_sum(a, -b, d.hi, d.lo);
+    return ApproxDD(d, 0);  // exact
+  };
+  ApproxDD sum(0.0);
+  for (const auto& t : tris) {
+    std::array<std::array<ApproxDD, 3>, 3> p;
+    for (int k = 0; k < 3; ++k) p[k] = {diff(t[k].x, o.x), diff(t[k].y, o.y), diff(t[k].z, o.z)};
+    sum = sum + p[0][0] * (p[1][1] * p[2][2] - p[1][2] * p[2][1]) +
+          p[0][1] * (p[1][2] * p[2][0] - p[1][0] * p[2][2]) +
+          p[0][2] * (p[1][0] * p[2][1] - p[1][1] * p[2][0]);
+  }
+  return sum;
+}
+
+Rational six_signed_volume_exact(const std::vector<std::array<Vec3, 3>>& tris) {
+  Rational sum(0);
+  const Vec3 o = tris[0][0];
+  for (const auto& t : tris) {
+    std::array<std::array<Rational, 3>, 3> p;
+    for (int k = 0; k < 3; ++k)
+      p[k] = {Rational(t[k].x) - Rational(o.x), Rational(t[k].y) - Rational(o.y),
+              Rational(t[k].z) - Rational(o.z)};
+    sum += p[0][0] * (p[1][1] * p[2][2] - p[1][2] * p[2][1]) +
+           p[0][1] * (p[1][2] * p[2][0] - p[1][0] * p[2][2]) +
+           p[0][2] * (p[1][0] * p[2][1] - p[1][1] * p[2][0]);
+  }
+  return sum;
+}
+
+ApproxDD abs_volume(const ApproxDD& six, const std::function<Rational()>& exact_six) {
+  const auto sign = six.sign();
+  if (!sign) {
+    Rational e = exact_six();
+    if (e < 0) e = -e;
+    const double h = e.get_d();
+    return ApproxDD(certified::DD(h / 6), std::fabs(h) * 0x1p-50 + certified::kTiny);
+  }
+  const ApproxDD v = *sign < 0 ? -six : six;
+  return *certified::divide(v, ApproxDD(6.0));
+}
+
+// ---- per contact ---------------------------------------------------------------------
+
+/// Convex pieces of H \ (a ∪ b), H = hull of the two facing faces (rigorous gap).
+std::vector<ConvexPolytope> gap_pieces(const Element& a, const Element& b, const Contact& c) {
+  const ConvexPolytope h = convex_hull(concat(a.faces[c.face[0]].loop, b.faces[c.face[1]].loop));
+  std::vector<ConvexPolytope> out;
+  for (const ConvexPolytope& p : difference_pieces(h, a.body))
+    for (ConvexPolytope& q : difference_pieces(p, b.body)) out.push_back(std::move(q));
+  return out;
+}
+
+/// Exact gap and overlap volumes of one contact (the slow path).
+std::pair<Rational, Rational> exact_contact_volumes(const Structure& s, const Contact& c,
+                                                    MetricDefinition def) {
+  const Element& a = s.elements[c.element[0]];
+  const Element& b = s.elements[c.element[1]];
+  const ConvexPolytope ab = intersect(a.body, b.body);
+  const Rational overlap = exact_volume(ab);
+  Rational gap(0);
+  if (def == MetricDefinition::kRigorous) {
+    for (const ConvexPolytope& piece : gap_pieces(a, b, c)) gap += exact_volume(piece);
+  } else if (ab.dimension() < 3) {
+    gap = six_signed_volume_exact(upstream_gap_triangles(s, c)) / 6;
+    if (gap < 0) gap = -gap;
+  }
+  return {gap, overlap};
+}
+
+ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefinition def) {
+  ContactRaw r;
+  const Element& a = s.elements[c.element[0]];
+  const Element& b = s.elements[c.element[1]];
+  const ConvexPolytope ab = intersect(a.body, b.body);
+  r.overlap_volume = volume_enclosure(ab);
+  if (def == MetricDefinition::kRigorous) {
+    // Contact: outward normal of a's facing face against the inward normal of b's.
+    r.contact_u = exact_vector_area2(a.faces[c.face[0]].loop);
+    r.contact_w = negate(exact_vector_area2(b.faces[c.face[1]].loop));
+    r.contact_deg = angle_degrees(r.contact_u, r.contact_w);
+    // Gap: vol(H \ (a ∪ b)) as a sum over convex pieces (no cancellation).
+    for (const ConvexPolytope& piece : gap_pieces(a, b, c))
+      r.gap_volume = r.gap_volume + volume_enclosure(piece);
+  } else {
+    // Contact: the most anti-parallel pair of side faces (180° - angle between outward
+    // normals = angle between one outward and the other inward normal).
+    struct Candidate {
+      int fa, fb;
+      double approx;
+    };
+    std::vector<Candidate> cand;
+    double best = std::numeric_limits<double>::infinity();
+    for (int fa = 0; fa < static_cast<int>(a.faces.size()); ++fa) {
+      if (fa == a.top || fa == a.bottom) continue;
+      const Vec3 na = newell_normal(a.faces[fa].loop);
+      for (int fb = 0; fb < static_cast<int>(b.faces.size()); ++fb) {
+        if (fb == b.top || fb == b.bottom) continue;
+        const double ang = approx_angle_deg(na, -newell_normal(b.faces[fb].loop));
+        cand.push_back({fa, fb, ang});
+        best = std::min(best, ang);
+      }
+    }
+    Mpfr cur(160), min(160);
+    bool first = true;
+    for (const Candidate& k : cand) {
+      if (k.approx > best + 1e-6) continue;  // cannot be the minimum (approximation error ~1e-12)
+      ExactVec3 u = exact_vector_area2(a.faces[k.fa].loop);
+      ExactVec3 w = negate(exact_vector_area2(b.faces[k.fb].loop));
+      const double d = angle_degrees(u, w, cur.v);
+      if (first || mpfr_cmp(cur.v, min.v) < 0) {
+        mpfr_set(min.v, cur.v, MPFR_RNDN);
+        r.contact_deg = d;
+        r.contact_u = std::move(u);
+        r.contact_w = std::move(w);
+        first = false;
+      }
+    }
+    // Gap only where the elements do not overlap.
+    if (ab.dimension() < 3) {
+      const auto tris = upstream_gap_triangles(s, c);
+      r.gap_volume = abs_volume(six_signed_volume_dd(tris),
+                                [&] { return six_signed_volume_exact(tris); });
+    }
+  }
+  return r;
+}
+
+/// round(value) if the enclosure decides it, otherwise round(exact()).
+double round_or(const std::optional<ApproxDD>& value, const std::function<Rational()>& exact) {
+  if (value)
+    if (auto r = certified::round_certified(*value)) return *r;
+  return round_to_nearest(exact());
+}
+
+/// Mean of the angles between the given vector pairs, correctly rounded.
+double mean_angle(const std::vector<const ContactRaw*>& raws, std::size_t count) {
+  if (count == 0) return 0;
+  for (mpfr_prec_t p = 128;; p *= 2) {
+    Mpfr sum(2 * p + 64), a(p);
+    mpfr_set_zero(sum.v, 1);
+    for (const ContactRaw* r : raws) {
+      angle_degrees(r->contact_u, r->contact_w, a.v);
+      mpfr_add(sum.v, sum.v, a.v, MPFR_RNDN);
+    }
+    mpfr_div_ui(sum.v, sum.v, static_cast<unsigned long>(count), MPFR_RNDN);
+    if (mpfr_zero_p(sum.v)) return 0;
+    // Terms are non-negative (no cancellation): relative error below 2^(6-p).
+    if (mpfr_can_round(sum.v, p - 6, MPFR_RNDN, MPFR_RNDZ, 53 + 1))
+      return mpfr_get_d(sum.v, MPFR_RNDN);
+  }
+}
+
+}  // namespace
+
+Metrics evaluate(const Structure& s, const MetricOptions& options) {
+  const MetricDefinition def = options.definition;
+  Metrics m;
+  m.definition = def;
+  m.thresholds = options.thresholds;
+  m.element_count = static_cast<int>(s.elements.size());
+  m.contact_count = static_cast<int>(s.contacts.size());
+  m.base_edge_count = s.base_edge_count;
+
+  // Mean element volume V̄ = (sum of volumes) / N.
+  const std::size_t n = s.elements.size();
+  std::vector<ApproxDD> vols(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { vols[i] = volume_enclosure(s.elements[i].body); });
+  ApproxDD total(0.0);
+  for (const auto& v : vols) total = total + v;
+  std::optional<Rational> exact_total_cache;
+  auto exact_total = [&]() -> const Rational& {
+    if (!exact_total_cache) {
+      Rational t(0);
+      for (const auto& e : s.elements) t += exact_volume(e.body);
+      exact_total_cache = t;
+    }
+    return *exact_total_cache;
+  };
+  const double N = static_cast<double>(n);
+  m.mean_element_volume =
+      round_or(certified::divide(total, ApproxDD(N)), [&]() -> Rational { return exact_total() / Rational(N); });
+
+  // Per contact.
+  const std::size_t nc = s.contacts.size();
+  std::vector<ContactRaw> raw(nc);
+  std::vector<std::exception_ptr> errors(nc);
+  tbb::parallel_for(std::size_t(0), nc, [&](std::size_t k) {
+    try {
+      raw[k] = evaluate_contact(s, s.contacts[k], def);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // Ratios to V̄: x * N / total. A contact whose ratios the enclosures cannot round (or
+  // whose enclosures are loose enough to spoil the averages) gets exact volumes, and tight
+  // enclosures of those.
+  auto ratio = [&](const ApproxDD& x) { return certified::divide(x * ApproxDD(N), total); };
+  auto rounds = [&](const ApproxDD& x) {
+    const auto r = ratio(x);
+    return r && certified::round_certified(*r);
+  };
+  std::vector<std::size_t> loose;
+  for (std::size_t k = 0; k < nc; ++k)
+    if (!rounds(raw[k].overlap_volume) || !rounds(raw[k].gap_volume)) loose.push_back(k);
+  m.exact_contacts = static_cast<int>(loose.size());
+  tbb::parallel_for(std::size_t(0), loose.size(), [&](std::size_t i) {
+    ContactRaw& r = raw[loose[i]];
+    r.exact = exact_contact_volumes(s, s.contacts[loose[i]], def);
+    r.gap_volume = to_enclosure(r.exact->first);
+    r.overlap_volume = to_enclosure(r.exact->second);
+  });
+  auto exact_of = [&](std::size_t k) -> const std::pair<Rational, Rational>& {
+    if (!raw[k].exact) raw[k].exact = exact_contact_volumes(s, s.contacts[k], def);
+    return *raw[k].exact;
+  };
+  m.contacts.resize(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    ContactMetrics& cm = m.contacts[k];
+    cm.base_edge = s.contacts[k].base_edge;
+    cm.element = s.contacts[k].element;
+    cm.contact_deg = raw[k].contact_deg;
+    cm.gap = round_or(ratio(raw[k].gap_volume),
+                      [&]() -> Rational { return exact_of(k).first * Rational(N) / exact_total(); });
+    cm.overlap = round_or(ratio(raw[k].overlap_volume),
+                          [&]() -> Rational { return exact_of(k).second * Rational(N) / exact_total(); });
+    m.c_max = std::max(m.c_max, cm.contact_deg);
+    m.g_max = std::max(m.g_max, cm.gap);
+    m.o_max = std::max(m.o_max, cm.overlap);
+  }
+
+  // Averages: over contacts (rigorous) or over all base edges (upstream).
+  const std::size_t count = def == MetricDefinition::kRigorous ? nc : static_cast<std::size_t>(s.base_edge_count);
+  if (count > 0) {
+    const ApproxDD denom = ApproxDD(static_cast<double>(count)) * total;
+    // The mean of one volume field, correctly rounded: when the summed enclosures are too
+    // loose, the loosest contacts are made exact (in growing batches) until they are not.
+    auto mean_of = [&](ApproxDD ContactRaw::*field, bool gap) {
+      for (std::size_t batch = 16;; batch *= 2) {
+        ApproxDD sum(0.0);
+        for (const auto& r : raw) sum = sum + r.*field;
+        if (auto q = certified::divide(sum * ApproxDD(N), denom))
+          if (auto v = certified::round_certified(*q)) return *v;
+        std::vector<std::size_t> order;
+        for (std::size_t k = 0; k < nc; ++k)
+          if (!raw[k].exact) order.push_back(k);
+        if (order.empty()) break;
+        std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+          return (raw[x].*field).e > (raw[y].*field).e;
+        });
+        order.resize(std::min(order.size(), batch));
+        tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
+          ContactRaw& r = raw[order[i]];
+          r.exact = exact_contact_volumes(s, s.contacts[order[i]], def);
+          r.gap_volume = to_enclosure(r.exact->first);
+          r.overlap_volume = to_enclosure(r.exact->second);
+        });
+        m.exact_contacts += static_cast<int>(order.size());
+      }
+      Rational sum(0);  // every contact exact
+      for (std::size_t k = 0; k < nc; ++k) sum += gap ? exact_of(k).first : exact_of(k).second;
+      return round_to_nearest(sum * Rational(N) /
+                              (Rational(static_cast<double>(count)) * exact_total()));
+    };
+    m.g_avg = mean_of(&ContactRaw::gap_volume, true);
+    m.o_avg = mean_of(&ContactRaw::overlap_volume, false);
+    std::vector<const ContactRaw*> ptrs;
+    for (const auto& r : raw) ptrs.push_back(&r);
+    m.c_avg = mean_angle(ptrs, count);
+  }
+
+  const Thresholds& t = options.thresholds;
+  m.pass = {m.c_avg < t.c_avg, m.c_max < t.c_max, m.g_avg < t.g_avg,
+            m.g_max < t.g_max, m.o_avg < t.o_avg, m.o_max < t.o_max};
+  return m;
+}
+
+}  // namespace voussoir

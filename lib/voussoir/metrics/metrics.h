@@ -1,0 +1,78 @@
+// Contact, gap and overlap errors of a shell structure (the paper's Eq. 3 metrics), exact.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voussoir/shell/structure.h"
+
+namespace voussoir {
+
+/// Which definition of the metrics to use (see docs/metrics.md).
+enum class MetricDefinition {
+  /// The project's definition: facing faces only; gap = vol(H \ (S_i ∪ S_j)) with H the hull
+  /// of the two facing faces; averages over contacts.
+  kRigorous,
+  /// How the paper authors' code computes Table 1: contact = min over all side-face pairs;
+  /// gap only without overlap, as a hexahedron between the facing faces' cap corners;
+  /// averages over all base edges.
+  kUpstream,
+};
+
+/// "rigorous" or "upstream".
+std::string_view to_string(MetricDefinition d);
+/// Parses "rigorous" / "upstream".
+std::optional<MetricDefinition> parse_metric_definition(std::string_view s);
+
+/// Eq. 3 thresholds (the paper's defaults). Contact in degrees; gap and overlap as fractions
+/// of the mean element volume.
+struct Thresholds {
+  double c_avg = 2, c_max = 10, g_avg = 0.005, g_max = 0.05, o_avg = 0.005, o_max = 0.05;
+};
+
+struct MetricOptions {
+  MetricDefinition definition = MetricDefinition::kRigorous;
+  Thresholds thresholds;
+};
+
+/// The errors at one contact.
+struct ContactMetrics {
+  int base_edge = -1;
+  std::array<int, 2> element{-1, -1};
+  double contact_deg = 0;  ///< C_ij, degrees
+  double gap = 0;          ///< G_ij, fraction of the mean element volume
+  double overlap = 0;      ///< O_ij, fraction of the mean element volume
+};
+
+/// Which Eq. 3 conditions hold (strict inequalities, as in the paper).
+struct ThresholdCheck {
+  bool c_avg = false, c_max = false, g_avg = false, g_max = false, o_avg = false, o_max = false;
+  bool all() const { return c_avg && c_max && g_avg && g_max && o_avg && o_max; }
+};
+
+/// The metrics of a structure. Every value is the double nearest to the exact value
+/// (volumes as exact rationals; angles correctly rounded through MPFR).
+struct Metrics {
+  MetricDefinition definition = MetricDefinition::kRigorous;
+  Thresholds thresholds;
+  int element_count = 0;
+  int contact_count = 0;
+  int base_edge_count = 0;
+  double mean_element_volume = 0;  ///< V̄, the mean element volume
+  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  ThresholdCheck pass;
+  std::vector<ContactMetrics> contacts;
+  /// Contacts whose volumes the double-double enclosures could not round correctly and
+  /// that were recomputed with exact rationals (a diagnostic; results are exact either way).
+  int exact_contacts = 0;
+};
+
+/// Evaluates the contact, gap and overlap errors of every contact and their averages and
+/// maxima, and checks them against the thresholds. Runs in parallel over contacts; the
+/// result does not depend on the number of threads.
+Metrics evaluate(const Structure& structure, const MetricOptions& options = {});
+
+}  // namespace voussoir

@@ -1,0 +1,21 @@
+// Metrics as text: a readable table, JSON and CSV.
+#pragma once
+
+#include <string>
+
+#include "voussoir/metrics/metrics.h"
+
+namespace voussoir {
+
+/// JSON with the definition, thresholds, counts, summary (averages, maxima, pass/fail per
+/// threshold) and every contact. Doubles are written in shortest round-trip form.
+std::string metrics_to_json(const Metrics& m);
+
+/// CSV with one row per contact: base_edge, element_i, element_j, contact_deg, gap, overlap
+/// (0-based indices, as in the JSON).
+std::string contacts_to_csv(const Metrics& m);
+
+/// A readable summary table (several lines, ends with a newline).
+std::string metrics_table(const Metrics& m);
+
+}  // namespace voussoir

@@ -1,0 +1,362 @@
+// Reading shell structures written by voussoir or other programs.
+#include "voussoir/shell/structure.h"
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/mesh/polygon.h"
+#include "voussoir/mesh/topology.h"
+
+namespace voussoir {
+
+namespace {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using BPoint = bg::model::point<double, 3, bg::cs::cartesian>;
+
+struct DisjointSets {
+  std::vector<int> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+/// Faces of each connected component (faces connected through shared vertices), in order
+/// of their first face.
+std::vector<std::vector<int>> components(const PolyMesh& m) {
+  DisjointSets sets(m.vertices.size());
+  for (const auto& f : m.faces)
+    for (std::size_t k = 1; k < f.size(); ++k) sets.unite(f[0], f[k]);
+  std::unordered_map<int, int> index;
+  std::vector<std::vector<int>> out;
+  for (int f = 0; f < static_cast<int>(m.faces.size()); ++f) {
+    const int root = sets.find(m.faces[f][0]);
+    auto [it, inserted] = index.emplace(root, static_cast<int>(out.size()));
+    if (inserted) out.emplace_back();
+    out[it->second].push_back(f);
+  }
+  return out;
+}
+
+std::vector<Vec3> loop_points(const PolyMesh& m, const std::vector<int>& f) {
+  std::vector<Vec3> p;
+  p.reserve(f.size());
+  for (int v : f) p.push_back(m.vertices[v]);
+  return p;
+}
+
+/// What the element builder needs to name things in messages.
+struct Naming {
+  const std::string& file;
+  const std::vector<int>& face_lines;
+  int line_of_face(int f) const {
+    return f < static_cast<int>(face_lines.size()) ? face_lines[f] : 0;
+  }
+};
+
+/// Merges adjacent coplanar faces (vertex loops as index cycles, outward oriented) and
+/// returns the merged loops as index cycles.
+std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std::vector<int>> faces,
+                                             double tolerance) {
+  const int n = static_cast<int>(faces.size());
+  DisjointSets sets(n);
+  std::unordered_map<std::uint64_t, int> owner;  // directed edge -> face
+  auto key = [](int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
+  };
+  for (int f = 0; f < n; ++f)
+    for (std::size_t k = 0; k < faces[f].size(); ++k)
+      owner[key(faces[f][k], faces[f][(k + 1) % faces[f].size()])] = f;
+  bool any = false;
+  for (int f = 0; f < n; ++f) {
+    for (std::size_t k = 0; k < faces[f].size(); ++k) {
+      auto it = owner.find(key(faces[f][(k + 1) % faces[f].size()], faces[f][k]));
+      if (it == owner.end() || sets.find(it->second) == sets.find(f)) continue;
+      std::vector<Vec3> both = loop_points(m, faces[f]);
+      for (int v : faces[it->second]) both.push_back(m.vertices[v]);
+      // Coplanarity of the union: distances to the plane of f's loop.
+      const std::vector<Vec3> lf = loop_points(m, faces[f]);
+      const Vec3 nrm = newell_normal(lf), c = vertex_centroid(lf);
+      double dev = 0;
+      for (const Vec3& p : both) dev = std::max(dev, std::fabs(dot(p - c, nrm)));
+      if (dev <= tolerance) {
+        sets.unite(f, it->second);
+        any = true;
+      }
+    }
+  }
+  if (!any) return faces;
+  std::vector<std::vector<int>> groups;
+  std::unordered_map<int, int> group_of_root;
+  for (int f = 0; f < n; ++f) {
+    auto [it, inserted] = group_of_root.emplace(sets.find(f), static_cast<int>(groups.size()));
+    if (inserted) groups.emplace_back();
+    groups[it->second].push_back(f);
+  }
+  std::vector<std::vector<int>> out;
+  for (const std::vector<int>& members : groups) {
+    if (members.size() == 1) {
+      out.push_back(faces[members[0]]);
+      continue;
+    }
+    // Boundary of the union: directed edges whose reverse is not in the group.
+    std::unordered_map<int, int> next;
+    std::unordered_map<std::uint64_t, int> count;
+    for (int mf : members)
+      for (std::size_t k = 0; k < faces[mf].size(); ++k)
+        count[key(faces[mf][k], faces[mf][(k + 1) % faces[mf].size()])]++;
+    bool simple = true;
+    for (int mf : members) {
+      for (std::size_t k = 0; k < faces[mf].size(); ++k) {
+        const int a = faces[mf][k], b = faces[mf][(k + 1) % faces[mf].size()];
+        if (count.count(key(b, a))) continue;
+        if (next.count(a)) simple = false;
+        next[a] = b;
+      }
+    }
+    std::vector<int> loop;
+    if (simple && !next.empty()) {
+      int v = next.begin()->first;
+      for (std::size_t s = 0; s <= next.size(); ++s) {
+        loop.push_back(v);
+        auto it = next.find(v);
+        if (it == next.end()) {
+          simple = false;
+          break;
+        }
+        v = it->second;
+        if (v == loop[0]) break;
+      }
+      if (loop.size() != next.size()) simple = false;
+    }
+    if (simple) {
+      out.push_back(std::move(loop));
+    } else {
+      for (int mf : members) out.push_back(faces[mf]);  // leave them unmerged
+    }
+  }
+  return out;
+}
+
+/// Builds an element from the faces of one connected component.
+Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int comp,
+                      const Naming& naming, const StructureReadOptions& options) {
+  std::vector<int> vids;
+  for (int f : comp_faces) vids.insert(vids.end(), m.faces[f].begin(), m.faces[f].end());
+  std::sort(vids.begin(), vids.end());
+  vids.erase(std::unique(vids.begin(), vids.end()), vids.end());
+  std::vector<Vec3> pts;
+  for (int v : vids) pts.push_back(m.vertices[v]);
+  const int line = naming.line_of_face(comp_faces[0]);
+  Element e;
+  e.body = convex_hull(pts);
+  if (e.body.dimension() < 3)
+    throw InputError(naming.file, line,
+                     fmt::format("element {} is flat (its vertices span only {} dimensions)",
+                                 comp + 1, std::max(0, e.body.dimension())));
+  Vec3 lo = pts[0], hi = pts[0];
+  for (const Vec3& p : pts) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const double diameter = norm(hi - lo);
+  // Convexity: how deep does any vertex lie inside the hull?
+  std::vector<std::pair<Vec3, Vec3>> planes;  // (point, outward unit normal)
+  for (std::size_t f = 0; f < e.body.face_count(); ++f) {
+    std::vector<Vec3> loop;
+    for (int v : e.body.face(f)) loop.push_back(e.body.vertex(v));
+    planes.emplace_back(vertex_centroid(loop), newell_normal(loop));
+  }
+  double depth = 0;
+  int deepest = -1;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& [c, n] : planes) d = std::min(d, -dot(pts[i] - c, n));
+    if (d > depth) {
+      depth = d;
+      deepest = vids[i];
+    }
+  }
+  if (depth > options.max_concavity * diameter)
+    throw InputError(naming.file, line,
+                     fmt::format("element {} is not convex: vertex {} lies {:.6g} inside its convex "
+                                 "hull ({:.3g}% of the element's size; at most {:.3g}% allowed)",
+                                 comp + 1, deepest + 1, depth, 100 * depth / diameter,
+                                 100 * options.max_concavity));
+  // Faces, oriented outward, coplanar pieces merged.
+  const Vec3 centre = vertex_centroid(pts);
+  std::vector<std::vector<int>> loops;
+  for (int f : comp_faces) {
+    std::vector<int> l = m.faces[f];
+    const std::vector<Vec3> p = loop_points(m, l);
+    if (dot(vector_area2(p), vertex_centroid(p) - centre) < 0) std::reverse(l.begin(), l.end());
+    loops.push_back(std::move(l));
+  }
+  for (auto& l : merge_coplanar(m, std::move(loops), options.coplanar_tolerance * diameter))
+    e.faces.push_back({loop_points(m, l)});
+  return e;
+}
+
+double face_alignment(const ElementFace& f, Vec3 direction) {
+  return dot(newell_normal(f.loop), direction);
+}
+
+}  // namespace
+
+Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std::string& sname,
+                         const std::string& bname, const std::vector<int>& face_lines,
+                         const StructureReadOptions& options) {
+  if (base.faces.empty()) throw InputError(bname, 0, "base mesh has no faces");
+  MeshTopology topo;
+  try {
+    topo = build_topology(base);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(bname, 0, e.what());
+  }
+  const auto comps = components(smesh);
+  const std::size_t n = base.faces.size();
+  if (comps.size() != n)
+    throw InputError(sname, 0,
+                     fmt::format("{} elements (connected components) but the base mesh {} has {} "
+                                 "faces; each base face needs exactly one element",
+                                 comps.size(), bname, n));
+  const Naming naming{sname, face_lines};
+  std::vector<Element> built(n);
+  std::vector<std::exception_ptr> errors(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
+    try {
+      built[c] = build_element(smesh, comps[c], static_cast<int>(c), naming, options);
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // Match elements to base faces: nearest element centre to the base face centroid, which
+  // must be a bijection with every base centroid inside its element.
+  std::vector<Vec3> centres(n);
+  bgi::rtree<std::pair<BPoint, int>, bgi::quadratic<16>> tree;
+  for (std::size_t c = 0; c < n; ++c) {
+    std::vector<Vec3> pts;
+    for (std::size_t v = 0; v < built[c].body.vertex_count(); ++v) pts.push_back(built[c].body.vertex(v));
+    centres[c] = vertex_centroid(pts);
+    tree.insert({BPoint(centres[c].x, centres[c].y, centres[c].z), static_cast<int>(c)});
+  }
+  std::vector<int> match(n, -1), matched_by(n, -1);
+  for (std::size_t f = 0; f < n; ++f) {
+    const Vec3 c = vertex_centroid(loop_points(base, base.faces[f]));
+    std::vector<std::pair<BPoint, int>> hit;
+    tree.query(bgi::nearest(BPoint(c.x, c.y, c.z), 1), std::back_inserter(hit));
+    const int k = hit.at(0).second;
+    if (matched_by[k] >= 0)
+      throw InputError(sname, naming.line_of_face(comps[k][0]),
+                       fmt::format("cannot match elements to base faces: base faces {} and {} of "
+                                   "{} are both nearest to element {}",
+                                   matched_by[k] + 1, f + 1, bname, k + 1));
+    if (!contains(built[k].body, c))
+      throw InputError(sname, naming.line_of_face(comps[k][0]),
+                       fmt::format("cannot match element {} to a base face: the nearest base face "
+                                   "{} of {} has its centroid outside the element (distance "
+                                   "{:.6g} from the element's centre)",
+                                   k + 1, f + 1, bname, norm(c - centres[k])));
+    match[f] = k;
+    matched_by[k] = static_cast<int>(f);
+  }
+
+  Structure s;
+  s.base_mesh = base;
+  s.base_edge_count = static_cast<int>(topo.edges.size());
+  s.elements.resize(n);
+  s.source_component = match;
+  for (std::size_t f = 0; f < n; ++f) {
+    Element& e = s.elements[f];
+    e = std::move(built[match[f]]);
+    const int comp = match[f];
+    const int line = naming.line_of_face(comps[comp][0]);
+    const std::vector<Vec3> poly = loop_points(base, base.faces[f]);
+    const Vec3 nrm = newell_normal(poly), centre = vertex_centroid(poly);
+    // Caps: the faces most aligned with +N and -N.
+    double best_top = -2, best_bottom = 2;
+    for (int g = 0; g < static_cast<int>(e.faces.size()); ++g) {
+      const double a = face_alignment(e.faces[g], nrm);
+      if (a > best_top) best_top = a, e.top = g;
+      if (a < best_bottom) best_bottom = a, e.bottom = g;
+    }
+    if (best_top < 0.5 || best_bottom > -0.5)
+      throw InputError(sname, line,
+                       fmt::format("element {} (base face {}) has no top and bottom faces parallel "
+                                   "to its base face",
+                                   comp + 1, f + 1));
+    // Side faces: for each side of the base polygon, the face whose normal is closest to the
+    // side's outward direction in the base plane.
+    const std::size_t L = poly.size();
+    e.side_of_edge.assign(L, -1);
+    for (std::size_t k = 0; k < L; ++k) {
+      const Vec3 a = poly[k], b = poly[(k + 1) % L];
+      Vec3 out = cross(b - a, nrm);
+      if (dot(out, 0.5 * (a + b) - centre) < 0) out = -out;
+      out = normalized(out);
+      double best = -2;
+      for (int g = 0; g < static_cast<int>(e.faces.size()); ++g) {
+        if (g == e.top || g == e.bottom) continue;
+        const double al = face_alignment(e.faces[g], out);
+        if (al > best) best = al, e.side_of_edge[k] = g;
+      }
+      if (best < 0.5)
+        throw InputError(sname, line,
+                         fmt::format("element {} (base face {}) has no side face for the base "
+                                     "edge from vertex {} to {} (best normal alignment {:.3f})",
+                                     comp + 1, f + 1, base.faces[f][k] + 1,
+                                     base.faces[f][(k + 1) % L] + 1, best));
+    }
+    for (std::size_t k = 0; k < L; ++k)
+      for (std::size_t j = k + 1; j < L; ++j)
+        if (e.side_of_edge[k] == e.side_of_edge[j])
+          throw InputError(sname, line,
+                           fmt::format("element {} (base face {}) uses one face for two sides of "
+                                       "its base face ({} and {})",
+                                       comp + 1, f + 1, k + 1, j + 1));
+  }
+  for (int ei = 0; ei < static_cast<int>(topo.edges.size()); ++ei) {
+    const MeshEdge& me = topo.edges[ei];
+    if (me.is_boundary()) continue;
+    Contact c;
+    c.base_edge = ei;
+    c.element = {me.face[0], me.face[1]};
+    c.face = {s.elements[me.face[0]].side_of_edge[me.side[0]],
+              s.elements[me.face[1]].side_of_edge[me.side[1]]};
+    c.ends = {base.vertices[me.v[0]], base.vertices[me.v[1]]};
+    s.contacts.push_back(c);
+  }
+  return s;
+}
+
+Structure read_structure(const std::filesystem::path& structure_obj,
+                         const std::filesystem::path& base_mesh_obj,
+                         const StructureReadOptions& options) {
+  const ObjData structure = read_obj(structure_obj);
+  ObjReadOptions base_options;
+  base_options.require_manifold = true;
+  const ObjData base = read_obj(base_mesh_obj, base_options);
+  return make_structure(structure.mesh, base.mesh, structure_obj.string(), base_mesh_obj.string(),
+                        structure.face_lines, options);
+}
+
+}  // namespace voussoir

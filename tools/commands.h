@@ -1,0 +1,34 @@
+// Subcommands of the `voussoir` program. Each registers itself on the CLI11 app and runs
+// when selected; errors are thrown (InputError for bad input) and turned into one line on
+// stderr and an exit status by main().
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace voussoir::cli {
+
+/// Exit statuses shared by all subcommands.
+enum ExitStatus : int {
+  kOk = 0,
+  kCheckFailed = 1,  ///< --check given and a threshold failed
+  kBadInput = 2,     ///< a bad file or argument
+  kInternalError = 3,
+};
+
+/// A registered subcommand: returns the exit status.
+using Runner = std::function<int()>;
+
+/// Adds `evaluate` to the app; the returned runner executes it.
+Runner add_evaluate_command(CLI::App& app);
+
+/// Throws InputError if `output` names the same file as one of `inputs` (inputs are never
+/// overwritten).
+void ensure_not_an_input(const std::filesystem::path& output,
+                         const std::vector<std::filesystem::path>& inputs);
+
+}  // namespace voussoir::cli

@@ -1,0 +1,132 @@
+// `voussoir evaluate`: contact, gap and overlap errors of a shell structure.
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <charconv>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "commands.h"
+#include "voussoir/io/atomic_file.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/metrics/metrics.h"
+#include "voussoir/metrics/report.h"
+#include "voussoir/shell/structure.h"
+
+namespace voussoir::cli {
+
+namespace {
+
+struct EvaluateArgs {
+  std::filesystem::path structure, base_mesh, json, csv;
+  std::string definition = "rigorous";
+  std::string thresholds;
+  bool check = false;
+  bool quiet = false;
+  int threads = 0;
+};
+
+double parse_number(std::string_view s, const std::string& what) {
+  double v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v) || v < 0)
+    throw InputError("--thresholds", 0, fmt::format("{}: '{}' is not a non-negative number", what, s));
+  return v;
+}
+
+/// "C_AVG,C_MAX,G_AVG,G_MAX,O_AVG,O_MAX" or any of "c_avg=2,g_max=0.05,...".
+Thresholds parse_thresholds(const std::string& text) {
+  Thresholds t;
+  if (text.empty()) return t;
+  std::vector<std::string_view> items;
+  std::string_view rest(text);
+  while (true) {
+    const auto comma = rest.find(',');
+    items.push_back(rest.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  double* slots[] = {&t.c_avg, &t.c_max, &t.g_avg, &t.g_max, &t.o_avg, &t.o_max};
+  const char* names[] = {"c_avg", "c_max", "g_avg", "g_max", "o_avg", "o_max"};
+  if (items[0].find('=') == std::string_view::npos) {
+    if (items.size() != 6)
+      throw InputError("--thresholds", 0,
+                       fmt::format("expected 6 comma-separated values (C_avg,C_max,G_avg,G_max,"
+                                   "O_avg,O_max) or name=value pairs, got {}",
+                                   items.size()));
+    for (int i = 0; i < 6; ++i) *slots[i] = parse_number(items[i], names[i]);
+    return t;
+  }
+  for (std::string_view item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string_view::npos)
+      throw InputError("--thresholds", 0, fmt::format("'{}' is not name=value", item));
+    const std::string_view name = item.substr(0, eq);
+    bool found = false;
+    for (int i = 0; i < 6; ++i)
+      if (name == names[i]) *slots[i] = parse_number(item.substr(eq + 1), names[i]), found = true;
+    if (!found)
+      throw InputError("--thresholds", 0,
+                       fmt::format("unknown threshold '{}' (use c_avg, c_max, g_avg, g_max, o_avg, o_max)", name));
+  }
+  return t;
+}
+
+}  // namespace
+
+Runner add_evaluate_command(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Measure the contact, gap and overlap errors of a shell structure, exactly.\n"
+      "The structure OBJ holds one closed convex element per connected component (any order);\n"
+      "the base mesh OBJ is the polygon mesh it was built on (one element per face).");
+  cmd->add_option("--structure", args->structure, "structure OBJ: one element per connected component")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold polygon mesh)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--definition", args->definition,
+                  "rigorous (default): facing faces, gap = hull of the facing faces minus both "
+                  "elements, averages over contacts; upstream: the paper authors' rules, "
+                  "which reproduce their Table 1")
+      ->check(CLI::IsMember({"rigorous", "upstream"}));
+  cmd->add_option("--thresholds", args->thresholds,
+                  "Eq. 3 thresholds: C_avg,C_max,G_avg,G_max,O_avg,O_max (degrees; fractions of "
+                  "the mean element volume), default 2,10,0.005,0.05,0.005,0.05; or name=value "
+                  "pairs such as c_max=5,g_avg=0.01");
+  cmd->add_option("--json", args->json, "write the summary and every contact as JSON");
+  cmd->add_option("--csv", args->csv, "write one row per contact as CSV");
+  cmd->add_flag("--check", args->check, "exit with status 1 if any threshold fails");
+  cmd->add_flag("--quiet", args->quiet, "print nothing on success");
+  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  return [args]() -> int {
+    std::unique_ptr<tbb::global_control> limit;
+    if (args->threads > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(args->threads));
+    const std::vector<std::filesystem::path> inputs{args->structure, args->base_mesh};
+    for (const auto* out : {&args->json, &args->csv})
+      if (!out->empty()) ensure_not_an_input(*out, inputs);
+    MetricOptions options;
+    options.definition = *parse_metric_definition(args->definition);
+    options.thresholds = parse_thresholds(args->thresholds);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Structure s = read_structure(args->structure, args->base_mesh);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Metrics m = evaluate(s, options);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (!args->json.empty()) write_file_atomically(args->json, metrics_to_json(m));
+    if (!args->csv.empty()) write_file_atomically(args->csv, contacts_to_csv(m));
+    if (!args->quiet) {
+      fmt::print("{}", metrics_table(m));
+      fmt::print("  time: read {:.3f} s, evaluate {:.3f} s\n",
+                 std::chrono::duration<double>(t1 - t0).count(),
+                 std::chrono::duration<double>(t2 - t1).count());
+    }
+    return args->check && !m.pass.all() ? kCheckFailed : kOk;
+  };
+}
+
+}  // namespace voussoir::cli
