@@ -8,8 +8,14 @@ add_executable(voussoir_tests
   geometry/nef_agreement_test.cpp
   io/obj_test.cpp
   mesh/topology_test.cpp
+  metrics/metrics_test.cpp
+  metrics/reproduction_test.cpp
+  shell/structure_test.cpp
+  tools/cli_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VOUSSOIR_CLI="$<TARGET_FILE:voussoir_cli>")
+add_dependencies(voussoir_tests voussoir_cli)
 target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace voussoir {
 
@@ -31,6 +32,31 @@ double planarity_deviation(std::span<const Vec3> loop) {
   const Vec3 c = vertex_centroid(loop), n = newell_normal(loop);
   double d = 0;
   for (const Vec3& p : loop) d = std::max(d, std::fabs(dot(p - c, n)));
+  return d;
+}
+
+namespace {
+double point_segment_distance(Vec3 p, Vec3 a, Vec3 b) {
+  const Vec3 d = b - a;
+  const double len2 = dot(d, d);
+  const double t = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+  return norm(p - (a + t * d));
+}
+}  // namespace
+
+double point_polygon_distance(Vec3 p, std::span<const Vec3> loop) {
+  const Vec3 n = newell_normal(loop), c = vertex_centroid(loop);
+  const double h = dot(p - c, n);
+  const Vec3 q = p - h * n;  // projection onto the plane
+  bool inside = true;
+  for (std::size_t k = 0; k < loop.size() && inside; ++k) {
+    const Vec3 a = loop[k], b = loop[(k + 1) % loop.size()];
+    if (dot(cross(b - a, q - a), n) < 0) inside = false;
+  }
+  if (inside) return std::fabs(h);
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < loop.size(); ++k)
+    d = std::min(d, point_segment_distance(p, loop[k], loop[(k + 1) % loop.size()]));
   return d;
 }
 

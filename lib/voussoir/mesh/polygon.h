@@ -21,4 +21,8 @@ Vec3 vertex_centroid(std::span<const Vec3> loop);
 /// Newell normal.
 double planarity_deviation(std::span<const Vec3> loop);
 
+/// Distance from a point to a (nearly planar, convex) polygon: to its plane if the point
+/// projects inside it, otherwise to its boundary.
+double point_polygon_distance(Vec3 p, std::span<const Vec3> loop);
+
 }  // namespace voussoir

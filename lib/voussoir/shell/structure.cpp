@@ -213,6 +213,52 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
   return e;
 }
 
+/// For each row, a distinct column minimising the total cost (bitmask dynamic programming
+/// over columns; at most ~20). All -1 when no assignment with finite costs exists.
+std::vector<int> min_cost_assignment(const std::vector<std::vector<double>>& cost) {
+  const std::size_t rows = cost.size(), cols = rows ? cost[0].size() : 0;
+  std::vector<int> out(rows, -1);
+  if (rows == 0 || cols == 0) return out;
+  if (cols > 20) {  // greedy fallback for unusual elements with many faces
+    std::vector<char> used(cols, 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < cols; ++c)
+        if (!used[c] && cost[r][c] < best) best = cost[r][c], out[r] = static_cast<int>(c);
+      if (out[r] < 0) return std::vector<int>(rows, -1);
+      used[out[r]] = 1;
+    }
+    return out;
+  }
+  const std::size_t states = std::size_t(1) << cols;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // best[mask] after assigning the first popcount(mask) rows to the columns in mask.
+  std::vector<double> best(states, inf);
+  std::vector<int> choice(states, -1);
+  best[0] = 0;
+  for (std::size_t mask = 0; mask < states; ++mask) {
+    if (best[mask] == inf) continue;
+    const std::size_t r = static_cast<std::size_t>(__builtin_popcountll(mask));
+    if (r >= rows) continue;
+    for (std::size_t c = 0; c < cols; ++c) {
+      if (mask & (std::size_t(1) << c) || cost[r][c] == inf) continue;
+      const std::size_t next = mask | (std::size_t(1) << c);
+      if (best[mask] + cost[r][c] < best[next]) best[next] = best[mask] + cost[r][c], choice[next] = static_cast<int>(c);
+    }
+  }
+  std::size_t end = states;
+  double total = inf;
+  for (std::size_t mask = 0; mask < states; ++mask)
+    if (static_cast<std::size_t>(__builtin_popcountll(mask)) == rows && best[mask] < total)
+      total = best[mask], end = mask;
+  if (end == states) return out;  // no assignment of distinct columns with finite costs
+  for (std::size_t mask = end, r = rows; r-- > 0;) {
+    out[r] = choice[mask];
+    mask &= ~(std::size_t(1) << choice[mask]);
+  }
+  return out;
+}
+
 double face_alignment(const ElementFace& f, Vec3 direction) {
   return dot(newell_normal(f.loop), direction);
 }
@@ -304,35 +350,46 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
                        fmt::format("element {} (base face {}) has no top and bottom faces parallel "
                                    "to its base face",
                                    comp + 1, f + 1));
-    // Side faces: for each side of the base polygon, the face whose normal is closest to the
-    // side's outward direction in the base plane.
+    // Side faces: an assignment of distinct faces to the sides of the base polygon that
+    // minimises the total cost, where a face's cost for a side is its distance to the side's
+    // midpoint (relative to the side's length) plus a penalty for normals that do not point
+    // out through the side. Sides are few (at most a dozen), so the optimum is found exactly.
     const std::size_t L = poly.size();
-    e.side_of_edge.assign(L, -1);
+    std::vector<int> candidates;
+    for (int g = 0; g < static_cast<int>(e.faces.size()); ++g)
+      if (g != e.top && g != e.bottom) candidates.push_back(g);
+    std::vector<std::vector<double>> cost(L, std::vector<double>(candidates.size()));
+    std::vector<double> best_alignment(L, -2);
     for (std::size_t k = 0; k < L; ++k) {
       const Vec3 a = poly[k], b = poly[(k + 1) % L];
       Vec3 out = cross(b - a, nrm);
       if (dot(out, 0.5 * (a + b) - centre) < 0) out = -out;
       out = normalized(out);
-      double best = -2;
-      for (int g = 0; g < static_cast<int>(e.faces.size()); ++g) {
-        if (g == e.top || g == e.bottom) continue;
-        const double al = face_alignment(e.faces[g], out);
-        if (al > best) best = al, e.side_of_edge[k] = g;
+      for (std::size_t j = 0; j < candidates.size(); ++j) {
+        const ElementFace& face = e.faces[candidates[j]];
+        const double al = face_alignment(face, out);
+        best_alignment[k] = std::max(best_alignment[k], al);
+        cost[k][j] = al < 0.5 ? std::numeric_limits<double>::infinity()
+                              : point_polygon_distance(0.5 * (a + b), face.loop) / norm(b - a) +
+                                    0.5 * (1 - al);
       }
-      if (best < 0.5)
-        throw InputError(sname, line,
-                         fmt::format("element {} (base face {}) has no side face for the base "
-                                     "edge from vertex {} to {} (best normal alignment {:.3f})",
-                                     comp + 1, f + 1, base.faces[f][k] + 1,
-                                     base.faces[f][(k + 1) % L] + 1, best));
     }
-    for (std::size_t k = 0; k < L; ++k)
-      for (std::size_t j = k + 1; j < L; ++j)
-        if (e.side_of_edge[k] == e.side_of_edge[j])
-          throw InputError(sname, line,
-                           fmt::format("element {} (base face {}) uses one face for two sides of "
-                                       "its base face ({} and {})",
-                                       comp + 1, f + 1, k + 1, j + 1));
+    const std::vector<int> pick = min_cost_assignment(cost);
+    if (pick[0] < 0) {
+      std::size_t k = 0;  // name a side without any candidate face, if there is one
+      while (k < L && best_alignment[k] >= 0.5) ++k;
+      throw InputError(
+          sname, line,
+          k < L ? fmt::format("element {} (base face {}) has no side face for the base edge from "
+                              "vertex {} to {} (best normal alignment {:.3f})",
+                              comp + 1, f + 1, base.faces[f][k] + 1, base.faces[f][(k + 1) % L] + 1,
+                              best_alignment[k])
+                : fmt::format("element {} (base face {}) has {} side faces for the {} sides of its "
+                              "base face; no two sides may share a face",
+                              comp + 1, f + 1, candidates.size(), L));
+    }
+    e.side_of_edge.assign(pick.begin(), pick.end());
+    for (int& g : e.side_of_edge) g = candidates[g];
   }
   for (int ei = 0; ei < static_cast<int>(topo.edges.size()); ++ei) {
     const MeshEdge& me = topo.edges[ei];
