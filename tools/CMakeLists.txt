@@ -1,3 +1,7 @@
 add_executable(voussoir_cli voussoir.cpp evaluate_command.cpp)
 set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
 target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb)
+
+# Generator of the small inputs in datasets/ (scripts/make-datasets); not installed.
+add_executable(make_datasets make_datasets.cpp)
+target_link_libraries(make_datasets PRIVATE voussoir fmt::fmt)

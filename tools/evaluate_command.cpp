@@ -82,10 +82,11 @@ Runner add_evaluate_command(CLI::App& app) {
       "Measure the contact, gap and overlap errors of a shell structure, exactly.\n"
       "The structure OBJ holds one closed convex element per connected component (any order);\n"
       "the base mesh OBJ is the polygon mesh it was built on (one element per face).");
+  // Files are checked when read, so that errors name the file (and line) in one format.
   cmd->add_option("--structure", args->structure, "structure OBJ: one element per connected component")
-      ->required()->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold polygon mesh)")
-      ->required()->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("--definition", args->definition,
                   "rigorous (default): facing faces, gap = hull of the facing faces minus both "
                   "elements, averages over contacts; upstream: the paper authors' rules, "

@@ -38,9 +38,16 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : cli::kBadInput;
+    // Bad arguments: one line, like every other input error.
+    fmt::print(stderr, "voussoir: error: {} (see --help)\n", e.what());
+    return cli::kBadInput;
   }
   try {
     for (auto* sub : app.get_subcommands())

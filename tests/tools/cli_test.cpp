@@ -1,1 +1,279 @@
-// placeholder
+// The `voussoir` program: help, `evaluate` output and files, exit statuses and one-line
+// error messages.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace voussoir {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A unique, empty directory under the system temp directory, removed on destruction.
+class TempDir {
+ public:
+  TempDir() {
+    static int counter = 0;
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path_ = fs::temp_directory_path() / ("voussoir_cli_test_" + std::to_string(::getpid()) + "_" +
+                                         std::to_string(stamp) + "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs the program with the given (already quoted) arguments; captures stdout and stderr.
+RunResult run(const TempDir& dir, const std::string& args) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = quote(VOUSSOIR_CLI) + " " + args + " >" + quote(out.string()) + " 2>" +
+                          quote(err.string());
+  const int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
+/// OBJ text of a box [lo, hi] (vertex indices start after `offset` earlier vertices).
+std::string box_obj(double x0, double x1, int offset) {
+  std::ostringstream s;
+  for (int i = 0; i < 8; ++i)
+    s << "v " << ((i & 1) ? x1 : x0) << ' ' << ((i & 2) ? 1 : 0) << ' ' << ((i & 4) ? 1 : 0) << '\n';
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    s << 'f';
+    for (int v : f) s << ' ' << v + 1 + offset;
+    s << '\n';
+  }
+  return s.str();
+}
+
+constexpr const char* kBase =
+    "# two unit squares\n"
+    "v 0 0 0.5\n"
+    "v 1 0 0.5\n"
+    "v 1 1 0.5\n"
+    "v 0 1 0.5\n"
+    "v 2 0 0.5\n"
+    "v 2 1 0.5\n"
+    "f 1 2 3 4\n"
+    "f 2 5 6 3\n";
+
+/// The temp dir with base.obj, good.obj (two cubes touching at x = 1) and gap.obj (the
+/// second cube moved by 0.25: G = 0.25 fails the gap thresholds).
+struct Fixture {
+  TempDir dir;
+  fs::path base = dir / "base.obj", good = dir / "good.obj", gap = dir / "gap.obj";
+  Fixture() {
+    write_text(base, kBase);
+    write_text(good, box_obj(0, 1, 0) + box_obj(1, 2, 8));
+    write_text(gap, box_obj(0, 1, 0) + box_obj(1.25, 2.25, 8));
+  }
+  std::string inputs(const fs::path& structure) const {
+    return "evaluate --structure " + quote(structure.string()) + " --base-mesh " + quote(base.string());
+  }
+};
+
+int line_count(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+/// Status 2 and exactly one line on stderr, starting "voussoir: error: " and holding
+/// `fragment`.
+void expect_bad_input(const RunResult& r, const std::string& fragment) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("voussoir: error: ", 0), 0u) << "stderr: " << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << "stderr: " << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr '" << r.err << "' lacks '" << fragment << "'";
+}
+
+TEST(Cli, HelpListsEveryEvaluateOption) {
+  TempDir dir;
+  const RunResult top = run(dir, "--help");
+  EXPECT_EQ(top.status, 0) << top.err;
+  EXPECT_NE(top.out.find("evaluate"), std::string::npos) << top.out;
+
+  const RunResult help = run(dir, "evaluate --help");
+  EXPECT_EQ(help.status, 0) << help.err;
+  for (const char* option : {"--structure", "--base-mesh", "--definition", "--thresholds", "--json",
+                             "--csv", "--check", "--quiet", "--threads"})
+    EXPECT_NE(help.out.find(option), std::string::npos) << option << " missing from:\n" << help.out;
+  EXPECT_NE(help.out.find("rigorous"), std::string::npos);
+  EXPECT_NE(help.out.find("upstream"), std::string::npos);
+}
+
+TEST(Cli, NoSubcommandIsBadInput) {
+  TempDir dir;
+  EXPECT_EQ(run(dir, "").status, 2);
+}
+
+TEST(Cli, EvaluatePrintsTable) {
+  Fixture f;
+  const RunResult r = run(f.dir, f.inputs(f.good));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("Eq. 3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Eq. 3: satisfied"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 elements, 1 contacts (7 base edges)"), std::string::npos) << r.out;
+
+  const RunResult u = run(f.dir, f.inputs(f.gap) + " --definition upstream --threads 1");
+  EXPECT_EQ(u.status, 0) << u.err;
+  EXPECT_NE(u.out.find("upstream metrics"), std::string::npos) << u.out;
+  EXPECT_NE(u.out.find("Eq. 3: NOT satisfied"), std::string::npos) << u.out;
+}
+
+TEST(Cli, QuietPrintsNothing) {
+  Fixture f;
+  const RunResult r = run(f.dir, f.inputs(f.good) + " --quiet");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Cli, WritesJsonAndCsv) {
+  Fixture f;
+  const fs::path json = f.dir / "m.json", csv = f.dir / "c.csv";
+  const RunResult r = run(f.dir, f.inputs(f.gap) + " --quiet --json " + quote(json.string()) +
+                                     " --csv " + quote(csv.string()));
+  EXPECT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(json));
+  ASSERT_TRUE(fs::exists(csv));
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  EXPECT_EQ(j.at("definition"), "rigorous");
+  EXPECT_EQ(j.at("contact_count"), 1);
+  EXPECT_EQ(j.at("contacts").size(), 1u);
+  EXPECT_EQ(j.at("summary").at("G_max").get<double>(), 0.25);
+  EXPECT_EQ(j.at("summary").at("O_max").get<double>(), 0.0);
+  EXPECT_EQ(j.at("pass").at("G_max").get<bool>(), false);
+  EXPECT_EQ(j.at("pass").at("eq3").get<bool>(), false);
+  const std::string text = read_text(csv);
+  EXPECT_EQ(text, "base_edge,element_i,element_j,contact_deg,gap,overlap\n1,0,1,0,0.25,0\n");
+  // No temporary files left behind.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(f.dir.path())) files += entry.is_regular_file();
+  EXPECT_EQ(files, 7) << "base, good, gap, stdout, stderr, json and csv only";
+}
+
+TEST(Cli, ThresholdsAreApplied) {
+  Fixture f;
+  const fs::path json = f.dir / "m.json";
+  const RunResult r = run(f.dir, f.inputs(f.gap) + " --quiet --thresholds g_avg=0.5,g_max=0.5 --json " +
+                                     quote(json.string()) + " --check");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  EXPECT_EQ(j.at("thresholds").at("G_avg").get<double>(), 0.5);
+  EXPECT_EQ(j.at("thresholds").at("C_max_deg").get<double>(), 10.0);
+  const RunResult all = run(f.dir, f.inputs(f.gap) + " --quiet --thresholds 2,10,0.25,0.5,0.005,0.05 --check");
+  EXPECT_EQ(all.status, 1) << "G_avg = 0.25 is not below 0.25";
+}
+
+TEST(Cli, CheckExitStatus) {
+  Fixture f;
+  EXPECT_EQ(run(f.dir, f.inputs(f.gap) + " --check").status, 1);
+  EXPECT_EQ(run(f.dir, f.inputs(f.gap)).status, 0);
+  EXPECT_EQ(run(f.dir, f.inputs(f.good) + " --check").status, 0);
+}
+
+TEST(Cli, MissingFile) {
+  Fixture f;
+  const fs::path missing = f.dir / "missing.obj";
+  expect_bad_input(run(f.dir, f.inputs(missing)), missing.string());
+}
+
+TEST(Cli, MalformedObjNamesLine) {
+  Fixture f;
+  const fs::path bad = f.dir / "bad.obj";
+  std::string text = box_obj(0, 1, 0) + box_obj(1, 2, 8);
+  text.replace(text.find("v 1 0 0"), 7, "v 1 zero 0");  // line 2
+  write_text(bad, text);
+  expect_bad_input(run(f.dir, f.inputs(bad)), bad.string() + ":2: ");
+  const RunResult r = run(f.dir, f.inputs(bad));
+  EXPECT_NE(r.err.find("zero"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Cli, ElementCountMismatch) {
+  Fixture f;
+  const fs::path one = f.dir / "one.obj";
+  write_text(one, box_obj(0, 1, 0));
+  const RunResult r = run(f.dir, f.inputs(one));
+  expect_bad_input(r, one.string() + ": ");
+  EXPECT_NE(r.err.find("1 elements"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadThresholds) {
+  Fixture f;
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 1,2"), "--thresholds: ");
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 1,2,3,4,5,6,7"), "got 7");
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds c_mean=1"), "c_mean");
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds c_max=-1"), "-1");
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds=-1,10,0.005,0.05,0.005,0.05"), "-1");
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 2,10,x,0.05,0.005,0.05"), "'x'");
+}
+
+TEST(Cli, UnknownDefinition) {
+  Fixture f;
+  expect_bad_input(run(f.dir, f.inputs(f.good) + " --definition exact"), "exact");
+}
+
+TEST(Cli, RefusesToOverwriteInputs) {
+  Fixture f;
+  const std::string structure = read_text(f.good), base = read_text(f.base);
+  const RunResult j = run(f.dir, f.inputs(f.good) + " --json " + quote(f.good.string()));
+  expect_bad_input(j, f.good.string());
+  EXPECT_EQ(read_text(f.good), structure);
+  // The same file through another path.
+  const std::string other = (f.dir.path() / "." / "base.obj").string();
+  const RunResult c = run(f.dir, f.inputs(f.good) + " --csv " + quote(other));
+  expect_bad_input(c, "refusing to overwrite");
+  EXPECT_EQ(read_text(f.base), base);
+}
+
+}  // namespace
+}  // namespace voussoir

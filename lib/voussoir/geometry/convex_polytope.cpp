@@ -35,13 +35,16 @@ std::array<Rational, 3> ConvexPolytope::exact_vertex(std::size_t i) const {
 std::size_t ConvexPolytope::face_count() const {
   return data_->dim >= 2 ? data_->faces.size() : 0;
 }
-const std::vector<int>& ConvexPolytope::face(std::size_t f) const { return data_->faces.at(f).cycle; }
+std::span<const int> ConvexPolytope::face(std::size_t f) const {
+  const auto& c = data_->faces.at(f).cycle;
+  return {c.data(), c.size()};
+}
 
 PolyMesh ConvexPolytope::to_mesh() const {
   PolyMesh m;
   for (const auto& v : data_->vertices) m.vertices.push_back(v.p);
   if (data_->dim >= 2)
-    for (const auto& f : data_->faces) m.faces.push_back(f.cycle);
+    for (const auto& f : data_->faces) m.faces.emplace_back(f.cycle.begin(), f.cycle.end());
   return m;
 }
 
@@ -66,8 +69,14 @@ std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const Con
   // Piece k = a ∩ {outside facet k of b} ∩ {inside facets 0..k-1 of b}.
   const std::vector<detail::PlaneRec> facets = detail::halfspace_description(b.data());
   std::vector<ConvexPolytope> pieces;
+  const PolytopeData& ad = a.data();
   for (std::size_t k = 0; k < facets.size(); ++k) {
-    auto r = std::make_shared<PolytopeData>(a.data());
+    // a ∩ {outside facet k} has no volume unless some vertex of a is strictly outside it.
+    if (std::none_of(ad.vertices.begin(), ad.vertices.end(), [&](const detail::VertexRec& v) {
+          return detail::side_of(facets[k], ad, v) > 0;
+        }))
+      continue;
+    auto r = std::make_shared<PolytopeData>(ad);
     r->planes.push_back(detail::negated(facets[k]));
     detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
     for (std::size_t j = 0; j < k && r->dim == 3; ++j) {

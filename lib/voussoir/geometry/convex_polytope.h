@@ -58,7 +58,7 @@ class ConvexPolytope {
   std::size_t face_count() const;
   /// Vertex indices of face f in cyclic order (counter-clockwise seen from outside for a
   /// solid).
-  const std::vector<int>& face(std::size_t f) const;
+  std::span<const int> face(std::size_t f) const;
 
   /// The faces as a polygon mesh with double vertex approximations (solid or polygon).
   PolyMesh to_mesh() const;

@@ -13,6 +13,12 @@
 
 #include "voussoir/geometry/detail/clip.h"
 
+// GCC 12 reports impossible memcpy sizes inside boost::container::small_vector copies here
+// (a known false positive of -Wstringop-overread with inline-storage vectors).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wstringop-overread"
+#endif
+
 namespace voussoir::detail {
 
 namespace {
@@ -26,7 +32,7 @@ struct EdgeOwners {
   struct Entry {
     int u, w, face;
   };
-  std::vector<Entry> entries;
+  SmallVector<Entry, 48> entries;
   explicit EdgeOwners(const PolytopeData& p) {
     for (int f = 0; f < static_cast<int>(p.faces.size()); ++f) {
       const auto& c = p.faces[f].cycle;
@@ -41,6 +47,8 @@ struct EdgeOwners {
   }
 };
 
+using Ids = SmallVector<int, 16>;
+
 void make_empty(PolytopeData& p) {
   p.dim = -1;
   p.vertices.clear();
@@ -49,9 +57,8 @@ void make_empty(PolytopeData& p) {
 }
 
 /// Keeps the given vertices (in the given order) as the only ones.
-void keep_only(PolytopeData& p, const std::vector<int>& ids) {
-  std::vector<VertexRec> v;
-  v.reserve(ids.size());
+void keep_only(PolytopeData& p, const Ids& ids) {
+  SmallVector<VertexRec, 24> v;
   for (int i : ids) v.push_back(std::move(p.vertices[i]));
   p.vertices = std::move(v);
 }
@@ -71,19 +78,19 @@ void make_segment(PolytopeData& p, int a, int b, int plane1, int plane2) {
 }
 
 /// Replaces p by the polygon with the given support plane, cycle and edge planes.
-void make_polygon(PolytopeData& p, int support, const std::vector<int>& cycle,
-                  std::vector<int> edge_planes) {
+void make_polygon(PolytopeData& p, int support, const Ids& cycle, const Ids& edge_planes) {
   keep_only(p, cycle);
   FaceRec f{support, {}};
   for (int i = 0; i < static_cast<int>(cycle.size()); ++i) f.cycle.push_back(i);
   p.dim = 2;
-  p.faces = {std::move(f)};
-  p.edge_planes = std::move(edge_planes);
+  p.faces.clear();
+  p.faces.push_back(std::move(f));
+  p.edge_planes.assign(edge_planes.begin(), edge_planes.end());
 }
 
 void clip_solid(PolytopeData& p, int q) {
   const int n = static_cast<int>(p.vertices.size());
-  std::vector<signed char> s(n);
+  SmallVector<signed char, 32> s(static_cast<std::size_t>(n));
   int pos = 0, neg = 0;
   for (int v = 0; v < n; ++v) {
     s[v] = static_cast<signed char>(side(p, q, v));
@@ -94,7 +101,7 @@ void clip_solid(PolytopeData& p, int q) {
   const EdgeOwners owners(p);
   if (neg == 0) {
     // The solid lies in the closed positive side: what is left is its face on q.
-    std::vector<int> zeros;
+    Ids zeros;
     for (int v = 0; v < n; ++v)
       if (s[v] == 0) zeros.push_back(v);
     if (zeros.empty()) return make_empty(p);
@@ -106,54 +113,60 @@ void clip_solid(PolytopeData& p, int q) {
     }
     for (const auto& face : p.faces) {
       if (std::all_of(face.cycle.begin(), face.cycle.end(), [&](int v) { return s[v] == 0; })) {
-        std::vector<int> edge_planes;
+        Ids edge_planes;
         const auto& c = face.cycle;
         for (std::size_t k = 0; k < c.size(); ++k)
           edge_planes.push_back(p.faces[owners.owner(c[(k + 1) % c.size()], c[k])].plane);
         const int support = face.plane;
-        const std::vector<int> cycle = c;
-        return make_polygon(p, support, cycle, std::move(edge_planes));
+        const Ids cycle(c.begin(), c.end());
+        return make_polygon(p, support, cycle, edge_planes);
       }
     }
     broken("vertices on a supporting plane do not form a face");
   }
 
-  // General case: the plane crosses the solid.
+  // General case: the plane crosses the solid. Faces are clipped in place (keeping their
+  // storage); their planes are read from a copy since faces move while compacting.
+  SmallVector<int, 16> face_plane;
+  for (const auto& f : p.faces) face_plane.push_back(f.plane);
   struct NewVertex {
     int a, b, id;
   };
-  std::vector<NewVertex> created;
+  SmallVector<NewVertex, 16> created;
   auto crossing = [&](int u, int w, int f) {
     const int a = std::min(u, w), b = std::max(u, w);
     for (const auto& c : created)
       if (c.a == a && c.b == b) return c.id;
     const int g = owners.owner(w, u);
     const int id = static_cast<int>(p.vertices.size());
-    p.vertices.push_back(plane_vertex(p, p.faces[f].plane, p.faces[g].plane, q));
+    p.vertices.push_back(plane_vertex(p, face_plane[f], face_plane[g], q));
     created.push_back({a, b, id});
     return id;
   };
   auto on_plane = [&](int v) { return v >= n || s[v] == 0; };
 
-  std::vector<FaceRec> faces;
-  faces.reserve(p.faces.size() + 1);
-  std::vector<std::pair<int, int>> cap_edges;
-  for (int f = 0; f < static_cast<int>(p.faces.size()); ++f) {
-    const auto& c = p.faces[f].cycle;
-    FaceRec nf{p.faces[f].plane, {}};
+  SmallVector<std::pair<int, int>, 16> cap_edges;
+  Cycle clipped;
+  const int face_total = static_cast<int>(p.faces.size());
+  int kept = 0;
+  for (int f = 0; f < face_total; ++f) {
+    const Cycle& c = p.faces[f].cycle;
+    clipped.clear();
     for (std::size_t k = 0; k < c.size(); ++k) {
       const int u = c[k], w = c[(k + 1) % c.size()];
-      if (s[u] <= 0) nf.cycle.push_back(u);
-      if (s[u] * s[w] < 0) nf.cycle.push_back(crossing(u, w, f));
+      if (s[u] <= 0) clipped.push_back(u);
+      if (s[u] * s[w] < 0) clipped.push_back(crossing(u, w, f));
     }
-    if (nf.cycle.size() < 3) continue;  // the face lay on the positive side
-    const auto& d = nf.cycle;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-      const int a = d[k], b = d[(k + 1) % d.size()];
+    if (clipped.size() < 3) continue;  // the face lay on the positive side
+    for (std::size_t k = 0; k < clipped.size(); ++k) {
+      const int a = clipped[k], b = clipped[(k + 1) % clipped.size()];
       if (on_plane(a) && on_plane(b)) cap_edges.emplace_back(b, a);
     }
-    faces.push_back(std::move(nf));
+    p.faces[f].cycle.assign(clipped.begin(), clipped.end());
+    if (kept != f) p.faces[kept] = std::move(p.faces[f]);
+    ++kept;
   }
+  p.faces.resize(static_cast<std::size_t>(kept));
   if (cap_edges.size() < 3) broken("cap polygon has fewer than three edges");
   FaceRec cap{q, {}};
   int v = cap_edges[0].first;
@@ -165,19 +178,18 @@ void clip_solid(PolytopeData& p, int q) {
     v = it->second;
   }
   if (v != cap.cycle[0]) broken("cap polygon does not close");
-  faces.push_back(std::move(cap));
-  p.faces = std::move(faces);
+  p.faces.push_back(std::move(cap));
 
-  std::vector<char> keep(p.vertices.size(), 0);
+  SmallVector<char, 32> keep(p.vertices.size(), 0);
   for (const auto& f : p.faces)
     for (int x : f.cycle) keep[x] = 1;
-  compact_vertices(p, keep);
+  compact_vertices(p, {keep.data(), keep.size()});
 }
 
 void clip_polygon(PolytopeData& p, int q) {
   const auto& c = p.faces[0].cycle;
   const int n = static_cast<int>(c.size());
-  std::vector<signed char> s(n);  // by position in the cycle
+  SmallVector<signed char, 16> s(static_cast<std::size_t>(n));  // by position in the cycle
   int pos = 0, neg = 0;
   for (int k = 0; k < n; ++k) {
     s[k] = static_cast<signed char>(side(p, q, c[k]));
@@ -187,7 +199,7 @@ void clip_polygon(PolytopeData& p, int q) {
   if (pos == 0) return;
   const int support = p.faces[0].plane;
   if (neg == 0) {
-    std::vector<int> zeros;
+    Ids zeros;
     for (int k = 0; k < n; ++k)
       if (s[k] == 0) zeros.push_back(k);
     if (zeros.empty()) return make_empty(p);
@@ -199,8 +211,8 @@ void clip_polygon(PolytopeData& p, int q) {
     if ((k + 1) % n != (k == zeros[0] ? zeros[1] : zeros[0])) broken("zeros not adjacent");
     return make_segment(p, c[k], c[(k + 1) % n], support, p.edge_planes[k]);
   }
-  std::vector<int> cycle, edges;
-  const std::vector<int> old = c;
+  Ids cycle, edges;
+  const Ids old(c.begin(), c.end());
   for (int k = 0; k < n; ++k) {
     const int u = old[k];
     const int su = s[k], sw = s[(k + 1) % n];
@@ -223,7 +235,7 @@ void clip_polygon(PolytopeData& p, int q) {
     }
   }
   if (cycle.size() < 3) broken("clipped polygon has fewer than three vertices");
-  make_polygon(p, support, cycle, std::move(edges));
+  make_polygon(p, support, cycle, edges);
 }
 
 void clip_segment(PolytopeData& p, int q) {
@@ -240,16 +252,16 @@ void clip_segment(PolytopeData& p, int q) {
 
 }  // namespace
 
-void compact_vertices(PolytopeData& p, const std::vector<char>& keep) {
-  std::vector<int> remap(p.vertices.size(), -1);
-  std::vector<VertexRec> v;
-  v.reserve(p.vertices.size());
+void compact_vertices(PolytopeData& p, std::span<const char> keep) {
+  SmallVector<int, 32> remap(p.vertices.size(), -1);
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < p.vertices.size(); ++i) {
     if (!keep[i]) continue;
-    remap[i] = static_cast<int>(v.size());
-    v.push_back(std::move(p.vertices[i]));
+    remap[i] = static_cast<int>(kept);
+    if (kept != i) p.vertices[kept] = std::move(p.vertices[i]);
+    ++kept;
   }
-  p.vertices = std::move(v);
+  p.vertices.resize(kept);
   for (auto& f : p.faces)
     for (int& x : f.cycle) x = remap[x];
 }
@@ -369,7 +381,7 @@ PolytopeData box(double b) {
       p.planes.push_back(coefficient_plane(n, -b));
       const int bit = 1 << axis, o1 = 1 << ((axis + 1) % 3), o2 = 1 << ((axis + 2) % 3);
       const int base = sgn > 0 ? bit : 0;
-      std::vector<int> c{base, base | o1, base | o1 | o2, base | o2};
+      Cycle c{base, base | o1, base | o1 | o2, base | o2};
       const Vec3 e1 = p.vertices[c[1]].p - p.vertices[c[0]].p;
       const Vec3 e2 = p.vertices[c[2]].p - p.vertices[c[0]].p;
       if (dot(cross(e1, e2), n) < 0) std::reverse(c.begin(), c.end());

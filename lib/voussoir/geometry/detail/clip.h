@@ -1,6 +1,7 @@
 // Internal: clipping of exact polytopes by planes, and halfspace descriptions.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "voussoir/geometry/detail/polytope_data.h"
@@ -17,7 +18,7 @@ void clip(PolytopeData& poly, int q);
 std::vector<PlaneRec> halfspace_description(const PolytopeData& poly);
 
 /// Drops vertices not referenced by any face (dim >= 2) and renumbers.
-void compact_vertices(PolytopeData& poly, const std::vector<char>& keep);
+void compact_vertices(PolytopeData& poly, std::span<const char> keep);
 
 /// The axis-aligned box [-b, b]^3 as a solid (planes 0..5, corners as points).
 PolytopeData box(double b);

@@ -1,6 +1,8 @@
 // Internal representation of exact convex polytopes (not part of the public API).
 #pragma once
 
+#include <boost/container/small_vector.hpp>
+
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -79,9 +81,15 @@ struct VertexRec {
 
 /// One face: its supporting plane and its vertices in cyclic order (counter-clockwise seen
 /// from outside, i.e. from the positive side of the plane, for solids).
+/// Containers with inline storage sized for the small polytopes of a shell, so that copying
+/// a polytope (which every intersection does) rarely allocates.
+template <class T, std::size_t N>
+using SmallVector = boost::container::small_vector<T, N>;
+using Cycle = SmallVector<int, 8>;
+
 struct FaceRec {
   int plane = -1;
-  std::vector<int> cycle;
+  Cycle cycle;
 };
 
 /// A convex polytope of dimension -1..3.
@@ -93,10 +101,10 @@ struct FaceRec {
 ///  - dim 0: `vertices[0]` is the point.
 struct PolytopeData {
   int dim = -1;
-  std::vector<PlaneRec> planes;
-  std::vector<VertexRec> vertices;
-  std::vector<FaceRec> faces;
-  std::vector<int> edge_planes;
+  SmallVector<PlaneRec, 16> planes;
+  SmallVector<VertexRec, 24> vertices;
+  SmallVector<FaceRec, 12> faces;
+  SmallVector<int, 8> edge_planes;
 };
 
 // ---- planes -------------------------------------------------------------------------
