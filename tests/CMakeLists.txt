@@ -12,10 +12,11 @@ add_executable(voussoir_tests
   metrics/reproduction_test.cpp
   shell/structure_test.cpp
   tools/cli_test.cpp
+  tools/datasets_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VOUSSOIR_CLI="$<TARGET_FILE:voussoir_cli>")
-add_dependencies(voussoir_tests voussoir_cli)
+  VOUSSOIR_CLI="$<TARGET_FILE:voussoir_cli>" VOUSSOIR_MAKE_DATASETS="$<TARGET_FILE:make_datasets>")
+add_dependencies(voussoir_tests voussoir_cli make_datasets)
 target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)

@@ -25,6 +25,7 @@ struct EvaluateArgs {
   bool check = false;
   bool quiet = false;
   int threads = 0;
+  double max_concavity = StructureReadOptions{}.max_concavity;
 };
 
 double parse_number(std::string_view s, const std::string& what) {
@@ -98,6 +99,11 @@ Runner add_evaluate_command(CLI::App& app) {
                   "pairs such as c_max=5,g_avg=0.01");
   cmd->add_option("--json", args->json, "write the summary and every contact as JSON");
   cmd->add_option("--csv", args->csv, "write one row per contact as CSV");
+  cmd->add_option("--max-concavity", args->max_concavity,
+                  "reject elements that are not convex by more than this fraction of their size "
+                  "(a vertex outside a face's plane or inside the hull); default 0.001. Elements "
+                  "are evaluated as the convex hulls of their vertices")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check", args->check, "exit with status 1 if any threshold fails");
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")
@@ -114,7 +120,9 @@ Runner add_evaluate_command(CLI::App& app) {
     options.definition = *parse_metric_definition(args->definition);
     options.thresholds = parse_thresholds(args->thresholds);
     const auto t0 = std::chrono::steady_clock::now();
-    const Structure s = read_structure(args->structure, args->base_mesh);
+    StructureReadOptions read_options;
+    read_options.max_concavity = args->max_concavity;
+    const Structure s = read_structure(args->structure, args->base_mesh, read_options);
     const auto t1 = std::chrono::steady_clock::now();
     const Metrics m = evaluate(s, options);
     const auto t2 = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 // Reading shell structures: matching elements to base faces (in any file order), caps, side
 // faces, contacts, merging of coplanar pieces, and the input errors.
 #include "voussoir/shell/structure.h"
+#include "voussoir/metrics/metrics.h"
 
 #include <gtest/gtest.h>
 
@@ -550,6 +551,46 @@ TEST(StructureReadUpstream, ArchElementsNotInFileOrder) {
     EXPECT_TRUE(contains(s.elements[f].body, base_centroid(s.base_mesh, static_cast<int>(f)))) << f;
     EXPECT_EQ(s.elements[f].side_of_edge.size(), s.base_mesh.faces[f].size()) << f;
   }
+}
+
+}  // namespace
+}  // namespace voussoir
+
+namespace voussoir {
+namespace {
+
+// The authors' code run on Roof_6^3_F133 wrote twelve non-convex elements (caps with reflex
+// corners; every vertex still on the convex hull). Evaluating their hulls instead would
+// invent overlaps of 0.19 V̄ that the file's solids do not have (checked by Monte Carlo with
+// scripts/mc_check.py): the reader must refuse them, naming the element and the deviation.
+TEST(StructureReadUpstreamRun, NonConvexElementsOfRoof63AreRejected) {
+  auto run = testing::upstream_run_dir();
+  if (!run) GTEST_SKIP() << "upstream-run data not found (beside VOUSSOIR_DATA_DIR)";
+  const auto dir = *run / "Roof_6^3_F133";
+  try {
+    read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj");
+    FAIL() << "non-convex elements were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not convex"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the plane"), std::string::npos) << e.what();
+    EXPECT_GT(e.line(), 0);
+  }
+  // With the check relaxed, the hulls are evaluated; the contact of elements 66 and 95 then
+  // overlaps by 0.188 V̄ (the hulls' exact overlap, confirmed by Monte Carlo on the hulls).
+  StructureReadOptions lax;
+  lax.max_concavity = 1;
+  const Structure s = read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj", lax);
+  MetricOptions up;
+  up.definition = MetricDefinition::kUpstream;
+  const Metrics m = evaluate(s, up);
+  bool found = false;
+  for (const auto& c : m.contacts)
+    if (c.base_edge == 227) {
+      found = true;
+      EXPECT_EQ(c.element[0] + c.element[1], 66 + 95);
+      EXPECT_NEAR(c.overlap, 0.1881848404, 1e-9);
+    }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace

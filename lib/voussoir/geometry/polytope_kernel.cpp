@@ -240,12 +240,61 @@ Rational coordinate(const ExactPoint& p, int k) {
 
 }  // namespace
 
+namespace {
+
+/// Two distinct points through which both planes pass by construction, if any.
+std::optional<std::array<Vec3, 2>> shared_points(const PlaneRec& a, const PlaneRec& b) {
+  if (a.kind != PlaneRec::Kind::kThreePoints || b.kind != PlaneRec::Kind::kThreePoints)
+    return std::nullopt;
+  std::array<Vec3, 2> found;
+  int n = 0;
+  for (const Vec3& p : a.pts) {
+    if (n == 1 && p == found[0]) continue;
+    if (std::find(b.pts.begin(), b.pts.end(), p) != b.pts.end()) found[n++] = p;
+    if (n == 2) return found;
+  }
+  return std::nullopt;
+}
+
+/// Value of the plane (a x + b y + c z + d) at a point, as a certified double.
+ApproxD plane_at(const PlaneRec& pl, Vec3 x) {
+  return ApproxD(pl.a, pl.en) * x.x + ApproxD(pl.b, pl.en) * x.y + ApproxD(pl.c, pl.en) * x.z +
+         ApproxD(pl.d, pl.ed);
+}
+
+/// The vertex as line(a, b) ∩ plane: a + t (b - a), t = P(a) / (P(a) - P(b)).
+bool line_vertex_approx(VertexRec& v, const PlaneRec& pl) {
+  const Vec3 a = v.line[0], b = v.line[1];
+  const ApproxD pa = plane_at(pl, a), pb = plane_at(pl, b);
+  const auto t = certified::divide(pa, pa - pb);
+  if (!t) return false;
+  const ApproxD x = ApproxD(a.x) + *t * (ApproxD(b.x) - a.x);
+  const ApproxD y = ApproxD(a.y) + *t * (ApproxD(b.y) - a.y);
+  const ApproxD z = ApproxD(a.z) + *t * (ApproxD(b.z) - a.z);
+  if (!std::isfinite(x.e + y.e + z.e)) return false;
+  v.p = {x.v, y.v, z.v};
+  v.err = std::fmax(x.e, std::fmax(y.e, z.e));
+  return true;
+}
+
+}  // namespace
+
 VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPlanes;
   v.exact = std::make_shared<LazyExact<ExactPoint>>();
   v.planes = {i, j, k};
   const PlaneRec &p1 = poly.planes[i], &p2 = poly.planes[j], &p3 = poly.planes[k];
+  const std::array<std::array<int, 3>, 3> pairs{{{i, j, k}, {j, k, i}, {k, i, j}}};
+  for (const auto& [x, y, z] : pairs) {
+    if (auto line = shared_points(poly.planes[x], poly.planes[y])) {
+      v.line = *line;
+      v.line_plane = z;
+      if (line_vertex_approx(v, poly.planes[z])) return v;
+      v.line_plane = -1;  // parallel to the third plane within the filter: use the planes
+      break;
+    }
+  }
   const AVec n1{ApproxD(p1.a, p1.en), ApproxD(p1.b, p1.en), ApproxD(p1.c, p1.en)};
   const AVec n2{ApproxD(p2.a, p2.en), ApproxD(p2.b, p2.en), ApproxD(p2.c, p2.en)};
   const AVec n3{ApproxD(p3.a, p3.en), ApproxD(p3.b, p3.en), ApproxD(p3.c, p3.en)};
@@ -283,6 +332,27 @@ const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
       }
       return {z[0], z[1], z[2], pow2(-k)};
     }
+    if (v.line_plane >= 0) {
+      // a = A/W, b = B/W; P(a) = pa/W, P(b) = pb/W with pa = n.A + d W; the point is
+      // (pa B - pb A) / (W (pa - pb)).
+      std::vector<mpz_class> z;
+      const long k = to_common_integers({v.line[0].x, v.line[0].y, v.line[0].z, v.line[1].x,
+                                         v.line[1].y, v.line[1].z}, z);
+      mpz_class w(1);
+      if (k >= 0) {
+        const mpz_class s = pow2(k);
+        for (auto& c : z) c *= s;
+      } else {
+        w = pow2(-k);
+      }
+      const ExactPlane& e = exact_plane(poly.planes[v.line_plane]);
+      const mpz_class pa = e.a * z[0] + e.b * z[1] + e.c * z[2] + e.d * w;
+      const mpz_class pb = e.a * z[3] + e.b * z[4] + e.c * z[5] + e.d * w;
+      ExactPoint r{pa * z[3] - pb * z[0], pa * z[4] - pb * z[1], pa * z[5] - pb * z[2], w * (pa - pb)};
+      if (r.w == 0) throw std::logic_error("polytope kernel: line parallel to plane");
+      if (r.w < 0) r = {-r.x, -r.y, -r.z, -r.w};
+      return r;
+    }
     return solve_exact(exact_plane(poly.planes[v.planes[0]]), exact_plane(poly.planes[v.planes[1]]),
                        exact_plane(poly.planes[v.planes[2]]));
   });
@@ -293,6 +363,24 @@ Rational exact_coordinate(const ExactPoint& p, int k) { return coordinate(p, k);
 std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
                                   std::vector<std::optional<std::array<ApproxDD, 4>>>& cache) {
   if (v.kind == VertexRec::Kind::kPoint) return {ApproxDD(v.p.x), ApproxDD(v.p.y), ApproxDD(v.p.z)};
+  if (v.line_plane >= 0) {
+    auto& slot = cache[v.line_plane];
+    if (!slot) slot = plane_dd(poly.planes[v.line_plane]);
+    const auto& P = *slot;
+    const Vec3 a = v.line[0], b = v.line[1];
+    auto at = [&](Vec3 x) { return P[0] * ApproxDD(x.x) + P[1] * ApproxDD(x.y) + P[2] * ApproxDD(x.z) + P[3]; };
+    const ApproxDD pa = at(a), pb = at(b);
+    if (const auto t = certified::divide(pa, pa - pb)) {
+      // b - a is exact as a double-double.
+      auto diff = [](double u, double w) {
+        certified::DD d;
+        certified::two_sum(u, -w, d.hi, d.lo);
+        return ApproxDD(d, 0);
+      };
+      return {ApproxDD(a.x) + *t * diff(b.x, a.x), ApproxDD(a.y) + *t * diff(b.y, a.y),
+              ApproxDD(a.z) + *t * diff(b.z, a.z)};
+    }
+  }
   std::array<const std::array<ApproxDD, 4>*, 3> pl;
   for (int t = 0; t < 3; ++t) {
     auto& slot = cache[v.planes[t]];
@@ -313,7 +401,7 @@ std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
     const ApproxDD num = -(P1[3] * c23[t] + P2[3] * c31[t] + P3[3] * c12[t]);
     const auto q = certified::divide(num, det);
     if (!q) {
-      const ExactPoint e = exact_point(poly, v);
+      const ExactPoint& e = exact_point(poly, v);
       return {to_dd(coordinate(e, 0)), to_dd(coordinate(e, 1)), to_dd(coordinate(e, 2))};
     }
     r[t] = *q;

@@ -202,12 +202,30 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
   // Faces, oriented outward, coplanar pieces merged.
   const Vec3 centre = vertex_centroid(pts);
   std::vector<std::vector<int>> loops;
+  // Every face of a convex element lies in a supporting plane: no vertex of the element may
+  // be outside it. (Vertices on the hull can still describe a non-convex solid, e.g. a cap
+  // with reflex corners; the hull-depth test above does not see that.)
+  double excursion = 0;
+  int worst_vertex = -1, worst_face = -1;
   for (int f : comp_faces) {
     std::vector<int> l = m.faces[f];
     const std::vector<Vec3> p = loop_points(m, l);
     if (dot(vector_area2(p), vertex_centroid(p) - centre) < 0) std::reverse(l.begin(), l.end());
+    const std::vector<Vec3> q = loop_points(m, l);
+    const Vec3 n = newell_normal(q), c = vertex_centroid(q);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double out = dot(pts[i] - c, n);
+      if (out > excursion) excursion = out, worst_vertex = vids[i], worst_face = f;
+    }
     loops.push_back(std::move(l));
   }
+  if (excursion > options.max_concavity * diameter)
+    throw InputError(naming.file, naming.line_of_face(worst_face),
+                     fmt::format("element {} is not convex: vertex {} lies {:.6g} outside the plane "
+                                 "of this face ({:.3g}% of the element's size; at most {:.3g}% "
+                                 "allowed)",
+                                 comp + 1, worst_vertex + 1, excursion, 100 * excursion / diameter,
+                                 100 * options.max_concavity));
   for (auto& l : merge_coplanar(m, std::move(loops), options.coplanar_tolerance * diameter))
     e.faces.push_back({loop_points(m, l)});
   return e;

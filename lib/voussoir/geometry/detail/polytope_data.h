@@ -74,6 +74,13 @@ struct VertexRec {
   enum class Kind : std::uint8_t { kPoint, kPlanes };
   Kind kind = Kind::kPoint;
   std::array<int, 3> planes{-1, -1, -1};  ///< indices into PolytopeData::planes (kPlanes)
+  /// When two of the three planes are planes through the same two input points, the vertex
+  /// is also where the line through those points meets the third plane (`line_plane`, or -1
+  /// when there is no such pair): a far better conditioned formula than solving the three
+  /// planes, which for nearly coplanar planes (the two triangles of a slightly non-planar
+  /// face meeting a nearly parallel face) loses most of the precision of double-doubles.
+  std::array<Vec3, 2> line{};
+  int line_plane = -1;
   Vec3 p;                                ///< exact (kPoint) or approximate coordinates
   double err = 0;                        ///< bound on |p_i - exact_i| for each coordinate
   std::shared_ptr<LazyExact<ExactPoint>> exact;  ///< exact coordinates (lazily computed)
