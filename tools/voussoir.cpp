@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
       "Builds and evaluates shells of convex elements that share few template shapes\n"
       "(Chen et al., SIGGRAPH 2023), with exact contact/gap/overlap metrics."};
   app.set_version_flag("--version", "voussoir 0.1.0");
+  app.footer(
+      "Exit status: 0 success, 1 a threshold failed (--check), 2 bad input or arguments, "
+      "3 internal error.\nRun 'voussoir SUBCOMMAND --help' for the options of a subcommand.");
   app.require_subcommand(1);
   std::map<CLI::App*, cli::Runner> runners;
   CLI::App* evaluate = nullptr;

@@ -55,10 +55,16 @@ ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
   const PolytopeData& low = a_low ? a.data() : b.data();
   const PolytopeData& high = a_low ? b.data() : a.data();
   auto r = std::make_shared<PolytopeData>(low);
-  for (auto& plane : detail::halfspace_description(high)) {
-    r->planes.push_back(std::move(plane));
-    detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
-    if (r->dim < 0) return ConvexPolytope();
+  auto clip_by = [&](const detail::PlaneRec& plane) {
+    detail::clip(*r, plane);
+    return r->dim >= 0;
+  };
+  if (high.dim == 3) {  // the facets, without copying them first
+    for (const auto& f : high.faces)
+      if (!clip_by(high.planes[f.plane])) return ConvexPolytope();
+  } else {
+    for (const auto& plane : detail::halfspace_description(high))
+      if (!clip_by(plane)) return ConvexPolytope();
   }
   return ConvexPolytope(std::move(r));
 }
@@ -77,12 +83,8 @@ std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const Con
         }))
       continue;
     auto r = std::make_shared<PolytopeData>(ad);
-    r->planes.push_back(detail::negated(facets[k]));
-    detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
-    for (std::size_t j = 0; j < k && r->dim == 3; ++j) {
-      r->planes.push_back(facets[j]);
-      detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
-    }
+    detail::clip(*r, detail::negated(facets[k]));
+    for (std::size_t j = 0; j < k && r->dim == 3; ++j) detail::clip(*r, facets[j]);
     if (r->dim == 3) pieces.emplace_back(std::move(r));
   }
   return pieces;
@@ -103,8 +105,7 @@ ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces) {
   for (int attempt = 0; attempt < 4 && b <= 0x1p200; ++attempt, b *= 0x1p48) {
     auto r = std::make_shared<PolytopeData>(detail::box(b));
     for (const auto& p : planes) {
-      r->planes.push_back(p);
-      detail::clip(*r, static_cast<int>(r->planes.size()) - 1);
+      detail::clip(*r, p);
       if (r->dim < 0) return ConvexPolytope();
     }
     bool touches_box = false;

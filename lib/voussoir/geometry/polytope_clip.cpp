@@ -88,16 +88,13 @@ void make_polygon(PolytopeData& p, int support, const Ids& cycle, const Ids& edg
   p.edge_planes.assign(edge_planes.begin(), edge_planes.end());
 }
 
-void clip_solid(PolytopeData& p, int q) {
+using Signs = SmallVector<signed char, 32>;
+
+/// Clips a solid by plane q, given the side of every vertex (some strictly outside).
+void clip_solid(PolytopeData& p, int q, const Signs& s) {
   const int n = static_cast<int>(p.vertices.size());
-  SmallVector<signed char, 32> s(static_cast<std::size_t>(n));
-  int pos = 0, neg = 0;
-  for (int v = 0; v < n; ++v) {
-    s[v] = static_cast<signed char>(side(p, q, v));
-    pos += s[v] > 0;
-    neg += s[v] < 0;
-  }
-  if (pos == 0) return;  // the halfspace contains the solid
+  int neg = 0;
+  for (int v = 0; v < n; ++v) neg += s[v] < 0;
   const EdgeOwners owners(p);
   if (neg == 0) {
     // The solid lies in the closed positive side: what is left is its face on q.
@@ -186,17 +183,15 @@ void clip_solid(PolytopeData& p, int q) {
   compact_vertices(p, {keep.data(), keep.size()});
 }
 
-void clip_polygon(PolytopeData& p, int q) {
+void clip_polygon(PolytopeData& p, int q, const Signs& sv) {
   const auto& c = p.faces[0].cycle;
   const int n = static_cast<int>(c.size());
   SmallVector<signed char, 16> s(static_cast<std::size_t>(n));  // by position in the cycle
-  int pos = 0, neg = 0;
+  int neg = 0;
   for (int k = 0; k < n; ++k) {
-    s[k] = static_cast<signed char>(side(p, q, c[k]));
-    pos += s[k] > 0;
+    s[k] = sv[c[k]];
     neg += s[k] < 0;
   }
-  if (pos == 0) return;
   const int support = p.faces[0].plane;
   if (neg == 0) {
     Ids zeros;
@@ -238,9 +233,8 @@ void clip_polygon(PolytopeData& p, int q) {
   make_polygon(p, support, cycle, edges);
 }
 
-void clip_segment(PolytopeData& p, int q) {
-  const int sa = side(p, q, 0), sb = side(p, q, 1);
-  if (sa <= 0 && sb <= 0) return;
+void clip_segment(PolytopeData& p, int q, const Signs& sv) {
+  const int sa = sv[0], sb = sv[1];
   if (sa >= 0 && sb >= 0) {
     if (sa == 0) return make_point(p, 0);
     if (sb == 0) return make_point(p, 1);
@@ -266,19 +260,26 @@ void compact_vertices(PolytopeData& p, std::span<const char> keep) {
     for (int& x : f.cycle) x = remap[x];
 }
 
-void clip(PolytopeData& p, int q) {
+void clip(PolytopeData& p, const PlaneRec& plane) {
+  if (p.dim < 0) return;
+  Signs s(p.vertices.size());
+  bool outside = false;
+  for (std::size_t v = 0; v < p.vertices.size(); ++v) {
+    s[v] = static_cast<signed char>(side_of(plane, p, p.vertices[v]));
+    outside |= s[v] > 0;
+  }
+  if (!outside) return;  // the halfspace contains the polytope: nothing changes
+  p.planes.push_back(plane);
+  const int q = static_cast<int>(p.planes.size()) - 1;
   switch (p.dim) {
     case 3:
-      return clip_solid(p, q);
+      return clip_solid(p, q, s);
     case 2:
-      return clip_polygon(p, q);
+      return clip_polygon(p, q, s);
     case 1:
-      return clip_segment(p, q);
-    case 0:
-      if (side(p, q, 0) > 0) make_empty(p);
-      return;
+      return clip_segment(p, q, s);
     default:
-      return;
+      return make_empty(p);  // a point strictly outside
   }
 }
 

@@ -8,9 +8,10 @@
 
 namespace voussoir::detail {
 
-/// Replaces `poly` by its intersection with the halfspace of plane `q` (an index into
-/// poly.planes). Works in every dimension; the result may have a lower dimension.
-void clip(PolytopeData& poly, int q);
+/// Replaces `poly` by its intersection with the halfspace of `plane`, which is appended to
+/// poly.planes only if it cuts. Works in every dimension; the result may have a lower
+/// dimension.
+void clip(PolytopeData& poly, const PlaneRec& plane);
 
 /// Planes whose halfspaces intersect to exactly `poly` (for dimension >= 0): the facets of a
 /// solid; for lower dimensions also the opposite halfspaces of the supporting planes and
