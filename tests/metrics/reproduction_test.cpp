@@ -54,6 +54,8 @@ struct Case {
   const char* folder;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.surface; }
+
 class Table1Reproduction : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Table1Reproduction, UpstreamDefinitionMatchesPrintedDigits) {

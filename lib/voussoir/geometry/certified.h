@@ -17,6 +17,7 @@
 // bound stays valid if they do).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -190,6 +191,20 @@ inline std::optional<ApproxDD> divide(const ApproxDD& a, const ApproxDD& b) {
   const double qmag = q.abs_bound() + centre_err;                        // >= |a/b|
   const double prop_err = (a.e + qmag * b.e) * kInflate / blow;  // |a*/b* - a/b|
   return ApproxDD(q, (centre_err + prop_err) * kInflate + kTiny);
+}
+
+/// a - b exactly, as a double-double (TwoSum is error-free).
+inline ApproxDD exact_difference(double a, double b) {
+  DD d;
+  two_sum(a, -b, d.hi, d.lo);
+  return ApproxDD(d, 0);
+}
+
+/// The triple product a . (b x c), certified.
+inline ApproxDD triple_product(const std::array<ApproxDD, 3>& a, const std::array<ApproxDD, 3>& b,
+                               const std::array<ApproxDD, 3>& c) {
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
 }
 
 /// The double nearest to the exact value enclosed by x, when that is certain (the enclosure

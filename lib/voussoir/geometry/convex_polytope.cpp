@@ -148,8 +148,7 @@ ApproxDD six_volume_dd(const PolytopeData& p) {
         b[t] = x[c[k]][t] - x[o][t];
         d[t] = x[c[k + 1]][t] - x[o][t];
       }
-      sum = sum + a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) +
-            a[2] * (b[0] * d[1] - b[1] * d[0]);
+      sum = sum + certified::triple_product(a, b, d);
     }
   }
   return sum;

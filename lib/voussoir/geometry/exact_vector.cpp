@@ -1,5 +1,6 @@
 #include "voussoir/geometry/exact_vector.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace voussoir {
@@ -16,18 +17,16 @@ ExactVec3 exact_vector_area2(std::span<const Vec3> loop) {
   return n;
 }
 
-namespace {
-
-/// RAII wrapper of an mpfr_t.
-struct Mpfr {
-  mpfr_t v;
-  explicit Mpfr(mpfr_prec_t p) { mpfr_init2(v, p); }
-  ~Mpfr() { mpfr_clear(v); }
-  Mpfr(const Mpfr&) = delete;
-  Mpfr& operator=(const Mpfr&) = delete;
-};
-
-}  // namespace
+certified::ApproxDD to_enclosure(mpfr_srcptr x, mpfr_prec_t correct_bits) {
+  MpfrFloat rest(mpfr_get_prec(x));
+  const double hi = mpfr_get_d(x, MPFR_RNDN);
+  mpfr_sub_d(rest.v, x, hi, MPFR_RNDN);  // exact: hi is the leading part of x
+  const double lo = mpfr_get_d(rest.v, MPFR_RNDN);
+  certified::DD d;
+  certified::two_sum(hi, lo, d.hi, d.lo);
+  const double err = std::fabs(lo) * 0x1p-52 + std::ldexp(std::fabs(hi), -static_cast<int>(correct_bits) + 1);
+  return certified::ApproxDD(d, err * certified::kInflate + certified::kTiny);
+}
 
 double angle_degrees(const ExactVec3& u, const ExactVec3& w, mpfr_ptr out) {
   const Rational dot = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
@@ -46,7 +45,7 @@ double angle_degrees(const ExactVec3& u, const ExactVec3& w, mpfr_ptr out) {
   for (mpfr_prec_t p = std::max<mpfr_prec_t>(128, want);; p *= 2) {
     // angle = atan2(|u x w|, u . w) * 180 / pi. Each step is correctly rounded; the total
     // relative error stays below 2^(4-p) (atan2 is well conditioned in relative terms).
-    Mpfr y(p), x(p), a(p), pi(p);
+    MpfrFloat y(p), x(p), a(p), pi(p);
     mpfr_set_q(y.v, cross2.get_mpq_t(), MPFR_RNDN);
     mpfr_sqrt(y.v, y.v, MPFR_RNDN);
     mpfr_set_q(x.v, dot.get_mpq_t(), MPFR_RNDN);

@@ -174,11 +174,7 @@ std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
       break;
     case PlaneRec::Kind::kThreePoints: {
       // Differences of doubles are exact as double-doubles.
-      auto diff = [](double a, double b) {
-        certified::DD d;
-        certified::two_sum(a, -b, d.hi, d.lo);
-        return ApproxDD(d, 0);
-      };
+      const auto diff = certified::exact_difference;
       const Vec3 &p0 = p.pts[0], &p1 = p.pts[1], &p2 = p.pts[2];
       const ApproxDD ux = diff(p1.x, p0.x), uy = diff(p1.y, p0.y), uz = diff(p1.z, p0.z);
       const ApproxDD vx = diff(p2.x, p0.x), vy = diff(p2.y, p0.y), vz = diff(p2.z, p0.z);
@@ -371,12 +367,7 @@ std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
     auto at = [&](Vec3 x) { return P[0] * ApproxDD(x.x) + P[1] * ApproxDD(x.y) + P[2] * ApproxDD(x.z) + P[3]; };
     const ApproxDD pa = at(a), pb = at(b);
     if (const auto t = certified::divide(pa, pa - pb)) {
-      // b - a is exact as a double-double.
-      auto diff = [](double u, double w) {
-        certified::DD d;
-        certified::two_sum(u, -w, d.hi, d.lo);
-        return ApproxDD(d, 0);
-      };
+      const auto diff = certified::exact_difference;  // b - a, exactly
       return {ApproxDD(a.x) + *t * diff(b.x, a.x), ApproxDD(a.y) + *t * diff(b.y, a.y),
               ApproxDD(a.z) + *t * diff(b.z, a.z)};
     }

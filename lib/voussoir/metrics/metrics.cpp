@@ -35,18 +35,14 @@ namespace {
 
 using certified::ApproxDD;
 
-struct Mpfr {
-  mpfr_t v;
-  explicit Mpfr(mpfr_prec_t p) { mpfr_init2(v, p); }
-  ~Mpfr() { mpfr_clear(v); }
-  Mpfr(const Mpfr&) = delete;
-  Mpfr& operator=(const Mpfr&) = delete;
-};
+/// Precision of the per-contact angles kept for the mean (relative error below 2^-124).
+constexpr mpfr_prec_t kAnglePrecision = 128;
 
 /// The parts of a contact's errors before normalisation.
 struct ContactRaw {
   double contact_deg = 0;
   ExactVec3 contact_u, contact_w;  ///< the two vectors whose angle is the contact error
+  ApproxDD contact_dd;             ///< the contact error as an enclosure (for the mean)
   ApproxDD overlap_volume;
   ApproxDD gap_volume;
   /// Exact (gap, overlap) volumes, when the enclosures were not tight enough.
@@ -116,18 +112,13 @@ std::vector<std::array<Vec3, 3>> upstream_gap_triangles(const Structure& s, cons
 /// 6 × signed volume of a closed triangulated surface, as a certified enclosure.
 ApproxDD six_signed_volume_dd(const std::vector<std::array<Vec3, 3>>& tris) {
   const Vec3 o = tris[0][0];
-  auto diff = [](double a, double b) {
-    certified::DD d;
-    certified::two_sum(a, -b, d.hi, d.lo);
-    return ApproxDD(d, 0);  // exact
-  };
   ApproxDD sum(0.0);
   for (const auto& t : tris) {
     std::array<std::array<ApproxDD, 3>, 3> p;
-    for (int k = 0; k < 3; ++k) p[k] = {diff(t[k].x, o.x), diff(t[k].y, o.y), diff(t[k].z, o.z)};
-    sum = sum + p[0][0] * (p[1][1] * p[2][2] - p[1][2] * p[2][1]) +
-          p[0][1] * (p[1][2] * p[2][0] - p[1][0] * p[2][2]) +
-          p[0][2] * (p[1][0] * p[2][1] - p[1][1] * p[2][0]);
+    for (int k = 0; k < 3; ++k)
+      p[k] = {certified::exact_difference(t[k].x, o.x), certified::exact_difference(t[k].y, o.y),
+              certified::exact_difference(t[k].z, o.z)};
+    sum = sum + certified::triple_product(p[0], p[1], p[2]);
   }
   return sum;
 }
@@ -147,16 +138,14 @@ Rational six_signed_volume_exact(const std::vector<std::array<Vec3, 3>>& tris) {
   return sum;
 }
 
+/// |six| / 6 as an enclosure (the exact value decides the sign when the enclosure cannot).
 ApproxDD abs_volume(const ApproxDD& six, const std::function<Rational()>& exact_six) {
   const auto sign = six.sign();
   if (!sign) {
-    Rational e = exact_six();
-    if (e < 0) e = -e;
-    const double h = e.get_d();
-    return ApproxDD(certified::DD(h / 6), std::fabs(h) * 0x1p-50 + certified::kTiny);
+    const Rational e = exact_six() / 6;
+    return to_enclosure(e < 0 ? Rational(-e) : e);
   }
-  const ApproxDD v = *sign < 0 ? -six : six;
-  return *certified::divide(v, ApproxDD(6.0));
+  return *certified::divide(*sign < 0 ? -six : six, ApproxDD(6.0));
 }
 
 // ---- per contact ---------------------------------------------------------------------
@@ -197,7 +186,9 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
     // Contact: outward normal of a's facing face against the inward normal of b's.
     r.contact_u = exact_vector_area2(a.faces[c.face[0]].loop);
     r.contact_w = negate(exact_vector_area2(b.faces[c.face[1]].loop));
-    r.contact_deg = angle_degrees(r.contact_u, r.contact_w);
+    MpfrFloat angle(kAnglePrecision);
+    r.contact_deg = angle_degrees(r.contact_u, r.contact_w, angle.v);
+    r.contact_dd = to_enclosure(angle.v, kAnglePrecision - 4);
     // Gap: vol(H \ (a ∪ b)) as a sum over convex pieces (no cancellation).
     for (const ConvexPolytope& piece : gap_pieces(a, b, c))
       r.gap_volume = r.gap_volume + volume_enclosure(piece);
@@ -220,7 +211,7 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
         best = std::min(best, ang);
       }
     }
-    Mpfr cur(160), min(160);
+    MpfrFloat cur(kAnglePrecision), min(kAnglePrecision);
     bool first = true;
     for (const Candidate& k : cand) {
       if (k.approx > best + 1e-6) continue;  // cannot be the minimum (approximation error ~1e-12)
@@ -235,6 +226,7 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
         first = false;
       }
     }
+    r.contact_dd = to_enclosure(min.v, kAnglePrecision - 4);
     // Gap only where the elements do not overlap.
     if (ab.dimension() < 3) {
       const auto tris = upstream_gap_triangles(s, c);
@@ -256,7 +248,7 @@ double round_or(const std::optional<ApproxDD>& value, const std::function<Ration
 double mean_angle(const std::vector<const ContactRaw*>& raws, std::size_t count) {
   if (count == 0) return 0;
   for (mpfr_prec_t p = 128;; p *= 2) {
-    Mpfr sum(2 * p + 64), a(p);
+    MpfrFloat sum(2 * p + 64), a(p);
     mpfr_set_zero(sum.v, 1);
     for (const ContactRaw* r : raws) {
       angle_degrees(r->contact_u, r->contact_w, a.v);
@@ -386,9 +378,17 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
     };
     m.g_avg = mean_of(&ContactRaw::gap_volume, true);
     m.o_avg = mean_of(&ContactRaw::overlap_volume, false);
-    std::vector<const ContactRaw*> ptrs;
-    for (const auto& r : raw) ptrs.push_back(&r);
-    m.c_avg = mean_angle(ptrs, count);
+    ApproxDD csum(0.0);
+    for (const auto& r : raw) csum = csum + r.contact_dd;
+    const auto cmean = certified::divide(csum, ApproxDD(static_cast<double>(count)));
+    const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt;
+    if (crounded) {
+      m.c_avg = *crounded;
+    } else {
+      std::vector<const ContactRaw*> ptrs;
+      for (const auto& r : raw) ptrs.push_back(&r);
+      m.c_avg = mean_angle(ptrs, count);
+    }
   }
 
   const Thresholds& t = options.thresholds;
