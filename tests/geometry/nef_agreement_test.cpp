@@ -31,6 +31,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "fixtures.h"
 #include "voussoir/geometry/convex_polytope.h"
 
 namespace voussoir {
@@ -378,9 +379,9 @@ void report(const char* family, const Stats& st) {
     << ", 0: " << st.dims[1] << ", 1: " << st.dims[2] << ", 2: " << st.dims[3]
     << ", 3: " << st.dims[4] << "; disagreements: " << st.failures;
   std::cout << s.str() << std::endl;
-  testing::Test::RecordProperty("pairs", st.pairs);
+  ::testing::Test::RecordProperty("pairs", st.pairs);
   const char* names[] = {"dim_empty", "dim0", "dim1", "dim2", "dim3"};
-  for (int d = 0; d < 5; ++d) testing::Test::RecordProperty(names[d], st.dims[d]);
+  for (int d = 0; d < 5; ++d) ::testing::Test::RecordProperty(names[d], st.dims[d]);
   EXPECT_EQ(st.bad_operands, 0);
 }
 
@@ -507,13 +508,30 @@ Operand random_p(Rng& g, int i) {
 
 std::string label(const char* family, int i) { return std::string(family) + " pair " + std::to_string(i); }
 
+/// Adds random points beyond `x` as seen from `c` (x + s (x - c), s log-uniform in
+/// [1e-4, 1.5], jittered by up to s |x - c| / 2), keeping those `keep` accepts, until `pts`
+/// holds at least `count` points and is full-dimensional.
+template <class Keep>
+void add_points_beyond(Rng& g, std::vector<Vec3>& pts, int count, Vec3 x, Vec3 c, Keep keep) {
+  while (static_cast<int>(pts.size()) < count || !full_dimensional(pts)) {
+    const double s = log_uniform(g, 1e-4, 1.5);
+    const Vec3 t = x + s * (x - c) + (s * uniform(g, 0, 0.5) * norm(x - c)) * in_unit_ball(g);
+    if (keep(t)) pts.push_back(t);
+  }
+}
+
+/// check_pair(p, q), or check_pair(q, p) if `swap`: the contact families try both orders.
+int check_pair_ordered(const Operand& p, const Operand& q, bool swap, Stats& st,
+                       const std::string& label) {
+  return swap ? check_pair(q, p, st, label) : check_pair(p, q, st, label);
+}
+
 // ---- the reference itself --------------------------------------------------------------
 
+/// The corners of the box [lo, hi] as hull input (corner i as in testing::box_corners).
 std::vector<Vec3> box_points(Vec3 lo, Vec3 hi) {
-  std::vector<Vec3> p;
-  for (int i = 0; i < 8; ++i)
-    p.push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-  return p;
+  const auto corners = testing::box_corners(lo, hi);
+  return std::vector<Vec3>(corners.begin(), corners.end());
 }
 
 TEST(NefAgreement, ReferenceSanity) {
@@ -663,8 +681,7 @@ TEST(NefAgreement, TouchingFaces) {
         }
       }
       const Operand q = hull_operand(pts);
-      const bool swap = j == 1;
-      const int d = check_pair(swap ? q : p, swap ? p : q, st, label("touching-face", pair++));
+      const int d = check_pair_ordered(p, q, j == 1, st, label("touching-face", pair++));
       EXPECT_EQ(d, 2);
     }
   }
@@ -697,14 +714,10 @@ TEST(NefAgreement, SharedEdges) {
       const Vec3 m = 0.5 * (p.poly.vertex(u) + p.poly.vertex(w));
       std::vector<Vec3> pts{p.poly.vertex(u), p.poly.vertex(w)};
       const int extra = uniform_int(g, 2, 5);
-      while (static_cast<int>(pts.size()) < 2 + extra || !full_dimensional(pts)) {
-        const double s = log_uniform(g, 1e-4, 1.5);
-        const Vec3 t = m + s * (m - c) + (s * uniform(g, 0, 0.5) * norm(m - c)) * in_unit_ball(g);
-        if (planes.side(f, t) > 0 && planes.side(f2, t) > 0) pts.push_back(t);
-      }
+      add_points_beyond(g, pts, 2 + extra, m, c,
+                        [&](Vec3 t) { return planes.side(f, t) > 0 && planes.side(f2, t) > 0; });
       const Operand q = hull_operand(pts);
-      const bool swap = j == 1;
-      const int d = check_pair(swap ? q : p, swap ? p : q, st, label("shared-edge", pair++));
+      const int d = check_pair_ordered(p, q, j == 1, st, label("shared-edge", pair++));
       EXPECT_EQ(d, 1);
     }
   }
@@ -733,15 +746,12 @@ TEST(NefAgreement, SharedVertices) {
       ASSERT_GE(at_v.size(), 3u);
       std::vector<Vec3> pts{v};
       const int extra = uniform_int(g, 3, 6);
-      while (static_cast<int>(pts.size()) < 1 + extra || !full_dimensional(pts)) {
-        const double s = log_uniform(g, 1e-4, 1.5);
-        const Vec3 t = v + s * (v - c) + (s * uniform(g, 0, 0.5) * norm(v - c)) * in_unit_ball(g);
-        if (std::all_of(at_v.begin(), at_v.end(), [&](std::size_t h) { return planes.side(h, t) > 0; }))
-          pts.push_back(t);
-      }
+      add_points_beyond(g, pts, 1 + extra, v, c, [&](Vec3 t) {
+        return std::all_of(at_v.begin(), at_v.end(),
+                           [&](std::size_t h) { return planes.side(h, t) > 0; });
+      });
       const Operand q = hull_operand(pts);
-      const bool swap = j == 1;
-      const int d = check_pair(swap ? q : p, swap ? p : q, st, label("shared-vertex", pair++));
+      const int d = check_pair_ordered(p, q, j == 1, st, label("shared-vertex", pair++));
       EXPECT_EQ(d, 0);
     }
   }
@@ -770,7 +780,7 @@ TEST(NefAgreement, Nested) {
       }
       const Operand q = hull_operand(pts);
       const bool swap = (pair % 2) == 1;
-      const int d = check_pair(swap ? q : p, swap ? p : q, st, label("nested", pair++));
+      const int d = check_pair_ordered(p, q, swap, st, label("nested", pair++));
       EXPECT_EQ(d, 3);
       try {  // and the intersection is Q itself
         EXPECT_EQ(exact_volume(intersect(p.poly, q.poly)), exact_volume(q.poly)) << q.desc;

@@ -2,7 +2,6 @@
 #include "voussoir/io/obj.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <chrono>
@@ -11,9 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 
+#include "fixtures.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 
@@ -21,6 +20,8 @@ namespace voussoir {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::read_text;
+using testing::TempDir;
 
 /// Parses `text` and returns the InputError it throws (a test failure if none is thrown;
 /// any other exception type escapes and fails the test).
@@ -50,32 +51,6 @@ constexpr const char* kSquare =
     "v 1 0 0\n"
     "v 1 1 0\n"
     "v 0 1 0\n";
-
-/// A unique, empty directory under the system temp directory, removed on destruction.
-class TempDir {
- public:
-  TempDir() {
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() /
-            ("voussoir_obj_test_" + std::to_string(::getpid()) + "_" + std::to_string(stamp));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
 
 // --- InputError ---------------------------------------------------------------------------
 
@@ -307,7 +282,7 @@ TEST(ObjRead, NonManifoldEdgeAcceptedByDefault) {
 }
 
 TEST(ObjRead, MissingFile) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "absent.obj";
   try {
     read_obj(path);
@@ -320,7 +295,7 @@ TEST(ObjRead, MissingFile) {
 }
 
 TEST(ObjRead, Directory) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   try {
     read_obj(dir.path());
     FAIL() << "no exception";
@@ -331,7 +306,7 @@ TEST(ObjRead, Directory) {
 }
 
 TEST(ObjRead, UnreadableFile) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "locked.obj";
   { std::ofstream(path) << kSquare << "f 1 2 3\n"; }
   fs::permissions(path, fs::perms::none);
@@ -346,7 +321,7 @@ TEST(ObjRead, UnreadableFile) {
 }
 
 TEST(ObjRead, ErrorsFromFileNameThePath) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "bad.obj";
   { std::ofstream(path) << "v 0 0 0\nv 0 0\n"; }
   try {
@@ -388,7 +363,7 @@ TEST(ObjWrite, RoundTripIsBitExact) {
                    {1.0 / 3.0, -2.2250738585072014e-308, 1.7976931348623157e308},
                    {0.30000000000000004, 1e22, -123.456e-7}};
   mesh.faces = {{0, 1, 2, 3}};
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "round.obj";
   write_obj(path, mesh, {.comments = {"round trip"}, .objects = {{0, "all"}}});
   ObjData data = read_obj(path);
@@ -413,7 +388,7 @@ TEST(ObjWrite, ObjectsWrittenAsOLines) {
 }
 
 TEST(AtomicFile, CreatesParentsAndLeavesNoTempFile) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "a" / "b" / "out.txt";
   write_file_atomically(path, "first\n");
   EXPECT_EQ(read_text(path), "first\n");
@@ -428,7 +403,7 @@ TEST(AtomicFile, CreatesParentsAndLeavesNoTempFile) {
 }
 
 TEST(AtomicFile, FailureThrowsAndLeavesNoTempFile) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   const fs::path path = dir.path() / "target";
   fs::create_directories(path / "child");  // a non-empty directory cannot be replaced
   try {
@@ -448,7 +423,7 @@ TEST(AtomicFile, FailureThrowsAndLeavesNoTempFile) {
 }
 
 TEST(AtomicFile, ParentIsAFile) {
-  TempDir dir;
+  TempDir dir("voussoir_obj_test");
   { std::ofstream(dir.path() / "plain") << "x"; }
   EXPECT_THROW(write_file_atomically(dir.path() / "plain" / "out.txt", "data"), InputError);
 }

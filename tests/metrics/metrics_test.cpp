@@ -19,47 +19,24 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fixtures.h"
 #include "voussoir/metrics/report.h"
 
 namespace voussoir {
 namespace {
 
+using testing::add_box;
+using testing::add_hexahedron;
+using testing::box_corners;
+using testing::grid;
+using testing::two_squares;
+
 // --- constructed structures -------------------------------------------------------------
-
-/// Corner i of the box [lo, hi]: bit 0 selects x, bit 1 y, bit 2 z.
-std::array<Vec3, 8> box_corners(Vec3 lo, Vec3 hi) {
-  std::array<Vec3, 8> p;
-  for (int i = 0; i < 8; ++i)
-    p[i] = {(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
-  return p;
-}
-
-/// Appends a hexahedron with the face structure of a box over box_corners; bit f of
-/// `inward` reverses face f.
-void add_hexahedron(PolyMesh& m, const std::array<Vec3, 8>& corners, unsigned inward = 0) {
-  static const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                  {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  const int base = static_cast<int>(m.vertices.size());
-  for (const Vec3& p : corners) m.vertices.push_back(p);
-  for (int f = 0; f < 6; ++f) {
-    std::vector<int> face;
-    for (int v : faces[f]) face.push_back(base + v);
-    if (inward & (1u << f)) std::reverse(face.begin(), face.end());
-    m.faces.push_back(std::move(face));
-  }
-}
-
-PolyMesh two_squares() {
-  PolyMesh b;
-  b.vertices = {{0, 0, .5}, {1, 0, .5}, {1, 1, .5}, {0, 1, .5}, {2, 0, .5}, {2, 1, .5}};
-  b.faces = {{0, 1, 2, 3}, {1, 4, 5, 2}};
-  return b;
-}
 
 /// The unit cube [0,1]^3 and a second element given by its 8 corners.
 Structure two_elements(const std::array<Vec3, 8>& second) {
   PolyMesh m;
-  add_hexahedron(m, box_corners({0, 0, 0}, {1, 1, 1}));
+  add_box(m, {0, 0, 0}, {1, 1, 1});
   add_hexahedron(m, second, 0b011010);
   return make_structure(m, two_squares(), "s.obj", "b.obj");
 }
@@ -195,8 +172,8 @@ TEST(MetricsTwoCubes, Gap) {
 TEST(MetricsTwoCubes, GapScalesWithMeanVolume) {
   // Twice as tall: elements of volume 2, a gap of volume 0.5, G = 0.25 of V̄.
   PolyMesh m;
-  add_hexahedron(m, box_corners({0, 0, -0.5}, {1, 1, 1.5}));
-  add_hexahedron(m, box_corners({1.25, 0, -0.5}, {2.25, 1, 1.5}));
+  add_box(m, {0, 0, -0.5}, {1, 1, 1.5});
+  add_box(m, {1.25, 0, -0.5}, {2.25, 1, 1.5});
   const Metrics r = evaluate(make_structure(m, two_squares(), "s.obj", "b.obj"));
   EXPECT_EQ(r.mean_element_volume, 2.0);
   EXPECT_EQ(r.g_max, 0.25);
@@ -315,16 +292,6 @@ TEST(MetricsThresholds, ValueEqualToThresholdFails) {
 }
 
 // --- determinism and agreement with an independent computation -----------------------------
-
-PolyMesh grid(int n) {
-  PolyMesh b;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) b.vertices.push_back({double(i), double(j), .5});
-  auto v = [n](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
-  return b;
-}
 
 /// The 3 x 3 grid's boxes, each rotated about its centre by a small random angle (at most
 /// 0.03 rad) about a random axis. Seeded: the same structure every time.

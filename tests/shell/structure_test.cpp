@@ -5,21 +5,18 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <set>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/mesh/polygon.h"
@@ -28,60 +25,15 @@ namespace voussoir {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::add_box;
+using testing::add_hexahedron;
+using testing::box_corners;
+using testing::grid;
+using testing::kBoxFaces;
+using testing::TempDir;
+using testing::two_squares;
 
-// --- building structures by hand ------------------------------------------------------
-
-/// Corner i of the box [lo, hi]: bit 0 selects x, bit 1 y, bit 2 z.
-std::array<Vec3, 8> box_corners(Vec3 lo, Vec3 hi) {
-  std::array<Vec3, 8> p;
-  for (int i = 0; i < 8; ++i)
-    p[i] = {(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
-  return p;
-}
-
-/// The six quads of a box over box_corners, outward (counter-clockwise seen from outside):
-/// -z, +z, -y, +y, -x, +x.
-const std::array<std::array<int, 4>, 6> kBoxFaces = {{
-    {0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}};
-
-/// Appends a hexahedral element with the box's face structure over `corners`. Bit f of
-/// `inward` reverses face f (elements in files need not be consistently oriented); faces
-/// listed in `skip` are left out.
-void add_hexahedron(PolyMesh& m, const std::array<Vec3, 8>& corners, unsigned inward = 0,
-                    std::vector<int> skip = {}) {
-  const int base = static_cast<int>(m.vertices.size());
-  for (const Vec3& p : corners) m.vertices.push_back(p);
-  for (int f = 0; f < 6; ++f) {
-    if (std::find(skip.begin(), skip.end(), f) != skip.end()) continue;
-    std::vector<int> face;
-    for (int v : kBoxFaces[f]) face.push_back(base + v);
-    if (inward & (1u << f)) std::reverse(face.begin(), face.end());
-    m.faces.push_back(std::move(face));
-  }
-}
-
-void add_box(PolyMesh& m, Vec3 lo, Vec3 hi, unsigned inward = 0) {
-  add_hexahedron(m, box_corners(lo, hi), inward);
-}
-
-/// Two unit squares at z = 0.5 sharing the edge x = 1.
-PolyMesh two_squares() {
-  PolyMesh b;
-  b.vertices = {{0, 0, .5}, {1, 0, .5}, {1, 1, .5}, {0, 1, .5}, {2, 0, .5}, {2, 1, .5}};
-  b.faces = {{0, 1, 2, 3}, {1, 4, 5, 2}};
-  return b;
-}
-
-/// An n x n grid of unit squares at z = 0.5; face j * n + i is [i, i+1] x [j, j+1].
-PolyMesh grid(int n) {
-  PolyMesh b;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) b.vertices.push_back({double(i), double(j), .5});
-  auto v = [n](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
-  return b;
-}
+// --- checks on structures ------------------------------------------------------------
 
 Vec3 centroid_of(const ConvexPolytope& p) {
   std::vector<Vec3> pts;
@@ -434,25 +386,6 @@ TEST(StructureReadErrors, ElementWithoutCaps) {
 
 // --- files --------------------------------------------------------------------------------
 
-/// A unique, empty directory under the system temp directory, removed on destruction.
-class TempDir {
- public:
-  TempDir() {
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() /
-            ("voussoir_structure_test_" + std::to_string(::getpid()) + "_" + std::to_string(stamp));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 /// Writes `m` as OBJ: the vertices, then the faces (face f on line vertices + f + 1).
 void write_mesh(const fs::path& path, const PolyMesh& m) {
   std::ofstream out(path);
@@ -466,7 +399,7 @@ void write_mesh(const fs::path& path, const PolyMesh& m) {
 }
 
 TEST(StructureReadFiles, ReadsTwoCubes) {
-  TempDir dir;
+  TempDir dir("voussoir_structure_test");
   PolyMesh m;
   add_box(m, {1, 0, 0}, {2, 1, 1}, 0b010101);
   add_box(m, {0, 0, 0}, {1, 1, 1});
@@ -479,7 +412,7 @@ TEST(StructureReadFiles, ReadsTwoCubes) {
 }
 
 TEST(StructureReadFiles, ErrorNamesStructureFileAndLineOfElement) {
-  TempDir dir;
+  TempDir dir("voussoir_structure_test");
   PolyMesh m;
   add_box(m, {0, 0, 0}, {1, 1, 1});
   add_box(m, {1, 0, 0.75}, {2, 1, 1.75});  // does not contain its base face's centroid
@@ -498,7 +431,7 @@ TEST(StructureReadFiles, ErrorNamesStructureFileAndLineOfElement) {
 }
 
 TEST(StructureReadFiles, NonManifoldBaseMesh) {
-  TempDir dir;
+  TempDir dir("voussoir_structure_test");
   PolyMesh b = two_squares();
   b.vertices.push_back({1, 0.5, 1.5});
   b.faces.push_back({1, 2, 6});  // a third face on the edge 2-3
@@ -523,7 +456,7 @@ TEST(StructureReadFiles, NonManifoldBaseMesh) {
 }
 
 TEST(StructureReadFiles, MissingFile) {
-  TempDir dir;
+  TempDir dir("voussoir_structure_test");
   write_mesh(dir.path() / "b.obj", two_squares());
   EXPECT_THROW(read_structure(dir.path() / "none.obj", dir.path() / "b.obj"), InputError);
 }

@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,38 +13,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fixtures.h"
+
 namespace voussoir {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A unique, empty directory under the system temp directory, removed on destruction.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() / ("voussoir_cli_test_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(stamp) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
+using testing::box_corners;
+using testing::kBoxFaces;
+using testing::read_text;
+using testing::TempDir;
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -77,14 +53,13 @@ RunResult run(const TempDir& dir, const std::string& args) {
   return r;
 }
 
-/// OBJ text of a box [lo, hi] (vertex indices start after `offset` earlier vertices).
+/// OBJ text of the box [x0, x1] x [0, 1]^2 (vertex indices start after `offset` earlier
+/// vertices).
 std::string box_obj(double x0, double x1, int offset) {
   std::ostringstream s;
-  for (int i = 0; i < 8; ++i)
-    s << "v " << ((i & 1) ? x1 : x0) << ' ' << ((i & 2) ? 1 : 0) << ' ' << ((i & 4) ? 1 : 0) << '\n';
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
+  for (const Vec3& p : box_corners({x0, 0, 0}, {x1, 1, 1}))
+    s << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  for (const auto& f : kBoxFaces) {
     s << 'f';
     for (int v : f) s << ' ' << v + 1 + offset;
     s << '\n';
@@ -106,7 +81,7 @@ constexpr const char* kBase =
 /// The temp dir with base.obj, good.obj (two cubes touching at x = 1) and gap.obj (the
 /// second cube moved by 0.25: G = 0.25 fails the gap thresholds).
 struct Fixture {
-  TempDir dir;
+  TempDir dir{"voussoir_cli_test"};
   fs::path base = dir / "base.obj", good = dir / "good.obj", gap = dir / "gap.obj";
   Fixture() {
     write_text(base, kBase);
@@ -134,7 +109,7 @@ void expect_bad_input(const RunResult& r, const std::string& fragment) {
 }
 
 TEST(Cli, HelpListsEveryEvaluateOption) {
-  TempDir dir;
+  TempDir dir{"voussoir_cli_test"};
   const RunResult top = run(dir, "--help");
   EXPECT_EQ(top.status, 0) << top.err;
   EXPECT_NE(top.out.find("evaluate"), std::string::npos) << top.out;
@@ -149,7 +124,7 @@ TEST(Cli, HelpListsEveryEvaluateOption) {
 }
 
 TEST(Cli, NoSubcommandIsBadInput) {
-  TempDir dir;
+  TempDir dir{"voussoir_cli_test"};
   EXPECT_EQ(run(dir, "").status, 2);
 }
 

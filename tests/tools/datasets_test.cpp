@@ -3,11 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/shell/structure.h"
@@ -15,25 +13,18 @@
 namespace voussoir {
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_text;
+using testing::TempDir;
 
 TEST(Datasets, RegeneratingGivesIdenticalFiles) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("voussoir-datasets-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string cmd = std::string(VOUSSOIR_MAKE_DATASETS) + " " + dir.string();
+  const TempDir dir("voussoir-datasets");
+  const std::string cmd = std::string(VOUSSOIR_MAKE_DATASETS) + " " + dir.path().string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   for (const char* f : {"base_mesh.obj", "structure.obj"}) {
     const auto shipped = testing::project_datasets_dir() / "elliptic-vault" / f;
-    EXPECT_EQ(slurp(dir / "elliptic-vault" / f), slurp(shipped))
+    EXPECT_EQ(read_text(dir / "elliptic-vault" / f), read_text(shipped))
         << f << " differs from the generator's output: run scripts/make-datasets";
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Datasets, EllipticVaultEvaluates) {

@@ -66,6 +66,19 @@ ApproxD to_approx(const Rational& q) {
   return ApproxD(h, std::fabs(h) * 0x1p-51 + certified::kTiny);
 }
 
+/// The coefficients of a positive multiple of an integer plane, as rationals scaled by a
+/// power of two into double range (integer coefficients may have thousands of bits).
+std::array<Rational, 4> scaled_into_double_range(const ExactPlane& e) {
+  const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.b.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.c.get_mpz_t(), 2),
+                                                mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
+  const auto shift = static_cast<mp_bitcnt_t>(std::max(0L, bits - 60));
+  std::array<Rational, 4> out{Rational(e.a), Rational(e.b), Rational(e.c), Rational(e.d)};
+  for (auto& q : out) mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), shift);
+  return out;
+}
+
 void set_approx(PlaneRec& p, ApproxD a, ApproxD b, ApproxD c, ApproxD d) {
   const double s = p.negated ? -1.0 : 1.0;
   p.a = s * a.v;
@@ -109,18 +122,8 @@ PlaneRec exact_coefficient_plane(const ExactPlane& e) {
   p.kind = PlaneRec::Kind::kExact;
   p.exact = std::make_shared<LazyExact<ExactPlane>>();
   p.exact->get([&] { return e; });
-  // Approximations of a positive multiple: scale into double range.
-  const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.b.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.c.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
-  const long shift = std::max(0L, bits - 60);
-  auto scaled = [&](const mpz_class& z) {
-    Rational q(z);
-    mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(shift));
-    return to_approx(q);
-  };
-  set_approx(p, scaled(e.a), scaled(e.b), scaled(e.c), scaled(e.d));
+  const auto c = scaled_into_double_range(e);
+  set_approx(p, to_approx(c[0]), to_approx(c[1]), to_approx(c[2]), to_approx(c[3]));
   return p;
 }
 
@@ -186,19 +189,8 @@ std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
       return r;
     }
     case PlaneRec::Kind::kExact: {
-      // Scale a positive multiple into double range (the sign is applied below).
-      const ExactPlane& e = exact_plane(p);
-      const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
-                                                    mpz_sizeinbase(e.b.get_mpz_t(), 2),
-                                                    mpz_sizeinbase(e.c.get_mpz_t(), 2),
-                                                    mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
-      const long shift = std::max(0L, bits - 60);
-      auto scaled = [&](const mpz_class& z) {
-        Rational q(z);
-        mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(shift));
-        return to_dd(q);
-      };
-      r = {scaled(e.a), scaled(e.b), scaled(e.c), scaled(e.d)};
+      const auto c = scaled_into_double_range(exact_plane(p));  // the sign is applied below
+      r = {to_dd(c[0]), to_dd(c[1]), to_dd(c[2]), to_dd(c[3])};
       break;
     }
   }
