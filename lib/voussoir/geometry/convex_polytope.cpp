@@ -158,9 +158,7 @@ ApproxDD six_volume_dd(const PolytopeData& p) {
 
 ApproxDD volume_enclosure(const ConvexPolytope& p) {
   if (p.dimension() < 3) return ApproxDD(0.0);
-  const ApproxDD six = six_volume_dd(p.data());
-  if (auto v = certified::divide(six, ApproxDD(6.0))) return *v;
-  return ApproxDD(certified::DD(round_to_nearest(exact_volume(p))), 0x1p-52 * std::fabs(six.v.hi));
+  return *certified::divide(six_volume_dd(p.data()), ApproxDD(6.0));  // 6 is exact: never fails
 }
 
 Rational exact_volume(const ConvexPolytope& p) {

@@ -4,7 +4,7 @@
 // Written by hand: CGAL offers exact intersection only through Nef polyhedra and
 // halfspace_intersection_3, both two to three orders of magnitude slower on the small
 // polytopes of a shell (see benchmarks/polytope_bench.cpp). Every side-of-plane decision is
-// exact (detail::side), so the face structure produced here is the true one; degenerate
+// exact (detail::side_of), so the face structure produced here is the true one; degenerate
 // configurations (vertices on the plane, faces touching, shared edges) follow from the
 // signs alone.
 #include <algorithm>

@@ -424,8 +424,4 @@ int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v)
   return exact_side(plane, exact_point(poly, v));
 }
 
-int side(const PolytopeData& poly, int pl, int vi) {
-  return side_of(poly.planes[pl], poly, poly.vertices[vi]);
-}
-
 }  // namespace voussoir::detail

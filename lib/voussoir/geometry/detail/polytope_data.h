@@ -145,9 +145,8 @@ std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const Ver
 
 // ---- predicates ---------------------------------------------------------------------
 
-/// Sign of plane `pl` evaluated at vertex `v` of `poly`: -1 inside, 0 on, +1 outside.
-int side(const PolytopeData& poly, int pl, int v);
-/// As side(), with a plane that is not (yet) part of the polytope and a read-only polytope.
+/// Sign of `plane` evaluated at vertex `v` of `poly`: -1 inside, 0 on, +1 outside, decided
+/// exactly (floating-point filter, CGAL's orientation predicate, or integer arithmetic).
 int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v);
 
 }  // namespace voussoir::detail
