@@ -3,10 +3,12 @@ include(GoogleTest)
 
 # Default suite: every test here runs in CI and must stay well under 15 minutes in total.
 add_executable(voussoir_tests
+  cluster/kmeans1d_test.cpp
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
   geometry/nef_agreement_test.cpp
   io/obj_test.cpp
+  mesh/base_mesh_test.cpp
   mesh/topology_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp

@@ -26,6 +26,9 @@ using Runner = std::function<int()>;
 /// Adds `evaluate` to the app; the returned runner executes it.
 Runner add_evaluate_command(CLI::App& app);
 
+/// Adds `build` to the app.
+Runner add_build_command(CLI::App& app);
+
 /// Throws InputError if `output` names the same file as one of `inputs` (inputs are never
 /// overwritten).
 void ensure_not_an_input(const std::filesystem::path& output,

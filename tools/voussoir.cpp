@@ -33,11 +33,9 @@ int main(int argc, char** argv) {
       "3 internal error.\nRun 'voussoir SUBCOMMAND --help' for the options of a subcommand.");
   app.require_subcommand(1);
   std::map<CLI::App*, cli::Runner> runners;
-  CLI::App* evaluate = nullptr;
-  {
-    const auto r = cli::add_evaluate_command(app);
-    evaluate = app.get_subcommands({}).back();
-    runners[evaluate] = r;
+  for (auto add : {&cli::add_evaluate_command, &cli::add_build_command}) {
+    const cli::Runner r = add(app);
+    runners[app.get_subcommands({}).back()] = r;
   }
   try {
     app.parse(argc, argv);

@@ -1,5 +1,7 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
+  cluster/kmeans1d.cpp
+  cluster/polygon_clusters.cpp
   geometry/convex_polytope.cpp
   geometry/exact_vector.cpp
   geometry/orientation.cpp
@@ -7,14 +9,20 @@ add_library(voussoir
   geometry/polytope_hull.cpp
   geometry/polytope_kernel.cpp
   geometry/rational.cpp
+  geometry/rigid.cpp
   io/atomic_file.cpp
   io/input_error.cpp
   io/obj.cpp
+  mesh/base_mesh.cpp
   mesh/polygon.cpp
   mesh/topology.cpp
   metrics/metrics.cpp
   metrics/report.cpp
+  pipeline/build.cpp
+  shell/augmented_angles.cpp
+  shell/seamless.cpp
   shell/structure.cpp
+  shell/templates.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
 target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)

@@ -48,6 +48,40 @@ PolyMesh ConvexPolytope::to_mesh() const {
   return m;
 }
 
+int face_of_halfspace(const ConvexPolytope& p, const Halfspace& h) {
+  const PolytopeData& d = p.data();
+  if (d.dim < 3) return -1;
+  for (std::size_t f = 0; f < d.faces.size(); ++f) {
+    const detail::PlaneRec& pl = d.planes[d.faces[f].plane];
+    if (pl.kind == detail::PlaneRec::Kind::kCoefficients && !pl.negated && pl.pts[0] == h.normal &&
+        pl.pts[1].x == h.offset)
+      return static_cast<int>(f);
+  }
+  return -1;
+}
+
+std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f) {
+  const PolytopeData& d = p.data();
+  const detail::PlaneRec& pl = d.planes.at(d.faces.at(f).plane);
+  const detail::ExactPlane& e = detail::exact_plane(pl);
+  std::array<Rational, 3> n{Rational(e.a), Rational(e.b), Rational(e.c)};
+  if (pl.negated)
+    for (auto& x : n) x = -x;
+  return n;
+}
+
+bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b, std::size_t fb) {
+  auto on_plane = [](const ConvexPolytope& of, std::size_t f, const ConvexPolytope& pts, std::size_t g) {
+    const PolytopeData& d = of.data();
+    const detail::PlaneRec& pl = d.planes.at(d.faces.at(f).plane);
+    const PolytopeData& q = pts.data();
+    for (int v : q.faces.at(g).cycle)
+      if (detail::side_of(pl, q, q.vertices[v]) != 0) return false;
+    return true;
+  };
+  return on_plane(a, fa, b, fb) && on_plane(b, fb, a, fa);
+}
+
 ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (a.is_empty() || b.is_empty()) return ConvexPolytope();
   // Clip the lower-dimensional operand by the halfspaces of the other.

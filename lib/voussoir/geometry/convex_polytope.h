@@ -69,6 +69,17 @@ class ConvexPolytope {
   std::shared_ptr<const detail::PolytopeData> data_;
 };
 
+/// The face of `p` whose supporting plane is exactly the plane of halfspace `h` (same double
+/// coefficients), or -1 if `h` bounds no face (it is redundant).
+int face_of_halfspace(const ConvexPolytope& p, const Halfspace& h);
+
+/// The outward normal of face f, exactly (the coefficients of its plane).
+std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f);
+
+/// True if every vertex of face fb of b lies exactly on the plane of face fa of a, and
+/// vice versa.
+bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b, std::size_t fb);
+
 /// The intersection of the given halfspaces. Throws std::invalid_argument if it is
 /// unbounded (or its coordinates exceed 2^200). Empty and lower-dimensional intersections
 /// are valid results.

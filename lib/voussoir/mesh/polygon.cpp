@@ -1,5 +1,7 @@
 #include "voussoir/mesh/polygon.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,6 +28,20 @@ Vec3 vertex_centroid(std::span<const Vec3> loop) {
   Vec3 c{};
   for (const Vec3& p : loop) c += p;
   return loop.empty() ? c : c / static_cast<double>(loop.size());
+}
+
+FittedPlane best_fit_plane(std::span<const Vec3> loop) {
+  const Vec3 c = vertex_centroid(loop);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : loop) {
+    const Eigen::Vector3d d(p.x - c.x, p.y - c.y, p.z - c.z);
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d v = eig.eigenvectors().col(0);  // smallest eigenvalue first
+  Vec3 n{v.x(), v.y(), v.z()};
+  if (dot(n, newell_normal(loop)) < 0) n = -n;
+  return {c, n};
 }
 
 double planarity_deviation(std::span<const Vec3> loop) {

@@ -17,6 +17,13 @@ Vec3 newell_normal(std::span<const Vec3> loop);
 /// Average of the loop's vertices.
 Vec3 vertex_centroid(std::span<const Vec3> loop);
 
+/// The least-squares plane of a point set: its centroid and the unit normal of smallest
+/// variance, oriented to agree with the Newell normal of the points taken as a loop.
+struct FittedPlane {
+  Vec3 point, normal;
+};
+FittedPlane best_fit_plane(std::span<const Vec3> loop);
+
 /// Largest distance of a loop vertex from the plane through its vertex centroid with its
 /// Newell normal.
 double planarity_deviation(std::span<const Vec3> loop);

@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
@@ -67,70 +68,84 @@ double approx_angle_deg(Vec3 a, Vec3 b) {
 
 // ---- the "upstream" gap body -------------------------------------------------------------
 
-/// The cap vertex nearest to p.
-Vec3 nearest_vertex(const std::vector<Vec3>& loop, Vec3 p) {
-  Vec3 best = loop[0];
+/// Index of the loop vertex nearest to p.
+int nearest_vertex(const std::vector<Vec3>& loop, Vec3 p) {
+  int best = 0;
   double bd = std::numeric_limits<double>::infinity();
-  for (const Vec3& q : loop) {
-    const double d = dot(q - p, q - p);
-    if (d < bd) bd = d, best = q;
+  for (int i = 0; i < static_cast<int>(loop.size()); ++i) {
+    const double d = dot(loop[i] - p, loop[i] - p);
+    if (d < bd) bd = d, best = i;
   }
   return best;
 }
 
-/// Triangles of the closed hexahedron between two facing faces, as the authors' code builds
-/// it: corners on the upper caps U = [U1(f), U1(t), U2(t), U2(f)] and lower caps L likewise;
-/// quads fan-triangulated from their last corner.
-std::vector<std::array<Vec3, 3>> upstream_gap_triangles(const Structure& s, const Contact& c) {
+/// The eight corners of the hexahedron between two facing faces, as the authors' code builds
+/// it: on each element's upper and lower cap, the vertices nearest to the base edge's ends f
+/// and t, giving U = [U1(f), U1(t), U2(t), U2(f)] (indices 0-3) and L likewise (4-7).
+struct GapCorners {
+  std::array<Vec3, 8> approx;
+  std::array<ExactVec3, 8> exact;
+  bool approx_is_exact = true;  ///< the corners are input points (files), not plane vertices
+};
+
+GapCorners upstream_gap_corners(const Structure& s, const Contact& c) {
   const Element& e1 = s.elements[c.element[0]];
   const Element& e2 = s.elements[c.element[1]];
   const Vec3 up = newell_normal(e1.faces[e1.top].loop);
   const bool e2_same = dot(newell_normal(e2.faces[e2.top].loop), up) >=
                        dot(newell_normal(e2.faces[e2.bottom].loop), up);
-  const auto& u1 = e1.faces[e1.top].loop;
-  const auto& l1 = e1.faces[e1.bottom].loop;
-  const auto& u2 = e2.faces[e2_same ? e2.top : e2.bottom].loop;
-  const auto& l2 = e2.faces[e2_same ? e2.bottom : e2.top].loop;
+  const std::array<std::pair<const Element*, int>, 4> caps{
+      {{&e1, e1.top}, {&e2, e2_same ? e2.top : e2.bottom}, {&e1, e1.bottom}, {&e2, e2_same ? e2.bottom : e2.top}}};
   const Vec3 f = c.ends[0], t = c.ends[1];
-  const std::array<Vec3, 4> U{nearest_vertex(u1, f), nearest_vertex(u1, t), nearest_vertex(u2, t),
-                              nearest_vertex(u2, f)};
-  const std::array<Vec3, 4> L{nearest_vertex(l1, f), nearest_vertex(l1, t), nearest_vertex(l2, t),
-                              nearest_vertex(l2, f)};
-  std::vector<std::array<Vec3, 4>> quads;
-  for (int i = 1; i <= 3; ++i) quads.push_back({U[i], U[i - 1], L[i - 1], L[i]});
-  quads.push_back({U[0], U[3], L[3], L[0]});
-  quads.push_back({U[0], U[1], U[2], U[3]});
-  quads.push_back({L[3], L[2], L[1], L[0]});
-  std::vector<std::array<Vec3, 3>> tris;
-  for (const auto& q : quads) {
-    tris.push_back({q[3], q[0], q[1]});
-    tris.push_back({q[3], q[1], q[2]});
+  // corner k: (cap, end): U1(f), U1(t), U2(t), U2(f), L1(f), L1(t), L2(t), L2(f)
+  const std::array<std::pair<int, Vec3>, 8> which{
+      {{0, f}, {0, t}, {1, t}, {1, f}, {2, f}, {2, t}, {3, t}, {3, f}}};
+  GapCorners g;
+  for (int k = 0; k < 8; ++k) {
+    const auto [e, face] = caps[which[k].first];
+    const ElementFace& ef = e->faces[face];
+    const int i = nearest_vertex(ef.loop, which[k].second);
+    g.approx[k] = ef.loop[i];
+    if (ef.polytope_face >= 0) {
+      g.exact[k] = e->body.exact_vertex(e->body.face(ef.polytope_face)[i]);
+      g.approx_is_exact = false;
+    } else {
+      g.exact[k] = {Rational(ef.loop[i].x), Rational(ef.loop[i].y), Rational(ef.loop[i].z)};
+    }
   }
-  return tris;
+  return g;
 }
 
-/// 6 × signed volume of a closed triangulated surface, as a certified enclosure.
-ApproxDD six_signed_volume_dd(const std::vector<std::array<Vec3, 3>>& tris) {
-  const Vec3 o = tris[0][0];
+/// Triangles of the hexahedron's six quads (U_k, U_k-1, L_k-1, L_k), (U_0, U_3, L_3, L_0),
+/// the top U and the reversed bottom L, each split from its last corner.
+constexpr std::array<std::array<int, 3>, 12> kGapTriangles{{
+    {5, 1, 0}, {5, 0, 4}, {6, 2, 1}, {6, 1, 5}, {7, 3, 2}, {7, 2, 6},
+    {4, 0, 3}, {4, 3, 7}, {3, 0, 1}, {3, 1, 2}, {4, 7, 6}, {4, 6, 5}}};
+
+/// 6 × signed volume of the hexahedron, as a certified enclosure of the approximate corners.
+ApproxDD six_gap_volume_dd(const GapCorners& g) {
+  const Vec3 o = g.approx[0];
   ApproxDD sum(0.0);
-  for (const auto& t : tris) {
+  for (const auto& t : kGapTriangles) {
     std::array<std::array<ApproxDD, 3>, 3> p;
-    for (int k = 0; k < 3; ++k)
-      p[k] = {certified::exact_difference(t[k].x, o.x), certified::exact_difference(t[k].y, o.y),
-              certified::exact_difference(t[k].z, o.z)};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 q = g.approx[t[k]];
+      p[k] = {certified::exact_difference(q.x, o.x), certified::exact_difference(q.y, o.y),
+              certified::exact_difference(q.z, o.z)};
+    }
     sum = sum + certified::triple_product(p[0], p[1], p[2]);
   }
   return sum;
 }
 
-Rational six_signed_volume_exact(const std::vector<std::array<Vec3, 3>>& tris) {
+/// 6 × signed volume of the hexahedron, exactly.
+Rational six_gap_volume_exact(const GapCorners& g) {
   Rational sum(0);
-  const Vec3 o = tris[0][0];
-  for (const auto& t : tris) {
+  const ExactVec3& o = g.exact[0];
+  for (const auto& t : kGapTriangles) {
     std::array<std::array<Rational, 3>, 3> p;
     for (int k = 0; k < 3; ++k)
-      p[k] = {Rational(t[k].x) - Rational(o.x), Rational(t[k].y) - Rational(o.y),
-              Rational(t[k].z) - Rational(o.z)};
+      for (int d = 0; d < 3; ++d) p[k][d] = g.exact[t[k]][d] - o[d];
     sum += p[0][0] * (p[1][1] * p[2][2] - p[1][2] * p[2][1]) +
            p[0][1] * (p[1][2] * p[2][0] - p[1][0] * p[2][2]) +
            p[0][2] * (p[1][0] * p[2][1] - p[1][1] * p[2][0]);
@@ -138,21 +153,45 @@ Rational six_signed_volume_exact(const std::vector<std::array<Vec3, 3>>& tris) {
   return sum;
 }
 
+/// |six| / 6 for an exact six-fold volume, as an enclosure.
+ApproxDD exact_abs_volume(const Rational& six) {
+  const Rational v = six / 6;
+  return to_enclosure(v < 0 ? Rational(-v) : v);
+}
+
 /// |six| / 6 as an enclosure (the exact value decides the sign when the enclosure cannot).
 ApproxDD abs_volume(const ApproxDD& six, const std::function<Rational()>& exact_six) {
   const auto sign = six.sign();
-  if (!sign) {
-    const Rational e = exact_six() / 6;
-    return to_enclosure(e < 0 ? Rational(-e) : e);
-  }
+  if (!sign) return exact_abs_volume(exact_six());
   return *certified::divide(*sign < 0 ? -six : six, ApproxDD(6.0));
 }
 
 // ---- per contact ---------------------------------------------------------------------
 
+/// The exact outward normal direction of an element's face: its plane's normal for faces of
+/// elements built from planes, otherwise its vector area.
+ExactVec3 outward_normal(const Element& e, int face) {
+  const ElementFace& f = e.faces[face];
+  return f.polytope_face >= 0 ? exact_face_normal(e.body, f.polytope_face) : exact_vector_area2(f.loop);
+}
+
 /// Convex pieces of H \ (a ∪ b), H = hull of the two facing faces (rigorous gap).
 std::vector<ConvexPolytope> gap_pieces(const Element& a, const Element& b, const Contact& c) {
-  const ConvexPolytope h = convex_hull(concat(a.faces[c.face[0]].loop, b.faces[c.face[1]].loop));
+  const ElementFace& fa = a.faces[c.face[0]];
+  const ElementFace& fb = b.faces[c.face[1]];
+  if (fa.polytope_face >= 0 || fb.polytope_face >= 0) {
+    // Faces of elements built from planes have rational vertices: their hull is flat (no
+    // gap) exactly when the two faces are coplanar, which is the case that arises (the
+    // seamless structure M, whose neighbours share their partition planes).
+    if (fa.polytope_face >= 0 && fb.polytope_face >= 0 &&
+        faces_coplanar(a.body, fa.polytope_face, b.body, fb.polytope_face))
+      return {};
+    throw std::logic_error(
+        "evaluate: the gap between non-coplanar faces of elements built from planes is not "
+        "supported (their hull would need rational vertices); evaluate their vertex "
+        "positions as a structure read from points instead");
+  }
+  const ConvexPolytope h = convex_hull(concat(fa.loop, fb.loop));
   std::vector<ConvexPolytope> out;
   for (const ConvexPolytope& p : difference_pieces(h, a.body))
     for (ConvexPolytope& q : difference_pieces(p, b.body)) out.push_back(std::move(q));
@@ -170,7 +209,7 @@ std::pair<Rational, Rational> exact_contact_volumes(const Structure& s, const Co
   if (def == MetricDefinition::kRigorous) {
     for (const ConvexPolytope& piece : gap_pieces(a, b, c)) gap += exact_volume(piece);
   } else if (ab.dimension() < 3) {
-    gap = six_signed_volume_exact(upstream_gap_triangles(s, c)) / 6;
+    gap = six_gap_volume_exact(upstream_gap_corners(s, c)) / 6;
     if (gap < 0) gap = -gap;
   }
   return {gap, overlap};
@@ -184,8 +223,8 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
   r.overlap_volume = volume_enclosure(ab);
   if (def == MetricDefinition::kRigorous) {
     // Contact: outward normal of a's facing face against the inward normal of b's.
-    r.contact_u = exact_vector_area2(a.faces[c.face[0]].loop);
-    r.contact_w = negate(exact_vector_area2(b.faces[c.face[1]].loop));
+    r.contact_u = outward_normal(a, c.face[0]);
+    r.contact_w = negate(outward_normal(b, c.face[1]));
     MpfrFloat angle(kAnglePrecision);
     r.contact_deg = angle_degrees(r.contact_u, r.contact_w, angle.v);
     r.contact_dd = to_enclosure(angle.v, kAnglePrecision - 4);
@@ -215,8 +254,8 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
     bool first = true;
     for (const Candidate& k : cand) {
       if (k.approx > best + 1e-6) continue;  // cannot be the minimum (approximation error ~1e-12)
-      ExactVec3 u = exact_vector_area2(a.faces[k.fa].loop);
-      ExactVec3 w = negate(exact_vector_area2(b.faces[k.fb].loop));
+      ExactVec3 u = outward_normal(a, k.fa);
+      ExactVec3 w = negate(outward_normal(b, k.fb));
       const double d = angle_degrees(u, w, cur.v);
       if (first || mpfr_cmp(cur.v, min.v) < 0) {
         mpfr_set(min.v, cur.v, MPFR_RNDN);
@@ -229,9 +268,11 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
     r.contact_dd = to_enclosure(min.v, kAnglePrecision - 4);
     // Gap only where the elements do not overlap.
     if (ab.dimension() < 3) {
-      const auto tris = upstream_gap_triangles(s, c);
-      r.gap_volume = abs_volume(six_signed_volume_dd(tris),
-                                [&] { return six_signed_volume_exact(tris); });
+      const GapCorners g = upstream_gap_corners(s, c);
+      const auto exact_six = [&] { return six_gap_volume_exact(g); };
+      // Corners of elements built from planes are rational: exact arithmetic directly.
+      r.gap_volume = g.approx_is_exact ? abs_volume(six_gap_volume_dd(g), exact_six)
+                                       : exact_abs_volume(exact_six());
     }
   }
   return r;

@@ -409,18 +409,24 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
     e.side_of_edge.assign(pick.begin(), pick.end());
     for (int& g : e.side_of_edge) g = candidates[g];
   }
+  s.contacts = structure_contacts(base, topo, s.elements);
+  return s;
+}
+
+std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology& topo,
+                                        const std::vector<Element>& elements) {
+  std::vector<Contact> out;
   for (int ei = 0; ei < static_cast<int>(topo.edges.size()); ++ei) {
     const MeshEdge& me = topo.edges[ei];
     if (me.is_boundary()) continue;
     Contact c;
     c.base_edge = ei;
     c.element = {me.face[0], me.face[1]};
-    c.face = {s.elements[me.face[0]].side_of_edge[me.side[0]],
-              s.elements[me.face[1]].side_of_edge[me.side[1]]};
+    c.face = {elements[me.face[0]].side_of_edge[me.side[0]], elements[me.face[1]].side_of_edge[me.side[1]]};
     c.ends = {base.vertices[me.v[0]], base.vertices[me.v[1]]};
-    s.contacts.push_back(c);
+    out.push_back(c);
   }
-  return s;
+  return out;
 }
 
 Structure read_structure(const std::filesystem::path& structure_obj,

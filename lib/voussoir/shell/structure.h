@@ -8,13 +8,19 @@
 
 #include "voussoir/geometry/convex_polytope.h"
 #include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/mesh/topology.h"
 
 namespace voussoir {
 
 /// One planar face of an element as a vertex loop, oriented counter-clockwise seen from
 /// outside the element.
 struct ElementFace {
+  /// Vertex positions (exact for elements read from files, the nearest doubles for elements
+  /// built from planes).
   std::vector<Vec3> loop;
+  /// For elements built exactly from planes: the face of the element's body this is, whose
+  /// exact plane and vertices the evaluator then uses. -1 for elements read from files.
+  int polytope_face = -1;
 };
 
 /// A convex element (voussoir) of a shell structure.
@@ -51,6 +57,11 @@ struct Structure {
   /// order in files is not trusted; elements are matched to base faces geometrically).
   std::vector<int> source_component;
 };
+
+/// The contacts of elements indexed like the base mesh's faces: one per interior edge, with
+/// the two elements' side faces for that edge (Element::side_of_edge).
+std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology& topology,
+                                        const std::vector<Element>& elements);
 
 /// Tolerances for reading structures written by other programs (rounded coordinates).
 struct StructureReadOptions {

@@ -1,0 +1,47 @@
+// Clustering the polygons of a base mesh (§4 (1)-(2) of the paper): by their cyclic
+// sequences of edge-cluster IDs, then by their fan diagonals.
+#pragma once
+
+#include <vector>
+
+#include "voussoir/cluster/kmeans1d.h"
+#include "voussoir/mesh/base_mesh.h"
+
+namespace voussoir {
+
+struct PolygonClusterOptions {
+  /// Largest allowed distance between a polygon's fan-diagonal vector and its cluster's
+  /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length.
+  double tolerance = 0.01;
+};
+
+/// Polygon clusters with, for every face, the correspondence of its vertices to its cluster's
+/// reference polygon.
+struct PolygonClusters {
+  /// Cluster of each face (0 .. count-1, numbered in order of first appearance).
+  std::vector<int> cluster;
+  /// For each face f: its vertex shift[f] corresponds to vertex 0 of its cluster's reference
+  /// face (vertex shift[f] + k to the reference's vertex k, indices modulo L). Never mirrored.
+  std::vector<int> shift;
+  /// For each face: every shift under which it matches its cluster's reference (same
+  /// edge-cluster IDs, diagonals within the tolerance); shift[f] is among them. More than one
+  /// for symmetric polygons.
+  std::vector<std::vector<int>> equivalent_shifts;
+  /// Reference face of each cluster (its first face).
+  std::vector<int> reference;
+  /// Number of clusters, K_F.
+  int count = 0;
+};
+
+/// Clusters the base mesh's faces. Faces are grouped when their cyclic sequences of
+/// edge-cluster IDs agree under one of the L cyclic shifts (mirror images are not the same:
+/// top and bottom must not swap); among several matching shifts (symmetric polygons) the one
+/// with the smallest rigid-alignment residual to the reference (Eq. 4) is used. Each group is
+/// then split into the fewest sub-clusters that keep every member's fan diagonals (from its
+/// corresponding vertex) within options.tolerance of the sub-cluster centroid: exactly for
+/// quads (one diagonal: optimal 1-D k-means for increasing k), by k-means with increasing k
+/// otherwise. `edge_clusters` labels the edges of mesh.topology.
+PolygonClusters cluster_polygons(const BaseMesh& mesh, const Partition1D& edge_clusters,
+                                 const PolygonClusterOptions& options = {});
+
+}  // namespace voussoir

@@ -1,0 +1,142 @@
+#include "voussoir/shell/templates.h"
+
+#include <tbb/parallel_for.h>
+
+#include <map>
+#include <stdexcept>
+
+#include "voussoir/mesh/polygon.h"
+
+namespace voussoir {
+
+ElementClasses cluster_elements(const BaseMesh& mesh, const PolygonClusters& polygons,
+                                const AugmentedAngles& angles) {
+  const int nf = static_cast<int>(mesh.mesh.faces.size());
+  ElementClasses out;
+  out.cls.assign(nf, -1);
+  out.shift.assign(nf, 0);
+  std::map<std::pair<int, std::vector<AngleLabel>>, int> class_of;
+  std::vector<int> chosen(nf, 0);  // shift relative to the polygon cluster's reference
+  for (int f = 0; f < nf; ++f) {
+    const int L = static_cast<int>(mesh.mesh.faces[f].size());
+    std::vector<AngleLabel> side(L);
+    for (int k = 0; k < L; ++k) {
+      const int e = mesh.topology.face_edges[f][k];
+      const MeshEdge& edge = mesh.topology.edges[e];
+      side[k] = angles.label[e][edge.face[0] == f && edge.side[0] == k ? 0 : 1];
+    }
+    std::vector<AngleLabel> best;
+    for (int s : polygons.equivalent_shifts[f]) {
+      std::vector<AngleLabel> seq(L);
+      for (int k = 0; k < L; ++k) seq[k] = side[(s + k) % L];
+      if (best.empty() || seq < best) best = seq, chosen[f] = s;
+    }
+    auto [it, inserted] = class_of.emplace(std::make_pair(polygons.cluster[f], best), out.size());
+    if (inserted) {
+      out.reference.push_back(f);
+      out.count.push_back(0);
+    }
+    out.cls[f] = it->second;
+    ++out.count[it->second];
+  }
+  for (int f = 0; f < nf; ++f) {
+    const int L = static_cast<int>(mesh.mesh.faces[f].size());
+    out.shift[f] = ((chosen[f] - chosen[out.reference[out.cls[f]]]) % L + L) % L;
+  }
+  return out;
+}
+
+namespace {
+
+/// The corners of an element reordered so that index k corresponds to the class reference's
+/// corner k.
+std::vector<Vec3> corresponding_corners(const std::vector<Vec3>& corners, int shift) {
+  const int L = static_cast<int>(corners.size() / 2);
+  std::vector<Vec3> q(corners.size());
+  for (int k = 0; k < L; ++k) {
+    q[k] = corners[(shift + k) % L];
+    q[L + k] = corners[L + (shift + k) % L];
+  }
+  return q;
+}
+
+/// The least-squares plane through the given corners as a halfspace whose inside contains
+/// `inside`.
+Halfspace fitted_halfspace(const std::vector<Vec3>& pts, Vec3 inside) {
+  const FittedPlane p = best_fit_plane(pts);
+  Vec3 n = p.normal;
+  if (dot(n, inside - p.point) > 0) n = -n;
+  return {n, -dot(n, p.point)};
+}
+
+Template make_template(const std::vector<Vec3>& averaged) {
+  const int L = static_cast<int>(averaged.size() / 2);
+  const Vec3 centre = vertex_centroid(averaged);
+  ElementPlanes planes;
+  for (int k = 0; k < L; ++k) {
+    const int k1 = (k + 1) % L;
+    planes.side.push_back(
+        fitted_halfspace({averaged[k], averaged[k1], averaged[L + k1], averaged[L + k]}, centre));
+  }
+  std::vector<Vec3> top(averaged.begin(), averaged.begin() + L), bottom(averaged.begin() + L, averaged.end());
+  planes.top = fitted_halfspace(top, centre);
+  planes.bottom = fitted_halfspace(bottom, centre);
+  std::vector<Halfspace> hs = planes.side;
+  hs.push_back(planes.top);
+  hs.push_back(planes.bottom);
+  Template t;
+  t.body = polytope_from_halfspaces(hs);
+  t.corners = element_corners(planes);
+  // Canonical frame: corner centroid at the origin, top normal +z, first side along +x.
+  const Vec3 origin = vertex_centroid(t.corners), z = planes.top.normal;
+  Vec3 x = t.corners[1] - t.corners[0];
+  x = normalized(x - dot(x, z) * z);
+  const Vec3 y = cross(z, x);
+  t.to_canonical.r = {x.x, x.y, x.z, y.x, y.y, y.z, z.x, z.y, z.z};
+  t.to_canonical.t = {0, 0, 0};
+  t.to_canonical.t = -t.to_canonical.apply(origin);
+  return t;
+}
+
+}  // namespace
+
+Replacement replace_by_templates(const std::vector<ElementPlanes>& planes, const ElementClasses& classes) {
+  const std::size_t n = planes.size();
+  std::vector<std::vector<Vec3>> corners(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
+    corners[f] = corresponding_corners(element_corners(planes[f]), classes.shift[f]);
+  });
+  Replacement out;
+  const int nc = classes.size();
+  out.templates.resize(nc);
+  std::vector<std::vector<int>> members(nc);
+  for (std::size_t f = 0; f < n; ++f) members[classes.cls[f]].push_back(static_cast<int>(f));
+  tbb::parallel_for(0, nc, [&](int c) {
+    const std::vector<Vec3>& target = corners[classes.reference[c]];
+    std::vector<Vec3> sum(target.size());
+    for (int m : members[c]) {
+      const RigidTransform t = best_rigid_transform(corners[m], target);
+      for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += t.apply(corners[m][i]);
+    }
+    for (auto& p : sum) p = p / static_cast<double>(members[c].size());
+    out.templates[c] = make_template(sum);
+  });
+  out.placement.resize(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
+    out.placement[f] = best_rigid_transform(out.templates[classes.cls[f]].corners, corners[f]);
+  });
+  for (std::size_t f = 0; f < n; ++f) {
+    const Template& t = out.templates[classes.cls[f]];
+    const int first = static_cast<int>(out.structure.vertices.size());
+    for (std::size_t v = 0; v < t.body.vertex_count(); ++v)
+      out.structure.vertices.push_back(out.placement[f].apply(t.body.vertex(v)));
+    for (std::size_t k = 0; k < t.body.face_count(); ++k) {
+      std::vector<int> cyc;
+      for (int v : t.body.face(k)) cyc.push_back(first + v);
+      out.structure.faces.push_back(std::move(cyc));
+    }
+  }
+  return out;
+}
+
+}  // namespace voussoir

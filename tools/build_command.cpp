@@ -1,0 +1,89 @@
+// `voussoir build`: base mesh -> seamless structure M -> templates -> structure M'.
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <memory>
+
+#include "commands.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/metrics/report.h"
+#include "voussoir/pipeline/build.h"
+
+namespace voussoir::cli {
+
+namespace {
+
+struct BuildArgs {
+  std::filesystem::path base_mesh, out = "voussoir-out";
+  double thickness = 0;
+  int ke = 1, kd = 1;
+  double beta = 10;
+  double polygon_tolerance = PolygonClusterOptions{}.tolerance;
+  std::string definition = "rigorous";
+  bool quiet = false;
+  int threads = 0;
+};
+
+}  // namespace
+
+Runner add_build_command(CLI::App& app) {
+  auto args = std::make_shared<BuildArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "build",
+      "Build a shell from a base mesh: cluster edges (K_E), dihedral angles (K_D) and polygons\n"
+      "(K_F), build the seamless structure M of exact elements, cluster the elements (K_S),\n"
+      "replace each by its template (M') and evaluate M'. Writes into --out: base_mesh.obj,\n"
+      "structure_M.obj, structure_M_prime.obj, templates/template_NNN.obj and build.json.");
+  cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold, orientable polygon mesh)")->required();
+  cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")->required()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--out", args->out, "output directory (default voussoir-out); existing files are "
+                                      "replaced only when the whole build succeeded");
+  cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")->check(CLI::PositiveNumber);
+  cmd->add_option("--polygon-tolerance", args->polygon_tolerance,
+                  "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
+                  "fraction of the mean edge length (default 0.01)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--definition", args->definition, "metric definition for M': rigorous (default) or upstream")
+      ->check(CLI::IsMember({"rigorous", "upstream"}));
+  cmd->add_flag("--quiet", args->quiet, "print only the summary line");
+  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  return [args]() -> int {
+    std::unique_ptr<tbb::global_control> limit;
+    if (args->threads > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(args->threads));
+    ObjReadOptions read;
+    read.require_manifold = true;
+    const ObjData base = read_obj(args->base_mesh, read);
+    BuildOptions options;
+    options.thickness = args->thickness;
+    options.edge_clusters = args->ke;
+    options.dihedral_clusters = args->kd;
+    options.beta_deg = args->beta;
+    options.polygons.tolerance = args->polygon_tolerance;
+    options.metrics.definition = *parse_metric_definition(args->definition);
+    BuildResult r;
+    try {
+      r = build_shell(base.mesh, options);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(args->base_mesh.string(), 0, e.what());
+    }
+    ensure_not_an_input(args->out / "base_mesh.obj", {args->base_mesh});
+    write_build_outputs(r, args->out);
+    if (!args->quiet) {
+      fmt::print("{}", metrics_table(r.metrics));
+      std::string times;
+      for (const auto& [stage, s] : r.seconds) times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
+      fmt::print("  time: {}\n", times);
+      fmt::print("  wrote {}\n", (args->out / "build.json").string());
+    }
+    fmt::print("{}\n", build_summary_line(r));
+    return kOk;
+  };
+}
+
+}  // namespace voussoir::cli
