@@ -1,6 +1,5 @@
 // `voussoir build`: base mesh -> seamless structure M -> templates -> structure M'.
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 
 #include <memory>
 
@@ -52,10 +51,7 @@ Runner add_build_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "print only the summary line");
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   return [args]() -> int {
-    std::unique_ptr<tbb::global_control> limit;
-    if (args->threads > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<std::size_t>(args->threads));
+    const auto limit = limit_threads(args->threads);
     ObjReadOptions read;
     read.require_manifold = true;
     const ObjData base = read_obj(args->base_mesh, read);

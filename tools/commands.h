@@ -4,9 +4,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,13 @@ Runner add_evaluate_command(CLI::App& app);
 
 /// Adds `build` to the app.
 Runner add_build_command(CLI::App& app);
+
+/// Limits TBB to `threads` workers for the lifetime of the returned object (0: no limit).
+inline std::unique_ptr<tbb::global_control> limit_threads(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
+}
 
 /// Throws InputError if `output` names the same file as one of `inputs` (inputs are never
 /// overwritten).

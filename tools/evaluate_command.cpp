@@ -1,6 +1,5 @@
 // `voussoir evaluate`: contact, gap and overlap errors of a shell structure.
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 
 #include <charconv>
 #include <chrono>
@@ -109,10 +108,7 @@ Runner add_evaluate_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   return [args]() -> int {
-    std::unique_ptr<tbb::global_control> limit;
-    if (args->threads > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<std::size_t>(args->threads));
+    const auto limit = limit_threads(args->threads);
     const std::vector<std::filesystem::path> inputs{args->structure, args->base_mesh};
     for (const auto* out : {&args->json, &args->csv})
       if (!out->empty()) ensure_not_an_input(*out, inputs);

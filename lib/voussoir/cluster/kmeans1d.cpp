@@ -74,10 +74,12 @@ class Solver {
   }
 
   /// Fills layer c >= 1 (clusters 0..c cover distinct values 0..j, j in [c, m - K + c]) from
-  /// layer c - 1 (prev, defined on [c - 1, m - K + c - 1]): cur[j], and arg[j], the smallest
-  /// optimal start of cluster c.
-  void fill_layer(int c, int K, const std::vector<long double>& prev,
+  /// layer c - 1 (prev, defined on [c - 1, m - K + c - 1], and prev_arg, its starts, or null
+  /// for c = 1): cur[j], and arg[j], the smallest optimal start of cluster c.
+  void fill_layer(int c, int K, const std::vector<long double>& prev, const int* prev_arg,
                   std::vector<long double>& cur, int* arg) {
+    prev_arg_ = prev_arg;
+    prev_hi_ = m_ - K + c - 1;
     // base[i] = prev[i - 1] - s2[i], so that prev[i - 1] + cost(i, j) =
     // base[i] + s2[j + 1] - (s1[j + 1] - s1[i])^2 / (count[j + 1] - count[i]).
     const int hi = m_ - K + c;
@@ -107,11 +109,15 @@ class Solver {
       const int mid = lo + (hi - lo) / 2;
       const auto b = static_cast<std::size_t>(mid) + 1;
       const int last = std::min(mid, opt_hi);
+      // The start of the last cluster does not decrease with the number of clusters either
+      // (the bound used by Ckmeans.1d.dp): it is at least that of the previous layer.
+      const int first =
+          prev_arg_ != nullptr && mid <= prev_hi_ ? std::clamp(prev_arg_[mid], opt_lo, last) : opt_lo;
       // Screen in double (omitting the common term s2[b]).
       const double s1b = s1d_[b];
       const int cb = count_[b];
       double low = std::numeric_limits<double>::infinity();
-      for (int i = opt_lo; i <= last; ++i) {
+      for (int i = first; i <= last; ++i) {
         const auto a = static_cast<std::size_t>(i);
         const double s = s1b - s1d_[a];
         const double v = based_[a] - s * s * inverse_[static_cast<std::size_t>(cb - count_[a])];
@@ -123,7 +129,7 @@ class Solver {
       const long double s1l = s1_[b];
       int best_i = -1;
       long double best = 0;
-      for (int i = opt_lo; i <= last; ++i) {
+      for (int i = first; i <= last; ++i) {
         const auto a = static_cast<std::size_t>(i);
         if (!(screen_[a] <= threshold)) continue;
         const long double s = s1l - s1_[a];
@@ -156,6 +162,8 @@ class Solver {
   std::vector<long double> base_;     // per layer, see fill_layer
   std::vector<double> based_;         // base rounded to double
   std::vector<double> screen_;        // screened values at the current j
+  const int* prev_arg_ = nullptr;     // starts of the previous layer (layers >= 2), ...
+  int prev_hi_ = 0;                   // ... defined up to this j
   double tolerance_ = 0;              // screening bound
 };
 
@@ -212,7 +220,7 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
   for (int j = 0; j <= m - K; ++j) prev[static_cast<std::size_t>(j)] = solver.cost(0, j);
   for (int c = 1; c < K; ++c) {
     int* arg = start.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
-    solver.fill_layer(c, K, prev, cur, arg);
+    solver.fill_layer(c, K, prev, c >= 2 ? arg - m : nullptr, cur, arg);
     std::swap(prev, cur);
   }
 

@@ -1,6 +1,5 @@
 #include "voussoir/mesh/base_mesh.h"
 
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -117,23 +116,6 @@ std::vector<char> orientation_flips(const PolyMesh& mesh, const MeshTopology& to
 /// Reverses a face's cycle keeping its first vertex: (v0, v1, ..., vL-1) → (v0, vL-1, ..., v1).
 void reverse_face(std::vector<int>& face) { std::reverse(face.begin() + 1, face.end()); }
 
-/// Least-squares plane normal of a loop about its centroid `c`: the eigenvector of the
-/// smallest eigenvalue of the covariance, with the sign of `reference`.
-Vec3 least_squares_normal(const std::vector<Vec3>& p, Vec3 c, Vec3 reference) {
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& q : p) {
-    const Eigen::Vector3d d(q.x - c.x, q.y - c.y, q.z - c.z);
-    cov += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
-  if (solver.info() != Eigen::Success)
-    throw std::runtime_error("base mesh: eigen-decomposition of a face covariance failed");
-  const Eigen::Vector3d e = solver.eigenvectors().col(0);  // eigenvalues ascend
-  Vec3 n = normalized(Vec3{e.x(), e.y(), e.z()});
-  if (dot(n, reference) < 0) n = -n;
-  return n;
-}
-
 /// The component of v perpendicular to the unit vector n.
 Vec3 reject(Vec3 v, Vec3 n) { return v - dot(v, n) * n; }
 
@@ -192,8 +174,8 @@ BaseMesh analyze_base_mesh(const PolyMesh& input) {
   b.convexity.resize(face_count);
   for (std::size_t f = 0; f < face_count; ++f) {
     const std::vector<Vec3> p = face_points(b.mesh, f);
-    const Vec3 c = vertex_centroid(p);
-    const Vec3 n = least_squares_normal(p, c, centred_area2(p, c));
+    const FittedPlane fit = best_fit_plane(p);
+    const Vec3 c = fit.point, n = fit.normal;
     b.centroid[f] = c;
     b.normal[f] = n;
 
