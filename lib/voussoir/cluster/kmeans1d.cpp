@@ -2,14 +2,15 @@
 //
 // Written by hand because no Debian-packaged library offers exact 1-D k-means (the reference
 // implementation, Ckmeans.1d.dp, is a CRAN package for R, not in Debian). The algorithm is the
-// classical DP over sorted values,
-//   D[c][j] = min_{i <= j} D[c-1][i-1] + cost(i, j),
+// classical DP over the sorted distinct values (with multiplicities),
+//   D[c][j] = min_{c <= i <= j} D[c-1][i-1] + cost(i, j),
 // where cost(i, j) is the within-cluster sum of squares of sorted[i..j] (H. Wang & M. Song,
 // "Ckmeans.1d.dp: optimal k-means clustering in one dimension by dynamic programming", The R
-// Journal 3(2), 2011). cost satisfies the quadrangle inequality, so the smallest optimal split
-// index is nondecreasing in j and every layer is filled by divide and conquer in O(n log n)
-// (A. Grønlund et al., "Fast exact k-means, k-medians and Bregman divergence clustering in 1D",
-// 2017): O(k n log n) overall, with n the number of distinct values.
+// Journal 3(2), 2011). cost satisfies the quadrangle inequality, so the smallest optimal start
+// of the last cluster is nondecreasing in j, and each layer is filled by divide and conquer in
+// O(n log n) (A. Grønlund et al., "Fast exact k-means, k-medians and Bregman divergence
+// clustering in 1D", 2017): O(k n log n) overall for n distinct values. As in Ckmeans.1d.dp,
+// that start is also bounded below by the one of the previous layer (c - 1).
 #include "voussoir/cluster/kmeans1d.h"
 
 #include <algorithm>
@@ -29,6 +30,9 @@ namespace {
 /// shifted by a reference (to limit cancellation) are kept in long double, and every decision
 /// is the one long double arithmetic makes. For speed, candidates are first screened in double:
 /// only those within a rigorous bound of the double minimum are re-evaluated in long double.
+/// Costs from prefix sums are accurate to about 2^-64 times the total scatter sum w y^2, so
+/// only partitions closer than that to the optimum can be confused; the reported energy is
+/// recomputed from the labels.
 class Solver {
  public:
   Solver(const std::vector<double>& distinct, const std::vector<int>& multiplicity,
@@ -54,12 +58,13 @@ class Solver {
     }
     inverse_.resize(static_cast<std::size_t>(count_.back()) + 1, 0);
     for (std::size_t t = 1; t < inverse_.size(); ++t) inverse_[t] = 1 / static_cast<double>(t);
-    // Screening bound. With T = s2[m] (>= every |s2[i]| and every D value, so |base| <= T),
+    // Screening bound. With T = s2[m] (>= every s2[i] and every D value, so |base| <= T),
     // P = max |s1[i]|, Y = max |y| and u = 2^-53, the double evaluation of a candidate value
-    //   base[i] + s2[b] - (s1[b] - s1[i])^2 / w
-    // errs by at most about u (8 T + 4 P Y) (the squared term's error is 2 |s| ds / w with
-    // ds <= 2 u P + u |s| and |s| / w <= Y); the long double one by far less. The long double
-    // minimum is therefore within twice the sum of the double minimum; the margin is doubled.
+    //   base[i] - (s1[b] - s1[i])^2 / w
+    // errs by at most about u (8 T + 4 P Y): the squared term's error is about 2 |s| ds / w
+    // with ds <= 2 u P + u |s| and |s| / w <= Y, plus 5 u T of rounding, and base and the final
+    // subtraction add 3 u T. The long double evaluation errs by far less. So the long double
+    // minimum is within twice that of the double minimum; the tolerance doubles this again.
     const long double u = std::numeric_limits<double>::epsilon() / 2;
     tolerance_ = static_cast<double>(4 * u * (8 * s2_.back() + 4 * max_s1 * max_y));
   }
@@ -101,7 +106,8 @@ class Solver {
         for (int j = lo; j <= hi; ++j) {
           const auto b = static_cast<std::size_t>(j) + 1;
           const long double s = s1_[b] - s1_[a];
-          cur[b - 1] = base_[a] - s * s / static_cast<long double>(count_[b] - count_[a]) + s2_[b];
+          const long double w = static_cast<long double>(count_[b] - count_[a]);
+          cur[b - 1] = base_[a] - s * s / w + s2_[b];
           arg[j] = opt_lo;
         }
         return;
@@ -111,8 +117,9 @@ class Solver {
       const int last = std::min(mid, opt_hi);
       // The start of the last cluster does not decrease with the number of clusters either
       // (the bound used by Ckmeans.1d.dp): it is at least that of the previous layer.
-      const int first =
-          prev_arg_ != nullptr && mid <= prev_hi_ ? std::clamp(prev_arg_[mid], opt_lo, last) : opt_lo;
+      const int first = prev_arg_ != nullptr && mid <= prev_hi_
+                            ? std::clamp(prev_arg_[mid], opt_lo, last)
+                            : opt_lo;
       // Screen in double (omitting the common term s2[b]).
       const double s1b = s1d_[b];
       const int cb = count_[b];
@@ -184,12 +191,12 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
   // Sort (stable in the original index, for determinism) and merge equal values.
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return values[static_cast<std::size_t>(a)] <
-                                              values[static_cast<std::size_t>(b)]; });
-  std::vector<double> distinct;           // distinct values, increasing
-  std::vector<int> multiplicity;          // count of each distinct value
-  std::vector<int> distinct_of(n);        // distinct index of each input value
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return values[static_cast<std::size_t>(a)] < values[static_cast<std::size_t>(b)];
+  });
+  std::vector<double> distinct;     // distinct values, increasing
+  std::vector<int> multiplicity;    // count of each distinct value
+  std::vector<int> distinct_of(n);  // distinct index of each input value
   for (int t : order) {
     const double x = values[static_cast<std::size_t>(t)];
     if (distinct.empty() || x != distinct.back()) {
@@ -202,26 +209,28 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
   const int m = static_cast<int>(distinct.size());
   const int K = std::min(k, m);
 
-  // Prefix sums of values shifted by their mean: costs are then differences of quantities of
-  // the size of the total scatter rather than of sum x^2 (matters for angles near 180).
-  // The shift is computed from the distinct values, so the result (tie-breaking included)
-  // depends only on the multiset of values, not on their order.
-  long double shift = 0;
-  for (int d = 0; d < m; ++d)
-    shift += static_cast<long double>(multiplicity[static_cast<std::size_t>(d)]) *
-             distinct[static_cast<std::size_t>(d)];
-  shift /= static_cast<long double>(n);
-  Solver solver(distinct, multiplicity, shift);
-
   // start[c][j]: smallest optimal start of cluster c when clusters 0..c cover distinct 0..j.
   // Layer c only needs j in [c, m - K + c] (the remaining K - 1 - c clusters need values).
-  std::vector<int> start(static_cast<std::size_t>(K) * static_cast<std::size_t>(m), 0);
-  std::vector<long double> prev(static_cast<std::size_t>(m)), cur(static_cast<std::size_t>(m));
-  for (int j = 0; j <= m - K; ++j) prev[static_cast<std::size_t>(j)] = solver.cost(0, j);
-  for (int c = 1; c < K; ++c) {
-    int* arg = start.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
-    solver.fill_layer(c, K, prev, c >= 2 ? arg - m : nullptr, cur, arg);
-    std::swap(prev, cur);
+  std::vector<int> start;
+  if (K > 1) {
+    // Prefix sums of values shifted by their mean: costs are then differences of quantities of
+    // the size of the total scatter rather than of sum x^2 (matters for angles near 180). The
+    // shift is computed from the distinct values, so the result (tie-breaking included)
+    // depends only on the multiset of values, not on their order.
+    long double shift = 0;
+    for (int d = 0; d < m; ++d)
+      shift += static_cast<long double>(multiplicity[static_cast<std::size_t>(d)]) *
+               distinct[static_cast<std::size_t>(d)];
+    shift /= static_cast<long double>(n);
+    Solver solver(distinct, multiplicity, shift);
+    start.assign(static_cast<std::size_t>(K) * static_cast<std::size_t>(m), 0);
+    std::vector<long double> prev(static_cast<std::size_t>(m)), cur(static_cast<std::size_t>(m));
+    for (int j = 0; j <= m - K; ++j) prev[static_cast<std::size_t>(j)] = solver.cost(0, j);
+    for (int c = 1; c < K; ++c) {
+      int* arg = start.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
+      solver.fill_layer(c, K, prev, c >= 2 ? arg - m : nullptr, cur, arg);
+      std::swap(prev, cur);
+    }
   }
 
   // Backtrack the cluster of each distinct value.
@@ -229,9 +238,9 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
   std::vector<int> first_distinct(static_cast<std::size_t>(K));
   int j = m - 1;
   for (int c = K - 1; c >= 0; --c) {
-    const int i =
-        c == 0 ? 0 : start[static_cast<std::size_t>(c) * static_cast<std::size_t>(m) +
-                           static_cast<std::size_t>(j)];
+    const int i = c == 0 ? 0
+                         : start[static_cast<std::size_t>(c) * static_cast<std::size_t>(m) +
+                                 static_cast<std::size_t>(j)];
     for (int d = i; d <= j; ++d) cluster_of[static_cast<std::size_t>(d)] = c;
     first_distinct[static_cast<std::size_t>(c)] = i;
     j = i - 1;

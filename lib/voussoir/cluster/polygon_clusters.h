@@ -12,7 +12,7 @@ namespace voussoir {
 struct PolygonClusterOptions {
   /// Largest allowed distance between a polygon's fan-diagonal vector and its cluster's
   /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length.
-  double tolerance = 0.01;
+  double tolerance = 0.05;
 };
 
 /// Polygon clusters with, for every face, the correspondence of its vertices to its cluster's

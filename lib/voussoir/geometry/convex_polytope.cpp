@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "voussoir/geometry/detail/approx_mp.h"
 #include "voussoir/geometry/detail/clip.h"
 #include "voussoir/geometry/detail/polytope_data.h"
 
@@ -163,26 +164,28 @@ bool contains(const ConvexPolytope& p, Vec3 point) {
 
 namespace {
 
-/// 6 × volume as a certified enclosure: a fan of tetrahedra from one vertex.
-ApproxDD six_volume_dd(const PolytopeData& p) {
-  std::vector<std::optional<std::array<ApproxDD, 4>>> plane_cache(p.planes.size());
-  std::vector<std::array<ApproxDD, 3>> x;
+/// 6 × volume as a certified enclosure in number type T: a fan of tetrahedra from one vertex.
+template <class T>
+T six_volume(const PolytopeData& p) {
+  std::vector<std::optional<std::array<T, 4>>> plane_cache(p.planes.size());
+  std::vector<std::array<T, 3>> x;
   x.reserve(p.vertices.size());
-  for (const auto& v : p.vertices) x.push_back(detail::vertex_dd(p, v, plane_cache));
+  for (const auto& v : p.vertices) x.push_back(detail::vertex_enclosure<T>(p, v, plane_cache));
   const int o = p.faces[0].cycle[0];
-  ApproxDD sum(0.0);
+  T sum(0.0);
   for (const auto& f : p.faces) {
     const auto& c = f.cycle;
     if (std::find(c.begin(), c.end(), o) != c.end()) continue;
-    std::array<ApproxDD, 3> a;
+    std::array<T, 3> a;
     for (int t = 0; t < 3; ++t) a[t] = x[c[0]][t] - x[o][t];
     for (std::size_t k = 1; k + 1 < c.size(); ++k) {
-      std::array<ApproxDD, 3> b, d;
+      std::array<T, 3> b, d;
       for (int t = 0; t < 3; ++t) {
         b[t] = x[c[k]][t] - x[o][t];
         d[t] = x[c[k + 1]][t] - x[o][t];
       }
-      sum = sum + certified::triple_product(a, b, d);
+      sum = sum + (a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) +
+                   a[2] * (b[0] * d[1] - b[1] * d[0]));
     }
   }
   return sum;
@@ -190,9 +193,13 @@ ApproxDD six_volume_dd(const PolytopeData& p) {
 
 }  // namespace
 
-ApproxDD volume_enclosure(const ConvexPolytope& p) {
+ApproxDD volume_enclosure(const ConvexPolytope& p, EnclosurePrecision precision) {
   if (p.dimension() < 3) return ApproxDD(0.0);
-  return *certified::divide(six_volume_dd(p.data()), ApproxDD(6.0));  // 6 is exact: never fails
+  // Dividing by the exact 6 cannot fail.
+  if (precision == EnclosurePrecision::kDoubleDouble)
+    return *certified::divide(six_volume<ApproxDD>(p.data()), ApproxDD(6.0));
+  return detail::to_approx_dd(
+      *detail::divide(six_volume<detail::ApproxMP>(p.data()), detail::ApproxMP(6.0)));
 }
 
 Rational exact_volume(const ConvexPolytope& p) {
@@ -245,7 +252,8 @@ Rational exact_volume(const ConvexPolytope& p) {
 
 double volume(const ConvexPolytope& p) {
   if (p.dimension() < 3) return 0.0;
-  if (auto v = certified::round_certified(volume_enclosure(p))) return *v;
+  for (auto precision : {EnclosurePrecision::kDoubleDouble, EnclosurePrecision::kHigh})
+    if (auto v = certified::round_certified(volume_enclosure(p, precision))) return *v;
   return round_to_nearest(exact_volume(p));
 }
 

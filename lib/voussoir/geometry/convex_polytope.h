@@ -103,8 +103,13 @@ bool contains(const ConvexPolytope& p, Vec3 point);
 /// The volume, correctly rounded to the nearest double (0 below dimension 3).
 double volume(const ConvexPolytope& p);
 
+/// How hard volume_enclosure() works: double-double arithmetic (fast; loose for slivers with
+/// ill-conditioned vertices), or ~250-bit MPFR arithmetic (about ten times slower, tight).
+enum class EnclosurePrecision { kDoubleDouble, kHigh };
+
 /// A certified double-double enclosure of the volume (exact 0 below dimension 3).
-certified::ApproxDD volume_enclosure(const ConvexPolytope& p);
+certified::ApproxDD volume_enclosure(const ConvexPolytope& p,
+                                     EnclosurePrecision precision = EnclosurePrecision::kDoubleDouble);
 
 /// The exact volume as a rational number.
 Rational exact_volume(const ConvexPolytope& p);

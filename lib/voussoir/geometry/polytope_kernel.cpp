@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "voussoir/geometry/detail/approx_mp.h"
 #include "voussoir/geometry/detail/orientation.h"
 #include "voussoir/geometry/detail/polytope_data.h"
 
@@ -11,6 +12,7 @@ namespace voussoir::detail {
 
 using certified::ApproxD;
 using certified::ApproxDD;
+using certified::divide;
 
 namespace {
 
@@ -58,8 +60,6 @@ mpz_class pow2(long k) {
   mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(k));
   return z;
 }
-
-ApproxDD to_dd(const Rational& q) { return to_enclosure(q); }
 
 ApproxD to_approx(const Rational& q) {
   const double h = q.get_d();  // truncation: error below one ulp of h
@@ -168,29 +168,43 @@ const ExactPlane& exact_plane(const PlaneRec& p) {
   return p.exact->get([&] { return compute_exact_plane(p); });
 }
 
-std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
-  std::array<ApproxDD, 4> r;
+namespace {
+
+/// What the enclosure templates need of a number type beyond + - * and divide().
+template <class T>
+struct Num;
+template <>
+struct Num<ApproxDD> {
+  static ApproxDD diff(double a, double b) { return certified::exact_difference(a, b); }
+  static ApproxDD of(const Rational& q) { return to_enclosure(q); }
+};
+template <>
+struct Num<ApproxMP> {
+  static ApproxMP diff(double a, double b) { return ApproxMP(a) - ApproxMP(b); }
+  static ApproxMP of(const Rational& q) { return to_approx_mp(q); }
+};
+
+}  // namespace
+
+template <class T>
+std::array<T, 4> plane_enclosure(const PlaneRec& p) {
+  std::array<T, 4> r;
   switch (p.kind) {
     case PlaneRec::Kind::kCoefficients:
-      r = {ApproxDD(p.pts[0].x), ApproxDD(p.pts[0].y), ApproxDD(p.pts[0].z),
-           ApproxDD(p.pts[1].x)};
+      r = {T(p.pts[0].x), T(p.pts[0].y), T(p.pts[0].z), T(p.pts[1].x)};
       break;
     case PlaneRec::Kind::kThreePoints: {
-      // Differences of doubles are exact as double-doubles.
-      const auto diff = certified::exact_difference;
       const Vec3 &p0 = p.pts[0], &p1 = p.pts[1], &p2 = p.pts[2];
-      const ApproxDD ux = diff(p1.x, p0.x), uy = diff(p1.y, p0.y), uz = diff(p1.z, p0.z);
-      const ApproxDD vx = diff(p2.x, p0.x), vy = diff(p2.y, p0.y), vz = diff(p2.z, p0.z);
-      const ApproxDD nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-      const ApproxDD d = -(nx * ApproxDD(p0.x) + ny * ApproxDD(p0.y) + nz * ApproxDD(p0.z));
+      const T ux = Num<T>::diff(p1.x, p0.x), uy = Num<T>::diff(p1.y, p0.y), uz = Num<T>::diff(p1.z, p0.z);
+      const T vx = Num<T>::diff(p2.x, p0.x), vy = Num<T>::diff(p2.y, p0.y), vz = Num<T>::diff(p2.z, p0.z);
+      const T nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      const T d = -(nx * T(p0.x) + ny * T(p0.y) + nz * T(p0.z));
       r = {nx, ny, nz, d};
-      if (p.negated)
-        for (auto& x : r) x = -x;
-      return r;
+      break;
     }
     case PlaneRec::Kind::kExact: {
       const auto c = scaled_into_double_range(exact_plane(p));  // the sign is applied below
-      r = {to_dd(c[0]), to_dd(c[1]), to_dd(c[2]), to_dd(c[3])};
+      r = {Num<T>::of(c[0]), Num<T>::of(c[1]), Num<T>::of(c[2]), Num<T>::of(c[3])};
       break;
     }
   }
@@ -198,6 +212,8 @@ std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) {
     for (auto& x : r) x = -x;
   return r;
 }
+
+std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) { return plane_enclosure<ApproxDD>(p); }
 
 VertexRec point_vertex(Vec3 p) {
   VertexRec v;
@@ -273,14 +289,21 @@ VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
   v.exact = std::make_shared<LazyExact<ExactPoint>>();
   v.planes = {i, j, k};
   const PlaneRec &p1 = poly.planes[i], &p2 = poly.planes[j], &p3 = poly.planes[k];
+  // Three planes through one common input point meet exactly there (typically a vertex of
+  // one operand lying inside the other).
+  if (p1.kind == PlaneRec::Kind::kThreePoints && p2.kind == PlaneRec::Kind::kThreePoints &&
+      p3.kind == PlaneRec::Kind::kThreePoints)
+    for (const Vec3& q : p1.pts)
+      if (std::find(p2.pts.begin(), p2.pts.end(), q) != p2.pts.end() &&
+          std::find(p3.pts.begin(), p3.pts.end(), q) != p3.pts.end())
+        return point_vertex(q);
   const std::array<std::array<int, 3>, 3> pairs{{{i, j, k}, {j, k, i}, {k, i, j}}};
   for (const auto& [x, y, z] : pairs) {
     if (auto line = shared_points(poly.planes[x], poly.planes[y])) {
       v.line = *line;
       v.line_plane = z;
       if (line_vertex_approx(v, poly.planes[z])) return v;
-      v.line_plane = -1;  // parallel to the third plane within the filter: use the planes
-      break;
+      v.line_plane = -1;  // nearly parallel to the third plane: try another pair
     }
   }
   const AVec n1{ApproxD(p1.a, p1.en), ApproxD(p1.b, p1.en), ApproxD(p1.c, p1.en)};
@@ -348,48 +371,54 @@ const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
 
 Rational exact_coordinate(const ExactPoint& p, int k) { return coordinate(p, k); }
 
-std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
-                                  std::vector<std::optional<std::array<ApproxDD, 4>>>& cache) {
-  if (v.kind == VertexRec::Kind::kPoint) return {ApproxDD(v.p.x), ApproxDD(v.p.y), ApproxDD(v.p.z)};
+template <class T>
+std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
+                                  std::vector<std::optional<std::array<T, 4>>>& cache) {
+  if (v.kind == VertexRec::Kind::kPoint) return {T(v.p.x), T(v.p.y), T(v.p.z)};
+  auto plane = [&](int i) -> const std::array<T, 4>& {
+    auto& slot = cache[i];
+    if (!slot) slot = plane_enclosure<T>(poly.planes[i]);
+    return *slot;
+  };
   if (v.line_plane >= 0) {
-    auto& slot = cache[v.line_plane];
-    if (!slot) slot = plane_dd(poly.planes[v.line_plane]);
-    const auto& P = *slot;
+    const auto& P = plane(v.line_plane);
     const Vec3 a = v.line[0], b = v.line[1];
-    auto at = [&](Vec3 x) { return P[0] * ApproxDD(x.x) + P[1] * ApproxDD(x.y) + P[2] * ApproxDD(x.z) + P[3]; };
-    const ApproxDD pa = at(a), pb = at(b);
-    if (const auto t = certified::divide(pa, pa - pb)) {
-      const auto diff = certified::exact_difference;  // b - a, exactly
-      return {ApproxDD(a.x) + *t * diff(b.x, a.x), ApproxDD(a.y) + *t * diff(b.y, a.y),
-              ApproxDD(a.z) + *t * diff(b.z, a.z)};
-    }
+    auto at = [&](Vec3 x) { return P[0] * T(x.x) + P[1] * T(x.y) + P[2] * T(x.z) + P[3]; };
+    const T pa = at(a), pb = at(b);
+    if (const auto t = divide(pa, pa - pb))
+      return {T(a.x) + *t * Num<T>::diff(b.x, a.x), T(a.y) + *t * Num<T>::diff(b.y, a.y),
+              T(a.z) + *t * Num<T>::diff(b.z, a.z)};
   }
-  std::array<const std::array<ApproxDD, 4>*, 3> pl;
-  for (int t = 0; t < 3; ++t) {
-    auto& slot = cache[v.planes[t]];
-    if (!slot) slot = plane_dd(poly.planes[v.planes[t]]);
-    pl[t] = &*slot;
-  }
-  const auto& P1 = *pl[0];
-  const auto& P2 = *pl[1];
-  const auto& P3 = *pl[2];
-  auto cr = [](const std::array<ApproxDD, 4>& a, const std::array<ApproxDD, 4>& b) {
-    return std::array<ApproxDD, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                                   a[0] * b[1] - a[1] * b[0]};
+  const auto& P1 = plane(v.planes[0]);
+  const auto& P2 = plane(v.planes[1]);
+  const auto& P3 = plane(v.planes[2]);
+  auto cr = [](const std::array<T, 4>& a, const std::array<T, 4>& b) {
+    return std::array<T, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
   };
   const auto c23 = cr(P2, P3), c31 = cr(P3, P1), c12 = cr(P1, P2);
-  const ApproxDD det = P1[0] * c23[0] + P1[1] * c23[1] + P1[2] * c23[2];
-  std::array<ApproxDD, 3> r;
+  const T det = P1[0] * c23[0] + P1[1] * c23[1] + P1[2] * c23[2];
+  std::array<T, 3> r;
   for (int t = 0; t < 3; ++t) {
-    const ApproxDD num = -(P1[3] * c23[t] + P2[3] * c31[t] + P3[3] * c12[t]);
-    const auto q = certified::divide(num, det);
+    const auto q = divide(-(P1[3] * c23[t] + P2[3] * c31[t] + P3[3] * c12[t]), det);
     if (!q) {
       const ExactPoint& e = exact_point(poly, v);
-      return {to_dd(coordinate(e, 0)), to_dd(coordinate(e, 1)), to_dd(coordinate(e, 2))};
+      return {Num<T>::of(coordinate(e, 0)), Num<T>::of(coordinate(e, 1)), Num<T>::of(coordinate(e, 2))};
     }
     r[t] = *q;
   }
   return r;
+}
+
+template std::array<ApproxDD, 4> plane_enclosure<ApproxDD>(const PlaneRec&);
+template std::array<ApproxMP, 4> plane_enclosure<ApproxMP>(const PlaneRec&);
+template std::array<ApproxDD, 3> vertex_enclosure<ApproxDD>(
+    const PolytopeData&, const VertexRec&, std::vector<std::optional<std::array<ApproxDD, 4>>>&);
+template std::array<ApproxMP, 3> vertex_enclosure<ApproxMP>(
+    const PolytopeData&, const VertexRec&, std::vector<std::optional<std::array<ApproxMP, 4>>>&);
+
+std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
+                                  std::vector<std::optional<std::array<ApproxDD, 4>>>& cache) {
+  return vertex_enclosure<ApproxDD>(poly, v, cache);
 }
 
 namespace {
@@ -418,8 +447,34 @@ std::optional<int> point_side(const PlaneRec& plane, const VertexRec& v) {
 
 }  // namespace
 
+bool contains_point(const PlaneRec& plane, Vec3 q) {
+  return plane.kind == PlaneRec::Kind::kThreePoints &&
+         std::find(plane.pts.begin(), plane.pts.end(), q) != plane.pts.end();
+}
+
+/// The same plane by construction (same three points, or the same coefficients), in either
+/// orientation.
+bool same_plane(const PlaneRec& a, const PlaneRec& b) {
+  if (a.kind != b.kind) return false;
+  if (a.kind == PlaneRec::Kind::kThreePoints)
+    return std::all_of(a.pts.begin(), a.pts.end(), [&](Vec3 q) { return contains_point(b, q); });
+  if (a.kind == PlaneRec::Kind::kCoefficients) return a.pts[0] == b.pts[0] && a.pts[1].x == b.pts[1].x;
+  return a.exact == b.exact;
+}
+
+/// True when v lies on the plane by construction: one of its defining points or planes is
+/// the plane's own (decided without arithmetic; degenerate contacts make this common).
+bool on_plane_by_construction(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v) {
+  if (v.kind == VertexRec::Kind::kPoint) return contains_point(plane, v.p);
+  if (v.line_plane >= 0 && contains_point(plane, v.line[0]) && contains_point(plane, v.line[1]))
+    return true;
+  return std::any_of(v.planes.begin(), v.planes.end(),
+                     [&](int i) { return same_plane(poly.planes[i], plane); });
+}
+
 int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v) {
   if (auto s = filtered_side(plane, v)) return *s;
+  if (on_plane_by_construction(plane, poly, v)) return 0;
   if (auto s = point_side(plane, v)) return *s;
   return exact_side(plane, exact_point(poly, v));
 }

@@ -16,6 +16,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
@@ -48,6 +49,9 @@ struct ContactRaw {
   ApproxDD gap_volume;
   /// Exact (gap, overlap) volumes, when the enclosures were not tight enough.
   std::optional<std::pair<Rational, Rational>> exact;
+  /// How the volumes are known: 0 double-double enclosures, 1 high-precision enclosures,
+  /// 2 exactly.
+  int level = 0;
 };
 
 ExactVec3 negate(ExactVec3 v) {
@@ -215,12 +219,58 @@ std::pair<Rational, Rational> exact_contact_volumes(const Structure& s, const Co
   return {gap, overlap};
 }
 
-ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefinition def) {
-  ContactRaw r;
+/// The rigorous gap by inclusion–exclusion, vol(H) - vol(H ∩ a) - vol(H ∩ b) +
+/// vol(H ∩ a ∩ b): four polytopes instead of a few dozen pieces, but the terms cancel, so the
+/// enclosure is only useful when the gap is not tiny next to vol(H) (and never decides an
+/// exactly zero gap).
+ApproxDD inclusion_exclusion_gap(const Element& a, const Element& b, const Contact& c) {
+  const ElementFace& fa = a.faces[c.face[0]];
+  const ElementFace& fb = b.faces[c.face[1]];
+  if (fa.polytope_face >= 0 || fb.polytope_face >= 0) return ApproxDD(0.0, 1.0);  // undecided
+  const ConvexPolytope h = convex_hull(concat(fa.loop, fb.loop));
+  if (h.dimension() < 3) return ApproxDD(0.0);
+  const ConvexPolytope ha = intersect(h, a.body);
+  return volume_enclosure(h) - volume_enclosure(ha) - volume_enclosure(intersect(h, b.body)) +
+         volume_enclosure(intersect(ha, b.body));
+}
+
+/// Enclosures of the (gap, overlap) volumes of one contact at the given precision. The
+/// rigorous gap is tried by inclusion–exclusion first when `good_enough` accepts that.
+std::pair<ApproxDD, ApproxDD> contact_volume_enclosures(
+    const Structure& s, const Contact& c, MetricDefinition def, EnclosurePrecision precision,
+    const std::function<bool(const ApproxDD&)>& good_enough = {}) {
   const Element& a = s.elements[c.element[0]];
   const Element& b = s.elements[c.element[1]];
   const ConvexPolytope ab = intersect(a.body, b.body);
-  r.overlap_volume = volume_enclosure(ab);
+  const ApproxDD overlap = volume_enclosure(ab, precision);
+  ApproxDD gap(0.0);
+  if (def == MetricDefinition::kRigorous) {
+    if (good_enough) {
+      gap = inclusion_exclusion_gap(a, b, c);
+      if (good_enough(gap)) return {gap, overlap};
+      gap = ApproxDD(0.0);
+    }
+    // vol(H \ (a ∪ b)) as a sum over convex pieces (no cancellation).
+    for (const ConvexPolytope& piece : gap_pieces(a, b, c)) gap = gap + volume_enclosure(piece, precision);
+  } else if (ab.dimension() < 3) {
+    // Only where the elements do not overlap. Corners of elements built from planes are
+    // rational, and a loose double-double enclosure is cheap to replace: exactly then.
+    const GapCorners g = upstream_gap_corners(s, c);
+    const auto exact_six = [&] { return six_gap_volume_exact(g); };
+    gap = g.approx_is_exact && precision == EnclosurePrecision::kDoubleDouble
+              ? abs_volume(six_gap_volume_dd(g), exact_six)
+              : exact_abs_volume(exact_six());
+  }
+  return {gap, overlap};
+}
+
+ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefinition def,
+                            const std::function<bool(const ApproxDD&)>& good_enough) {
+  ContactRaw r;
+  const Element& a = s.elements[c.element[0]];
+  const Element& b = s.elements[c.element[1]];
+  std::tie(r.gap_volume, r.overlap_volume) =
+      contact_volume_enclosures(s, c, def, EnclosurePrecision::kDoubleDouble, good_enough);
   if (def == MetricDefinition::kRigorous) {
     // Contact: outward normal of a's facing face against the inward normal of b's.
     r.contact_u = outward_normal(a, c.face[0]);
@@ -228,9 +278,6 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
     MpfrFloat angle(kAnglePrecision);
     r.contact_deg = angle_degrees(r.contact_u, r.contact_w, angle.v);
     r.contact_dd = to_enclosure(angle.v, kAnglePrecision - 4);
-    // Gap: vol(H \ (a ∪ b)) as a sum over convex pieces (no cancellation).
-    for (const ConvexPolytope& piece : gap_pieces(a, b, c))
-      r.gap_volume = r.gap_volume + volume_enclosure(piece);
   } else {
     // Contact: the most anti-parallel pair of side faces (180° - angle between outward
     // normals = angle between one outward and the other inward normal).
@@ -266,16 +313,22 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
       }
     }
     r.contact_dd = to_enclosure(min.v, kAnglePrecision - 4);
-    // Gap only where the elements do not overlap.
-    if (ab.dimension() < 3) {
-      const GapCorners g = upstream_gap_corners(s, c);
-      const auto exact_six = [&] { return six_gap_volume_exact(g); };
-      // Corners of elements built from planes are rational: exact arithmetic directly.
-      r.gap_volume = g.approx_is_exact ? abs_volume(six_gap_volume_dd(g), exact_six)
-                                       : exact_abs_volume(exact_six());
-    }
   }
   return r;
+}
+
+/// Makes a contact's volumes one step more precise: high-precision enclosures, then exact.
+void refine(ContactRaw& r, const Structure& s, const Contact& c, MetricDefinition def) {
+  if (r.level == 0) {
+    std::tie(r.gap_volume, r.overlap_volume) =
+        contact_volume_enclosures(s, c, def, EnclosurePrecision::kHigh);
+    r.level = 1;
+  } else if (r.level == 1) {
+    r.exact = exact_contact_volumes(s, c, def);
+    r.gap_volume = to_enclosure(r.exact->first);
+    r.overlap_volume = to_enclosure(r.exact->second);
+    r.level = 2;
+  }
 }
 
 /// round(value) if the enclosure decides it, otherwise round(exact()).
@@ -333,13 +386,18 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
   m.mean_element_volume =
       round_or(certified::divide(total, ApproxDD(N)), [&]() -> Rational { return exact_total() / Rational(N); });
 
-  // Per contact.
+  // Per contact. A gap enclosure is good enough when its ratio to V̄ rounds and it is tight
+  // enough not to spoil the averages.
+  const auto good_enough = [&](const ApproxDD& v) {
+    const auto q = certified::divide(v * ApproxDD(N), total);
+    return q && certified::round_certified(*q) && v.e <= 0x1p-70 * v.v.abs_bound();
+  };
   const std::size_t nc = s.contacts.size();
   std::vector<ContactRaw> raw(nc);
   std::vector<std::exception_ptr> errors(nc);
   tbb::parallel_for(std::size_t(0), nc, [&](std::size_t k) {
     try {
-      raw[k] = evaluate_contact(s, s.contacts[k], def);
+      raw[k] = evaluate_contact(s, s.contacts[k], def, good_enough);
     } catch (...) {
       errors[k] = std::current_exception();
     }
@@ -347,24 +405,21 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
 
-  // Ratios to V̄: x * N / total. A contact whose ratios the enclosures cannot round (or
-  // whose enclosures are loose enough to spoil the averages) gets exact volumes, and tight
-  // enclosures of those.
+  // Ratios to V̄: x * N / total. A contact whose ratios its enclosures cannot round gets
+  // high-precision enclosures, then, if those cannot either, exact volumes.
   auto ratio = [&](const ApproxDD& x) { return certified::divide(x * ApproxDD(N), total); };
   auto rounds = [&](const ApproxDD& x) {
     const auto r = ratio(x);
     return r && certified::round_certified(*r);
   };
-  std::vector<std::size_t> loose;
-  for (std::size_t k = 0; k < nc; ++k)
-    if (!rounds(raw[k].overlap_volume) || !rounds(raw[k].gap_volume)) loose.push_back(k);
-  m.exact_contacts = static_cast<int>(loose.size());
-  tbb::parallel_for(std::size_t(0), loose.size(), [&](std::size_t i) {
-    ContactRaw& r = raw[loose[i]];
-    r.exact = exact_contact_volumes(s, s.contacts[loose[i]], def);
-    r.gap_volume = to_enclosure(r.exact->first);
-    r.overlap_volume = to_enclosure(r.exact->second);
-  });
+  for (int round = 0; round < 2; ++round) {
+    std::vector<std::size_t> loose;
+    for (std::size_t k = 0; k < nc; ++k)
+      if (raw[k].level < 2 && (!rounds(raw[k].overlap_volume) || !rounds(raw[k].gap_volume)))
+        loose.push_back(k);
+    tbb::parallel_for(std::size_t(0), loose.size(),
+                      [&](std::size_t i) { refine(raw[loose[i]], s, s.contacts[loose[i]], def); });
+  }
   auto exact_of = [&](std::size_t k) -> const std::pair<Rational, Rational>& {
     if (!raw[k].exact) raw[k].exact = exact_contact_volumes(s, s.contacts[k], def);
     return *raw[k].exact;
@@ -389,7 +444,7 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
   if (count > 0) {
     const ApproxDD denom = ApproxDD(static_cast<double>(count)) * total;
     // The mean of one volume field, correctly rounded: when the summed enclosures are too
-    // loose, the loosest contacts are made exact (in growing batches) until they are not.
+    // loose, the loosest contacts are refined (in growing batches) until they are not.
     auto mean_of = [&](ApproxDD ContactRaw::*field, bool gap) {
       for (std::size_t batch = 16;; batch *= 2) {
         ApproxDD sum(0.0);
@@ -398,19 +453,14 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
           if (auto v = certified::round_certified(*q)) return *v;
         std::vector<std::size_t> order;
         for (std::size_t k = 0; k < nc; ++k)
-          if (!raw[k].exact) order.push_back(k);
+          if (raw[k].level < 2) order.push_back(k);
         if (order.empty()) break;
         std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
           return (raw[x].*field).e > (raw[y].*field).e;
         });
         order.resize(std::min(order.size(), batch));
-        tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
-          ContactRaw& r = raw[order[i]];
-          r.exact = exact_contact_volumes(s, s.contacts[order[i]], def);
-          r.gap_volume = to_enclosure(r.exact->first);
-          r.overlap_volume = to_enclosure(r.exact->second);
-        });
-        m.exact_contacts += static_cast<int>(order.size());
+        tbb::parallel_for(std::size_t(0), order.size(),
+                          [&](std::size_t i) { refine(raw[order[i]], s, s.contacts[order[i]], def); });
       }
       Rational sum(0);  // every contact exact
       for (std::size_t k = 0; k < nc; ++k) sum += gap ? exact_of(k).first : exact_of(k).second;
@@ -432,6 +482,10 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
     }
   }
 
+  for (const auto& r : raw) {
+    m.refined_contacts += r.level >= 1;
+    m.exact_contacts += r.level == 2;
+  }
   const Thresholds& t = options.thresholds;
   m.pass = {m.c_avg < t.c_avg, m.c_max < t.c_max, m.g_avg < t.g_avg,
             m.g_max < t.g_max, m.o_avg < t.o_avg, m.o_max < t.o_max};

@@ -65,8 +65,10 @@ struct Metrics {
   double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
   ThresholdCheck pass;
   std::vector<ContactMetrics> contacts;
-  /// Contacts whose volumes the double-double enclosures could not round correctly and
-  /// that were recomputed with exact rationals (a diagnostic; results are exact either way).
+  /// Contacts whose volumes double-double enclosures could not round correctly and that were
+  /// recomputed with high-precision enclosures (refined), and of those the ones that needed
+  /// exact rationals. Diagnostics: the results are exact either way.
+  int refined_contacts = 0;
   int exact_contacts = 0;
 };
 

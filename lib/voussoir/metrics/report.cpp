@@ -29,6 +29,7 @@ std::string metrics_to_json(const Metrics& m) {
                         {"C_deg", c.contact_deg},
                         {"G", c.gap},
                         {"O", c.overlap}});
+  j["refined_contacts"] = m.refined_contacts;
   j["exact_contacts"] = m.exact_contacts;
   j["contacts"] = std::move(contacts);
   return j.dump(1) + "\n";

@@ -127,6 +127,9 @@ PlaneRec exact_coefficient_plane(const ExactPlane& e);
 PlaneRec negated(const PlaneRec& p);
 /// Exact coefficients of the plane *without* its `negated` flag applied (computed once).
 const ExactPlane& exact_plane(const PlaneRec& p);
+/// Certified coefficients a, b, c, d in number type T (certified::ApproxDD or ApproxMP).
+template <class T>
+std::array<T, 4> plane_enclosure(const PlaneRec& p);
 /// Certified double-double coefficients a, b, c, d.
 std::array<certified::ApproxDD, 4> plane_dd(const PlaneRec& p);
 
@@ -139,6 +142,11 @@ VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k);
 const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v);
 /// Coordinate k of an exact point as a rational.
 Rational exact_coordinate(const ExactPoint& p, int k);
+/// Certified coordinates in number type T; `plane_cache` (indexed like poly.planes) keeps
+/// plane coefficients between calls.
+template <class T>
+std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
+                                  std::vector<std::optional<std::array<T, 4>>>& plane_cache);
 /// Certified double-double coordinates.
 std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
                                              std::vector<std::optional<std::array<certified::ApproxDD, 4>>>& plane_cache);
