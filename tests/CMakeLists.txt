@@ -4,6 +4,7 @@ include(GoogleTest)
 # Default suite: every test here runs in CI and must stay well under 15 minutes in total.
 add_executable(voussoir_tests
   cluster/kmeans1d_test.cpp
+  cluster/polygon_clusters_test.cpp
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
   geometry/nef_agreement_test.cpp
@@ -12,7 +13,11 @@ add_executable(voussoir_tests
   mesh/topology_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
+  shell/augmented_angles_test.cpp
+  shell/seamless_test.cpp
   shell/structure_test.cpp
+  shell/templates_test.cpp
+  tools/build_cli_test.cpp
   tools/cli_test.cpp
   tools/datasets_test.cpp
 )

@@ -36,15 +36,15 @@ Runner add_build_command(CLI::App& app) {
       "structure_M.obj, structure_M_prime.obj, templates/template_NNN.obj and build.json.");
   cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold, orientable polygon mesh)")->required();
   cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")->required()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")->check(CLI::PositiveNumber);
-  cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")->check(CLI::PositiveNumber);
+      ->check(positive_number());
+  cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")->check(positive_number());
+  cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")->check(positive_number());
   cmd->add_option("--out", args->out, "output directory (default voussoir-out); existing files are "
                                       "replaced only when the whole build succeeded");
-  cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")->check(CLI::PositiveNumber);
+  cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")->check(positive_number());
   cmd->add_option("--polygon-tolerance", args->polygon_tolerance,
                   "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
-                  "fraction of the mean edge length (default 0.01)")
+                  "fraction of the mean edge length (default 0.05)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--definition", args->definition, "metric definition for M': rigorous (default) or upstream")
       ->check(CLI::IsMember({"rigorous", "upstream"}));

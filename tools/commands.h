@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -30,6 +31,24 @@ Runner add_evaluate_command(CLI::App& app);
 
 /// Adds `build` to the app.
 Runner add_build_command(CLI::App& app);
+
+/// A validator for strictly positive, finite numbers with a short message (CLI11's own
+/// PositiveNumber prints the whole range of double).
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+        } catch (...) {
+          return "'" + text + "' is not a number";
+        }
+        return v > 0 && std::isfinite(v) ? "" : "must be a positive number, got " + text;
+      },
+      "POSITIVE");
+}
 
 /// Limits TBB to `threads` workers for the lifetime of the returned object (0: no limit).
 inline std::unique_ptr<tbb::global_control> limit_threads(int threads) {

@@ -2,7 +2,8 @@
 // over all set partitions (n <= 8, confirming that contiguous ones suffice), on seeded random
 // inputs with duplicates and exact ties; structural checks of every result; k beyond the
 // number of distinct values; k = 1; separated clusters; order independence and tie-breaking;
-// 40 000 values against a quadratic reference DP; invalid input.
+// inputs of 50 to 1 500 values and 8 000 values against an independent quadratic reference
+// DP; invalid input.
 #include "voussoir/cluster/kmeans1d.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace voussoir {
@@ -140,12 +142,15 @@ std::vector<long double> contiguous_optima(std::vector<double> v) {
 }
 
 /// best[b] = minimal energy over all set partitions of v into exactly b blocks (restricted
-/// growth strings).
-std::vector<long double> set_partition_optima(const std::vector<double>& v) {
+/// growth strings); `partitions` counts them.
+std::vector<long double> set_partition_optima(const std::vector<double>& v,
+                                              std::size_t& partitions) {
   const std::size_t n = v.size();
   std::vector<long double> best(n + 1, std::numeric_limits<long double>::infinity());
   std::vector<int> label(n, 0), max_prefix(n, 0);  // max_prefix[t] = max(label[0..t])
+  partitions = 0;
   while (true) {
+    ++partitions;
     const int blocks = max_prefix[n - 1] + 1;
     auto& b = best[static_cast<std::size_t>(blocks)];
     b = std::min(b, partition_energy(v, label, blocks));
@@ -167,7 +172,7 @@ long double best_at_most(const std::vector<long double>& best, int k) {
   return e;
 }
 
-constexpr int kKinds = 7;
+constexpr int kKinds = 8;
 
 /// Random input of kind 0..kKinds-1, many with duplicates and exact ties.
 std::vector<double> random_values(std::mt19937_64& rng, std::size_t n, int kind) {
@@ -178,13 +183,14 @@ std::vector<double> random_values(std::mt19937_64& rng, std::size_t n, int kind)
   std::vector<double> v(n);
   for (auto& x : v) {
     switch (kind) {
-      case 0: x = u(rng); break;                                           // continuous
-      case 1: x = static_cast<double>(rng() % 4); break;                   // integers 0..3
-      case 2: x = 0.05 + 0.001 * static_cast<double>(rng() % 7); break;    // edge lengths, grid
-      case 3: x = 180 + 1e-6 * g(rng); break;                              // angles, tiny spread
-      case 4: x = pool[rng() % pool.size()]; break;                        // 3 values repeated
+      case 0: x = u(rng); break;                                         // continuous
+      case 1: x = static_cast<double>(rng() % 4); break;                 // integers 0..3
+      case 2: x = 0.05 + 0.001 * static_cast<double>(rng() % 7); break;  // edge lengths, grid
+      case 3: x = 180 + 1e-6 * g(rng); break;                            // angles, tiny spread
+      case 4: x = pool[rng() % pool.size()]; break;                      // 3 values repeated
       case 5: x = 0.1 * static_cast<double>(static_cast<int>(rng() % 7) - 3); break;  // ±0.1 grid
-      default: x = 170 + 10 * u(rng); break;                               // angles, wide spread
+      case 6: x = 170 + 10 * u(rng); break;                                   // angles, wide spread
+      default: x = 60 + 30 * static_cast<double>(rng() % 5) + 1e-3 * g(rng);  // far groups
     }
   }
   return v;
@@ -216,7 +222,10 @@ TEST(KMeans1D, ContiguousPartitionsAreOptimalAmongAllSetPartitions) {
     for (int rep = 0; rep < 21; ++rep) {
       const int kind = rep % kKinds;
       std::vector<double> v = random_values(rng, n, kind);
-      const std::vector<long double> any = set_partition_optima(v);
+      std::size_t partitions = 0;
+      const std::vector<long double> any = set_partition_optima(v, partitions);
+      constexpr std::size_t kBell[] = {1, 1, 2, 5, 15, 52, 203, 877, 4140};
+      ASSERT_EQ(partitions, kBell[n]);
       const std::vector<long double> contiguous = contiguous_optima(v);
       for (int k = 1; k <= static_cast<int>(n) + 1; ++k) {
         SCOPED_TRACE("n = " + std::to_string(n) + ", kind = " + std::to_string(kind) +
@@ -346,43 +355,54 @@ TEST(KMeans1D, ResultDependsOnlyOnTheMultisetOfValues) {
   }
 }
 
-/// Straightforward O(k n^2) DP on the sorted values, independent of the library: no
-/// monotonicity of optimal splits is assumed. The only shortcut is exact branch and bound: the
-/// start i of the last cluster is scanned downwards and the scan stops once cost(i, j) alone
-/// reaches the best value found (costs grow as i decreases and earlier layers are >= 0).
-/// Returns the optimal labels of sorted v into at most k clusters.
+/// Straightforward O(k n^2) DP on the sorted values, written independently of the library: no
+/// prefix sums (each candidate last cluster [i..j] is accumulated directly, in long double, as
+/// i decreases) and no monotonicity of optimal splits. The only shortcut is exact: the scan
+/// over i stops once the cost of [i..j] alone exceeds the best value found (costs only grow as
+/// i decreases, and earlier layers are >= 0). The j of a layer are shared by two threads.
+/// Returns the optimal labels of sorted v into at most k clusters, ties going to the smallest
+/// start of the last cluster, then of the one before it, and so on.
 std::vector<int> reference_dp(const std::vector<double>& sorted, int k) {
   const std::size_t n = sorted.size();
   const std::size_t K = std::min(static_cast<std::size_t>(k), n);
-  std::vector<long double> s1(n + 1, 0), s2(n + 1, 0), inv(n + 1, 0);
   const long double shift = sorted[n / 2];
-  for (std::size_t t = 0; t < n; ++t) {
-    const long double y = sorted[t] - shift;
-    s1[t + 1] = s1[t] + y;
-    s2[t + 1] = s2[t] + y * y;
-    inv[t + 1] = 1.0L / static_cast<long double>(t + 1);
-  }
-  // cost of sorted[i..j]
-  auto cost = [&](std::size_t i, std::size_t j) {
-    const long double s = s1[j + 1] - s1[i];
-    return std::max(0.0L, s2[j + 1] - s2[i] - s * s * inv[j + 1 - i]);
+  std::vector<long double> y(n);
+  for (std::size_t t = 0; t < n; ++t) y[t] = sorted[t] - shift;
+  auto ssq = [](long double s1, long double s2, std::size_t count) {
+    return std::max(0.0L, s2 - s1 * s1 / static_cast<long double>(count));
   };
   std::vector<long double> prev(n), cur(n);
+  long double s1 = 0, s2 = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    s1 += y[j];
+    s2 += y[j] * y[j];
+    prev[j] = ssq(s1, s2, j + 1);
+  }
   std::vector<std::vector<std::uint32_t>> start(K, std::vector<std::uint32_t>(n, 0));
-  for (std::size_t j = 0; j < n; ++j) prev[j] = cost(0, j);
   for (std::size_t c = 1; c < K; ++c) {
-    for (std::size_t j = c; j < n; ++j) {
-      long double best = std::numeric_limits<long double>::infinity();
-      std::size_t arg = j;
-      for (std::size_t i = j + 1; i-- > c;) {
-        const long double w = cost(i, j);
-        if (w > best) break;
-        const long double e = prev[i - 1] + w;
-        if (e <= best) best = e, arg = i;  // <=: the smallest optimal start wins ties
+    auto layer = [&](std::size_t j_begin, std::size_t j_end) {
+      for (std::size_t j = j_begin; j < j_end; ++j) {
+        long double best = std::numeric_limits<long double>::infinity();
+        std::size_t arg = j;
+        long double a1 = 0, a2 = 0;  // sums over [i..j]
+        for (std::size_t i = j + 1; i-- > c;) {
+          a1 += y[i];
+          a2 += y[i] * y[i];
+          const long double w = ssq(a1, a2, j + 1 - i);
+          if (w > best) break;
+          const long double e = prev[i - 1] + w;
+          if (e <= best) best = e, arg = i;  // <=: the smallest optimal start wins ties
+        }
+        cur[j] = best;
+        start[c][j] = static_cast<std::uint32_t>(arg);
       }
-      cur[j] = best;
-      start[c][j] = static_cast<std::uint32_t>(arg);
-    }
+    };
+    // Work per j grows with j: split so that both halves do about the same.
+    const std::size_t split =
+        std::max(c, static_cast<std::size_t>(static_cast<double>(n) / std::sqrt(2.0)));
+    std::thread other(layer, split, n);
+    layer(c, split);
+    other.join();
     std::swap(prev, cur);
   }
   std::vector<int> label(n);
@@ -395,9 +415,29 @@ std::vector<int> reference_dp(const std::vector<double>& sorted, int k) {
   return label;
 }
 
+TEST(KMeans1D, MediumInputsMatchQuadraticReferenceDP) {
+  std::mt19937_64 rng(99);
+  for (std::size_t n : {50u, 400u, 1500u})
+    for (int kind = 0; kind < kKinds; ++kind) {
+      const std::vector<double> v = random_values(rng, n, kind);
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      for (int k : {2, 3, 7, 20, 50}) {
+        SCOPED_TRACE("n = " + std::to_string(n) + ", kind = " + std::to_string(kind) +
+                     ", k = " + std::to_string(k));
+        const Partition1D r = kmeans1d(v, k);
+        check_structure(v, k, r);
+        const std::vector<int> ref = reference_dp(sorted, k);
+        EXPECT_TRUE(rel_near(r.energy, partition_energy(sorted, ref, k)));
+      }
+    }
+}
+
 TEST(KMeans1D, LargeInputMatchesQuadraticReferenceDP) {
+  // 8 000 values keep the quadratic reference under a second (40 000 took 17 s, the
+  // optimised DP 0.05 s).
   std::mt19937_64 rng(40000);
-  std::vector<double> v(40000);
+  std::vector<double> v(8000);
   // A mixture of edge-length-like groups of different spreads, plus uniform background.
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> u(0.02, 0.08);
@@ -421,14 +461,18 @@ TEST(KMeans1D, LargeInputMatchesQuadraticReferenceDP) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
   const long double ref_energy = partition_energy(sorted, ref, k);
   EXPECT_TRUE(rel_near(r.energy, ref_energy));
-  // Same partition: the sorted labels agree.
+  // Same partition: the clusters start at the same sorted positions (the values are distinct).
+  ASSERT_EQ(distinct_count(v), v.size());
   std::vector<std::size_t> order(v.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-  std::vector<int> sorted_label;
-  for (std::size_t t : order) sorted_label.push_back(r.label[t]);
-  EXPECT_EQ(sorted_label, ref);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<std::size_t> starts, ref_starts;
+  for (std::size_t p = 1; p < v.size(); ++p) {
+    if (r.label[order[p]] != r.label[order[p - 1]]) starts.push_back(p);
+    if (ref[p] != ref[p - 1]) ref_starts.push_back(p);
+  }
+  EXPECT_EQ(starts.size(), static_cast<std::size_t>(k - 1));
+  EXPECT_EQ(starts, ref_starts);
 }
 
 TEST(KMeans1D, InvalidInputThrows) {
@@ -436,18 +480,25 @@ TEST(KMeans1D, InvalidInputThrows) {
   EXPECT_THROW(kmeans1d(ok, 0), std::invalid_argument);
   EXPECT_THROW(kmeans1d(ok, -4), std::invalid_argument);
   EXPECT_THROW(kmeans1d(std::vector<double>{}, 3), std::invalid_argument);
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     const std::vector<double> v = {1, bad, 3};
     EXPECT_THROW(kmeans1d(v, 2), std::invalid_argument);
   }
-  try {
-    kmeans1d(ok, 0);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("k"), std::string::npos) << e.what();
-  }
+  // The messages say what is wrong.
+  auto message = [](std::span<const double> v, int k) {
+    try {
+      kmeans1d(v, k);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message(ok, 0).find("at least 1"), std::string::npos) << message(ok, 0);
+  EXPECT_NE(message({}, 2).find("no values"), std::string::npos) << message({}, 2);
+  const std::vector<double> nan = {1, std::numeric_limits<double>::quiet_NaN()};
+  EXPECT_NE(message(nan, 2).find("not finite"), std::string::npos) << message(nan, 2);
 }
 
 }  // namespace

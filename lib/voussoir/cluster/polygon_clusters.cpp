@@ -69,32 +69,61 @@ std::vector<int> kmeans_vectors(const std::vector<std::vector<double>>& x, int k
   return label;
 }
 
-/// Splits vectors into the fewest clusters (searching k = 1, 2, ...) with every member within
-/// `tol` of its cluster's mean. Returns labels.
+/// Labels for k clusters and whether every member lies within `tol` of its cluster's mean.
+std::pair<std::vector<int>, bool> clusters_within(const std::vector<std::vector<double>>& x, int k,
+                                                  double tol) {
+  std::vector<int> label;
+  std::vector<std::vector<double>> centres;
+  if (x[0].size() == 1) {
+    std::vector<double> v;
+    for (const auto& xi : x) v.push_back(xi[0]);
+    const Partition1D p = kmeans1d(v, k);
+    label = p.label;
+    for (double c : p.centroid) centres.push_back({c});
+  } else {
+    label = kmeans_vectors(x, k, centres);
+  }
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (distance(x[i], centres[label[i]]) > tol) return {label, false};
+  return {label, true};
+}
+
+/// Splits vectors into few clusters with every member within `tol` of its cluster's mean:
+/// the smallest such k found by doubling k and then bisecting (exact for one dimension, where
+/// the optimal k-means radius only shrinks as k grows; a search over k-means otherwise).
 std::vector<int> split_within(const std::vector<std::vector<double>>& x, double tol) {
   const int n = static_cast<int>(x.size());
-  const std::size_t dim = x[0].size();
-  if (dim == 0) return std::vector<int>(n, 0);
-  for (int k = 1; k <= n; ++k) {
-    std::vector<int> label;
-    std::vector<std::vector<double>> centres;
-    if (dim == 1) {
-      std::vector<double> v;
-      for (const auto& xi : x) v.push_back(xi[0]);
-      const Partition1D p = kmeans1d(v, k);
-      label = p.label;
-      centres.clear();
-      for (double c : p.centroid) centres.push_back({c});
-    } else {
-      label = kmeans_vectors(x, k, centres);
+  if (x[0].empty()) return std::vector<int>(n, 0);
+  auto [best, ok] = clusters_within(x, 1, tol);
+  if (ok) return best;
+  int lo = 1, hi = 2;  // lo fails; find a hi that passes
+  while (true) {
+    if (hi >= n) {
+      std::vector<int> each(n);
+      for (int i = 0; i < n; ++i) each[i] = i;
+      best = each;
+      hi = n;
+      break;
     }
-    bool ok = true;
-    for (int i = 0; i < n && ok; ++i) ok = distance(x[i], centres[label[i]]) <= tol;
-    if (ok) return label;
+    auto [label, pass] = clusters_within(x, hi, tol);
+    if (pass) {
+      best = label;
+      break;
+    }
+    lo = hi;
+    hi *= 2;
   }
-  std::vector<int> each(n);
-  for (int i = 0; i < n; ++i) each[i] = i;
-  return each;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    auto [label, pass] = clusters_within(x, mid, tol);
+    if (pass) {
+      best = label;
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -150,27 +179,15 @@ PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clu
   std::vector<std::vector<int>> members(group_reference.size());
   for (int f = 0; f < nf; ++f) members[group[f]].push_back(f);
   std::vector<int> provisional(nf);  // cluster ids before renumbering
-  std::vector<std::vector<double>> centre_of;  // per provisional cluster
   int next = 0;
   for (const auto& g : members) {
     std::vector<std::vector<double>> d;
     for (int f : g) d.push_back(fan_diagonals(m, f, shift[f]));
     const std::vector<int> label = split_within(d, tol);
-    const int k = *std::max_element(label.begin(), label.end()) + 1;
-    std::vector<std::vector<double>> centres(k, std::vector<double>(d[0].size(), 0.0));
-    std::vector<int> counts(k, 0);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      for (std::size_t j = 0; j < d[i].size(); ++j) centres[label[i]][j] += d[i][j];
-      ++counts[label[i]];
-    }
-    for (int c = 0; c < k; ++c)
-      for (auto& v : centres[c]) v /= counts[c];
     for (std::size_t i = 0; i < g.size(); ++i) provisional[g[i]] = next + label[i];
-    for (auto& c : centres) centre_of.push_back(c);
-    next += k;
+    next += *std::max_element(label.begin(), label.end()) + 1;
   }
-  // Number clusters by first appearance; the first face of a cluster is its reference, and
-  // shifts become relative to it.
+  // Number clusters by first appearance; the first face of a cluster is its reference.
   std::vector<int> number(next, -1);
   for (int f = 0; f < nf; ++f) {
     int& n = number[provisional[f]];
@@ -180,17 +197,35 @@ PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clu
     }
     out.cluster[f] = n;
   }
+  // Correspondences against each face's own cluster reference: among the rotations with the
+  // same edge IDs, the best rigid alignment (Eq. 4) is the shift. The equivalent shifts are
+  // the chosen one composed with the face's own rotational symmetries: rotations with the same
+  // IDs under which the face aligns with itself within the tolerance (largest vertex distance).
   for (int f = 0; f < nf; ++f) {
     const int ref = out.reference[out.cluster[f]];
     const int L = static_cast<int>(m.faces[f].size());
-    out.shift[f] = ((shift[f] - shift[ref]) % L + L) % L;
-    for (int s : id_shifts[f])
-      if (distance(fan_diagonals(m, f, s), centre_of[provisional[f]]) <= tol)
-        out.equivalent_shifts[f].push_back(((s - shift[ref]) % L + L) % L);
-    if (std::find(out.equivalent_shifts[f].begin(), out.equivalent_shifts[f].end(), out.shift[f]) ==
-        out.equivalent_shifts[f].end())
-      out.equivalent_shifts[f].push_back(out.shift[f]);
-    std::sort(out.equivalent_shifts[f].begin(), out.equivalent_shifts[f].end());
+    const std::vector<Vec3> target = face_points(m, ref, 0);
+    std::vector<int> same_ids;
+    double best = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < L; ++s) {
+      bool same = true;
+      for (int k = 0; k < L && same; ++k) same = ids[f][(s + k) % L] == ids[ref][k];
+      if (!same) continue;
+      same_ids.push_back(s);
+      const std::vector<Vec3> p = face_points(m, f, s);
+      const double r = alignment_residual(best_rigid_transform(p, target), p, target);
+      if (r < best) best = r, out.shift[f] = s;
+    }
+    const std::vector<Vec3> chosen = face_points(m, f, out.shift[f]);
+    for (int s : same_ids) {
+      const std::vector<Vec3> p = face_points(m, f, s);
+      const RigidTransform t = best_rigid_transform(p, chosen);
+      double worst = 0;
+      for (int k = 0; k < L; ++k) worst = std::max(worst, norm(t.apply(p[k]) - chosen[k]));
+      // (a floor for rounding: exact symmetries align to ~1e-16, not to 0)
+      if (worst <= std::max(tol, 1e-9 * bm.mean_edge_length) || s == out.shift[f])
+        out.equivalent_shifts[f].push_back(s);
+    }
   }
   return out;
 }
