@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fixtures.h"
+#include "cli_fixtures.h"
 #include "test_data.h"
 #include "voussoir/io/obj.h"
 
@@ -24,57 +24,17 @@ namespace {
 namespace fs = std::filesystem;
 using testing::read_text;
 using testing::TempDir;
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-std::string quote(const fs::path& p) { return quote(p.string()); }
-
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-/// Runs the program with the given (already quoted) arguments; captures stdout and stderr
-/// into files of `dir` (outside any build output directory).
-RunResult run(const TempDir& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = quote(std::string(VOUSSOIR_CLI)) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
-
-int line_count(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using testing::expect_bad_input;
+using testing::line_count;
+using testing::quote;
+using testing::RunResult;
+using testing::write_text;
 
 std::string last_line(const std::string& s) {
   std::string t = s;
   while (!t.empty() && t.back() == '\n') t.pop_back();
   const auto nl = t.rfind('\n');
   return nl == std::string::npos ? t : t.substr(nl + 1);
-}
-
-/// Status 2 and exactly one line on stderr, starting "voussoir: error: " and holding
-/// `fragment`.
-void expect_bad_input(const RunResult& r, const std::string& fragment) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(r.err.rfind("voussoir: error: ", 0), 0u) << "stderr: " << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << "stderr: " << r.err;
-  EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr '" << r.err << "' lacks '" << fragment << "'";
 }
 
 fs::path vault() { return testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj"; }
@@ -86,7 +46,7 @@ std::string build_args(const fs::path& base, const std::string& thickness, const
 TEST(BuildCli, WritesEveryOutput) {
   TempDir tmp{"voussoir_build_cli_test"};
   const fs::path out = tmp / "out";
-  const RunResult r = run(tmp, build_args(vault(), "0.08", out));
+  const RunResult r = testing::run_cli(tmp, build_args(vault(), "0.08", out));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(last_line(r.out).rfind("N 72  K_E 1  K_D 2", 0), 0u) << r.out;
@@ -184,10 +144,10 @@ TEST(BuildCli, EvaluateReproducesTheBuildMetrics) {
   for (const std::string definition : {"rigorous", "upstream"}) {
     SCOPED_TRACE(definition);
     const fs::path out = tmp / ("out_" + definition), x = tmp / ("x_" + definition + ".json");
-    const RunResult b = run(tmp, build_args(vault(), "0.08", out) + " --quiet --definition " + definition);
+    const RunResult b = testing::run_cli(tmp, build_args(vault(), "0.08", out) + " --quiet --definition " + definition);
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_EQ(line_count(b.out), 1) << "--quiet prints only the summary line";
-    const RunResult e = run(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") + " --base-mesh " +
+    const RunResult e = testing::run_cli(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") + " --base-mesh " +
                                      quote(out / "base_mesh.obj") + " --quiet --definition " + definition +
                                      " --json " + quote(x));
     ASSERT_EQ(e.status, 0) << e.err;
@@ -200,7 +160,7 @@ TEST(BuildCli, EvaluateReproducesTheBuildMetrics) {
 
 TEST(BuildCli, MissingThicknessIsBadInput) {
   TempDir tmp{"voussoir_build_cli_test"};
-  expect_bad_input(run(tmp, "build --base-mesh " + quote(vault()) + " --out " + quote(tmp / "out")), "thickness");
+  expect_bad_input(testing::run_cli(tmp, "build --base-mesh " + quote(vault()) + " --out " + quote(tmp / "out")), "thickness");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
@@ -208,9 +168,9 @@ TEST(BuildCli, NegativeThicknessIsBadInput) {
   TempDir tmp{"voussoir_build_cli_test"};
   for (const char* t : {"-0.08", "0", "nan"}) {
     SCOPED_TRACE(t);
-    expect_bad_input(run(tmp, build_args(vault(), t, tmp / "out")), "thickness");
+    expect_bad_input(testing::run_cli(tmp, build_args(vault(), t, tmp / "out")), "thickness");
   }
-  expect_bad_input(run(tmp, "build --base-mesh " + quote(vault()) + " --thickness=-0.08 --out " + quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "build --base-mesh " + quote(vault()) + " --thickness=-0.08 --out " + quote(tmp / "out")),
                    "thickness");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
@@ -222,13 +182,13 @@ TEST(BuildCli, NonManifoldBaseMeshIsBadInput) {
   write_text(base,
              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 1 0 1\nv 1 1 1\n"
              "f 1 2 3 4\nf 2 5 6 3\nf 2 3 8 7\n");
-  expect_bad_input(run(tmp, build_args(base, "0.1", tmp / "out")), "fin.obj");
+  expect_bad_input(testing::run_cli(tmp, build_args(base, "0.1", tmp / "out")), "fin.obj");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
 TEST(BuildCli, ThicknessTooLargeIsBadInputNamingTheFace) {
   TempDir tmp{"voussoir_build_cli_test"};
-  const RunResult r = run(tmp, build_args(vault(), "100", tmp / "out"));
+  const RunResult r = testing::run_cli(tmp, build_args(vault(), "100", tmp / "out"));
   expect_bad_input(r, "base face ");
   EXPECT_NE(r.err.find("base_mesh.obj"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thickness is too large"), std::string::npos) << r.err;
@@ -241,24 +201,24 @@ TEST(BuildCli, FailureLeavesAnEarlierBuildUnchanged) {
   // A marker in place of build.json survives a failing build into the same directory.
   fs::create_directories(out);
   write_text(out / "build.json", "marker\n");
-  const RunResult failed = run(tmp, build_args(vault(), "100", out));
+  const RunResult failed = testing::run_cli(tmp, build_args(vault(), "100", out));
   EXPECT_EQ(failed.status, 2) << failed.err;
   EXPECT_EQ(read_text(out / "build.json"), "marker\n");
   EXPECT_FALSE(fs::exists(out / "structure_M.obj"));
 
   // A complete earlier build survives too, every file of it.
-  ASSERT_EQ(run(tmp, build_args(vault(), "0.08", out)).status, 0);
+  ASSERT_EQ(testing::run_cli(tmp, build_args(vault(), "0.08", out)).status, 0);
   const std::string json = read_text(out / "build.json"), m = read_text(out / "structure_M.obj"),
                     mp = read_text(out / "structure_M_prime.obj");
   ASSERT_NE(json, "marker\n");
-  EXPECT_EQ(run(tmp, build_args(vault(), "100", out)).status, 2);
+  EXPECT_EQ(testing::run_cli(tmp, build_args(vault(), "100", out)).status, 2);
   EXPECT_EQ(read_text(out / "build.json"), json);
   EXPECT_EQ(read_text(out / "structure_M.obj"), m);
   EXPECT_EQ(read_text(out / "structure_M_prime.obj"), mp);
   const fs::path fin = tmp / "fin.obj";
   write_text(fin, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 1 0 1\nv 1 1 1\n"
                   "f 1 2 3 4\nf 2 5 6 3\nf 2 3 8 7\n");
-  EXPECT_EQ(run(tmp, build_args(fin, "0.08", out)).status, 2);
+  EXPECT_EQ(testing::run_cli(tmp, build_args(fin, "0.08", out)).status, 2);
   EXPECT_EQ(read_text(out / "build.json"), json);
 }
 

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fixtures.h"
+#include "cli_fixtures.h"
 
 namespace voussoir {
 namespace {
@@ -23,35 +23,11 @@ using testing::box_corners;
 using testing::kBoxFaces;
 using testing::read_text;
 using testing::TempDir;
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-/// Runs the program with the given (already quoted) arguments; captures stdout and stderr.
-RunResult run(const TempDir& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = quote(VOUSSOIR_CLI) + " " + args + " >" + quote(out.string()) + " 2>" +
-                          quote(err.string());
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
+using testing::expect_bad_input;
+using testing::line_count;
+using testing::quote;
+using testing::RunResult;
+using testing::write_text;
 
 /// OBJ text of the box [x0, x1] x [0, 1]^2 (vertex indices start after `offset` earlier
 /// vertices).
@@ -93,28 +69,13 @@ struct Fixture {
   }
 };
 
-int line_count(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-/// Status 2 and exactly one line on stderr, starting "voussoir: error: " and holding
-/// `fragment`.
-void expect_bad_input(const RunResult& r, const std::string& fragment) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(r.err.rfind("voussoir: error: ", 0), 0u) << "stderr: " << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << "stderr: " << r.err;
-  EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr '" << r.err << "' lacks '" << fragment << "'";
-}
-
 TEST(Cli, HelpListsEveryEvaluateOption) {
   TempDir dir{"voussoir_cli_test"};
-  const RunResult top = run(dir, "--help");
+  const RunResult top = testing::run_cli(dir, "--help");
   EXPECT_EQ(top.status, 0) << top.err;
   EXPECT_NE(top.out.find("evaluate"), std::string::npos) << top.out;
 
-  const RunResult help = run(dir, "evaluate --help");
+  const RunResult help = testing::run_cli(dir, "evaluate --help");
   EXPECT_EQ(help.status, 0) << help.err;
   for (const char* option : {"--structure", "--base-mesh", "--definition", "--thresholds", "--json",
                              "--csv", "--check", "--quiet", "--threads"})
@@ -125,19 +86,19 @@ TEST(Cli, HelpListsEveryEvaluateOption) {
 
 TEST(Cli, NoSubcommandIsBadInput) {
   TempDir dir{"voussoir_cli_test"};
-  EXPECT_EQ(run(dir, "").status, 2);
+  EXPECT_EQ(testing::run_cli(dir, "").status, 2);
 }
 
 TEST(Cli, EvaluatePrintsTable) {
   Fixture f;
-  const RunResult r = run(f.dir, f.inputs(f.good));
+  const RunResult r = testing::run_cli(f.dir, f.inputs(f.good));
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("Eq. 3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Eq. 3: satisfied"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 elements, 1 contacts (7 base edges)"), std::string::npos) << r.out;
 
-  const RunResult u = run(f.dir, f.inputs(f.gap) + " --definition upstream --threads 1");
+  const RunResult u = testing::run_cli(f.dir, f.inputs(f.gap) + " --definition upstream --threads 1");
   EXPECT_EQ(u.status, 0) << u.err;
   EXPECT_NE(u.out.find("upstream metrics"), std::string::npos) << u.out;
   EXPECT_NE(u.out.find("Eq. 3: NOT satisfied"), std::string::npos) << u.out;
@@ -145,7 +106,7 @@ TEST(Cli, EvaluatePrintsTable) {
 
 TEST(Cli, QuietPrintsNothing) {
   Fixture f;
-  const RunResult r = run(f.dir, f.inputs(f.good) + " --quiet");
+  const RunResult r = testing::run_cli(f.dir, f.inputs(f.good) + " --quiet");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "");
@@ -154,7 +115,7 @@ TEST(Cli, QuietPrintsNothing) {
 TEST(Cli, WritesJsonAndCsv) {
   Fixture f;
   const fs::path json = f.dir / "m.json", csv = f.dir / "c.csv";
-  const RunResult r = run(f.dir, f.inputs(f.gap) + " --quiet --json " + quote(json.string()) +
+  const RunResult r = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --json " + quote(json.string()) +
                                      " --csv " + quote(csv.string()));
   EXPECT_EQ(r.status, 0) << r.err;
   ASSERT_TRUE(fs::exists(json));
@@ -178,27 +139,27 @@ TEST(Cli, WritesJsonAndCsv) {
 TEST(Cli, ThresholdsAreApplied) {
   Fixture f;
   const fs::path json = f.dir / "m.json";
-  const RunResult r = run(f.dir, f.inputs(f.gap) + " --quiet --thresholds g_avg=0.5,g_max=0.5 --json " +
+  const RunResult r = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --thresholds g_avg=0.5,g_max=0.5 --json " +
                                      quote(json.string()) + " --check");
   EXPECT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_text(json));
   EXPECT_EQ(j.at("thresholds").at("G_avg").get<double>(), 0.5);
   EXPECT_EQ(j.at("thresholds").at("C_max_deg").get<double>(), 10.0);
-  const RunResult all = run(f.dir, f.inputs(f.gap) + " --quiet --thresholds 2,10,0.25,0.5,0.005,0.05 --check");
+  const RunResult all = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --thresholds 2,10,0.25,0.5,0.005,0.05 --check");
   EXPECT_EQ(all.status, 1) << "G_avg = 0.25 is not below 0.25";
 }
 
 TEST(Cli, CheckExitStatus) {
   Fixture f;
-  EXPECT_EQ(run(f.dir, f.inputs(f.gap) + " --check").status, 1);
-  EXPECT_EQ(run(f.dir, f.inputs(f.gap)).status, 0);
-  EXPECT_EQ(run(f.dir, f.inputs(f.good) + " --check").status, 0);
+  EXPECT_EQ(testing::run_cli(f.dir, f.inputs(f.gap) + " --check").status, 1);
+  EXPECT_EQ(testing::run_cli(f.dir, f.inputs(f.gap)).status, 0);
+  EXPECT_EQ(testing::run_cli(f.dir, f.inputs(f.good) + " --check").status, 0);
 }
 
 TEST(Cli, MissingFile) {
   Fixture f;
   const fs::path missing = f.dir / "missing.obj";
-  expect_bad_input(run(f.dir, f.inputs(missing)), missing.string());
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(missing)), missing.string());
 }
 
 TEST(Cli, MalformedObjNamesLine) {
@@ -207,8 +168,8 @@ TEST(Cli, MalformedObjNamesLine) {
   std::string text = box_obj(0, 1, 0) + box_obj(1, 2, 8);
   text.replace(text.find("v 1 0 0"), 7, "v 1 zero 0");  // line 2
   write_text(bad, text);
-  expect_bad_input(run(f.dir, f.inputs(bad)), bad.string() + ":2: ");
-  const RunResult r = run(f.dir, f.inputs(bad));
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(bad)), bad.string() + ":2: ");
+  const RunResult r = testing::run_cli(f.dir, f.inputs(bad));
   EXPECT_NE(r.err.find("zero"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
 }
@@ -217,35 +178,35 @@ TEST(Cli, ElementCountMismatch) {
   Fixture f;
   const fs::path one = f.dir / "one.obj";
   write_text(one, box_obj(0, 1, 0));
-  const RunResult r = run(f.dir, f.inputs(one));
+  const RunResult r = testing::run_cli(f.dir, f.inputs(one));
   expect_bad_input(r, one.string() + ": ");
   EXPECT_NE(r.err.find("1 elements"), std::string::npos) << r.err;
 }
 
 TEST(Cli, BadThresholds) {
   Fixture f;
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 1,2"), "--thresholds: ");
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 1,2,3,4,5,6,7"), "got 7");
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds c_mean=1"), "c_mean");
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds c_max=-1"), "-1");
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds=-1,10,0.005,0.05,0.005,0.05"), "-1");
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --thresholds 2,10,x,0.05,0.005,0.05"), "'x'");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2"), "--thresholds: ");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2,3,4,5,6,7"), "got 7");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds c_mean=1"), "c_mean");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds c_max=-1"), "-1");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds=-1,10,0.005,0.05,0.005,0.05"), "-1");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 2,10,x,0.05,0.005,0.05"), "'x'");
 }
 
 TEST(Cli, UnknownDefinition) {
   Fixture f;
-  expect_bad_input(run(f.dir, f.inputs(f.good) + " --definition exact"), "exact");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --definition exact"), "exact");
 }
 
 TEST(Cli, RefusesToOverwriteInputs) {
   Fixture f;
   const std::string structure = read_text(f.good), base = read_text(f.base);
-  const RunResult j = run(f.dir, f.inputs(f.good) + " --json " + quote(f.good.string()));
+  const RunResult j = testing::run_cli(f.dir, f.inputs(f.good) + " --json " + quote(f.good.string()));
   expect_bad_input(j, f.good.string());
   EXPECT_EQ(read_text(f.good), structure);
   // The same file through another path.
   const std::string other = (f.dir.path() / "." / "base.obj").string();
-  const RunResult c = run(f.dir, f.inputs(f.good) + " --csv " + quote(other));
+  const RunResult c = testing::run_cli(f.dir, f.inputs(f.good) + " --csv " + quote(other));
   expect_bad_input(c, "refusing to overwrite");
   EXPECT_EQ(read_text(f.base), base);
 }
