@@ -71,6 +71,16 @@ Runner add_build_command(CLI::App& app) {
     ensure_not_an_input(args->out / "base_mesh.obj", {args->base_mesh});
     write_build_outputs(r, args->out);
     if (!args->quiet) {
+      const BaseMesh& b = r.base;
+      fmt::print(
+          "base mesh: {} faces, {} edges ({} flipped faces); worst planarity {:.3g} ({:.3g} of the "
+          "mean edge length, face {}); worst convexity {:.3g} (face {})\n",
+          b.mesh.faces.size(), b.topology.edges.size(), b.flipped_faces,
+          b.planarity[b.least_planar_face], b.planarity[b.least_planar_face] / b.mean_edge_length,
+          b.least_planar_face + 1, b.convexity[b.least_convex_face], b.least_convex_face + 1);
+      fmt::print("clusters: E_edge {:.3g}, E_dihed {:.3g}, {} unclustered edges (Eq. 2)\n",
+                 r.edges.energy, r.dihedrals.energy, r.angles.unclustered_edges);
+      fmt::print("M' ");
       fmt::print("{}", metrics_table(r.metrics));
       std::string times;
       for (const auto& [stage, s] : r.seconds) times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
