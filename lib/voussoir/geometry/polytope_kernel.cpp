@@ -213,8 +213,6 @@ std::array<T, 4> plane_enclosure(const PlaneRec& p) {
   return r;
 }
 
-std::array<ApproxDD, 4> plane_dd(const PlaneRec& p) { return plane_enclosure<ApproxDD>(p); }
-
 VertexRec point_vertex(Vec3 p) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPoint;
@@ -416,10 +414,6 @@ template std::array<ApproxDD, 3> vertex_enclosure<ApproxDD>(
 template std::array<ApproxMP, 3> vertex_enclosure<ApproxMP>(
     const PolytopeData&, const VertexRec&, std::vector<std::optional<std::array<ApproxMP, 4>>>&);
 
-std::array<ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
-                                  std::vector<std::optional<std::array<ApproxDD, 4>>>& cache) {
-  return vertex_enclosure<ApproxDD>(poly, v, cache);
-}
 
 namespace {
 

@@ -46,13 +46,6 @@ FittedPlane best_fit_plane(std::span<const Vec3> loop) {
   return {c, n};
 }
 
-double planarity_deviation(std::span<const Vec3> loop) {
-  const Vec3 c = vertex_centroid(loop), n = newell_normal(loop);
-  double d = 0;
-  for (const Vec3& p : loop) d = std::max(d, std::fabs(dot(p - c, n)));
-  return d;
-}
-
 namespace {
 double point_segment_distance(Vec3 p, Vec3 a, Vec3 b) {
   const Vec3 d = b - a;

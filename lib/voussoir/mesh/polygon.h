@@ -24,10 +24,6 @@ struct FittedPlane {
 };
 FittedPlane best_fit_plane(std::span<const Vec3> loop);
 
-/// Largest distance of a loop vertex from the plane through its vertex centroid with its
-/// Newell normal.
-double planarity_deviation(std::span<const Vec3> loop);
-
 /// Distance from a point to a (nearly planar, convex) polygon: to its plane if the point
 /// projects inside it, otherwise to its boundary.
 double point_polygon_distance(Vec3 p, std::span<const Vec3> loop);

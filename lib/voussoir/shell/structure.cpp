@@ -85,16 +85,16 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
       owner[key(faces[f][k], faces[f][(k + 1) % faces[f].size()])] = f;
   bool any = false;
   for (int f = 0; f < n; ++f) {
+    // Coplanarity of f with a neighbour: distances of both faces' vertices to f's plane.
+    const std::vector<Vec3> lf = loop_points(m, faces[f]);
+    const Vec3 nrm = newell_normal(lf), c = vertex_centroid(lf);
+    double own = 0;
+    for (const Vec3& p : lf) own = std::max(own, std::fabs(dot(p - c, nrm)));
     for (std::size_t k = 0; k < faces[f].size(); ++k) {
       auto it = owner.find(key(faces[f][(k + 1) % faces[f].size()], faces[f][k]));
       if (it == owner.end() || sets.find(it->second) == sets.find(f)) continue;
-      std::vector<Vec3> both = loop_points(m, faces[f]);
-      for (int v : faces[it->second]) both.push_back(m.vertices[v]);
-      // Coplanarity of the union: distances to the plane of f's loop.
-      const std::vector<Vec3> lf = loop_points(m, faces[f]);
-      const Vec3 nrm = newell_normal(lf), c = vertex_centroid(lf);
-      double dev = 0;
-      for (const Vec3& p : both) dev = std::max(dev, std::fabs(dot(p - c, nrm)));
+      double dev = own;
+      for (int v : faces[it->second]) dev = std::max(dev, std::fabs(dot(m.vertices[v] - c, nrm)));
       if (dev <= tolerance) {
         sets.unite(f, it->second);
         any = true;

@@ -130,8 +130,6 @@ const ExactPlane& exact_plane(const PlaneRec& p);
 /// Certified coefficients a, b, c, d in number type T (certified::ApproxDD or ApproxMP).
 template <class T>
 std::array<T, 4> plane_enclosure(const PlaneRec& p);
-/// Certified double-double coefficients a, b, c, d.
-std::array<certified::ApproxDD, 4> plane_dd(const PlaneRec& p);
 
 // ---- vertices -----------------------------------------------------------------------
 
@@ -147,9 +145,6 @@ Rational exact_coordinate(const ExactPoint& p, int k);
 template <class T>
 std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
                                   std::vector<std::optional<std::array<T, 4>>>& plane_cache);
-/// Certified double-double coordinates.
-std::array<certified::ApproxDD, 3> vertex_dd(const PolytopeData& poly, const VertexRec& v,
-                                             std::vector<std::optional<std::array<certified::ApproxDD, 4>>>& plane_cache);
 
 // ---- predicates ---------------------------------------------------------------------
 
