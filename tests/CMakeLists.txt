@@ -13,10 +13,14 @@ add_executable(voussoir_tests
   mesh/topology_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
+  optimize/optimize_mesh_test.cpp
+  optimize/surface_projector_test.cpp
   shell/augmented_angles_test.cpp
   shell/seamless_test.cpp
   shell/structure_test.cpp
   shell/templates_test.cpp
+  solver/constraints_test.cpp
+  solver/local_global_test.cpp
   tools/build_cli_test.cpp
   tools/cli_test.cpp
   tools/datasets_test.cpp

@@ -1,4 +1,5 @@
-add_executable(voussoir_cli voussoir.cpp build_command.cpp evaluate_command.cpp)
+add_executable(voussoir_cli voussoir.cpp build_command.cpp evaluate_command.cpp
+  optimize_mesh_command.cpp)
 set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
 target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb)
 

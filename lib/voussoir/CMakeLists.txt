@@ -18,14 +18,19 @@ add_library(voussoir
   mesh/topology.cpp
   metrics/metrics.cpp
   metrics/report.cpp
+  optimize/mesh_report.cpp
+  optimize/optimize_mesh.cpp
+  optimize/surface_projector.cpp
   pipeline/build.cpp
   shell/augmented_angles.cpp
   shell/seamless.cpp
   shell/structure.cpp
   shell/templates.cpp
+  solver/constraints.cpp
+  solver/local_global.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
 target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(voussoir
-  PUBLIC fmt::fmt gmpxx gmp mpfr
-  PRIVATE CGAL::CGAL Eigen3::Eigen Boost::headers TBB::tbb nlohmann_json::nlohmann_json)
+  PUBLIC fmt::fmt gmpxx gmp mpfr Eigen3::Eigen
+  PRIVATE CGAL::CGAL Boost::headers TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,0 +1,531 @@
+#include "voussoir/optimize/optimize_mesh.h"
+
+#include <chrono>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "voussoir/mesh/base_mesh.h"
+#include "voussoir/mesh/polygon.h"
+#include "voussoir/optimize/surface_projector.h"
+#include "voussoir/solver/constraints.h"
+#include "voussoir/solver/local_global.h"
+
+namespace voussoir {
+
+namespace {
+
+using solver::Points;
+
+Points to_points(const std::vector<Vec3>& v) {
+  Points x(static_cast<int>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) x.row(static_cast<int>(i)) << v[i].x, v[i].y, v[i].z;
+  return x;
+}
+
+std::vector<Vec3> to_vertices(const Points& x) {
+  std::vector<Vec3> v(x.rows());
+  for (int i = 0; i < x.rows(); ++i) v[i] = {x(i, 0), x(i, 1), x(i, 2)};
+  return v;
+}
+
+Vec3 to_vec(const Eigen::RowVector3d& r) { return {r[0], r[1], r[2]}; }
+Eigen::RowVector3d to_row(Vec3 v) { return {v.x, v.y, v.z}; }
+
+/// The fixed parts of the problem: topology, boundary, neighbours, projectors.
+struct Problem {
+  BaseMesh base;  // the input, reoriented (faces as the solver and the clustering see them)
+  std::vector<bool> on_boundary;
+  std::vector<std::vector<int>> neighbours;  // smoothing neighbours (boundary: along the boundary)
+  std::vector<int> interior_edges;
+  std::unique_ptr<SurfaceProjector> surface, boundary;
+  double length_scale = 1;  // bounding-box diagonal of the surface
+
+  Vec3 target_of(int v, Vec3 p) const {
+    return on_boundary[v] ? boundary->closest_boundary_point(p) : surface->closest_point(p);
+  }
+};
+
+Problem make_problem(const PolyMesh& base, const PolyMesh& surface) {
+  Problem pb;
+  pb.base = analyze_base_mesh(base);
+  const int n = static_cast<int>(base.vertices.size());
+  pb.on_boundary.assign(n, false);
+  std::vector<std::vector<int>> all(n), along_boundary(n);
+  for (int e = 0; e < static_cast<int>(pb.base.topology.edges.size()); ++e) {
+    const MeshEdge& edge = pb.base.topology.edges[e];
+    all[edge.v[0]].push_back(edge.v[1]);
+    all[edge.v[1]].push_back(edge.v[0]);
+    if (edge.is_boundary()) {
+      pb.on_boundary[edge.v[0]] = pb.on_boundary[edge.v[1]] = true;
+      along_boundary[edge.v[0]].push_back(edge.v[1]);
+      along_boundary[edge.v[1]].push_back(edge.v[0]);
+    } else {
+      pb.interior_edges.push_back(e);
+    }
+  }
+  pb.neighbours.resize(n);
+  for (int v = 0; v < n; ++v) {
+    if (all[v].empty())
+      throw std::invalid_argument(fmt::format("vertex {} belongs to no face", v + 1));
+    pb.neighbours[v] = pb.on_boundary[v] ? along_boundary[v] : all[v];
+  }
+  pb.surface = std::make_unique<SurfaceProjector>(surface);
+  Vec3 lo = surface.vertices.at(0), hi = lo;
+  for (Vec3 p : surface.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  pb.length_scale = norm(hi - lo);
+  if (!(pb.length_scale > 0)) throw std::invalid_argument("the surface has zero extent");
+  bool any_boundary = false;
+  for (bool b : pb.on_boundary) any_boundary = any_boundary || b;
+  if (any_boundary) pb.boundary = std::make_unique<SurfaceProjector>(base);
+  return pb;
+}
+
+// 1 / target^2: the residual of a length constraint measured as a strain.
+std::vector<double> strain_weights(const std::vector<double>& targets, double fallback) {
+  std::vector<double> w(targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) w[i] = 1 / std::pow(targets[i] > 0 ? targets[i] : fallback, 2);
+  return w;
+}
+
+// Weight that makes a hinge's residual its angle error in radians: turning the wings by phi_a,
+// phi_b (phi_a + phi_b = delta, split optimally) moves them by r_a^2 r_b^2 / (r_a^2 + r_b^2)
+// delta^2 to first order.
+double hinge_weight(const PolyMesh& mesh, const solver::HingeAngleConstraints::Hinge& h) {
+  auto mean = [&](const std::vector<int>& pts) {
+    Vec3 c;
+    for (int v : pts) c += mesh.vertices[v];
+    return c / static_cast<double>(pts.size());
+  };
+  const Vec3 e0 = mesh.vertices[h.e0], t = normalized(mesh.vertices[h.e1] - e0);
+  auto radius2 = [&](Vec3 q) {
+    const Vec3 d = q - e0;
+    const Vec3 u = d - dot(d, t) * t;
+    return dot(u, u);
+  };
+  const double ra2 = radius2(mean(h.wing_a)), rb2 = radius2(mean(h.wing_b));
+  return (ra2 + rb2) / (ra2 * rb2);
+}
+
+// Allowed directions of each vertex's Laplacian: its normal inside (curvature is kept, only
+// the tangential irregularity is smoothed), the plane across the boundary on the boundary (the
+// spacing along the boundary is smoothed).
+std::vector<Eigen::Matrix3d> smoothing_projectors(const Problem& pb) {
+  const PolyMesh& m = pb.base.mesh;
+  const int n = static_cast<int>(m.vertices.size());
+  std::vector<Vec3> normal(n);
+  for (const auto& face : m.faces) {
+    std::vector<Vec3> loop;
+    for (int v : face) loop.push_back(m.vertices[v]);
+    const Vec3 area = vector_area2(loop);
+    for (int v : face) normal[v] += area;
+  }
+  std::vector<Eigen::Matrix3d> out(n, Eigen::Matrix3d::Zero());
+  for (int v = 0; v < n; ++v) {
+    if (pb.on_boundary[v]) {
+      if (pb.neighbours[v].size() != 2) continue;
+      const Vec3 d = m.vertices[pb.neighbours[v][1]] - m.vertices[pb.neighbours[v][0]];
+      if (!(norm(d) > 0)) continue;
+      const Eigen::Vector3d tau(d.x / norm(d), d.y / norm(d), d.z / norm(d));
+      out[v] = Eigen::Matrix3d::Identity() - tau * tau.transpose();
+    } else if (norm(normal[v]) > 0) {
+      const Vec3 u = normalized(normal[v]);
+      const Eigen::Vector3d e(u.x, u.y, u.z);
+      out[v] = e * e.transpose();
+    }
+  }
+  return out;
+}
+
+// Turn of corner k of `face` at positions x, about the unit normal n (degrees; positive for a
+// convex corner of a counter-clockwise face, negative for a reflex one).
+double corner_turn(const Points& x, const std::vector<int>& face, std::size_t k, Vec3 n) {
+  const std::size_t L = face.size();
+  const Eigen::RowVector3d normal(n.x, n.y, n.z);
+  const Eigen::RowVector3d u = x.row(face[k]) - x.row(face[(k + L - 1) % L]);
+  const Eigen::RowVector3d v = x.row(face[(k + 1) % L]) - x.row(face[k]);
+  return std::atan2(u.cross(v).dot(normal), u.dot(v)) * 180 / std::numbers::pi;
+}
+
+PolyMesh with_positions(const PolyMesh& faces_from, const Points& x) {
+  PolyMesh m;
+  m.vertices = to_vertices(x);
+  m.faces = faces_from.faces;
+  return m;
+}
+
+Partition1D cluster_edge_lengths(const BaseMesh& b, int k) { return kmeans1d(b.edge_length, k); }
+
+std::vector<double> interior_dihedrals(const BaseMesh& b, const std::vector<int>& interior_edges) {
+  std::vector<double> out;
+  out.reserve(interior_edges.size());
+  for (int e : interior_edges) out.push_back(b.dihedral_deg[e]);
+  return out;
+}
+
+// Fan diagonals of every face in its cluster's correspondence, and each cluster's mean.
+struct DiagonalTemplates {
+  std::vector<solver::DistanceConstraints::Pair> pairs;
+  std::vector<int> cluster_of_pair, slot_of_pair;
+  std::vector<std::vector<double>> mean;  // per cluster, per diagonal slot
+};
+
+DiagonalTemplates diagonal_templates(const BaseMesh& b, const PolygonClusters& pc) {
+  DiagonalTemplates d;
+  d.mean.resize(pc.count);
+  std::vector<std::vector<int>> count(pc.count);
+  for (int f = 0; f < static_cast<int>(b.mesh.faces.size()); ++f) {
+    const auto& face = b.mesh.faces[f];
+    const int L = static_cast<int>(face.size());
+    const int k = pc.cluster[f], s = pc.shift[f];
+    const std::vector<double> lengths = fan_diagonals(b.mesh, f, s);
+    if (d.mean[k].empty()) {
+      d.mean[k].assign(lengths.size(), 0);
+      count[k].assign(lengths.size(), 0);
+    }
+    for (int m = 0; m + 3 < L; ++m) {
+      d.pairs.push_back({face[s], face[(s + m + 2) % L]});
+      d.cluster_of_pair.push_back(k);
+      d.slot_of_pair.push_back(m);
+      d.mean[k][m] += lengths[m];
+      ++count[k][m];
+    }
+  }
+  for (int k = 0; k < pc.count; ++k)
+    for (std::size_t m = 0; m < d.mean[k].size(); ++m) d.mean[k][m] /= count[k][m];
+  return d;
+}
+
+// Template targets for fixed pairs: the mean length of each (cluster, slot) at positions x.
+std::vector<double> diagonal_targets(const DiagonalTemplates& d, const Points& x) {
+  std::vector<std::vector<double>> sum(d.mean.size()), count(d.mean.size());
+  for (std::size_t k = 0; k < d.mean.size(); ++k) sum[k].assign(d.mean[k].size(), 0), count[k].assign(d.mean[k].size(), 0);
+  for (std::size_t p = 0; p < d.pairs.size(); ++p) {
+    const double len = (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
+    sum[d.cluster_of_pair[p]][d.slot_of_pair[p]] += len;
+    count[d.cluster_of_pair[p]][d.slot_of_pair[p]] += 1;
+  }
+  std::vector<double> targets(d.pairs.size());
+  for (std::size_t p = 0; p < d.pairs.size(); ++p) {
+    const int k = d.cluster_of_pair[p], m = d.slot_of_pair[p];
+    targets[p] = sum[k][m] / count[k][m];
+  }
+  return targets;
+}
+
+MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, const PolygonClusterOptions& popt,
+                    Partition1D* edges_out = nullptr, Partition1D* dihedrals_out = nullptr,
+                    PolygonClusters* polygons_out = nullptr) {
+  MeshQuality q;
+  const BaseMesh b = analyze_base_mesh(mesh);
+  q.mean_edge_length = b.mean_edge_length;
+  q.worst_planarity = b.planarity[b.least_planar_face];
+  const Partition1D edges = cluster_edge_lengths(b, ke);
+  q.terms.edge = edges.energy;
+  const std::vector<double> dihedrals = interior_dihedrals(b, pb.interior_edges);
+  Partition1D dpart;
+  if (!dihedrals.empty()) {
+    dpart = kmeans1d(dihedrals, kd);
+    q.terms.dihedral = dpart.energy;
+  }
+  for (const auto& face : b.mesh.faces) {
+    std::vector<Vec3> loop;
+    for (int v : face) loop.push_back(b.mesh.vertices[v]);
+    const FittedPlane plane = best_fit_plane(loop);
+    for (Vec3 p : loop) q.terms.planarity += std::pow(dot(p - plane.point, plane.normal), 2);
+  }
+  for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
+    const Vec3 p = mesh.vertices[v];
+    q.terms.surface += std::pow(norm(p - pb.target_of(v, p)), 2);
+    q.worst_surface_distance = std::max(q.worst_surface_distance, norm(p - pb.surface->closest_point(p)));
+    if (pb.on_boundary[v])
+      q.worst_boundary_distance = std::max(q.worst_boundary_distance, norm(p - pb.boundary->closest_boundary_point(p)));
+    Vec3 mean;
+    for (int u : pb.neighbours[v]) mean += mesh.vertices[u];
+    q.terms.smoothness += dot(p - mean / pb.neighbours[v].size(), p - mean / pb.neighbours[v].size());
+  }
+  PolygonClusters pc = cluster_polygons(b, edges, popt);
+  q.polygon_clusters = pc.count;
+  PolygonClusterOptions by_ids;
+  by_ids.tolerance = std::numeric_limits<double>::infinity();
+  q.edge_id_groups = cluster_polygons(b, edges, by_ids).count;
+  const DiagonalTemplates d = diagonal_templates(b, pc);
+  const Points x = to_points(b.mesh.vertices);
+  for (std::size_t p = 0; p < d.pairs.size(); ++p) {
+    const double len = (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
+    q.terms.polygon += std::pow(len - d.mean[d.cluster_of_pair[p]][d.slot_of_pair[p]], 2);
+  }
+  if (edges_out) *edges_out = edges;
+  if (dihedrals_out) *dihedrals_out = dpart;
+  if (polygons_out) *polygons_out = std::move(pc);
+  return q;
+}
+
+// Largest change of a cluster centroid between two partitions with the same number of clusters
+// (infinity if the numbers differ).
+double centroid_shift(const Partition1D& a, const Partition1D& b) {
+  if (a.centroid.size() != b.centroid.size()) return std::numeric_limits<double>::infinity();
+  double shift = 0;
+  for (std::size_t k = 0; k < a.centroid.size(); ++k) shift = std::max(shift, std::abs(a.centroid[k] - b.centroid[k]));
+  return shift;
+}
+
+int label_changes(const std::vector<int>& a, const std::vector<int>& b) {
+  int changes = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) changes += a[i] != b[i];
+  return changes;
+}
+
+void check_options(const MeshOptimizationOptions& o) {
+  if (o.edge_clusters < 1 || o.dihedral_clusters < 1)
+    throw std::invalid_argument("K_E and K_D must be at least 1");
+  const MeshEnergyWeights& w = o.weights;
+  for (double v : {w.edge, w.dihedral, w.planarity, w.surface, w.smoothness, w.polygon})
+    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument("energy weights must be finite and non-negative");
+  if (!(w.surface > 0))
+    throw std::invalid_argument("the surface weight (λ4) must be positive: it is what keeps every vertex determined");
+  if (!(o.relative_tolerance >= 0)) throw std::invalid_argument("the relative tolerance must be non-negative");
+  if (o.max_iterations < 1 || o.max_rounds < 1) throw std::invalid_argument("iteration and round limits must be at least 1");
+  if (!(o.planarize_factor >= 1)) throw std::invalid_argument("the planarize factor must be at least 1");
+}
+
+}  // namespace
+
+MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, const PolyMesh& reference,
+                                 int edge_clusters, int dihedral_clusters, const PolygonClusterOptions& polygons) {
+  const Problem pb = make_problem(reference, surface);
+  if (mesh.vertices.size() != reference.vertices.size())
+    throw std::invalid_argument("the mesh and its reference have different vertex counts");
+  return measure(pb, mesh, edge_clusters, dihedral_clusters, polygons);
+}
+
+MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surface,
+                                     const MeshOptimizationOptions& options, Progress* progress) {
+  check_options(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Problem pb = make_problem(base, surface);
+  const BaseMesh& b0 = pb.base;
+  const int n = static_cast<int>(base.vertices.size());
+  const int ke = options.edge_clusters, kd = options.dihedral_clusters;
+  MeshOptimizationResult result;
+  result.before = measure(pb, b0.mesh, ke, kd, options.polygons);
+
+  // Constraint groups. Targets are set before each solve.
+  const auto& edges = b0.topology.edges;
+  std::vector<solver::DistanceConstraints::Pair> edge_pairs;
+  for (const MeshEdge& e : edges) edge_pairs.push_back({e.v[0], e.v[1]});
+  auto edge_group = std::make_shared<solver::DistanceConstraints>("edge", edge_pairs, b0.edge_length);
+
+  std::vector<solver::HingeAngleConstraints::Hinge> hinges;
+  for (int e : pb.interior_edges) {
+    const MeshEdge& edge = edges[e];
+    hinges.push_back({edge.v[0], edge.v[1], b0.mesh.faces[edge.face[0]], b0.mesh.faces[edge.face[1]]});
+  }
+  std::shared_ptr<solver::HingeAngleConstraints> dihedral_group;
+  if (!hinges.empty())
+    dihedral_group = std::make_shared<solver::HingeAngleConstraints>(hinges, interior_dihedrals(b0, pb.interior_edges));
+
+  std::vector<std::vector<int>> planar_loops;
+  for (const auto& face : b0.mesh.faces)
+    if (face.size() > 3) planar_loops.push_back(face);
+
+  std::vector<int> all_points(n), target_set(n);
+  for (int v = 0; v < n; ++v) all_points[v] = v, target_set[v] = pb.on_boundary[v] ? 1 : 0;
+  std::vector<solver::ClosenessConstraints::ClosestPoint> closest(2);
+  closest[0] = [&pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
+    return to_row(pb.surface->closest_point(to_vec(p), to_vec(hint)));
+  };
+  if (pb.boundary)
+    closest[1] = [&pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
+      return to_row(pb.boundary->closest_boundary_point(to_vec(p), to_vec(hint)));
+    };
+  else
+    closest[1] = closest[0];
+
+  solver::LocalGlobalSolver solver(n);
+  const MeshEnergyWeights& w = options.weights;
+  // Every term is made dimensionless so that the weights mean the same at any model scale:
+  // edge and diagonal lengths as strains (residual / target length), dihedral angles in
+  // radians (hinge residual / wing radius), planarity in units of the mean edge length (a
+  // local property of each face), distances to the surface (and the boundary) and the
+  // smoothness term in units of the surface's bounding-box diagonal (global shape).
+  const double scale2 = std::pow(pb.length_scale, 2), edge2 = std::pow(b0.mean_edge_length, 2);
+  solver.add_group(edge_group, w.edge);
+  if (dihedral_group) {
+    std::vector<double> hinge_weights;
+    for (const auto& h : hinges) hinge_weights.push_back(hinge_weight(b0.mesh, h));
+    dihedral_group->set_weights(std::move(hinge_weights));
+    solver.add_group(dihedral_group, w.dihedral);
+  }
+  int planarity_index = -1;
+  if (!planar_loops.empty())
+    planarity_index =
+        solver.add_group(std::make_shared<solver::PlanarityConstraints>(planar_loops), w.planarity / edge2);
+  auto closeness = std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest);
+  solver.add_group(closeness, w.surface / scale2);
+  solver.add_group(std::make_shared<solver::LaplacianConstraints>(
+                       all_points, pb.neighbours,
+                       options.tangential_smoothing ? smoothing_projectors(pb) : std::vector<Eigen::Matrix3d>{}),
+                   w.smoothness / scale2);
+
+  Points x = to_points(b0.mesh.vertices);
+  solver::SolveOptions solve_options{options.relative_tolerance, options.max_iterations};
+
+  // Clusters of the current positions; targets from them.
+  Partition1D edge_part, dihedral_part;
+  auto recluster = [&](const Points& at) {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0.mesh, at));
+    edge_part = cluster_edge_lengths(b, ke);
+    if (dihedral_group) dihedral_part = kmeans1d(interior_dihedrals(b, pb.interior_edges), kd);
+    return b;
+  };
+  auto set_targets = [&]() {
+    std::vector<double> lengths(edges.size());
+    for (std::size_t e = 0; e < edges.size(); ++e) lengths[e] = edge_part.centroid[edge_part.label[e]];
+    edge_group->set_weights(strain_weights(lengths, b0.mean_edge_length));
+    edge_group->set_targets(std::move(lengths));
+    if (dihedral_group) {
+      std::vector<double> angles(pb.interior_edges.size());
+      for (std::size_t i = 0; i < angles.size(); ++i) angles[i] = dihedral_part.centroid[dihedral_part.label[i]];
+      dihedral_group->set_targets(std::move(angles));
+    }
+  };
+
+  auto run = [&](const std::string& stage, int round, const std::function<void()>& before_solve) {
+    before_solve();
+    MeshSolveRecord rec;
+    rec.stage = stage;
+    rec.round = round;
+    const solver::SolveReport r = solver.solve(x, solve_options, [&](int it, double energy) {
+      if (progress)
+        progress->report({fmt::format("optimize-mesh {}", stage), it, options.max_iterations,
+                          fmt::format("round {}, energy {:.4g}", round, energy)});
+    });
+    rec.iterations = r.iterations;
+    rec.converged = r.converged;
+    rec.energy_start = r.energy.front();
+    rec.energy_end = r.energy.back();
+    result.energy_trace.insert(result.energy_trace.end(), r.energy.begin(), r.energy.end());
+    result.iterations += r.iterations;
+    return rec;
+  };
+
+  // Stage E1: alternate optimal 1-D re-clustering and solving until the assignment is stable.
+  recluster(x);
+  // Convexity: corners that are about to turn reflex (turn below twice their minimum) get a
+  // constraint, from then on, that keeps their turn at or above the minimum. Returns the
+  // number of corners added.
+  std::vector<solver::ConvexCornerConstraints::Corner> corners;
+  std::vector<std::vector<bool>> corner_active(b0.mesh.faces.size());
+  std::vector<std::vector<double>> corner_min_turn(b0.mesh.faces.size());
+  const Points x0 = to_points(b0.mesh.vertices);
+  for (std::size_t f = 0; f < b0.mesh.faces.size(); ++f) {
+    const auto& face = b0.mesh.faces[f];
+    corner_active[f].assign(face.size(), false);
+    for (std::size_t k = 0; k < face.size(); ++k) {
+      const double initial = corner_turn(x0, face, k, b0.normal[f]);
+      corner_min_turn[f].push_back(std::min(options.min_corner_turn_deg, 0.5 * initial));
+    }
+  }
+  int convexity_index = -1;
+  auto guard_convexity = [&]() {
+    int added = 0;
+    for (std::size_t f = 0; f < b0.mesh.faces.size(); ++f) {
+      const auto& face = b0.mesh.faces[f];
+      const int L = static_cast<int>(face.size());
+      for (int k = 0; k < L; ++k) {
+        if (corner_active[f][k] || !(corner_min_turn[f][k] > 0)) continue;
+        if (corner_turn(x, face, k, b0.normal[f]) >= 2 * corner_min_turn[f][k]) continue;
+        corner_active[f][k] = true;
+        const Vec3 n = b0.normal[f];
+        corners.push_back({face[(k + L - 1) % L], face[k], face[(k + 1) % L], Eigen::RowVector3d(n.x, n.y, n.z)});
+        ++added;
+      }
+    }
+    if (added == 0) return 0;
+    // One minimum for the whole group: the smallest of the active corners' minima.
+    double min_turn = options.min_corner_turn_deg;
+    for (std::size_t f = 0; f < corner_active.size(); ++f)
+      for (std::size_t k = 0; k < corner_active[f].size(); ++k)
+        if (corner_active[f][k]) min_turn = std::min(min_turn, corner_min_turn[f][k]);
+    auto group = std::make_shared<solver::ConvexCornerConstraints>(corners, min_turn);
+    if (convexity_index < 0)
+      convexity_index = solver.add_group(group, w.planarity / edge2 * options.planarize_factor);
+    else
+      solver.replace_group(convexity_index, group);
+    result.convexity_constraints = static_cast<int>(corners.size());
+    return added;
+  };
+
+  auto stage = [&](const std::string& name, const std::function<void()>& extra_targets) {
+    for (int round = 1; round <= options.max_rounds; ++round) {
+      MeshSolveRecord rec = run(name, round, [&] {
+        set_targets();
+        extra_targets();
+      });
+      const Partition1D old_edges = edge_part, old_dihedrals = dihedral_part;
+      recluster(x);
+      rec.label_changes =
+          label_changes(old_edges.label, edge_part.label) + label_changes(old_dihedrals.label, dihedral_part.label);
+      // How far the targets moved: edge centroids relative to the mean edge, dihedral ones in degrees.
+      rec.target_shift = std::max(centroid_shift(old_edges, edge_part) / b0.mean_edge_length,
+                                  centroid_shift(old_dihedrals, dihedral_part));
+      rec.convexity_added = guard_convexity();
+      result.solves.push_back(rec);
+      if (progress)
+        progress->report({fmt::format("optimize-mesh {}", name), round, options.max_rounds,
+                          fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
+                                      rec.iterations, rec.energy_end, rec.label_changes)},
+                         true);
+      if (rec.label_changes == 0 && rec.convexity_added == 0 && rec.target_shift <= options.target_tolerance) break;
+    }
+  };
+  stage("E1", [] {});
+
+  // Stage E2: cluster the polygons, pull each polygon's fan diagonals to its cluster's mean.
+  if (options.polygon_stage) {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0.mesh, x));
+    PolygonClusterOptions coarse;
+    coarse.tolerance = options.e2_polygon_tolerance;
+    const PolygonClusters pc = cluster_polygons(b, edge_part, coarse);
+    const DiagonalTemplates d = diagonal_templates(b, pc);
+    if (!d.pairs.empty()) {
+      auto polygon_group = std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x));
+      solver.add_group(polygon_group, w.polygon);
+      stage("E2", [&] {
+        std::vector<double> targets = diagonal_targets(d, x);
+        polygon_group->set_weights(strain_weights(targets, b0.mean_edge_length));
+        polygon_group->set_targets(std::move(targets));
+      });
+    }
+  }
+
+  // Planarize: the same energy with a much larger planarity weight, targets fixed.
+  if (planarity_index >= 0 && options.planarize_factor > 1) {
+    solver.set_lambda(planarity_index, w.planarity / edge2 * options.planarize_factor);
+    for (int round = 1; round <= 3; ++round) {
+      MeshSolveRecord rec = run("planarize", round, [] {});
+      rec.convexity_added = guard_convexity();
+      result.solves.push_back(rec);
+      if (rec.convexity_added == 0) break;
+    }
+  }
+
+  result.mesh = with_positions(base, x);
+  result.after = measure(pb, with_positions(b0.mesh, x), ke, kd, options.polygons, &result.edges, &result.dihedrals,
+                         &result.polygons);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace voussoir

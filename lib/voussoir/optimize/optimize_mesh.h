@@ -1,0 +1,123 @@
+// Base-mesh optimisation (§5.1 of the paper): move the vertices of the base mesh so that its
+// edge lengths (K_E clusters), dihedral angles (K_D clusters) and then its polygons (K_F
+// clusters) become tight clusters, while its faces stay planar and it stays on the surface.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "voussoir/cluster/kmeans1d.h"
+#include "voussoir/cluster/polygon_clusters.h"
+#include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/progress.h"
+
+namespace voussoir {
+
+/// Weights of the energy terms of Eq. 8 and 9 (the paper's λ1 … λ6). The terms they weigh are
+/// dimensionless, so that a weight means the same at any model scale: edge and diagonal length
+/// errors as strains, dihedral errors in radians, planarity in units of the mean edge length,
+/// distances to the surface (and boundary) and the smoothness term in units of the surface's
+/// bounding-box diagonal. Closeness is a penalty: vertices drift from the surface where the
+/// clustering asks for it (the report gives the worst distance).
+struct MeshEnergyWeights {
+  double edge = 1;        ///< λ1, E_edge: edge length → its cluster's centroid
+  double dihedral = 2;    ///< λ2, E_dihed: dihedral angle → its cluster's centroid
+  double planarity = 1;   ///< λ3, E_planar: faces planar
+  double surface = 1;     ///< λ4, E_surf: vertices on the surface (boundary vertices on the boundary)
+  double smoothness = 1;  ///< λ5, E_smth: uniform Laplacian → 0
+  double polygon = 1;     ///< λ6, E_polygon (E2 only): fan diagonals → the polygon template
+};
+
+struct MeshOptimizationOptions {
+  int edge_clusters = 1;      ///< K_E
+  int dihedral_clusters = 1;  ///< K_D
+  MeshEnergyWeights weights;
+  /// Stopping rule of each solve: relative energy decrease per iteration, and an iteration cap.
+  double relative_tolerance = 1e-6;
+  int max_iterations = 500;
+  /// Largest number of re-clustering rounds in each stage (E1, then E2). A stage ends when a
+  /// round changes no cluster assignment and moves no centroid by more than target_tolerance
+  /// (edge lengths as a fraction of the mean edge length, dihedral angles in degrees).
+  int max_rounds = 10;
+  double target_tolerance = 1e-3;
+  /// Polygon clusters that E2 pulls together. The default (infinity) groups polygons by their
+  /// edge-cluster IDs alone, as the authors' code does; a finite value also splits each group
+  /// by fan diagonals within that fraction of the mean edge length, as `voussoir build` does.
+  /// (Measured on the Table 1 inputs, the coarse groups give fewer strict clusters after E2.)
+  double e2_polygon_tolerance = std::numeric_limits<double>::infinity();
+  /// The clustering that reports K_F after optimisation (the same as `voussoir build` uses).
+  PolygonClusterOptions polygons;
+  /// Smooth only the tangential part of each vertex's Laplacian (the default; keeps the
+  /// surface's curvature). false penalises the whole Laplacian, as E_smth is written in the
+  /// paper, which pulls curved surfaces inward.
+  bool tangential_smoothing = true;
+  /// Polygons stay convex: a corner whose turn falls below twice this (or below its initial
+  /// turn, for corners that start nearly straight) gets a constraint that keeps its turn at or
+  /// above this many degrees (half its initial turn if that is less). Without it, edge and
+  /// dihedral clustering can fold a corner of an irregular boundary polygon inward.
+  double min_corner_turn_deg = 5;
+  /// Run E2 after E1 (§5.1); false stops after E1.
+  bool polygon_stage = true;
+  /// A last solve with the planarity weight multiplied by this factor, so that the faces come
+  /// out planar to well below 1e-3 of the mean edge length (1 skips it).
+  double planarize_factor = 1e4;
+};
+
+/// The measured terms of Eq. 8 and 9 on one mesh (unweighted, in the paper's units: lengths
+/// squared, E_dihed in degrees squared), with the clusters of that mesh.
+struct MeshEnergyTerms {
+  double edge = 0, dihedral = 0, planarity = 0, surface = 0, smoothness = 0, polygon = 0;
+};
+
+/// Quality measurements of one mesh.
+struct MeshQuality {
+  MeshEnergyTerms terms;
+  double mean_edge_length = 0;
+  double worst_planarity = 0;         ///< largest vertex distance to its face's best-fit plane
+  double worst_surface_distance = 0;  ///< largest vertex distance to the surface
+  double worst_boundary_distance = 0; ///< largest boundary-vertex distance to the original boundary
+  int polygon_clusters = 0;           ///< K_F (edge-cluster IDs, then fan diagonals within tolerance)
+  /// Groups of polygons with the same cyclic edge-cluster IDs, without the diagonal split: the
+  /// authors' code reports this number as K_F.
+  int edge_id_groups = 0;
+};
+
+/// One solve of the schedule.
+struct MeshSolveRecord {
+  std::string stage;  ///< "E1", "E2" or "planarize"
+  int round = 0;
+  int iterations = 0;
+  bool converged = false;
+  double energy_start = 0, energy_end = 0;
+  int label_changes = 0;  ///< edges and dihedrals whose cluster changed after this solve
+  int convexity_added = 0;  ///< corners given a convexity constraint after this solve
+  double target_shift = 0;  ///< largest centroid change after this solve (see target_tolerance)
+};
+
+struct MeshOptimizationResult {
+  /// The optimised mesh: the input's faces (same vertex order and orientation), new positions.
+  PolyMesh mesh;
+  MeshQuality before, after;
+  Partition1D edges, dihedrals;  ///< clusters of the optimised mesh
+  PolygonClusters polygons;      ///< polygon clusters of the optimised mesh (K_F)
+  std::vector<MeshSolveRecord> solves;
+  /// Solver energy after every iteration, all solves concatenated.
+  std::vector<double> energy_trace;
+  int iterations = 0;  ///< total local/global iterations
+  int convexity_constraints = 0;  ///< corners that needed a convexity constraint
+  double seconds = 0;
+};
+
+/// Optimises `base` (a manifold, orientable polygon mesh) toward `surface` (a polygon mesh,
+/// fan-triangulated; pass `base` itself to stay near the input). Throws std::invalid_argument
+/// for bad options or a base mesh that cannot be analysed.
+MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surface,
+                                     const MeshOptimizationOptions& options, Progress* progress = nullptr);
+
+/// The quality of `mesh` with respect to `surface` and the original boundary of `reference`
+/// (whose boundary vertices are the same vertices as mesh's), clustered with K_E, K_D.
+MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, const PolyMesh& reference,
+                                 int edge_clusters, int dihedral_clusters, const PolygonClusterOptions& polygons);
+
+}  // namespace voussoir

@@ -1,0 +1,359 @@
+#include "voussoir/solver/constraints.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+namespace voussoir::solver {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+std::vector<int> uniform_offsets(int count, int rows_each) {
+  std::vector<int> offsets(count + 1);
+  for (int c = 0; c <= count; ++c) offsets[c] = c * rows_each;
+  return offsets;
+}
+
+void check_targets(const std::string& what, std::size_t expected, const std::vector<double>& targets) {
+  if (targets.size() != expected)
+    throw std::invalid_argument(fmt::format("{}: {} targets for {} constraints", what, targets.size(), expected));
+  for (double t : targets)
+    if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("{}: a target is not finite", what));
+}
+
+// Runs body(c) for c in [0, count), in parallel when there is enough work.
+template <class Body>
+void for_each_constraint(int count, const Body& body) {
+  if (count < 512) {
+    for (int c = 0; c < count; ++c) body(c);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, count, 256), [&](const tbb::blocked_range<int>& r) {
+    for (int c = r.begin(); c != r.end(); ++c) body(c);
+  });
+}
+
+// Adds the row "mean of `points`" (coefficient `scale` each) to `row`.
+void add_mean(int row, const std::vector<int>& points, double scale, std::vector<Eigen::Triplet<double>>& t) {
+  for (int p : points) t.emplace_back(row, p, scale / static_cast<double>(points.size()));
+}
+
+}  // namespace
+
+// ---- distances ----------------------------------------------------------------------------
+
+DistanceConstraints::DistanceConstraints(std::string name, std::vector<Pair> pairs, std::vector<double> targets)
+    : name_(std::move(name)), pairs_(std::move(pairs)), offsets_(uniform_offsets(static_cast<int>(pairs_.size()), 1)) {
+  set_targets(std::move(targets));
+}
+
+void DistanceConstraints::set_targets(std::vector<double> targets) {
+  check_targets(name_, pairs_.size(), targets);
+  for (double t : targets)
+    if (t < 0) throw std::invalid_argument(fmt::format("{}: a negative target length", name_));
+  targets_ = std::move(targets);
+}
+
+int DistanceConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    t.emplace_back(first_row + c, pairs_[c].i, -1.0);
+    t.emplace_back(first_row + c, pairs_[c].j, 1.0);
+  }
+  return size();
+}
+
+void DistanceConstraints::project(const Points& ax, Points& p) const {
+  for (int c = 0; c < size(); ++c) {
+    const double len = ax.row(c).norm();
+    if (len > 0)
+      p.row(c) = ax.row(c) * (targets_[c] / len);
+    else
+      p.row(c) = Eigen::RowVector3d(targets_[c], 0, 0);
+  }
+}
+
+// ---- planarity ----------------------------------------------------------------------------
+
+PlanarityConstraints::PlanarityConstraints(std::vector<std::vector<int>> loops) : loops_(std::move(loops)) {
+  offsets_.assign(1, 0);
+  for (const auto& loop : loops_) {
+    if (loop.size() < 3) throw std::invalid_argument("planarity: a loop with fewer than 3 points");
+    offsets_.push_back(offsets_.back() + static_cast<int>(loop.size()));
+  }
+}
+
+int PlanarityConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    const auto& loop = loops_[c];
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const int row = first_row + offsets_[c] + static_cast<int>(k);
+      t.emplace_back(row, loop[k], 1.0);
+      add_mean(row, loop, -1.0, t);
+    }
+  }
+  return offsets_.back();
+}
+
+void PlanarityConstraints::project(const Points& ax, Points& p) const {
+  for_each_constraint(size(), [&](int c) {
+    const int r0 = offsets_[c], len = offsets_[c + 1] - offsets_[c];
+    const auto rows = ax.middleRows(r0, len);  // centred points
+    const Eigen::Matrix3d cov = rows.transpose() * rows;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::RowVector3d n = eig.eigenvectors().col(0).transpose();  // smallest variance
+    p.middleRows(r0, len) = rows - (rows * n.transpose()) * n;
+  });
+}
+
+// ---- closeness ----------------------------------------------------------------------------
+
+ClosenessConstraints::ClosenessConstraints(std::vector<int> points, std::vector<int> target_set,
+                                           std::vector<ClosestPoint> closest)
+    : points_(std::move(points)), target_set_(std::move(target_set)), closest_(std::move(closest)),
+      offsets_(uniform_offsets(static_cast<int>(points_.size()), 1)) {
+  if (target_set_.size() != points_.size())
+    throw std::invalid_argument("closeness: one target set per point is required");
+  for (int s : target_set_)
+    if (s < 0 || s >= static_cast<int>(closest_.size()) || !closest_[s])
+      throw std::invalid_argument("closeness: a target set index is out of range");
+}
+
+int ClosenessConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) t.emplace_back(first_row + c, points_[c], 1.0);
+  return size();
+}
+
+void ClosenessConstraints::project(const Points& ax, Points& p) const {
+  const bool first = hints_.rows() != ax.rows();
+  if (first) hints_ = ax;
+  for_each_constraint(size(), [&](int c) {
+    const Eigen::RowVector3d q = closest_[target_set_[c]](ax.row(c), hints_.row(c));
+    p.row(c) = q;
+    hints_.row(c) = q;
+  });
+}
+
+// ---- Laplacian ----------------------------------------------------------------------------
+
+LaplacianConstraints::LaplacianConstraints(std::vector<int> points, std::vector<std::vector<int>> neighbours,
+                                           std::vector<Eigen::Matrix3d> allowed)
+    : points_(std::move(points)), neighbours_(std::move(neighbours)), allowed_(std::move(allowed)),
+      offsets_(uniform_offsets(static_cast<int>(points_.size()), 1)) {
+  if (!allowed_.empty() && allowed_.size() != points_.size())
+    throw std::invalid_argument("smoothness: one projector per point is required");
+  for (const Eigen::Matrix3d& m : allowed_)
+    if (!m.allFinite() || (m * m - m).norm() > 1e-9 || (m - m.transpose()).norm() > 1e-12)
+      throw std::invalid_argument("smoothness: an allowed-direction matrix is not an orthogonal projector");
+  if (neighbours_.size() != points_.size())
+    throw std::invalid_argument("smoothness: one neighbour list per point is required");
+  for (const auto& n : neighbours_)
+    if (n.empty()) throw std::invalid_argument("smoothness: a point without neighbours");
+}
+
+int LaplacianConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    t.emplace_back(first_row + c, points_[c], 1.0);
+    add_mean(first_row + c, neighbours_[c], -1.0, t);
+  }
+  return size();
+}
+
+void LaplacianConstraints::project(const Points& ax, Points& p) const {
+  if (allowed_.empty()) {
+    p.setZero(ax.rows(), 3);
+    return;
+  }
+  for (int c = 0; c < size(); ++c) p.row(c) = ax.row(c) * allowed_[c];  // M symmetric
+}
+
+// ---- hinge angles -------------------------------------------------------------------------
+
+double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1, const Eigen::RowVector3d& a,
+                       const Eigen::RowVector3d& b) {
+  const Eigen::RowVector3d t = (e1 - e0).normalized();
+  const Eigen::RowVector3d da = a - e0, db = b - e0;
+  const Eigen::RowVector3d ua = da - da.dot(t) * t, ub = db - db.dot(t) * t;
+  const double phi = std::atan2(t.dot(ua.cross(ub)), ua.dot(ub));  // counter-clockwise about t
+  double alpha = -phi / kDeg;
+  if (alpha < 0) alpha += 360;
+  if (alpha >= 360) alpha -= 360;
+  return alpha;
+}
+
+HingeAngleConstraints::HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg)
+    : hinges_(std::move(hinges)), offsets_(uniform_offsets(static_cast<int>(hinges_.size()), 4)) {
+  for (const Hinge& h : hinges_)
+    if (h.e0 == h.e1 || h.wing_a.empty() || h.wing_b.empty())
+      throw std::invalid_argument("dihedral: a hinge needs two distinct edge ends and two non-empty wings");
+  set_targets(std::move(target_deg));
+}
+
+void HingeAngleConstraints::set_targets(std::vector<double> target_deg) {
+  check_targets("dihedral", hinges_.size(), target_deg);
+  for (double t : target_deg)
+    if (!(t > 0 && t < 360)) throw std::invalid_argument("dihedral: a target angle outside (0, 360) degrees");
+  targets_ = std::move(target_deg);
+}
+
+int HingeAngleConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    const int row = first_row + 4 * c;
+    t.emplace_back(row, hinges_[c].e0, 1.0);
+    t.emplace_back(row + 1, hinges_[c].e1, 1.0);
+    add_mean(row + 2, hinges_[c].wing_a, 1.0, t);
+    add_mean(row + 3, hinges_[c].wing_b, 1.0, t);
+  }
+  return 4 * size();
+}
+
+namespace {
+
+// Hinge angle (radians, wrapped to within pi of `reference`) and its gradient with respect to
+// the four points, as a 4 x 3 block. With t the unit axis, u the wing offsets from the axis,
+// r their lengths and s their fractional positions along the edge:
+//   d alpha / d a = (t x u_a) / r_a^2,   d alpha / d b = -(t x u_b) / r_b^2,
+//   d alpha / d e0 = -(1 - s_a) d/da - (1 - s_b) d/db,   d alpha / d e1 = -s_a d/da - s_b d/db
+// (the gradient is invariant under translations and rotations of the whole hinge).
+// Returns false for a degenerate hinge.
+bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, double& alpha_deg, Eigen::Matrix<double, 4, 3>& grad) {
+  const Eigen::RowVector3d e0 = q.row(0), e1 = q.row(1), a = q.row(2), b = q.row(3);
+  const Eigen::RowVector3d axis = e1 - e0;
+  const double len2 = axis.squaredNorm();
+  if (!(len2 > 0)) return false;
+  const Eigen::RowVector3d t = axis / std::sqrt(len2);
+  const Eigen::RowVector3d da = a - e0, db = b - e0;
+  const double sa = da.dot(axis) / len2, sb = db.dot(axis) / len2;
+  const Eigen::RowVector3d ua = da - sa * axis, ub = db - sb * axis;
+  const double ra2 = ua.squaredNorm(), rb2 = ub.squaredNorm();
+  if (!(ra2 > 0) || !(rb2 > 0)) return false;
+  const Eigen::RowVector3d ga = t.cross(ua) / ra2, gb = -t.cross(ub) / rb2;
+  grad.row(2) = ga;
+  grad.row(3) = gb;
+  grad.row(0) = -(1 - sa) * ga - (1 - sb) * gb;
+  grad.row(1) = -sa * ga - sb * gb;
+  alpha_deg = hinge_angle_deg(e0, e1, a, b);
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+double wrapped_rad(double deg) {
+  double g = deg * kDeg;
+  if (g > std::numbers::pi) g -= 2 * std::numbers::pi;
+  if (g <= -std::numbers::pi) g += 2 * std::numbers::pi;
+  return g;
+}
+
+// Turns the wings of hinge x about its axis so that its angle becomes exactly `target_deg`,
+// splitting the turn delta = phi_a + phi_b so that the squared displacement
+// 2 r_a^2 (1 - cos phi_a) + 2 r_b^2 (1 - cos phi_b) is least:
+// phi_a = atan2(r_b^2 sin delta, r_a^2 + r_b^2 cos delta) (zero derivative; r_b^2 : r_a^2 for
+// small delta).
+void turn_wings_to(Eigen::Matrix<double, 4, 3>& x, double target_deg) {
+  const Eigen::RowVector3d e0 = x.row(0), axis = x.row(1) - x.row(0);
+  const Eigen::Vector3d t = axis.normalized().transpose();
+  auto radius2 = [&](const Eigen::RowVector3d& q) {
+    const Eigen::RowVector3d d = q - e0;
+    return (d - d.dot(t.transpose()) * t.transpose()).squaredNorm();
+  };
+  const double ra2 = radius2(x.row(2)), rb2 = radius2(x.row(3));
+  const double delta = wrapped_rad(target_deg - hinge_angle_deg(x.row(0), x.row(1), x.row(2), x.row(3)));
+  // alpha grows when a turns counter-clockwise about t and b clockwise.
+  const double phi_a = std::atan2(rb2 * std::sin(delta), ra2 + rb2 * std::cos(delta));
+  const Eigen::AngleAxisd turn_a(phi_a, t), turn_b(-(delta - phi_a), t);
+  x.row(2) = e0 + (turn_a * (x.row(2) - e0).transpose()).transpose();
+  x.row(3) = e0 + (turn_b * (x.row(3) - e0).transpose()).transpose();
+}
+
+}  // namespace
+
+void HingeAngleConstraints::project(const Points& ax, Points& p) const {
+  for_each_constraint(size(), [&](int c) {
+    const Eigen::Matrix<double, 4, 3> q = ax.middleRows(4 * c, 4);
+    Eigen::Matrix<double, 4, 3> grad;
+    double alpha = 0;
+    if (!hinge_gradient(q, alpha, grad)) {  // degenerate hinge: nothing sensible to do
+      p.middleRows(4 * c, 4) = q;
+      return;
+    }
+    // A feasible start: the wings turned about the fixed axis.
+    Eigen::Matrix<double, 4, 3> start = q;
+    turn_wings_to(start, targets_[c]);
+    // Toward the nearest feasible point by repeated linearisation: each step projects q onto
+    // the tangent plane of {alpha = target} at the current estimate (converges linearly, fast
+    // for the small changes the solver asks for). Then an exact final turn of the wings.
+    Eigen::Matrix<double, 4, 3> x = start;
+    for (int step = 0; step < 16; ++step) {
+      if (!hinge_gradient(x, alpha, grad)) break;
+      const double g = wrapped_rad(alpha - targets_[c]);
+      const double lambda = (g + (grad.array() * (q - x).array()).sum()) / grad.squaredNorm();
+      const Eigen::Matrix<double, 4, 3> next = q - lambda * grad;
+      const double moved = (next - x).norm();
+      x = next;
+      if (moved <= 1e-15 * (q.norm() + 1)) break;
+    }
+    double unused = 0;
+    if (hinge_gradient(x, unused, grad)) turn_wings_to(x, targets_[c]);
+    const bool ok = x.allFinite() && (x - q).squaredNorm() <= (start - q).squaredNorm();
+    p.middleRows(4 * c, 4) = ok ? x : start;
+  });
+}
+
+// ---- convex corners ------------------------------------------------------------------------
+
+ConvexCornerConstraints::ConvexCornerConstraints(std::vector<Corner> corners, double min_turn_deg)
+    : corners_(std::move(corners)), min_turn_(min_turn_deg * kDeg),
+      offsets_(uniform_offsets(static_cast<int>(corners_.size()), 2)) {
+  if (!(min_turn_deg > 0 && min_turn_deg < 90)) throw std::invalid_argument("convexity: the turn must be in (0, 90) degrees");
+  for (const Corner& c : corners_)
+    if (std::abs(c.normal.norm() - 1) > 1e-9) throw std::invalid_argument("convexity: normals must be unit vectors");
+}
+
+int ConvexCornerConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    const int row = first_row + 2 * c;
+    t.emplace_back(row, corners_[c].p, 1.0);
+    t.emplace_back(row, corners_[c].prev, -1.0);
+    t.emplace_back(row + 1, corners_[c].next, 1.0);
+    t.emplace_back(row + 1, corners_[c].p, -1.0);
+  }
+  return 2 * size();
+}
+
+void ConvexCornerConstraints::project(const Points& ax, Points& p) const {
+  for (int c = 0; c < size(); ++c) {
+    const Eigen::RowVector3d u = ax.row(2 * c), v = ax.row(2 * c + 1), n = corners_[c].normal;
+    p.row(2 * c) = u;
+    p.row(2 * c + 1) = v;
+    Eigen::RowVector3d chord = u + v;
+    chord -= chord.dot(n) * n;  // in the face's plane
+    const double len = chord.norm();
+    if (!(len > 0)) continue;
+    const Eigen::RowVector3d along = chord / len, side = along.cross(n);  // convex: offset > 0
+    const double a = std::clamp(u.dot(along), 0.05 * len, 0.95 * len), h = u.dot(side), z = u.dot(n);
+    auto turn = [&](double hh) { return std::atan2(hh, a) + std::atan2(hh, len - a); };
+    if (turn(h) >= min_turn_) continue;
+    // Smallest offset with the minimum turn: turn() increases with the offset; bisect.
+    double lo = std::max(h, 0.0), hi = len;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (turn(mid) < min_turn_ ? lo : hi) = mid;
+    }
+    const Eigen::RowVector3d chord_full = u + v;
+    const Eigen::RowVector3d u_new = a * along + hi * side + z * n;
+    p.row(2 * c) = u_new;
+    p.row(2 * c + 1) = chord_full - u_new;
+  }
+}
+
+}  // namespace voussoir::solver

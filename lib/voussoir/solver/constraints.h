@@ -1,0 +1,164 @@
+// Constraint families for the local/global solver: distances, planarity, closeness to target
+// points, Laplacian smoothness and hinge (dihedral) angles. Each projection is the nearest
+// point of its constraint set, except the hinge angle's (see there).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "voussoir/solver/local_global.h"
+
+namespace voussoir::solver {
+
+/// |x_j - x_i| = target for each pair (i, j). One row per constraint: x_j - x_i; projected to
+/// the vector of the target length in the same direction (nearest point; a zero vector is sent
+/// along +x). Used for edge lengths (E_edge) and fan-diagonal lengths (E_polygon).
+class DistanceConstraints : public ConstraintGroup {
+ public:
+  struct Pair {
+    int i, j;
+  };
+  DistanceConstraints(std::string name, std::vector<Pair> pairs, std::vector<double> targets);
+  std::string name() const override { return name_; }
+  int size() const override { return static_cast<int>(pairs_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+  /// Replaces the target lengths (same count); the solver's factorisation stays valid.
+  void set_targets(std::vector<double> targets);
+  const std::vector<Pair>& pairs() const { return pairs_; }
+
+ private:
+  std::string name_;
+  std::vector<Pair> pairs_;
+  std::vector<double> targets_;
+  std::vector<int> offsets_;
+};
+
+/// The points of each loop lie on one plane. Rows: the loop's points minus their mean; projected
+/// onto the least-squares plane through the origin (the nearest planar configuration). E_planar.
+class PlanarityConstraints : public ConstraintGroup {
+ public:
+  explicit PlanarityConstraints(std::vector<std::vector<int>> loops);
+  std::string name() const override { return "planarity"; }
+  int size() const override { return static_cast<int>(loops_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+
+ private:
+  std::vector<std::vector<int>> loops_;
+  std::vector<int> offsets_;
+};
+
+/// Point i is pulled to the closest point of a target set, given by a function from a point
+/// (and a hint: the previous answer, or the point itself the first time) to its closest point.
+/// Each constraint may use its own target set (an index into `closest`). One row per
+/// constraint: x_i. E_surf.
+class ClosenessConstraints : public ConstraintGroup {
+ public:
+  using ClosestPoint = std::function<Eigen::RowVector3d(const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint)>;
+  /// points[c] is pulled toward closest[target_set[c]] (the functions must be thread-safe).
+  ClosenessConstraints(std::vector<int> points, std::vector<int> target_set, std::vector<ClosestPoint> closest);
+  std::string name() const override { return "surface"; }
+  int size() const override { return static_cast<int>(points_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+
+ private:
+  std::vector<int> points_, target_set_;
+  std::vector<ClosestPoint> closest_;
+  std::vector<int> offsets_;
+  mutable Points hints_;  // last answers, to speed up the next query
+};
+
+/// Uniform Laplacian smoothness: for each point i with neighbours N(i), the row
+/// L_i = x_i - mean_{j in N(i)} x_j is penalised except for its component in a per-point
+/// subspace of allowed directions: the projection is M_i L_i with M_i an orthogonal projector
+/// (the nearest point of that subspace). M_i = 0 (no allowed directions) is the classic
+/// fairing term; M_i = n n^T keeps the normal part of the Laplacian (the curvature) and
+/// smooths only tangentially. E_smth.
+class LaplacianConstraints : public ConstraintGroup {
+ public:
+  /// `allowed[c]` is the projector M of constraint c; an empty vector means M = 0 for all.
+  LaplacianConstraints(std::vector<int> points, std::vector<std::vector<int>> neighbours,
+                       std::vector<Eigen::Matrix3d> allowed = {});
+  std::string name() const override { return "smoothness"; }
+  int size() const override { return static_cast<int>(points_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+
+ private:
+  std::vector<int> points_;
+  std::vector<std::vector<int>> neighbours_;
+  std::vector<Eigen::Matrix3d> allowed_;
+  std::vector<int> offsets_;
+};
+
+/// Dihedral angle of a hinge. A hinge has four points, each the mean of a set of input points:
+/// the edge ends e0, e1 and one point on each wing, a (face i) and b (face j). Its angle
+/// alpha in [0, 360) is the rotation about the axis t = e1 - e0 that takes the wing direction
+/// u_a (a's offset from the axis, perpendicular to it) to u_b, measured clockwise about t
+/// (alpha = 180 for a flat hinge; this is the base mesh's dihedral convention when face i
+/// traverses the edge from e0 to e1 counter-clockwise about its normal). Rows: e0, e1, a, b.
+/// Projection: the four points with the target angle nearest to the input, found from the
+/// feasible start "turn both wings about the fixed axis" by repeated linearisation of the angle
+/// (analytic gradient), then made exact by a last small turn of the wings; never farther than
+/// the start. Not guaranteed to be the global nearest point for very large changes, so the
+/// solver keeps the previous projection where that is nearer. E_dihed.
+class HingeAngleConstraints : public ConstraintGroup {
+ public:
+  struct Hinge {
+    int e0, e1;                  ///< edge ends (point indices)
+    std::vector<int> wing_a;     ///< points averaged into a (e.g. face i's vertices)
+    std::vector<int> wing_b;     ///< points averaged into b
+  };
+  /// target_deg[c] in (0, 360).
+  HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg);
+  std::string name() const override { return "dihedral"; }
+  int size() const override { return static_cast<int>(hinges_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+  void set_targets(std::vector<double> target_deg);
+
+ private:
+  std::vector<Hinge> hinges_;
+  std::vector<double> targets_;
+  std::vector<int> offsets_;
+};
+
+/// Convex polygon corners: the corner p between p_prev and p_next turns (about the fixed
+/// normal n of its face) by at least `min_turn_deg`, i.e. its interior angle is at most
+/// 180 - min_turn_deg. Rows: the corner's edge vectors u = p - p_prev and v = p_next - p.
+/// Projection: the rows themselves where the corner is convex enough; otherwise, keeping the
+/// chord u + v and p's position along it and off the face's plane, p's offset from the chord
+/// (in the plane, perpendicular to it) is raised to the smallest value with that turn. Meant to be added only at corners that are about to turn reflex
+/// (everywhere else it would only damp the motion).
+class ConvexCornerConstraints : public ConstraintGroup {
+ public:
+  struct Corner {
+    int prev, p, next;
+    Eigen::RowVector3d normal;  ///< unit normal of the face (counter-clockwise side)
+  };
+  ConvexCornerConstraints(std::vector<Corner> corners, double min_turn_deg);
+  std::string name() const override { return "convexity"; }
+  int size() const override { return static_cast<int>(corners_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+  const std::vector<Corner>& corners() const { return corners_; }
+
+ private:
+  std::vector<Corner> corners_;
+  double min_turn_;
+  std::vector<int> offsets_;
+};
+
+/// The hinge angle (degrees, [0, 360)) of the four points e0, e1, a, b, as defined above.
+double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1,
+                       const Eigen::RowVector3d& a, const Eigen::RowVector3d& b);
+
+}  // namespace voussoir::solver

@@ -1,0 +1,125 @@
+// Base-mesh optimisation on constructed cases: a jittered flat grid becomes the regular grid
+// (one edge length, planar, on the plane, boundary on the boundary); a cylinder patch keeps
+// its faces planar and its vertices near the cylinder; the energy never increases within a
+// solve; bad options are rejected.
+#include "voussoir/optimize/optimize_mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "voussoir/mesh/base_mesh.h"
+
+namespace voussoir {
+namespace {
+
+// An n x n grid of unit quads in z = 0 (or bent around the y axis on a cylinder of radius R),
+// with interior vertices jittered by up to `jitter` in the parameter plane.
+PolyMesh grid(int n, double jitter, double radius = 0, unsigned seed = 3) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  PolyMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const bool interior = i > 0 && j > 0 && i < n && j < n;
+      double s = i + (interior ? u(rng) : 0), t = j + (interior ? u(rng) : 0);
+      if (radius > 0)
+        m.vertices.push_back({radius * std::sin(s / radius), t, radius * std::cos(s / radius)});
+      else
+        m.vertices.push_back({s, t, 0});
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i;
+      m.faces.push_back({a, a + 1, a + n + 2, a + n + 1});
+    }
+  return m;
+}
+
+TEST(OptimizeMesh, JitteredFlatGridBecomesRegular) {
+  const PolyMesh jittered = grid(5, 0.2);
+  const PolyMesh plane = grid(5, 0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 1;
+  o.dihedral_clusters = 1;
+  const MeshOptimizationResult r = optimize_mesh(jittered, plane, o);
+  EXPECT_GT(r.before.terms.edge, 0.05);
+  EXPECT_LT(r.after.terms.edge, 1e-4 * r.before.terms.edge);
+  // Closeness is a penalty weighed against edge strain: the grid stretches slightly (its edges
+  // are longer than 1 on average at the start) and the boundary follows, by a few percent of
+  // an edge.
+  EXPECT_NEAR(r.edges.centroid.at(0), 1, 0.01);
+  EXPECT_LT(r.after.worst_planarity, 1e-9);
+  EXPECT_LT(r.after.worst_surface_distance, 0.03);
+  EXPECT_LT(r.after.worst_boundary_distance, 0.03);
+  for (Vec3 p : r.mesh.vertices) EXPECT_NEAR(p.z, 0, 1e-9);  // stays in the plane
+  EXPECT_EQ(r.after.polygon_clusters, 1);
+  EXPECT_GT(r.before.polygon_clusters, 1);
+  // Faces and vertex order are the input's.
+  EXPECT_EQ(r.mesh.faces, jittered.faces);
+  ASSERT_EQ(r.mesh.vertices.size(), jittered.vertices.size());
+  // Nearly the regular grid: every vertex within 0.03 of its grid position (it started up to
+  // 0.28 away).
+  for (std::size_t v = 0; v < plane.vertices.size(); ++v)
+    EXPECT_LT(norm(r.mesh.vertices[v] - plane.vertices[v]), 0.03) << v;
+}
+
+TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  const MeshOptimizationResult r = optimize_mesh(jittered, jittered, o);
+  EXPECT_LT(r.after.terms.edge, 0.1 * r.before.terms.edge);
+  EXPECT_LT(r.after.terms.dihedral, 0.1 * r.before.terms.dihedral);
+  EXPECT_LT(r.after.worst_planarity, 1e-3 * r.after.mean_edge_length);
+  EXPECT_LT(r.after.worst_surface_distance, 0.05 * r.after.mean_edge_length);
+  // Every solve of the schedule has a non-increasing energy.
+  std::size_t at = 0;
+  for (const MeshSolveRecord& s : r.solves) {
+    for (int k = 1; k <= s.iterations; ++k) ASSERT_LE(r.energy_trace[at + k], r.energy_trace[at + k - 1]);
+    at += s.iterations + 1;
+  }
+  EXPECT_EQ(at, r.energy_trace.size());
+  // The stages ran in order: E1 rounds, E2 rounds, then the planarising solve.
+  ASSERT_GE(r.solves.size(), 3u);
+  EXPECT_EQ(r.solves.front().stage, "E1");
+  EXPECT_EQ(r.solves.back().stage, "planarize");
+  // Faces stay convex.
+  const BaseMesh after = analyze_base_mesh(r.mesh);
+  EXPECT_GT(after.convexity[after.least_convex_face], 0);
+}
+
+TEST(OptimizeMesh, MeasuringTheInputGivesTheBeforeQuality) {
+  const PolyMesh m = grid(4, 0.2, 3.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 3;
+  const MeshOptimizationResult r = optimize_mesh(m, m, o);
+  const MeshQuality q = measure_mesh_quality(m, m, m, 2, 3, o.polygons);
+  EXPECT_EQ(q.terms.edge, r.before.terms.edge);
+  EXPECT_EQ(q.terms.dihedral, r.before.terms.dihedral);
+  EXPECT_EQ(q.polygon_clusters, r.before.polygon_clusters);
+  EXPECT_EQ(q.worst_surface_distance, 0);
+}
+
+TEST(OptimizeMesh, RejectsBadOptions) {
+  const PolyMesh m = grid(2, 0.1);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 0;
+  EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+  o.edge_clusters = 1;
+  o.weights.surface = 0;
+  EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+  o.weights.surface = 1;
+  o.weights.edge = -1;
+  EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+  o.weights.edge = 1;
+  o.max_iterations = 0;
+  EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace voussoir
