@@ -11,3 +11,8 @@ target_compile_definitions(voussoir_polytope_bench PRIVATE
   CGAL_NDEBUG)
 target_link_libraries(voussoir_polytope_bench PRIVATE
   voussoir benchmark::benchmark CGAL::CGAL TBB::tbb mpfr)
+
+# Base-mesh optimisation (§5.1) to convergence on the authors' remeshed inputs of growing size.
+add_executable(voussoir_optimize_mesh_bench optimize_mesh_bench.cpp)
+target_compile_definitions(voussoir_optimize_mesh_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(voussoir_optimize_mesh_bench PRIVATE voussoir benchmark::benchmark)

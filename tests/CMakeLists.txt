@@ -24,6 +24,7 @@ add_executable(voussoir_tests
   tools/build_cli_test.cpp
   tools/cli_test.cpp
   tools/datasets_test.cpp
+  tools/optimize_mesh_cli_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

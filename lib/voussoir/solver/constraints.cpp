@@ -300,7 +300,7 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
       const Eigen::Matrix<double, 4, 3> next = q - lambda * grad;
       const double moved = (next - x).norm();
       x = next;
-      if (moved <= 1e-15 * (q.norm() + 1)) break;
+      if (moved <= 1e-12 * (q.norm() + 1)) break;
     }
     double unused = 0;
     if (hinge_gradient(x, unused, grad)) turn_wings_to(x, targets_[c]);
