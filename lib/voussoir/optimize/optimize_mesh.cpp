@@ -1,13 +1,11 @@
 #include "voussoir/optimize/optimize_mesh.h"
 
-#include <chrono>
-#include <limits>
-#include <numbers>
-
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
-#include <optional>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -47,10 +45,6 @@ struct Problem {
   std::vector<int> interior_edges;
   std::unique_ptr<SurfaceProjector> surface, boundary;
   double length_scale = 1;  // bounding-box diagonal of the surface
-
-  Vec3 target_of(int v, Vec3 p) const {
-    return on_boundary[v] ? boundary->closest_boundary_point(p) : surface->closest_point(p);
-  }
 };
 
 Problem make_problem(const PolyMesh& base, const PolyMesh& surface) {
@@ -173,53 +167,40 @@ std::vector<double> interior_dihedrals(const BaseMesh& b, const std::vector<int>
   return out;
 }
 
-// Fan diagonals of every face in its cluster's correspondence, and each cluster's mean.
+// Fan diagonals of every face in its cluster's correspondence. Diagonals of the same cluster
+// and the same slot (the m-th diagonal from the corresponding vertex) form one group.
 struct DiagonalTemplates {
   std::vector<solver::DistanceConstraints::Pair> pairs;
-  std::vector<int> cluster_of_pair, slot_of_pair;
-  std::vector<std::vector<double>> mean;  // per cluster, per diagonal slot
+  std::vector<int> group_of_pair;
+  int group_count = 0;
 };
 
 DiagonalTemplates diagonal_templates(const BaseMesh& b, const PolygonClusters& pc) {
   DiagonalTemplates d;
-  d.mean.resize(pc.count);
-  std::vector<std::vector<int>> count(pc.count);
+  std::vector<int> first_group(pc.count, -1);  // group of each cluster's slot 0
   for (int f = 0; f < static_cast<int>(b.mesh.faces.size()); ++f) {
     const auto& face = b.mesh.faces[f];
     const int L = static_cast<int>(face.size());
     const int k = pc.cluster[f], s = pc.shift[f];
-    const std::vector<double> lengths = fan_diagonals(b.mesh, f, s);
-    if (d.mean[k].empty()) {
-      d.mean[k].assign(lengths.size(), 0);
-      count[k].assign(lengths.size(), 0);
-    }
+    if (L <= 3) continue;
+    if (first_group[k] < 0) first_group[k] = d.group_count, d.group_count += L - 3;
     for (int m = 0; m + 3 < L; ++m) {
       d.pairs.push_back({face[s], face[(s + m + 2) % L]});
-      d.cluster_of_pair.push_back(k);
-      d.slot_of_pair.push_back(m);
-      d.mean[k][m] += lengths[m];
-      ++count[k][m];
+      d.group_of_pair.push_back(first_group[k] + m);
     }
   }
-  for (int k = 0; k < pc.count; ++k)
-    for (std::size_t m = 0; m < d.mean[k].size(); ++m) d.mean[k][m] /= count[k][m];
   return d;
 }
 
-// Template targets for fixed pairs: the mean length of each (cluster, slot) at positions x.
+// Template targets: for every pair, the mean length of its group at positions x.
 std::vector<double> diagonal_targets(const DiagonalTemplates& d, const Points& x) {
-  std::vector<std::vector<double>> sum(d.mean.size()), count(d.mean.size());
-  for (std::size_t k = 0; k < d.mean.size(); ++k) sum[k].assign(d.mean[k].size(), 0), count[k].assign(d.mean[k].size(), 0);
+  std::vector<double> sum(d.group_count, 0), count(d.group_count, 0);
   for (std::size_t p = 0; p < d.pairs.size(); ++p) {
-    const double len = (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
-    sum[d.cluster_of_pair[p]][d.slot_of_pair[p]] += len;
-    count[d.cluster_of_pair[p]][d.slot_of_pair[p]] += 1;
+    sum[d.group_of_pair[p]] += (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
+    count[d.group_of_pair[p]] += 1;
   }
   std::vector<double> targets(d.pairs.size());
-  for (std::size_t p = 0; p < d.pairs.size(); ++p) {
-    const int k = d.cluster_of_pair[p], m = d.slot_of_pair[p];
-    targets[p] = sum[k][m] / count[k][m];
-  }
+  for (std::size_t p = 0; p < d.pairs.size(); ++p) targets[p] = sum[d.group_of_pair[p]] / count[d.group_of_pair[p]];
   return targets;
 }
 
@@ -246,13 +227,19 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
   }
   for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
     const Vec3 p = mesh.vertices[v];
-    q.terms.surface += std::pow(norm(p - pb.target_of(v, p)), 2);
-    q.worst_surface_distance = std::max(q.worst_surface_distance, norm(p - pb.surface->closest_point(p)));
-    if (pb.on_boundary[v])
-      q.worst_boundary_distance = std::max(q.worst_boundary_distance, norm(p - pb.boundary->closest_boundary_point(p)));
+    const double to_surface = norm(p - pb.surface->closest_point(p));
+    q.worst_surface_distance = std::max(q.worst_surface_distance, to_surface);
+    // E_surf uses the solver's targets: the boundary polyline for boundary vertices.
+    double to_target = to_surface;
+    if (pb.on_boundary[v]) {
+      to_target = norm(p - pb.boundary->closest_boundary_point(p));
+      q.worst_boundary_distance = std::max(q.worst_boundary_distance, to_target);
+    }
+    q.terms.surface += to_target * to_target;
     Vec3 mean;
     for (int u : pb.neighbours[v]) mean += mesh.vertices[u];
-    q.terms.smoothness += dot(p - mean / pb.neighbours[v].size(), p - mean / pb.neighbours[v].size());
+    const Vec3 laplacian = p - mean / static_cast<double>(pb.neighbours[v].size());
+    q.terms.smoothness += dot(laplacian, laplacian);
   }
   PolygonClusters pc = cluster_polygons(b, edges, popt);
   q.polygon_clusters = pc.count;
@@ -261,9 +248,10 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
   q.edge_id_groups = cluster_polygons(b, edges, by_ids).count;
   const DiagonalTemplates d = diagonal_templates(b, pc);
   const Points x = to_points(b.mesh.vertices);
+  const std::vector<double> templates = diagonal_targets(d, x);
   for (std::size_t p = 0; p < d.pairs.size(); ++p) {
     const double len = (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
-    q.terms.polygon += std::pow(len - d.mean[d.cluster_of_pair[p]][d.slot_of_pair[p]], 2);
+    q.terms.polygon += std::pow(len - templates[p], 2);
   }
   if (edges_out) *edges_out = edges;
   if (dihedrals_out) *dihedrals_out = dpart;
@@ -387,7 +375,6 @@ MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surfa
     const BaseMesh b = analyze_base_mesh(with_positions(b0.mesh, at));
     edge_part = cluster_edge_lengths(b, ke);
     if (dihedral_group) dihedral_part = kmeans1d(interior_dihedrals(b, pb.interior_edges), kd);
-    return b;
   };
   auto set_targets = [&]() {
     std::vector<double> lengths(edges.size());

@@ -176,16 +176,24 @@ void LaplacianConstraints::project(const Points& ax, Points& p) const {
 
 // ---- hinge angles -------------------------------------------------------------------------
 
-double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1, const Eigen::RowVector3d& a,
-                       const Eigen::RowVector3d& b) {
-  const Eigen::RowVector3d t = (e1 - e0).normalized();
-  const Eigen::RowVector3d da = a - e0, db = b - e0;
-  const Eigen::RowVector3d ua = da - da.dot(t) * t, ub = db - db.dot(t) * t;
+namespace {
+
+// The hinge angle in degrees, [0, 360), from the unit axis t and the wings' offsets from it.
+double hinge_angle_of_offsets(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
   const double phi = std::atan2(t.dot(ua.cross(ub)), ua.dot(ub));  // counter-clockwise about t
   double alpha = -phi / kDeg;
   if (alpha < 0) alpha += 360;
   if (alpha >= 360) alpha -= 360;
   return alpha;
+}
+
+}  // namespace
+
+double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1, const Eigen::RowVector3d& a,
+                       const Eigen::RowVector3d& b) {
+  const Eigen::RowVector3d t = (e1 - e0).normalized();
+  const Eigen::RowVector3d da = a - e0, db = b - e0;
+  return hinge_angle_of_offsets(t, da - da.dot(t) * t, db - db.dot(t) * t);
 }
 
 HingeAngleConstraints::HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg)
@@ -239,13 +247,9 @@ bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, double& alpha_deg, Eig
   grad.row(3) = gb;
   grad.row(0) = -(1 - sa) * ga - (1 - sb) * gb;
   grad.row(1) = -sa * ga - sb * gb;
-  alpha_deg = hinge_angle_deg(e0, e1, a, b);
+  alpha_deg = hinge_angle_of_offsets(t, ua, ub);
   return true;
 }
-
-}  // namespace
-
-namespace {
 
 double wrapped_rad(double deg) {
   double g = deg * kDeg;

@@ -26,7 +26,6 @@ class DistanceConstraints : public ConstraintGroup {
   void project(const Points& ax, Points& projection) const override;
   /// Replaces the target lengths (same count); the solver's factorisation stays valid.
   void set_targets(std::vector<double> targets);
-  const std::vector<Pair>& pairs() const { return pairs_; }
 
  private:
   std::string name_;
@@ -149,7 +148,6 @@ class ConvexCornerConstraints : public ConstraintGroup {
   int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
   const std::vector<int>& row_offsets() const override { return offsets_; }
   void project(const Points& ax, Points& projection) const override;
-  const std::vector<Corner>& corners() const { return corners_; }
 
  private:
   std::vector<Corner> corners_;

@@ -141,8 +141,6 @@ void LocalGlobalSolver::set_lambda(int g, double lambda) {
   impl_->groups.at(g).lambda = lambda;
 }
 
-int LocalGlobalSolver::group_count() const { return static_cast<int>(impl_->groups.size()); }
-
 namespace {
 
 // Anderson acceleration (type II) of the fixed-point map x -> G(x) = global(local(x)), as
@@ -249,17 +247,6 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options, con
     }
   }
   return report;
-}
-
-std::vector<double> LocalGlobalSolver::group_energy(const Points& x) const {
-  Impl& s = *impl_;
-  if (x.rows() != s.n) throw std::invalid_argument("local/global solver: wrong number of points");
-  if (s.dirty) s.assemble();
-  const Points ax = s.a * x;
-  Points p(s.total_rows, 3);
-  std::vector<double> out;
-  s.local_step(ax, p, nullptr, out);
-  return out;
 }
 
 }  // namespace voussoir::solver

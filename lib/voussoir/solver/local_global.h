@@ -114,18 +114,11 @@ class LocalGlobalSolver {
   /// Changes the weight of group g (refactorises on the next solve).
   void set_lambda(int g, double lambda);
 
-  /// Number of groups.
-  int group_count() const;
-
   /// Runs local/global iterations from `x` (n x 3, updated in place) until the relative energy
   /// decrease falls below options.relative_tolerance or options.max_iterations is reached.
   /// Throws std::invalid_argument if x has the wrong size and std::runtime_error if the
   /// system is singular (some point is not determined by the constraints).
   SolveReport solve(Points& x, const SolveOptions& options = {}, const IterationCallback& callback = {});
-
-  /// Energy of each group at x: sum of lambda * w_c * |A_c x - P_c(A_c x)|^2 with fresh
-  /// projections (no comparison with earlier ones).
-  std::vector<double> group_energy(const Points& x) const;
 
  private:
   struct Impl;
