@@ -11,6 +11,7 @@ add_executable(voussoir_tests
   io/obj_test.cpp
   mesh/base_mesh_test.cpp
   mesh/topology_test.cpp
+  metrics/incremental_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
   optimize/optimize_mesh_test.cpp

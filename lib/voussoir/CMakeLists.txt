@@ -16,6 +16,7 @@ add_library(voussoir
   mesh/base_mesh.cpp
   mesh/polygon.cpp
   mesh/topology.cpp
+  metrics/incremental.cpp
   metrics/metrics.cpp
   metrics/report.cpp
   optimize/mesh_report.cpp

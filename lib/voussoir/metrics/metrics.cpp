@@ -5,6 +5,11 @@
 // enclosure pins down the nearest double — otherwise the same quantity is recomputed with
 // exact rationals. Angles are computed from exact normal vectors in MPFR and correctly
 // rounded (geometry/exact_vector.h).
+//
+// evaluate() is three steps over cached data (detail/evaluation.h): element volume
+// enclosures, per-contact raw errors, and one aggregation that normalises, refines what it
+// cannot round and forms maxima and means. IncrementalEvaluator (incremental.h) re-runs the
+// first two only for what changed.
 #include "voussoir/metrics/metrics.h"
 
 #include <mpfr.h>
@@ -12,14 +17,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 #include <tuple>
 
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
+#include "voussoir/metrics/detail/evaluation.h"
 
 namespace voussoir {
 
@@ -40,19 +48,8 @@ using certified::ApproxDD;
 /// Precision of the per-contact angles kept for the mean (relative error below 2^-124).
 constexpr mpfr_prec_t kAnglePrecision = 128;
 
-/// The parts of a contact's errors before normalisation.
-struct ContactRaw {
-  double contact_deg = 0;
-  ExactVec3 contact_u, contact_w;  ///< the two vectors whose angle is the contact error
-  ApproxDD contact_dd;             ///< the contact error as an enclosure (for the mean)
-  ApproxDD overlap_volume;
-  ApproxDD gap_volume;
-  /// Exact (gap, overlap) volumes, when the enclosures were not tight enough.
-  std::optional<std::pair<Rational, Rational>> exact;
-  /// How the volumes are known: 0 double-double enclosures, 1 high-precision enclosures,
-  /// 2 exactly.
-  int level = 0;
-};
+using detail::ContactRaw;
+using detail::ElementVolume;
 
 ExactVec3 negate(ExactVec3 v) {
   for (auto& x : v) x = -x;
@@ -356,54 +353,81 @@ double mean_angle(const std::vector<const ContactRaw*>& raws, std::size_t count)
   }
 }
 
+/// Whether a gap enclosure is good enough to keep without refinement: its ratio to V̄
+/// (= v * n / total) rounds, and it is tight enough not to spoil the averages.
+bool gap_good_enough(const ApproxDD& v, const ApproxDD& total, double n) {
+  const auto q = certified::divide(v * ApproxDD(n), total);
+  return q && certified::round_certified(*q) && v.e <= 0x1p-70 * v.v.abs_bound();
+}
+
 }  // namespace
 
-Metrics evaluate(const Structure& s, const MetricOptions& options) {
+namespace detail {
+
+std::vector<ElementVolume> element_volumes(const Structure& s, std::span<const int> which) {
+  std::vector<ElementVolume> out(which.size());
+  tbb::parallel_for(std::size_t(0), which.size(),
+                    [&](std::size_t i) { out[i].enclosure = volume_enclosure(s.elements[which[i]].body); });
+  return out;
+}
+
+ApproxDD total_volume(std::span<const ElementVolume> volumes) {
+  ApproxDD total(0.0);
+  for (const ElementVolume& v : volumes) total = total + v.enclosure;
+  return total;
+}
+
+std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition def, const ApproxDD& total,
+                                          std::span<const std::size_t> which) {
+  const double N = static_cast<double>(s.elements.size());
+  const auto good_enough = [&](const ApproxDD& v) { return gap_good_enough(v, total, N); };
+  std::vector<ContactRaw> raw(which.size());
+  std::vector<std::exception_ptr> errors(which.size());
+  tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
+    try {
+      raw[i] = evaluate_contact(s, s.contacts[which[i]], def, good_enough);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return raw;
+}
+
+Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<ElementVolume>& vols,
+                  std::vector<ContactRaw>& raw) {
   const MetricDefinition def = options.definition;
+  const std::size_t n = s.elements.size(), nc = s.contacts.size();
+  if (vols.size() != n || raw.size() != nc)
+    throw std::logic_error("aggregate: cached volumes or contacts do not match the structure");
   Metrics m;
   m.definition = def;
   m.thresholds = options.thresholds;
-  m.element_count = static_cast<int>(s.elements.size());
-  m.contact_count = static_cast<int>(s.contacts.size());
+  m.element_count = static_cast<int>(n);
+  m.contact_count = static_cast<int>(nc);
   m.base_edge_count = s.base_edge_count;
 
   // Mean element volume V̄ = (sum of volumes) / N.
-  const std::size_t n = s.elements.size();
-  std::vector<ApproxDD> vols(n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { vols[i] = volume_enclosure(s.elements[i].body); });
-  ApproxDD total(0.0);
-  for (const auto& v : vols) total = total + v;
+  const ApproxDD total = total_volume(vols);
   std::optional<Rational> exact_total_cache;
   auto exact_total = [&]() -> const Rational& {
     if (!exact_total_cache) {
+      std::vector<std::size_t> missing;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!vols[i].exact) missing.push_back(i);
+      tbb::parallel_for(std::size_t(0), missing.size(), [&](std::size_t j) {
+        vols[missing[j]].exact = exact_volume(s.elements[missing[j]].body);
+      });
       Rational t(0);
-      for (const auto& e : s.elements) t += exact_volume(e.body);
-      exact_total_cache = t;
+      for (const ElementVolume& v : vols) t += *v.exact;
+      exact_total_cache = std::move(t);
     }
     return *exact_total_cache;
   };
   const double N = static_cast<double>(n);
   m.mean_element_volume =
       round_or(certified::divide(total, ApproxDD(N)), [&]() -> Rational { return exact_total() / Rational(N); });
-
-  // Per contact. A gap enclosure is good enough when its ratio to V̄ rounds and it is tight
-  // enough not to spoil the averages.
-  const auto good_enough = [&](const ApproxDD& v) {
-    const auto q = certified::divide(v * ApproxDD(N), total);
-    return q && certified::round_certified(*q) && v.e <= 0x1p-70 * v.v.abs_bound();
-  };
-  const std::size_t nc = s.contacts.size();
-  std::vector<ContactRaw> raw(nc);
-  std::vector<std::exception_ptr> errors(nc);
-  tbb::parallel_for(std::size_t(0), nc, [&](std::size_t k) {
-    try {
-      raw[k] = evaluate_contact(s, s.contacts[k], def, good_enough);
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-  });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
 
   // Ratios to V̄: x * N / total. A contact whose ratios its enclosures cannot round gets
   // high-precision enclosures, then, if those cannot either, exact volumes.
@@ -490,6 +514,19 @@ Metrics evaluate(const Structure& s, const MetricOptions& options) {
   m.pass = {m.c_avg < t.c_avg, m.c_max < t.c_max, m.g_avg < t.g_avg,
             m.g_max < t.g_max, m.o_avg < t.o_avg, m.o_max < t.o_max};
   return m;
+}
+
+}  // namespace detail
+
+Metrics evaluate(const Structure& s, const MetricOptions& options) {
+  std::vector<int> elements(s.elements.size());
+  std::iota(elements.begin(), elements.end(), 0);
+  std::vector<std::size_t> contacts(s.contacts.size());
+  std::iota(contacts.begin(), contacts.end(), std::size_t(0));
+  std::vector<ElementVolume> volumes = detail::element_volumes(s, elements);
+  std::vector<ContactRaw> raws =
+      detail::evaluate_contacts(s, options.definition, detail::total_volume(volumes), contacts);
+  return detail::aggregate(s, options, volumes, raws);
 }
 
 }  // namespace voussoir
