@@ -90,6 +90,9 @@ void expect_valid_angles(const BaseMesh& b, const Partition1D& dihedral, const A
       case AngleLabel::Kind::kBoundary:
         ADD_FAILURE() << "an interior edge labelled as boundary";
         break;
+      case AngleLabel::Kind::kClusterCombination:
+        ADD_FAILURE() << "initial angles are bisectors: no combinations";
+        break;
     }
   }
   EXPECT_EQ(a.unclustered_edges, unclustered);

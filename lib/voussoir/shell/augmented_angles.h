@@ -4,6 +4,8 @@
 
 #include <array>
 #include <compare>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "voussoir/cluster/kmeans1d.h"
@@ -11,13 +13,26 @@
 
 namespace voussoir {
 
-/// Which discrete value an augmented angle takes. For now: half the centroid of the edge's
-/// dihedral cluster (ᾱ_k / 2), 90° on the boundary, or — when ᾱ_k / 2 would violate Eq. 2 —
-/// half the edge's own dihedral angle (an "unclustered" value unique to that edge).
+/// Which discrete value an augmented angle takes (§4, §5.2). The values are built from the
+/// dihedral-cluster centroids ᾱ_k:
+/// - kBoundary: 90°, a side face perpendicular to its base polygon;
+/// - kClusterBisector (index k): ᾱ_k / 2, the initial value on both sides of an edge of
+///   cluster k;
+/// - kClusterCombination (terms): Σ c_k ᾱ_k / 2 over terms (k, c_k) — e.g. ᾱ_i - ᾱ_k / 2
+///   = {(i, 2), (k, -1)}, the value left for the other side of an edge of cluster i whose
+///   first side takes ᾱ_k / 2. Cluster merging (§5.2) moves a side to another side's value,
+///   and Eq. 1 gives the other side of the edge the complement; sums of centroids with
+///   half-integer coefficients are what that can reach, and comparing them exactly keeps
+///   "the same angle" exact. Terms are sorted by cluster with no zero coefficient, and a
+///   combination equal to one ᾱ_k / 2 is written as kClusterBisector.
+/// - kUnclustered (index e): α_e / 2, when no cluster value satisfies Eq. 2 for edge e.
+/// On an edge, the values are nominal: the actual θ of one side is the label's value and the
+/// other side takes α - θ, so that Eq. 1 holds exactly (the simpler label is the exact one).
 struct AngleLabel {
-  enum class Kind { kBoundary, kClusterBisector, kUnclustered };
+  enum class Kind { kBoundary, kClusterBisector, kUnclustered, kClusterCombination };
   Kind kind = Kind::kBoundary;
   int index = -1;  ///< the dihedral cluster (kClusterBisector) or the edge (kUnclustered)
+  std::vector<std::pair<int, int>> terms;  ///< kClusterCombination only
   friend auto operator<=>(const AngleLabel&, const AngleLabel&) = default;
 };
 
@@ -49,5 +64,45 @@ std::vector<double> interior_dihedral_angles(const BaseMesh& mesh);
 /// θ = α / 2 on both sides. `dihedral_clusters` partitions interior_dihedral_angles(mesh).
 AugmentedAngles initial_angles(const BaseMesh& mesh, const Partition1D& dihedral_clusters,
                                double beta_deg = 10);
+
+/// The label on side k (vertex k to k+1) of face f.
+AngleLabel side_label(const BaseMesh& mesh, const AugmentedAngles& angles, int f, int k);
+
+/// Which side (0 or 1 of topology.edges[e].face) side k of face f is.
+int edge_side(const BaseMesh& mesh, int f, int k);
+
+/// The value a label stands for, in degrees: 90, ᾱ_k / 2, Σ c_k ᾱ_k / 2 or α_e / 2.
+double nominal_angle_deg(const BaseMesh& mesh, const AugmentedAngles& angles, const AngleLabel& label);
+
+/// Why a label cannot be given to a side.
+enum class LabelChange {
+  kDone,
+  kNotRepresentable,  ///< no exact Eq. 1 pair on this edge has this value on this side
+  kViolatesEq2,       ///< |θ - α/2| >= β on the edge
+  kBoundaryFixed,     ///< a boundary side, and boundary sides may not change
+};
+
+/// The label for the other side of an edge of dihedral cluster i whose one side has `label`
+/// (value ᾱ_i - value), or nullopt when that is not a cluster value (boundary, unclustered).
+std::optional<AngleLabel> complement_label(int i, const AngleLabel& label);
+
+/// `label` + sign · (`to` - `from`) as a cluster value (terms added exactly), or nullopt when
+/// one of them is not a cluster value or the result is zero. Used to move a side's value by
+/// the change another side makes (§5.2's propagation along the contact sharing graph).
+std::optional<AngleLabel> shifted_label(const AngleLabel& label, const AngleLabel& from,
+                                        const AngleLabel& to, int sign);
+
+/// Gives `label` to side `side` of edge `e` and sets both sides' θ and labels, keeping Eq. 1
+/// exact: on an interior edge of dihedral cluster i, the other side gets complement_label(i,
+/// label); the side whose label has fewer terms (face[0] on a tie) takes its nominal value
+/// exactly and the other α minus it — as initial_angles does (both bisector i: face[0] holds
+/// ᾱ_i / 2). The edge's own unclustered label is allowed too. A boundary side takes any label's
+/// nominal value unless `allow_boundary` is false. Nothing changes unless the result is kDone.
+LabelChange set_side_label(const BaseMesh& mesh, AugmentedAngles& angles, int e, int side,
+                           const AngleLabel& label, bool allow_boundary = true);
+
+/// What set_side_label would return, without changing anything.
+LabelChange check_side_label(const BaseMesh& mesh, const AugmentedAngles& angles, int e, int side,
+                             const AngleLabel& label, bool allow_boundary = true);
 
 }  // namespace voussoir

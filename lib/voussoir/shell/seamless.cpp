@@ -21,6 +21,28 @@ Vec3 meet(const Halfspace& p, const Halfspace& q, const Halfspace& r) {
 
 }  // namespace
 
+void update_partition_plane(const BaseMesh& mesh, const AugmentedAngles& angles, int e,
+                            std::vector<ElementPlanes>& planes) {
+  const PolyMesh& m = mesh.mesh;
+  const MeshEdge& edge = mesh.topology.edges.at(e);
+  const int f = edge.face[0];
+  const Vec3 a = m.vertices[edge.v[0]], b = m.vertices[edge.v[1]];
+  const Vec3 dir = normalized(b - a);
+  // Frame of face f at the edge: u into the face, w toward its bottom (-N), both
+  // perpendicular to the edge.
+  Vec3 u = normalized(cross(mesh.normal[f], dir));
+  if (dot(u, mesh.centroid[f] - 0.5 * (a + b)) < 0) u = -u;
+  Vec3 w = cross(dir, u);
+  if (dot(w, mesh.normal[f]) > 0) w = -w;
+  const double theta = angles.theta_deg[e][0] * std::numbers::pi / 180;
+  const Vec3 d = std::cos(theta) * u + std::sin(theta) * w;  // in the partition plane
+  Vec3 normal = cross(dir, d);
+  if (dot(normal, mesh.centroid[f] - a) > 0) normal = -normal;  // face f's element inside
+  const Halfspace h{normal, -dot(normal, a)};
+  planes[f].side[edge.side[0]] = h;
+  if (!edge.is_boundary()) planes[edge.face[1]].side[edge.side[1]] = {-h.normal, -h.offset};
+}
+
 std::vector<ElementPlanes> element_planes(const BaseMesh& mesh, const AugmentedAngles& angles,
                                           double thickness) {
   if (!(thickness > 0) || !std::isfinite(thickness))
@@ -34,25 +56,8 @@ std::vector<ElementPlanes> element_planes(const BaseMesh& mesh, const AugmentedA
     out[f].top = {n, -(dot(n, c) + thickness / 2)};
     out[f].bottom = {-n, dot(n, c) - thickness / 2};
   }
-  for (std::size_t e = 0; e < mesh.topology.edges.size(); ++e) {
-    const MeshEdge& edge = mesh.topology.edges[e];
-    const int f = edge.face[0];
-    const Vec3 a = m.vertices[edge.v[0]], b = m.vertices[edge.v[1]];
-    const Vec3 dir = normalized(b - a);
-    // Frame of face f at the edge: u into the face, w toward its bottom (-N), both
-    // perpendicular to the edge.
-    Vec3 u = normalized(cross(mesh.normal[f], dir));
-    if (dot(u, mesh.centroid[f] - 0.5 * (a + b)) < 0) u = -u;
-    Vec3 w = cross(dir, u);
-    if (dot(w, mesh.normal[f]) > 0) w = -w;
-    const double theta = angles.theta_deg[e][0] * std::numbers::pi / 180;
-    const Vec3 d = std::cos(theta) * u + std::sin(theta) * w;  // in the partition plane
-    Vec3 normal = cross(dir, d);
-    if (dot(normal, mesh.centroid[f] - a) > 0) normal = -normal;  // face f's element inside
-    const Halfspace h{normal, -dot(normal, a)};
-    out[f].side[edge.side[0]] = h;
-    if (!edge.is_boundary()) out[edge.face[1]].side[edge.side[1]] = {-h.normal, -h.offset};
-  }
+  for (std::size_t e = 0; e < mesh.topology.edges.size(); ++e)
+    update_partition_plane(mesh, angles, static_cast<int>(e), out);
   return out;
 }
 

@@ -25,6 +25,11 @@ struct ElementPlanes {
 std::vector<ElementPlanes> element_planes(const BaseMesh& mesh, const AugmentedAngles& angles,
                                           double thickness);
 
+/// Recomputes the partition plane of edge e from angles.theta_deg[e][0] (as element_planes
+/// does) and stores it in the side planes of the edge's one or two faces.
+void update_partition_plane(const BaseMesh& mesh, const AugmentedAngles& angles, int e,
+                            std::vector<ElementPlanes>& planes);
+
 /// The 2L corner points of an element: the top corners (top cap ∩ sides k-1 and k) for
 /// k = 0..L-1, then the bottom corners likewise (double precision; for alignment and
 /// templates).

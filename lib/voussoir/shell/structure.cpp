@@ -281,6 +281,66 @@ double face_alignment(const ElementFace& f, Vec3 direction) {
   return dot(newell_normal(f.loop), direction);
 }
 
+/// Finds an element's caps (the faces most aligned with +N and -N of base face f) and the
+/// side face of every side of f. `sname`, `line` and `comp` name the element in messages.
+void assign_caps_and_sides(Element& e, const PolyMesh& base, int f, const std::string& sname, int line,
+                           int comp) {
+  const std::vector<Vec3> poly = loop_points(base, base.faces[f]);
+  const Vec3 nrm = newell_normal(poly), centre = vertex_centroid(poly);
+  // Caps: the faces most aligned with +N and -N.
+  double best_top = -2, best_bottom = 2;
+  for (int g = 0; g < static_cast<int>(e.faces.size()); ++g) {
+    const double a = face_alignment(e.faces[g], nrm);
+    if (a > best_top) best_top = a, e.top = g;
+    if (a < best_bottom) best_bottom = a, e.bottom = g;
+  }
+  if (best_top < 0.5 || best_bottom > -0.5)
+    throw InputError(sname, line,
+                     fmt::format("element {} (base face {}) has no top and bottom faces parallel "
+                                 "to its base face",
+                                 comp + 1, f + 1));
+  // Side faces: an assignment of distinct faces to the sides of the base polygon that
+  // minimises the total cost, where a face's cost for a side is its distance to the side's
+  // midpoint (relative to the side's length) plus a penalty for normals that do not point
+  // out through the side. Sides are few (at most a dozen), so the optimum is found exactly.
+  const std::size_t L = poly.size();
+  std::vector<int> candidates;
+  for (int g = 0; g < static_cast<int>(e.faces.size()); ++g)
+    if (g != e.top && g != e.bottom) candidates.push_back(g);
+  std::vector<std::vector<double>> cost(L, std::vector<double>(candidates.size()));
+  std::vector<double> best_alignment(L, -2);
+  for (std::size_t k = 0; k < L; ++k) {
+    const Vec3 a = poly[k], b = poly[(k + 1) % L];
+    Vec3 out = cross(b - a, nrm);
+    if (dot(out, 0.5 * (a + b) - centre) < 0) out = -out;
+    out = normalized(out);
+    for (std::size_t j = 0; j < candidates.size(); ++j) {
+      const ElementFace& face = e.faces[candidates[j]];
+      const double al = face_alignment(face, out);
+      best_alignment[k] = std::max(best_alignment[k], al);
+      cost[k][j] = al < 0.5 ? std::numeric_limits<double>::infinity()
+                            : point_polygon_distance(0.5 * (a + b), face.loop) / norm(b - a) +
+                                  0.5 * (1 - al);
+    }
+  }
+  const std::vector<int> pick = min_cost_assignment(cost);
+  if (pick[0] < 0) {
+    std::size_t k = 0;  // name a side without any candidate face, if there is one
+    while (k < L && best_alignment[k] >= 0.5) ++k;
+    throw InputError(
+        sname, line,
+        k < L ? fmt::format("element {} (base face {}) has no side face for the base edge from "
+                            "vertex {} to {} (best normal alignment {:.3f})",
+                            comp + 1, f + 1, base.faces[f][k] + 1, base.faces[f][(k + 1) % L] + 1,
+                            best_alignment[k])
+              : fmt::format("element {} (base face {}) has {} side faces for the {} sides of its "
+                            "base face; no two sides may share a face",
+                            comp + 1, f + 1, candidates.size(), L));
+  }
+  e.side_of_edge.assign(pick.begin(), pick.end());
+  for (int& g : e.side_of_edge) g = candidates[g];
+}
+
 }  // namespace
 
 Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std::string& sname,
@@ -354,60 +414,7 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
     e = std::move(built[match[f]]);
     const int comp = match[f];
     const int line = naming.line_of_face(comps[comp][0]);
-    const std::vector<Vec3> poly = loop_points(base, base.faces[f]);
-    const Vec3 nrm = newell_normal(poly), centre = vertex_centroid(poly);
-    // Caps: the faces most aligned with +N and -N.
-    double best_top = -2, best_bottom = 2;
-    for (int g = 0; g < static_cast<int>(e.faces.size()); ++g) {
-      const double a = face_alignment(e.faces[g], nrm);
-      if (a > best_top) best_top = a, e.top = g;
-      if (a < best_bottom) best_bottom = a, e.bottom = g;
-    }
-    if (best_top < 0.5 || best_bottom > -0.5)
-      throw InputError(sname, line,
-                       fmt::format("element {} (base face {}) has no top and bottom faces parallel "
-                                   "to its base face",
-                                   comp + 1, f + 1));
-    // Side faces: an assignment of distinct faces to the sides of the base polygon that
-    // minimises the total cost, where a face's cost for a side is its distance to the side's
-    // midpoint (relative to the side's length) plus a penalty for normals that do not point
-    // out through the side. Sides are few (at most a dozen), so the optimum is found exactly.
-    const std::size_t L = poly.size();
-    std::vector<int> candidates;
-    for (int g = 0; g < static_cast<int>(e.faces.size()); ++g)
-      if (g != e.top && g != e.bottom) candidates.push_back(g);
-    std::vector<std::vector<double>> cost(L, std::vector<double>(candidates.size()));
-    std::vector<double> best_alignment(L, -2);
-    for (std::size_t k = 0; k < L; ++k) {
-      const Vec3 a = poly[k], b = poly[(k + 1) % L];
-      Vec3 out = cross(b - a, nrm);
-      if (dot(out, 0.5 * (a + b) - centre) < 0) out = -out;
-      out = normalized(out);
-      for (std::size_t j = 0; j < candidates.size(); ++j) {
-        const ElementFace& face = e.faces[candidates[j]];
-        const double al = face_alignment(face, out);
-        best_alignment[k] = std::max(best_alignment[k], al);
-        cost[k][j] = al < 0.5 ? std::numeric_limits<double>::infinity()
-                              : point_polygon_distance(0.5 * (a + b), face.loop) / norm(b - a) +
-                                    0.5 * (1 - al);
-      }
-    }
-    const std::vector<int> pick = min_cost_assignment(cost);
-    if (pick[0] < 0) {
-      std::size_t k = 0;  // name a side without any candidate face, if there is one
-      while (k < L && best_alignment[k] >= 0.5) ++k;
-      throw InputError(
-          sname, line,
-          k < L ? fmt::format("element {} (base face {}) has no side face for the base edge from "
-                              "vertex {} to {} (best normal alignment {:.3f})",
-                              comp + 1, f + 1, base.faces[f][k] + 1, base.faces[f][(k + 1) % L] + 1,
-                              best_alignment[k])
-                : fmt::format("element {} (base face {}) has {} side faces for the {} sides of its "
-                              "base face; no two sides may share a face",
-                              comp + 1, f + 1, candidates.size(), L));
-    }
-    e.side_of_edge.assign(pick.begin(), pick.end());
-    for (int& g : e.side_of_edge) g = candidates[g];
+    assign_caps_and_sides(e, base, f, sname, line, comp);
   }
   s.contacts = structure_contacts(base, topo, s.elements);
   return s;
@@ -427,6 +434,18 @@ std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology
     out.push_back(c);
   }
   return out;
+}
+
+Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, int f,
+                          const StructureReadOptions& options) {
+  const std::string name = fmt::format("element of base face {}", f + 1);
+  const std::vector<int> no_lines;
+  const Naming naming{name, no_lines};
+  std::vector<int> all(element_mesh.faces.size());
+  std::iota(all.begin(), all.end(), 0);
+  Element e = build_element(element_mesh, all, f, naming, options);
+  assign_caps_and_sides(e, base, f, name, 0, f);
+  return e;
 }
 
 Structure read_structure(const std::filesystem::path& structure_obj,

@@ -85,6 +85,12 @@ Structure make_structure(const PolyMesh& structure_mesh, const PolyMesh& base_me
                          const std::vector<int>& structure_face_lines = {},
                          const StructureReadOptions& options = {});
 
+/// The element of base face f from a mesh of that one element (e.g. a placed template):
+/// exactly what make_structure builds for it — the exact convex hull of its vertices, coplanar
+/// pieces merged, caps and side faces assigned. Throws InputError like make_structure.
+Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base_mesh, int f,
+                          const StructureReadOptions& options = {});
+
 /// Reads a structure OBJ and its base-mesh OBJ (which must be manifold) and calls
 /// make_structure.
 Structure read_structure(const std::filesystem::path& structure_obj,

@@ -9,29 +9,33 @@
 
 namespace voussoir {
 
+std::pair<ElementKey, int> element_key(const BaseMesh& mesh, const PolygonClusters& polygons,
+                                       const AugmentedAngles& angles, int f) {
+  const int L = static_cast<int>(mesh.mesh.faces[f].size());
+  std::vector<AngleLabel> side(L);
+  for (int k = 0; k < L; ++k) side[k] = side_label(mesh, angles, f, k);
+  ElementKey key{polygons.cluster[f], {}};
+  int chosen = 0;
+  std::vector<AngleLabel> seq(L);
+  for (int s : polygons.equivalent_shifts[f]) {
+    for (int k = 0; k < L; ++k) seq[k] = side[(s + k) % L];
+    if (key.labels.empty() || seq < key.labels) key.labels = seq, chosen = s;
+  }
+  return {std::move(key), chosen};
+}
+
 ElementClasses cluster_elements(const BaseMesh& mesh, const PolygonClusters& polygons,
                                 const AugmentedAngles& angles) {
   const int nf = static_cast<int>(mesh.mesh.faces.size());
   ElementClasses out;
   out.cls.assign(nf, -1);
   out.shift.assign(nf, 0);
-  std::map<std::pair<int, std::vector<AngleLabel>>, int> class_of;
+  std::map<ElementKey, int> class_of;
   std::vector<int> chosen(nf, 0);  // shift relative to the polygon cluster's reference
   for (int f = 0; f < nf; ++f) {
-    const int L = static_cast<int>(mesh.mesh.faces[f].size());
-    std::vector<AngleLabel> side(L);
-    for (int k = 0; k < L; ++k) {
-      const int e = mesh.topology.face_edges[f][k];
-      const MeshEdge& edge = mesh.topology.edges[e];
-      side[k] = angles.label[e][edge.face[0] == f && edge.side[0] == k ? 0 : 1];
-    }
-    std::vector<AngleLabel> best;
-    for (int s : polygons.equivalent_shifts[f]) {
-      std::vector<AngleLabel> seq(L);
-      for (int k = 0; k < L; ++k) seq[k] = side[(s + k) % L];
-      if (best.empty() || seq < best) best = seq, chosen[f] = s;
-    }
-    auto [it, inserted] = class_of.emplace(std::make_pair(polygons.cluster[f], best), out.size());
+    auto [key, shift] = element_key(mesh, polygons, angles, f);
+    chosen[f] = shift;
+    auto [it, inserted] = class_of.emplace(std::move(key), out.size());
     if (inserted) {
       out.reference.push_back(f);
       out.count.push_back(0);
@@ -46,10 +50,6 @@ ElementClasses cluster_elements(const BaseMesh& mesh, const PolygonClusters& pol
   return out;
 }
 
-namespace {
-
-/// The corners of an element reordered so that index k corresponds to the class reference's
-/// corner k.
 std::vector<Vec3> corresponding_corners(const std::vector<Vec3>& corners, int shift) {
   const int L = static_cast<int>(corners.size() / 2);
   std::vector<Vec3> q(corners.size());
@@ -59,6 +59,8 @@ std::vector<Vec3> corresponding_corners(const std::vector<Vec3>& corners, int sh
   }
   return q;
 }
+
+namespace {
 
 /// The least-squares plane through the given corners as a halfspace whose inside contains
 /// `inside`.
@@ -100,6 +102,28 @@ Template make_template(const std::vector<Vec3>& averaged) {
 
 }  // namespace
 
+Template class_template(const std::vector<std::vector<Vec3>>& corners, const std::vector<int>& members) {
+  const std::vector<Vec3>& target = corners.at(members.at(0));
+  std::vector<Vec3> sum(target.size());
+  for (int m : members) {
+    const RigidTransform t = best_rigid_transform(corners[m], target);
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += t.apply(corners[m][i]);
+  }
+  for (auto& p : sum) p = p / static_cast<double>(members.size());
+  return make_template(sum);
+}
+
+PolyMesh placed_template(const Template& t, const RigidTransform& placement) {
+  PolyMesh m;
+  m.vertices.reserve(t.body.vertex_count());
+  for (std::size_t v = 0; v < t.body.vertex_count(); ++v) m.vertices.push_back(placement.apply(t.body.vertex(v)));
+  for (std::size_t k = 0; k < t.body.face_count(); ++k) {
+    const auto& face = t.body.face(k);
+    m.faces.emplace_back(face.begin(), face.end());
+  }
+  return m;
+}
+
 Replacement replace_by_templates(const std::vector<ElementPlanes>& planes, const ElementClasses& classes) {
   const std::size_t n = planes.size();
   std::vector<std::vector<Vec3>> corners(n);
@@ -111,28 +135,17 @@ Replacement replace_by_templates(const std::vector<ElementPlanes>& planes, const
   out.templates.resize(nc);
   std::vector<std::vector<int>> members(nc);
   for (std::size_t f = 0; f < n; ++f) members[classes.cls[f]].push_back(static_cast<int>(f));
-  tbb::parallel_for(0, nc, [&](int c) {
-    const std::vector<Vec3>& target = corners[classes.reference[c]];
-    std::vector<Vec3> sum(target.size());
-    for (int m : members[c]) {
-      const RigidTransform t = best_rigid_transform(corners[m], target);
-      for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += t.apply(corners[m][i]);
-    }
-    for (auto& p : sum) p = p / static_cast<double>(members[c].size());
-    out.templates[c] = make_template(sum);
-  });
+  tbb::parallel_for(0, nc, [&](int c) { out.templates[c] = class_template(corners, members[c]); });
   out.placement.resize(n);
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
     out.placement[f] = best_rigid_transform(out.templates[classes.cls[f]].corners, corners[f]);
   });
   for (std::size_t f = 0; f < n; ++f) {
-    const Template& t = out.templates[classes.cls[f]];
+    const PolyMesh placed = placed_template(out.templates[classes.cls[f]], out.placement[f]);
     const int first = static_cast<int>(out.structure.vertices.size());
-    for (std::size_t v = 0; v < t.body.vertex_count(); ++v)
-      out.structure.vertices.push_back(out.placement[f].apply(t.body.vertex(v)));
-    for (std::size_t k = 0; k < t.body.face_count(); ++k) {
-      std::vector<int> cyc;
-      for (int v : t.body.face(k)) cyc.push_back(first + v);
+    out.structure.vertices.insert(out.structure.vertices.end(), placed.vertices.begin(), placed.vertices.end());
+    for (std::vector<int> cyc : placed.faces) {
+      for (int& v : cyc) v += first;
       out.structure.faces.push_back(std::move(cyc));
     }
   }

@@ -28,6 +28,20 @@ struct ElementClasses {
   int size() const { return static_cast<int>(reference.size()); }
 };
 
+/// What decides an element's class: its polygon cluster and its side labels read from the
+/// vertex that corresponds to the polygon cluster reference's vertex 0, under the equivalent
+/// shift (PolygonClusters::equivalent_shifts) that gives the smallest sequence.
+struct ElementKey {
+  int polygon_cluster = -1;
+  std::vector<AngleLabel> labels;
+  friend auto operator<=>(const ElementKey&, const ElementKey&) = default;
+};
+
+/// The key of face f's element, and the chosen shift (f's vertex that corresponds to the
+/// polygon cluster reference's vertex 0).
+std::pair<ElementKey, int> element_key(const BaseMesh& mesh, const PolygonClusters& polygons,
+                                       const AugmentedAngles& angles, int f);
+
 /// Clusters the elements. A symmetric polygon may correspond to its cluster's reference under
 /// several shifts (PolygonClusters::equivalent_shifts); the one giving the smallest label
 /// sequence is used, so that the same element shape gets the same key whatever its rotation.
@@ -57,6 +71,20 @@ struct Replacement {
   /// element, in base-face order.
   PolyMesh structure;
 };
+
+/// An element's 2L corners (element_corners order) reordered so that index k corresponds to
+/// its class reference's corner k, for an element whose vertex `shift` corresponds to the
+/// reference's vertex 0.
+std::vector<Vec3> corresponding_corners(const std::vector<Vec3>& corners, int shift);
+
+/// The template of one class: every member's corresponding corners (`corners[m]` for m in
+/// `members`, ascending; the first is the reference) aligned rigidly to the reference's,
+/// averaged, each face refit by its least-squares plane and the planes intersected again.
+Template class_template(const std::vector<std::vector<Vec3>>& corners, const std::vector<int>& members);
+
+/// A template placed by `placement`: one connected component, the template's faces with its
+/// vertices moved (rounded to doubles), as written to structure files.
+PolyMesh placed_template(const Template& t, const RigidTransform& placement);
 
 /// Builds one template per class — members aligned rigidly to the reference (no reflection,
 /// vertex correspondence from the class's shift), corners averaged, every face refit by its
