@@ -14,6 +14,7 @@ add_executable(voussoir_tests
   metrics/incremental_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
+  optimize/merge_clusters_test.cpp
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
   shell/augmented_angles_test.cpp
@@ -25,6 +26,7 @@ add_executable(voussoir_tests
   tools/build_cli_test.cpp
   tools/cli_test.cpp
   tools/datasets_test.cpp
+  tools/optimize_angles_cli_test.cpp
   tools/optimize_mesh_cli_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 add_executable(voussoir_cli voussoir.cpp build_command.cpp evaluate_command.cpp
-  optimize_mesh_command.cpp)
+  optimize_angles_command.cpp optimize_mesh_command.cpp)
 set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
-target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb)
+target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb nlohmann_json::nlohmann_json)
 
 # Generator of the small inputs in datasets/ (scripts/make-datasets); not installed.
 add_executable(make_datasets make_datasets.cpp)

@@ -2,11 +2,16 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 
 #include "commands.h"
+#include "merge_options.h"
+#include "terminal_progress.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/optimize/merge_report.h"
 #include "voussoir/pipeline/build.h"
 
 namespace voussoir::cli {
@@ -22,6 +27,8 @@ struct BuildArgs {
   std::string definition = "rigorous";
   bool quiet = false;
   int threads = 0;
+  bool merge = false;
+  MergeOptions merge_options;
 };
 
 }  // namespace
@@ -32,8 +39,10 @@ Runner add_build_command(CLI::App& app) {
       "build",
       "Build a shell from a base mesh: cluster edges (K_E), dihedral angles (K_D) and polygons\n"
       "(K_F), build the seamless structure M of exact elements, cluster the elements (K_S),\n"
-      "replace each by its template (M') and evaluate M'. Writes into --out: base_mesh.obj,\n"
-      "structure_M.obj, structure_M_prime.obj, templates/template_NNN.obj and build.json.");
+      "replace each by its template (M') and evaluate M'. With --merge, then merge element\n"
+      "clusters (§5.2, as `voussoir optimize-angles`). Writes into --out: base_mesh.obj,\n"
+      "structure_M.obj, structure_M_prime.obj, templates/template_NNN.obj, build.json and, with\n"
+      "--merge, merge.json.");
   cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold, orientable polygon mesh)")->required();
   cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")->required()
       ->check(positive_number());
@@ -48,6 +57,10 @@ Runner add_build_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--definition", args->definition, "metric definition for M': rigorous (default) or upstream")
       ->check(CLI::IsMember({"rigorous", "upstream"}));
+  CLI::Option* merge = cmd->add_flag("--merge", args->merge,
+                                     "then merge element clusters (§5.2; see `voussoir optimize-angles`); "
+                                     "the outputs describe the merged structure");
+  add_merge_options(*cmd, args->merge_options, "Merge options (with --merge)", merge);
   cmd->add_flag("--quiet", args->quiet, "print only the summary line");
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   return [args]() -> int {
@@ -69,7 +82,18 @@ Runner add_build_command(CLI::App& app) {
       throw InputError(args->base_mesh.string(), 0, e.what());
     }
     ensure_not_an_input(args->out / "base_mesh.obj", {args->base_mesh});
+    std::optional<MergeResult> merged;
+    if (args->merge) {
+      TerminalProgress progress(args->quiet);
+      try {
+        merged = merge_clusters(r, args->merge_options, &progress);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("--merge", 0, e.what());
+      }
+      r.seconds.emplace_back("merge", merged->stats.seconds);
+    }
     write_build_outputs(r, args->out);
+    if (merged) write_merge_report(args->out, *merged, args->merge_options, r.metrics);
     if (!args->quiet) {
       const BaseMesh& b = r.base;
       fmt::print(
@@ -80,12 +104,19 @@ Runner add_build_command(CLI::App& app) {
           b.least_planar_face + 1, b.convexity[b.least_convex_face], b.least_convex_face + 1);
       fmt::print("clusters: E_edge {:.3g}, E_dihed {:.3g}, {} unclustered edges (Eq. 2)\n",
                  r.edges.energy, r.dihedrals.energy, r.angles.unclustered_edges);
-      fmt::print("M' ");
-      fmt::print("{}", metrics_table(r.metrics));
+      if (merged) {
+        fmt::print("{}", merge_summary_table(*merged, r.metrics));
+      } else {
+        fmt::print("M' ");
+        fmt::print("{}", metrics_table(r.metrics));
+      }
       std::string times;
       for (const auto& [stage, s] : r.seconds) times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
       fmt::print("  time: {}\n", times);
-      fmt::print("  wrote {}\n", (args->out / "build.json").string());
+      if (merged)
+        fmt::print("  wrote {} and {}\n", (args->out / "build.json").string(), (args->out / "merge.json").string());
+      else
+        fmt::print("  wrote {}\n", (args->out / "build.json").string());
     }
     fmt::print("{}\n", build_summary_line(r));
     return kOk;

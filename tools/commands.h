@@ -35,6 +35,9 @@ Runner add_build_command(CLI::App& app);
 /// Adds `optimize-mesh` to the app.
 Runner add_optimize_mesh_command(CLI::App& app);
 
+/// Adds `optimize-angles` to the app.
+Runner add_optimize_angles_command(CLI::App& app);
+
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).
 inline CLI::Validator positive_number() {

@@ -19,6 +19,8 @@ add_library(voussoir
   metrics/incremental.cpp
   metrics/metrics.cpp
   metrics/report.cpp
+  optimize/merge_clusters.cpp
+  optimize/merge_report.cpp
   optimize/mesh_report.cpp
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp

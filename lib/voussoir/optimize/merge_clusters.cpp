@@ -1,0 +1,770 @@
+#include "voussoir/optimize/merge_clusters.h"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <chrono>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include "voussoir/metrics/incremental.h"
+
+namespace voussoir {
+
+std::string_view to_string(MergeRejection r) {
+  switch (r) {
+    case MergeRejection::kNone: return "accepted";
+    case MergeRejection::kNotRepresentable: return "not representable";
+    case MergeRejection::kViolatesEq2: return "Eq. 2";
+    case MergeRejection::kBoundaryFixed: return "boundary fixed";
+    case MergeRejection::kConflict: return "conflict";
+    case MergeRejection::kNoDecrease: return "K_S does not decrease";
+    case MergeRejection::kViolatesEq3: return "Eq. 3";
+    case MergeRejection::kInvalidElement: return "invalid element";
+    case MergeRejection::kKnownFailure: return "known failure";
+  }
+  return "?";
+}
+
+namespace {
+
+/// A cluster of elements: its key, members and template.
+struct Cluster {
+  ElementKey key;
+  std::vector<int> members;  ///< ascending; the first is the reference
+  Template tmpl;
+  bool alive = false;
+};
+
+MergeRejection rejection_of(LabelChange c) {
+  switch (c) {
+    case LabelChange::kDone: return MergeRejection::kNone;
+    case LabelChange::kNotRepresentable: return MergeRejection::kNotRepresentable;
+    case LabelChange::kViolatesEq2: return MergeRejection::kViolatesEq2;
+    case LabelChange::kBoundaryFixed: return MergeRejection::kBoundaryFixed;
+  }
+  return MergeRejection::kNotRepresentable;
+}
+
+int mod(int a, int n) { return ((a % n) + n) % n; }
+
+/// Union-find over the nodes of the contact sharing graph.
+struct DisjointSets {
+  std::vector<int> parent, size;
+  explicit DisjointSets(std::size_t n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a == b) return;
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+  }
+};
+
+/// Largest ratio of an error to its Eq. 3 threshold: below 1 when Eq. 3 holds.
+double error_score(const Metrics& m) {
+  const Thresholds& t = m.thresholds;
+  return std::max({m.c_avg / t.c_avg, m.c_max / t.c_max, m.g_avg / t.g_avg, m.g_max / t.g_max,
+                   m.o_avg / t.o_avg, m.o_max / t.o_max});
+}
+
+MergeStep step_of(const Metrics& m, int templates, int modified_size, double seconds) {
+  return {templates, modified_size, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all(), seconds};
+}
+
+}  // namespace
+
+struct MergeState::Impl {
+  BaseMesh base;
+  PolygonClusters polygons;
+  MergeOptions options;
+  AugmentedAngles angles;
+  std::vector<ElementPlanes> planes;
+  std::vector<std::vector<Vec3>> raw_corners;   ///< element_corners(planes[f])
+  std::vector<std::vector<Vec3>> corr_corners;  ///< in the cluster reference's order
+  std::vector<int> chosen;   ///< f's vertex corresponding to its polygon reference's vertex 0
+  std::vector<int> cluster_of;
+  std::vector<Cluster> clusters;
+  std::map<ElementKey, int> cluster_by_key;
+  int alive = 0;
+  std::vector<RigidTransform> placement;
+  Structure structure;  ///< M'
+  std::unique_ptr<IncrementalEvaluator> evaluator;
+  std::optional<Metrics> metrics;
+  /// Stamps for remembering failures: version of the last applied merge that changed f.
+  std::vector<std::uint64_t> stamp;
+  std::uint64_t version = 0;
+  struct Failure {
+    std::uint64_t version;
+    std::vector<int> involved;                 ///< elements whose contacts were evaluated
+    std::vector<int> modify_members, target_members;
+  };
+  std::map<std::tuple<ElementKey, ElementKey, int, bool>, Failure> failures;
+  /// Bumped whenever an applied merge is kept or undone: what the graph cache is valid for.
+  std::uint64_t state_version = 0;
+  /// The contact sharing graph: node offset[c] + k is side k of cluster c; adjacency through
+  /// contacts (repeats allowed).
+  struct Graph {
+    std::vector<int> offset;
+    std::vector<std::vector<int>> adjacent;
+    std::uint64_t version = 0;
+  };
+  mutable std::optional<Graph> graph_cache;
+
+  /// Everything an applied merge changed, to undo it exactly.
+  struct Undo {
+    std::map<int, std::pair<std::array<double, 2>, std::array<AngleLabel, 2>>> edges;
+    int unclustered = 0;
+    std::map<int, ElementPlanes> planes;
+    std::map<int, std::vector<Vec3>> raw_corners, corr_corners;
+    std::map<int, int> chosen, cluster_of;
+    std::map<int, Cluster> clusters;
+    std::size_t cluster_count = 0;
+    int alive = 0;
+    std::map<int, RigidTransform> placement;
+    std::map<int, Element> elements;
+    std::map<int, std::array<int, 2>> contact_faces;
+    std::map<int, std::uint64_t> stamp;
+    IncrementalEvaluator::Undo evaluation;
+    std::optional<Metrics> metrics;
+  };
+  std::optional<Undo> last;
+
+  Impl(const BuildResult& b, const MergeOptions& o)
+      : base(b.base), polygons(b.polygons), options(o), angles(b.angles), planes(b.planes),
+        structure(b.replaced) {
+    const int nf = static_cast<int>(base.mesh.faces.size());
+    raw_corners.resize(nf);
+    corr_corners.resize(nf);
+    chosen.resize(nf);
+    cluster_of.assign(nf, -1);
+    placement = b.replacement.placement;
+    stamp.assign(nf, 0);
+    for (int f = 0; f < nf; ++f) {
+      raw_corners[f] = element_corners(planes[f]);
+      auto [key, shift] = element_key(base, polygons, angles, f);
+      chosen[f] = shift;
+      auto [it, inserted] = cluster_by_key.emplace(std::move(key), static_cast<int>(clusters.size()));
+      if (inserted) clusters.push_back({it->first, {}, {}, true});
+      cluster_of[f] = it->second;
+      clusters[it->second].members.push_back(f);
+    }
+    alive = static_cast<int>(clusters.size());
+    if (alive != b.classes.size())
+      throw std::logic_error("merge: the build's element classes do not match its angles");
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      clusters[c].tmpl = b.replacement.templates[b.classes.cls[clusters[c].members[0]]];
+      for (int f : clusters[c].members) corr_corners[f] = corresponding_corners(raw_corners[f], shift_in_cluster(f));
+    }
+    evaluator = std::make_unique<IncrementalEvaluator>(structure, b.options.metrics);
+  }
+
+  int sides(int f) const { return static_cast<int>(base.mesh.faces[f].size()); }
+
+  /// f's vertex that corresponds to its cluster reference's vertex 0.
+  int shift_in_cluster(int f) const {
+    return mod(chosen[f] - chosen[clusters[cluster_of[f]].members[0]], sides(f));
+  }
+
+  const Metrics& current_metrics() {
+    if (!metrics) metrics = evaluator->metrics();
+    return *metrics;
+  }
+
+  // --- the contact sharing graph -------------------------------------------------------
+
+  const Graph& graph() const {
+    if (graph_cache && graph_cache->version == state_version) return *graph_cache;
+    Graph g;
+    g.version = state_version;
+    g.offset.assign(clusters.size() + 1, 0);
+    for (std::size_t c = 0; c < clusters.size(); ++c)
+      g.offset[c + 1] = g.offset[c] + (clusters[c].alive ? static_cast<int>(clusters[c].key.labels.size()) : 0);
+    g.adjacent.resize(g.offset.back());
+    auto node = [&](int f, int j) { return g.offset[cluster_of[f]] + mod(j - chosen[f], sides(f)); };
+    for (const Contact& c : structure.contacts) {
+      const MeshEdge& edge = base.topology.edges[c.base_edge];
+      const int p = node(edge.face[0], edge.side[0]), q = node(edge.face[1], edge.side[1]);
+      g.adjacent[p].push_back(q);
+      g.adjacent[q].push_back(p);
+    }
+    graph_cache = std::move(g);
+    return *graph_cache;
+  }
+
+  /// Cost h - 1 of every side of every cluster (indexed [cluster][side], sides in the
+  /// polygon reference's order), h the size of the side's connected subgraph.
+  std::vector<std::vector<int>> all_side_costs() const {
+    const Graph& g = graph();
+    DisjointSets sets(g.adjacent.size());
+    for (std::size_t p = 0; p < g.adjacent.size(); ++p)
+      for (int q : g.adjacent[p]) sets.unite(static_cast<int>(p), q);
+    std::vector<std::vector<int>> cost(clusters.size());
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      if (!clusters[c].alive) continue;
+      for (int k = g.offset[c]; k < g.offset[c + 1]; ++k) cost[c].push_back(sets.size[sets.find(k)] - 1);
+    }
+    return cost;
+  }
+
+  /// The side labels to set for a merge: (edge, side of the edge, label).
+  using Assignments = std::vector<std::tuple<int, int, AngleLabel>>;
+
+  /// Instances only: every instance of `modify` takes the target's labels; Eq. 1 then gives
+  /// each neighbour's facing side the complement.
+  Assignments instance_assignments(int modify, const std::vector<std::pair<int, AngleLabel>>& ch) const {
+    Assignments out;
+    for (int f : clusters[modify].members)
+      for (const auto& [k, label] : ch) {
+        const int j = mod(chosen[f] + k, sides(f));
+        out.emplace_back(base.topology.face_edges[f][j], edge_side(base, f, j), label);
+      }
+    return out;
+  }
+
+  /// Templates: the change of each modified side propagates through its connected subgraph
+  /// of the contact sharing graph, with alternating sign (each contact keeps its sum), so
+  /// that every template in the subgraph changes as a whole and no cluster splits.
+  MergeRejection template_assignments(int modify, const std::vector<std::pair<int, AngleLabel>>& ch,
+                                      Assignments& out) const {
+    const Graph& g = graph();
+    std::map<int, AngleLabel> next;  // node -> new label
+    auto label_of = [&](int node) -> const AngleLabel& {
+      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), node) - g.offset.begin()) - 1;
+      return clusters[c].key.labels[node - g.offset[c]];
+    };
+    for (const auto& [k, to] : ch) {
+      const int start = g.offset[modify] + k;
+      const AngleLabel from = label_of(start);
+      std::vector<std::pair<int, int>> stack{{start, 1}};
+      while (!stack.empty()) {
+        const auto [p, sign] = stack.back();
+        stack.pop_back();
+        std::optional<AngleLabel> label;
+        if (p == start && g.adjacent[p].empty()) {
+          label = to;  // a side that touches nothing (boundary) takes any value
+        } else {
+          label = shifted_label(label_of(p), from, to, sign);
+          if (!label) return MergeRejection::kNotRepresentable;
+        }
+        auto [it, inserted] = next.emplace(p, *label);
+        if (!inserted) {
+          if (it->second != *label) return MergeRejection::kConflict;
+          continue;
+        }
+        for (int q : g.adjacent[p]) stack.emplace_back(q, -sign);
+      }
+    }
+    for (const auto& [p, label] : next) {
+      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), p) - g.offset.begin()) - 1;
+      const int k = p - g.offset[c];
+      for (int f : clusters[c].members) {
+        const int j = mod(chosen[f] + k, sides(f));
+        out.emplace_back(base.topology.face_edges[f][j], edge_side(base, f, j), label);
+      }
+    }
+    return MergeRejection::kNone;
+  }
+
+  // --- candidates ----------------------------------------------------------------------
+
+  /// The side changes a candidate asks for: (side k of modify's key, target label).
+  std::vector<std::pair<int, AngleLabel>> changes(int modify, int target, int rotation) const {
+    const auto& a = clusters[modify].key.labels;
+    const auto& b = clusters[target].key.labels;
+    const int L = static_cast<int>(a.size());
+    std::vector<std::pair<int, AngleLabel>> out;
+    for (int k = 0; k < L; ++k)
+      if (a[k] != b[mod(k + rotation, L)]) out.emplace_back(k, b[mod(k + rotation, L)]);
+    return out;
+  }
+
+  /// Whether every member of `modify` can take the changed labels (label checks only).
+  bool feasible(int modify, const std::vector<std::pair<int, AngleLabel>>& ch) const {
+    for (int f : clusters[modify].members)
+      for (const auto& [k, label] : ch) {
+        const int j = mod(chosen[f] + k, sides(f));
+        const int e = base.topology.face_edges[f][j];
+        if (check_side_label(base, angles, e, edge_side(base, f, j), label, options.change_boundary_sides) !=
+            LabelChange::kDone)
+          return false;
+      }
+    return true;
+  }
+
+  std::vector<MergeCandidate> targets(int modify, int n) const {
+    const Cluster& md = clusters.at(modify);
+    if (!md.alive) throw std::invalid_argument("merge: no such cluster");
+    const int pc = md.key.polygon_cluster;
+    const std::vector<int>& rotations = polygons.equivalent_shifts[polygons.reference[pc]];
+    std::vector<MergeCandidate> out;
+    for (int t = 0; t < static_cast<int>(clusters.size()); ++t) {
+      const Cluster& tg = clusters[t];
+      if (t == modify || !tg.alive || tg.key.polygon_cluster != pc) continue;
+      std::optional<MergeCandidate> best;
+      for (int rotation : rotations) {
+        const auto ch = changes(modify, t, rotation);
+        MergeCandidate c{modify, t, rotation, static_cast<int>(ch.size()), 0};
+        for (const auto& [k, label] : ch)
+          c.angle_change_deg +=
+              std::fabs(nominal_angle_deg(base, angles, label) - nominal_angle_deg(base, angles, md.key.labels[k]));
+        if (best && std::tie(best->changed_sides, best->angle_change_deg) <= std::tie(c.changed_sides, c.angle_change_deg))
+          continue;
+        if (feasible(modify, ch)) best = c;
+      }
+      if (best) out.push_back(*best);
+    }
+    std::sort(out.begin(), out.end(), [](const MergeCandidate& a, const MergeCandidate& b) {
+      return std::tie(a.changed_sides, a.angle_change_deg, a.target) < std::tie(b.changed_sides, b.angle_change_deg, b.target);
+    });
+    if (static_cast<int>(out.size()) > n) out.resize(n);
+    return out;
+  }
+
+  // --- applying and undoing ------------------------------------------------------------
+
+  void save_edge(Undo& u, int e) { u.edges.try_emplace(e, angles.theta_deg[e], angles.label[e]); }
+  void save_face(Undo& u, int f) {
+    u.chosen.try_emplace(f, chosen[f]);
+    u.cluster_of.try_emplace(f, cluster_of[f]);
+  }
+  void save_cluster(Undo& u, int c) {
+    if (c < static_cast<int>(u.cluster_count)) u.clusters.try_emplace(c, clusters[c]);
+  }
+  void save_element(Undo& u, int f) {
+    if (u.elements.count(f)) return;
+    u.elements.emplace(f, structure.elements[f]);
+    u.placement.emplace(f, placement[f]);
+    u.corr_corners.emplace(f, corr_corners[f]);
+    u.stamp.emplace(f, stamp[f]);
+    for (int k : evaluator->contacts_of(f)) u.contact_faces.try_emplace(k, structure.contacts[k].face);
+  }
+
+  /// Restores everything an Undo recorded (the evaluator's cache only if it was updated).
+  void restore(Undo& u) {
+    for (auto& [e, v] : u.edges) {
+      angles.theta_deg[e] = v.first;
+      angles.label[e] = v.second;
+    }
+    angles.unclustered_edges = u.unclustered;
+    for (auto& [f, p] : u.planes) planes[f] = std::move(p);
+    for (auto& [f, c] : u.raw_corners) raw_corners[f] = std::move(c);
+    for (auto& [f, c] : u.corr_corners) corr_corners[f] = std::move(c);
+    for (auto& [f, s] : u.chosen) chosen[f] = s;
+    for (auto& [f, c] : u.cluster_of) cluster_of[f] = c;
+    // Clusters: drop the keys of the current versions, restore the old ones.
+    for (std::size_t c = u.cluster_count; c < clusters.size(); ++c)
+      if (clusters[c].alive) cluster_by_key.erase(clusters[c].key);
+    for (auto& [c, old] : u.clusters)
+      if (clusters[c].alive) cluster_by_key.erase(clusters[c].key);
+    clusters.resize(u.cluster_count);
+    for (auto& [c, old] : u.clusters) {
+      clusters[c] = std::move(old);
+      if (clusters[c].alive) cluster_by_key[clusters[c].key] = c;
+    }
+    alive = u.alive;
+    for (auto& [f, p] : u.placement) placement[f] = p;
+    for (auto& [f, e] : u.elements) structure.elements[f] = std::move(e);
+    for (auto& [k, faces] : u.contact_faces) structure.contacts[k].face = faces;
+    for (auto& [f, s] : u.stamp) stamp[f] = s;
+    if (!u.evaluation.empty()) evaluator->revert(std::move(u.evaluation));
+    metrics = std::move(u.metrics);
+  }
+
+  /// Rebuilds a cluster's template and its members' placements and M' elements.
+  void rebuild_cluster(Undo& u, int c) {
+    Cluster& cl = clusters[c];
+    for (int f : cl.members) {
+      save_element(u, f);
+      corr_corners[f] = corresponding_corners(raw_corners[f], shift_in_cluster(f));
+    }
+    cl.tmpl = class_template(corr_corners, cl.members);
+    std::vector<std::exception_ptr> errors(cl.members.size());
+    tbb::parallel_for(std::size_t(0), cl.members.size(), [&](std::size_t i) {
+      const int f = cl.members[i];
+      try {
+        placement[f] = best_rigid_transform(cl.tmpl.corners, corr_corners[f]);
+        structure.elements[f] = element_from_mesh(placed_template(cl.tmpl, placement[f]), base.mesh, f);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  MergeRejection apply(const MergeCandidate& cand, bool check_eq3) {
+    if (cand.modify < 0 || cand.target < 0 || cand.modify >= static_cast<int>(clusters.size()) ||
+        cand.target >= static_cast<int>(clusters.size()) || !clusters[cand.modify].alive ||
+        !clusters[cand.target].alive || cand.modify == cand.target ||
+        clusters[cand.modify].key.polygon_cluster != clusters[cand.target].key.polygon_cluster)
+      throw std::invalid_argument("merge: the candidate does not name two clusters of one polygon cluster");
+    last.reset();
+    const auto failure_key =
+        std::make_tuple(clusters[cand.modify].key, clusters[cand.target].key, cand.rotation, cand.propagate);
+    if (check_eq3) {
+      if (auto it = failures.find(failure_key); it != failures.end()) {
+        bool unchanged = it->second.modify_members == clusters[cand.modify].members &&
+                         it->second.target_members == clusters[cand.target].members;
+        for (int f : it->second.involved) unchanged = unchanged && stamp[f] <= it->second.version;
+        if (unchanged) return MergeRejection::kKnownFailure;
+        failures.erase(it);
+      }
+    }
+    Undo u;
+    u.unclustered = angles.unclustered_edges;
+    u.cluster_count = clusters.size();
+    u.alive = alive;
+    u.metrics = metrics;
+    const auto ch = changes(cand.modify, cand.target, cand.rotation);
+    const std::vector<int> md_members = clusters[cand.modify].members;
+
+    // 1. Labels: every instance of `modify` takes the target's angles, and Eq. 1 moves the
+    // facing sides of its neighbours (or, propagating, of their whole templates) with them.
+    Assignments required;
+    if (cand.propagate) {
+      const MergeRejection r = template_assignments(cand.modify, ch, required);
+      if (r != MergeRejection::kNone) return r;
+    } else {
+      required = instance_assignments(cand.modify, ch);
+    }
+    for (const auto& [e, s, label] : required) {
+      save_edge(u, e);
+      const LabelChange r = set_side_label(base, angles, e, s, label, options.change_boundary_sides);
+      if (r != LabelChange::kDone) {
+        restore(u);
+        return rejection_of(r);
+      }
+    }
+    for (const auto& [e, s, label] : required)
+      if (angles.label[e][s] != label) {
+        restore(u);
+        return MergeRejection::kConflict;
+      }
+
+    // 2. Clusters: re-key every element next to a changed edge; K_S must decrease.
+    std::set<int> touched;  // elements whose side labels may have changed
+    for (const auto& [e, old] : u.edges) {
+      if (angles.label[e] == old.second) continue;
+      const MeshEdge& edge = base.topology.edges[e];
+      touched.insert(edge.face[0]);
+      if (!edge.is_boundary()) touched.insert(edge.face[1]);
+    }
+    std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed;
+    for (int f : touched) rekeyed.emplace_back(f, element_key(base, polygons, angles, f));
+    {
+      std::map<int, int> leaving;      // cluster -> members leaving it
+      std::set<ElementKey> arriving;   // keys gaining members that no live cluster has
+      for (const auto& [f, kv] : rekeyed) {
+        if (kv.first == clusters[cluster_of[f]].key) continue;
+        ++leaving[cluster_of[f]];
+        auto it = cluster_by_key.find(kv.first);
+        if (it == cluster_by_key.end()) {
+          arriving.insert(kv.first);
+        } else {
+          --leaving[it->second];  // an arrival keeps a cluster alive
+        }
+      }
+      int emptied = 0;
+      for (const auto& [c, n] : leaving)
+        if (n == static_cast<int>(clusters[c].members.size())) ++emptied;
+      // A cluster that loses all its members but gains some is counted by the arrivals above.
+      if (static_cast<int>(arriving.size()) - emptied >= 0) {
+        restore(u);
+        return MergeRejection::kNoDecrease;
+      }
+    }
+    std::set<int> changed_clusters;
+    for (auto& [f, kv] : rekeyed) {
+      save_face(u, f);
+      const int old = cluster_of[f];
+      const bool labels_same = kv.second == chosen[f] && kv.first == clusters[old].key;
+      chosen[f] = kv.second;
+      if (kv.first == clusters[old].key) {
+        if (!labels_same) changed_clusters.insert(old);
+        continue;
+      }
+      save_cluster(u, old);
+      auto& m = clusters[old].members;
+      m.erase(std::find(m.begin(), m.end(), f));
+      changed_clusters.insert(old);
+      auto [it, inserted] = cluster_by_key.try_emplace(kv.first, static_cast<int>(clusters.size()));
+      if (inserted) {
+        clusters.push_back({kv.first, {}, {}, true});
+        ++alive;
+      }
+      save_cluster(u, it->second);
+      auto& nm = clusters[it->second].members;
+      nm.insert(std::lower_bound(nm.begin(), nm.end(), f), f);
+      cluster_of[f] = it->second;
+      changed_clusters.insert(it->second);
+    }
+    // Elements whose side labels changed changed shape even if their key did not.
+    for (int f : touched) changed_clusters.insert(cluster_of[f]);
+    for (int c : changed_clusters) {
+      save_cluster(u, c);
+      if (clusters[c].members.empty() && clusters[c].alive) {
+        clusters[c].alive = false;
+        cluster_by_key.erase(clusters[c].key);
+        --alive;
+      }
+    }
+    if (alive >= u.alive) throw std::logic_error("merge: K_S bookkeeping went wrong");
+
+    // 3. Geometry: partition planes of the changed edges, corners, then the templates of the
+    // changed clusters and the M' elements of all their members.
+    std::vector<int> changed_elements;
+    try {
+      for (const auto& [e, old] : u.edges) {
+        const MeshEdge& edge = base.topology.edges[e];
+        for (int s = 0; s < (edge.is_boundary() ? 1 : 2); ++s) u.planes.try_emplace(edge.face[s], planes[edge.face[s]]);
+        update_partition_plane(base, angles, e, planes);
+      }
+      for (const auto& [f, p] : u.planes) {
+        u.raw_corners.emplace(f, raw_corners[f]);
+        raw_corners[f] = element_corners(planes[f]);
+      }
+      for (int c : changed_clusters)
+        if (clusters[c].alive) rebuild_cluster(u, c);
+    } catch (const std::exception&) {
+      restore(u);
+      return MergeRejection::kInvalidElement;
+    }
+    for (const auto& [f, e] : u.elements) {
+      changed_elements.push_back(f);
+      for (int k : evaluator->contacts_of(f)) {
+        Contact& c = structure.contacts[k];
+        const MeshEdge& edge = base.topology.edges[c.base_edge];
+        c.face = {structure.elements[c.element[0]].side_of_edge[edge.side[0]],
+                  structure.elements[c.element[1]].side_of_edge[edge.side[1]]};
+      }
+    }
+
+    // 4. Eq. 3, evaluating only the contacts of changed elements.
+    try {
+      u.evaluation = evaluator->update(changed_elements);
+    } catch (const std::exception&) {
+      restore(u);
+      return MergeRejection::kInvalidElement;
+    }
+    metrics.reset();
+    if (check_eq3 && !current_metrics().pass.all()) {
+      Failure fail{version, {}, md_members, u.clusters.count(cand.target) ? u.clusters.at(cand.target).members
+                                                                          : clusters[cand.target].members};
+      std::set<int> involved;
+      for (int f : changed_elements)
+        for (int k : evaluator->contacts_of(f))
+          for (int g : structure.contacts[k].element) involved.insert(g);
+      fail.involved.assign(involved.begin(), involved.end());
+      restore(u);
+      failures[failure_key] = std::move(fail);
+      return MergeRejection::kViolatesEq3;
+    }
+    ++version;
+    ++state_version;
+    for (int f : changed_elements) stamp[f] = version;
+    last = std::move(u);
+    return MergeRejection::kNone;
+  }
+};
+
+MergeState::MergeState(const BuildResult& build, const MergeOptions& options)
+    : impl_(std::make_unique<Impl>(build, options)) {}
+MergeState::~MergeState() = default;
+
+int MergeState::template_count() const { return impl_->alive; }
+
+std::vector<int> MergeState::clusters() const {
+  std::vector<int> out;
+  for (int c = 0; c < static_cast<int>(impl_->clusters.size()); ++c)
+    if (impl_->clusters[c].alive) out.push_back(c);
+  return out;
+}
+
+const std::vector<int>& MergeState::members(int cluster) const { return impl_->clusters.at(cluster).members; }
+
+std::vector<int> MergeState::side_costs(int cluster) const { return impl_->all_side_costs().at(cluster); }
+
+std::vector<int> MergeState::modification_candidates(int m) const {
+  const auto costs = impl_->all_side_costs();
+  std::vector<std::tuple<int, int, int>> order;  // cost, size, id
+  for (int c : clusters())
+    order.emplace_back(std::accumulate(costs[c].begin(), costs[c].end(), 0),
+                       static_cast<int>(impl_->clusters[c].members.size()), c);
+  std::sort(order.begin(), order.end());
+  std::vector<int> out;
+  for (const auto& [cost, size, c] : order) {
+    if (static_cast<int>(out.size()) >= m) break;
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<MergeCandidate> MergeState::target_candidates(int modify, int n) const {
+  return impl_->targets(modify, n);
+}
+
+MergeRejection MergeState::try_merge(const MergeCandidate& candidate, bool check_eq3) {
+  return impl_->apply(candidate, check_eq3);
+}
+
+void MergeState::undo_last() {
+  if (!impl_->last) throw std::logic_error("merge: nothing to undo");
+  Impl::Undo u = std::move(*impl_->last);
+  impl_->last.reset();
+  impl_->restore(u);
+  ++impl_->state_version;
+}
+
+const Metrics& MergeState::metrics() { return impl_->current_metrics(); }
+const Structure& MergeState::structure() const { return impl_->structure; }
+const AugmentedAngles& MergeState::angles() const { return impl_->angles; }
+const std::vector<ElementPlanes>& MergeState::planes() const { return impl_->planes; }
+const Template& MergeState::cluster_template(int cluster) const { return impl_->clusters.at(cluster).tmpl; }
+const RigidTransform& MergeState::placement(int element) const { return impl_->placement.at(element); }
+int MergeState::cluster_of(int element) const { return impl_->cluster_of.at(element); }
+std::size_t MergeState::contacts_evaluated() const { return impl_->evaluator->contacts_evaluated(); }
+
+MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Progress* progress) {
+  if (options.modify_candidates < 0 || options.target_candidates < 0)
+    throw std::invalid_argument("merge: m and n must be at least 1 (or 0 for all)");
+  if (options.target_templates < 0) throw std::invalid_argument("merge: the target template count must be positive");
+  if (!(options.time_budget_seconds > 0)) throw std::invalid_argument("merge: the time budget must be positive");
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  MergeState state(build, options);
+  MergeResult result;
+  result.templates_before = state.template_count();
+  result.metrics_before = state.metrics();
+  const std::size_t evaluated_before = state.contacts_evaluated();
+  MergeStats& stats = result.stats;
+  auto report = [&](const char* stage, bool final) {
+    if (!progress) return;
+    const Metrics& m = state.metrics();
+    progress->report({stage, stats.trials, 0,
+                      fmt::format("K_S {} -> {}, {} accepted of {} tried; C {:.3f}/{:.3f} G {:.4f}/{:.4f} "
+                                  "O {:.4f}/{:.4f}",
+                                  result.templates_before, state.template_count(), stats.accepted, stats.trials,
+                                  m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max)},
+                     final);
+  };
+  auto record = [&](const MergeCandidate& c, int modified_size) {
+    ++stats.accepted;
+    result.steps.push_back(step_of(state.metrics(), state.template_count(), modified_size, elapsed()));
+    (void)c;
+  };
+  auto out_of_time = [&] {
+    if (elapsed() < options.time_budget_seconds) return false;
+    result.stopped_by_budget = true;
+    return true;
+  };
+  auto count = [&](MergeRejection r) {
+    switch (r) {
+      case MergeRejection::kNone: break;
+      case MergeRejection::kNoDecrease: ++stats.rejected_no_decrease; break;
+      case MergeRejection::kViolatesEq3:
+      case MergeRejection::kInvalidElement: ++stats.rejected_eq3; break;
+      case MergeRejection::kKnownFailure: ++stats.skipped_known_failures; return;
+      default: ++stats.rejected_labels; break;
+    }
+    ++stats.trials;
+  };
+  // Clusters worth modifying: the m cheapest that have at least one feasible target.
+  auto candidates = [&]() {
+    std::vector<std::vector<MergeCandidate>> out;
+    const int m = options.modify_candidates > 0 ? options.modify_candidates : std::numeric_limits<int>::max();
+    const int n = options.target_candidates > 0 ? options.target_candidates : std::numeric_limits<int>::max();
+    for (int c : state.modification_candidates(state.template_count())) {
+      if (static_cast<int>(out.size()) >= m) break;
+      auto t = state.target_candidates(c, n);
+      if (!t.empty()) out.push_back(std::move(t));
+    }
+    return out;
+  };
+
+  // Merges that keep Eq. 3 (§5.2), until a round finds none. A structure that breaks Eq. 3
+  // before merging cannot keep it: nothing to try (the fixed-count mode still goes on).
+  result.started_invalid = !result.metrics_before.pass.all();
+  bool keep_going = !result.started_invalid &&
+                    !(options.target_templates > 0 && state.template_count() <= options.target_templates);
+  while (keep_going && !out_of_time()) {
+    bool merged = false;
+    for (const auto& targets : candidates()) {
+      for (MergeCandidate c : targets) {
+        const int size = static_cast<int>(state.members(c.modify).size());
+        MergeRejection r = state.try_merge(c);
+        count(r);
+        if (r == MergeRejection::kNoDecrease || r == MergeRejection::kConflict) {
+          c.propagate = true;  // let the neighbours' templates change as a whole
+          r = state.try_merge(c);
+          count(r);
+        }
+        if (r == MergeRejection::kNone) {
+          record(c, size);
+          merged = true;
+          break;
+        }
+      }
+      report("merge", false);
+      if (merged || out_of_time()) break;
+    }
+    keep_going = merged && !(options.target_templates > 0 && state.template_count() <= options.target_templates);
+  }
+
+  // Fixed-count mode: past the thresholds, the merge with the lowest errors each step.
+  while (options.target_templates > 0 && state.template_count() > options.target_templates && !out_of_time()) {
+    std::optional<MergeCandidate> best;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (const auto& targets : candidates())
+      for (MergeCandidate c : targets)
+        for (bool propagate : {false, true}) {
+          c.propagate = propagate;
+          const MergeRejection r = state.try_merge(c, false);
+          count(r);
+          if (r != MergeRejection::kNone) continue;
+          const double score = error_score(state.metrics());
+          state.undo_last();
+          if (score < best_score) best_score = score, best = c;
+        }
+    if (!best) break;
+    const int size = static_cast<int>(state.members(best->modify).size());
+    if (state.try_merge(*best, false) != MergeRejection::kNone)
+      throw std::logic_error("merge: a merge that was valid a moment ago failed");
+    record(*best, size);
+    report("merge (fixed count)", false);
+  }
+  report(options.target_templates > 0 ? "merge (fixed count)" : "merge", true);
+
+  // The build now describes the merged structure, rebuilt from its angles exactly as
+  // build_shell would; the incremental state must agree with it.
+  const Metrics incremental = state.metrics();
+  build.angles = state.angles();
+  build.planes = state.planes();
+  build.seamless = seamless_structure(build.base, build.planes);
+  build.classes = cluster_elements(build.base, build.polygons, build.angles);
+  build.replacement = replace_by_templates(build.planes, build.classes);
+  build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
+  build.metrics = evaluate(build.replaced, build.options.metrics);
+  const Metrics& m = build.metrics;
+  if (build.classes.size() != state.template_count() || m.c_avg != incremental.c_avg ||
+      m.c_max != incremental.c_max || m.g_avg != incremental.g_avg || m.g_max != incremental.g_max ||
+      m.o_avg != incremental.o_avg || m.o_max != incremental.o_max)
+    throw std::logic_error("merge: the incremental state differs from the structure rebuilt from its angles");
+  result.templates_after = state.template_count();
+  stats.contacts_evaluated = state.contacts_evaluated() - evaluated_before;
+  stats.seconds = elapsed();
+  return result;
+}
+
+}  // namespace voussoir

@@ -1,0 +1,163 @@
+// Optimising the augmented angles (§5.2 of the paper): merge element clusters on the contact
+// sharing graph, so that fewer templates are needed, while the structure stays seamless and
+// buildable (Eq. 1, 2 and 3 under the exact metrics).
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voussoir/metrics/metrics.h"
+#include "voussoir/pipeline/build.h"
+#include "voussoir/progress.h"
+
+namespace voussoir {
+
+struct MergeOptions {
+  /// m: how many clusters to modify are tried per round (those with the lowest cost on the
+  /// contact sharing graph that have a feasible target). 0: all of them.
+  int modify_candidates = 10;
+  /// n: how many target clusters are tried for each cluster to modify (those needing the
+  /// fewest changed augmented angles, then the smallest change). 0: all of them.
+  int target_candidates = 10;
+  /// Let boundary side faces (which touch no other element) take any augmented angle of the
+  /// discrete set, not only 90°. Eq. 1 and 2 do not constrain them.
+  bool change_boundary_sides = true;
+  /// Fixed-count mode (the paper's Fig. 15) when > 0: after the merges that keep Eq. 3, keep
+  /// merging past the thresholds until at most this many templates remain, each step taking
+  /// the merge whose errors (the largest ratio of an error to its threshold) are lowest.
+  int target_templates = 0;
+  /// Stop after this many seconds (the structure is valid at every stop).
+  double time_budget_seconds = std::numeric_limits<double>::infinity();
+};
+
+/// Why a merge trial did not go through.
+enum class MergeRejection {
+  kNone,              ///< accepted
+  kNotRepresentable,  ///< a target angle has no exact Eq. 1 pair on some instance's edge
+  kViolatesEq2,       ///< some changed angle would break Eq. 2
+  kBoundaryFixed,     ///< a boundary side would change, and boundary sides are fixed
+  kConflict,          ///< two instances ask for different angles on one edge
+  kNoDecrease,        ///< K_S would not decrease (the changes split other clusters)
+  kViolatesEq3,       ///< the merged structure breaks Eq. 3
+  kInvalidElement,    ///< a changed element or template is not a valid convex element
+  kKnownFailure,      ///< not tried again: it broke Eq. 3 and nothing it touches changed since
+};
+
+/// "accepted", "not representable", "Eq. 2", ...
+std::string_view to_string(MergeRejection r);
+
+/// Counts of what the merge loop did.
+struct MergeStats {
+  int trials = 0;    ///< merges tried (each checked for Eq. 1, 2, K_S and, if those pass, Eq. 3)
+  int accepted = 0;
+  int rejected_labels = 0;  ///< not representable, Eq. 2, boundary fixed or conflicting
+  int rejected_no_decrease = 0;
+  int rejected_eq3 = 0;
+  int skipped_known_failures = 0;  ///< trials not repeated: they failed Eq. 3 and nothing they touch changed
+  std::size_t contacts_evaluated = 0;  ///< contact evaluations by the exact evaluator
+  double seconds = 0;
+};
+
+/// The state after one accepted merge.
+struct MergeStep {
+  int templates = 0;  ///< K_S after the merge
+  int modified_class_size = 0;
+  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  bool eq3 = false;
+  double seconds = 0;  ///< since the merge loop started
+};
+
+struct MergeResult {
+  int templates_before = 0;
+  int templates_after = 0;
+  Metrics metrics_before;
+  MergeStats stats;
+  std::vector<MergeStep> steps;
+  bool stopped_by_budget = false;
+  /// M' broke Eq. 3 before merging, so no merge could keep it and none was tried (except in
+  /// the fixed-count mode's second phase).
+  bool started_invalid = false;
+};
+
+/// Runs the cluster merge of §5.2 on a build and updates it in place: angles, planes, M,
+/// classes, templates, M' and its metrics then describe the merged structure (as if
+/// build_shell had produced them from the final augmented angles). Each round builds the
+/// contact sharing graph, picks the m cheapest clusters to modify and for each the n closest
+/// targets in the same polygon cluster, and applies the first valid merge: every changed
+/// angle keeps Eq. 1 exactly and Eq. 2, K_S strictly decreases, and Eq. 3 holds under
+/// build.options.metrics (evaluated exactly, incrementally: only contacts whose elements
+/// changed). Invalid merges are undone exactly. Ends when a round finds no valid merge.
+MergeResult merge_clusters(BuildResult& build, const MergeOptions& options = {},
+                           Progress* progress = nullptr);
+
+/// One proposed merge: change the clusters `modify`'s augmented angles to those of `target`,
+/// whose side (k + rotation) mod L corresponds to `modify`'s side k.
+struct MergeCandidate {
+  int modify = -1, target = -1;  ///< cluster ids of the current state
+  int rotation = 0;
+  int changed_sides = 0;          ///< sides whose angle changes
+  double angle_change_deg = 0;    ///< total change of those angles (nominal values)
+  /// How Eq. 1 is kept: false changes only the facing sides of the instances' neighbours
+  /// (a neighbour cluster may split); true propagates each change through its connected
+  /// subgraph of the contact sharing graph, changing every template there as a whole.
+  bool propagate = false;
+};
+
+/// The merge loop's state, exposed for tests and experiments: the structure M' with its
+/// clusters, kept up to date incrementally (templates of changed clusters only, contacts of
+/// changed elements only). Cluster ids are stable until the cluster empties.
+class MergeState {
+ public:
+  /// Takes the build's base mesh, clusters, angles and M' as the starting point.
+  MergeState(const BuildResult& build, const MergeOptions& options = {});
+  ~MergeState();
+  MergeState(const MergeState&) = delete;
+  MergeState& operator=(const MergeState&) = delete;
+
+  /// K_S.
+  int template_count() const;
+  /// Ids of the non-empty clusters, ascending.
+  std::vector<int> clusters() const;
+  /// Members (base faces) of a cluster, ascending.
+  const std::vector<int>& members(int cluster) const;
+  /// Cost of modifying each side of a cluster on the contact sharing graph: h - 1 for a side
+  /// in a connected subgraph of h nodes; the cluster's cost is their sum.
+  std::vector<int> side_costs(int cluster) const;
+  /// The m clusters with the lowest cost (ties: fewer members, then lower id).
+  std::vector<int> modification_candidates(int m) const;
+  /// Up to n targets for `modify` in its polygon cluster, each under its best rotation,
+  /// ordered by fewest changed sides then smallest angle change; only targets whose angles
+  /// every instance of `modify` can take (Eq. 1 pair exists, Eq. 2 holds).
+  std::vector<MergeCandidate> target_candidates(int modify, int n) const;
+
+  /// Applies a merge. With check_eq3, a merge that breaks Eq. 3 is undone; merges that fail
+  /// the label checks or do not decrease K_S are always undone. Returns kNone if applied.
+  MergeRejection try_merge(const MergeCandidate& candidate, bool check_eq3 = true);
+  /// Undoes the last applied merge (only the last one).
+  void undo_last();
+
+  /// The metrics of the current M' (exactly evaluate(structure())).
+  const Metrics& metrics();
+  /// The current M' (elements in base-face order).
+  const Structure& structure() const;
+  /// The current augmented angles.
+  const AugmentedAngles& angles() const;
+  /// The current element planes (structure M).
+  const std::vector<ElementPlanes>& planes() const;
+  /// The current template of a cluster and the placement of an element's template.
+  const Template& cluster_template(int cluster) const;
+  const RigidTransform& placement(int element) const;
+  int cluster_of(int element) const;
+  /// Contact evaluations done so far by the incremental evaluator.
+  std::size_t contacts_evaluated() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace voussoir

@@ -1,0 +1,116 @@
+#include "voussoir/optimize/merge_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "voussoir/io/atomic_file.h"
+
+namespace voussoir {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+/// K_S, the six errors and Eq. 3 of one state of the merge.
+ordered_json state_json(int templates, double c_avg, double c_max, double g_avg, double g_max, double o_avg,
+                        double o_max, bool eq3) {
+  ordered_json j;
+  j["K_S"] = templates;
+  j["C_avg_deg"] = c_avg;
+  j["C_max_deg"] = c_max;
+  j["G_avg"] = g_avg;
+  j["G_max"] = g_max;
+  j["O_avg"] = o_avg;
+  j["O_max"] = o_max;
+  j["eq3"] = eq3;
+  return j;
+}
+
+ordered_json state_json(int templates, const Metrics& m) {
+  return state_json(templates, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all());
+}
+
+}  // namespace
+
+std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Metrics& after) {
+  const Thresholds& t = after.thresholds;
+  ordered_json params;
+  params["modify_candidates"] = o.modify_candidates;
+  params["target_candidates"] = o.target_candidates;
+  params["change_boundary_sides"] = o.change_boundary_sides;
+  params["target_templates"] = o.target_templates;
+  params["time_budget_seconds"] =
+      std::isfinite(o.time_budget_seconds) ? ordered_json(o.time_budget_seconds) : ordered_json(nullptr);
+  params["definition"] = std::string(to_string(after.definition));
+  params["thresholds"] = {{"C_avg_deg", t.c_avg}, {"C_max_deg", t.c_max}, {"G_avg", t.g_avg},
+                          {"G_max", t.g_max},     {"O_avg", t.o_avg},     {"O_max", t.o_max}};
+  ordered_json j;
+  j["parameters"] = std::move(params);
+  j["before"] = state_json(r.templates_before, r.metrics_before);
+  j["after"] = state_json(r.templates_after, after);
+  const MergeStats& s = r.stats;
+  j["stats"] = {{"trials", s.trials},
+                {"accepted", s.accepted},
+                {"rejected", {{"labels", s.rejected_labels},
+                              {"no_decrease", s.rejected_no_decrease},
+                              {"eq3", s.rejected_eq3}}},
+                {"skipped_known_failures", s.skipped_known_failures},
+                {"contacts_evaluated", s.contacts_evaluated},
+                {"seconds", s.seconds}};
+  j["stopped_by_budget"] = r.stopped_by_budget;
+  j["started_invalid"] = r.started_invalid;
+  ordered_json steps = ordered_json::array();
+  for (const MergeStep& step : r.steps) {
+    ordered_json e = state_json(step.templates, step.c_avg, step.c_max, step.g_avg, step.g_max, step.o_avg,
+                                step.o_max, step.eq3);
+    e["modified_class_size"] = step.modified_class_size;
+    e["seconds"] = step.seconds;
+    steps.push_back(std::move(e));
+  }
+  j["steps"] = std::move(steps);
+  return j.dump(1) + "\n";
+}
+
+std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
+  const MergeStats& s = r.stats;
+  const Metrics& before = r.metrics_before;
+  const Thresholds& t = after.thresholds;
+  std::string out = fmt::format("merge: K_S {} -> {}, {} merge{} accepted of {} tried, {:.3f} s{}\n", r.templates_before,
+                                r.templates_after, s.accepted, s.accepted == 1 ? "" : "s", s.trials, s.seconds,
+                                r.stopped_by_budget ? " (stopped by the time budget)" : "");
+  if (r.started_invalid)
+    out += "  M' broke Eq. 3 before merging, so no merge can keep it: nothing was tried that needs Eq. 3\n"
+           "  (raise K_E / K_D, or use stricter polygon clusters, then merge)\n";
+  out += fmt::format(
+      "  rejected: {} by the angle labels (Eq. 1, Eq. 2, boundary sides, conflicts), {} K_S would not decrease, "
+      "{} Eq. 3; {} known failure{} not retried; {} contacts evaluated\n",
+      s.rejected_labels, s.rejected_no_decrease, s.rejected_eq3, s.skipped_known_failures,
+      s.skipped_known_failures == 1 ? "" : "s", s.contacts_evaluated);
+  auto verdict = [](bool a, bool b) { return a && b ? "pass" : "FAIL"; };
+  out += fmt::format("  {:<16} {:>12} {:>12}   {:>12} {:>12}   {:>16}   {}\n",
+                     fmt::format("{} metrics", to_string(after.definition)), "before avg", "max", "after avg", "max",
+                     "threshold avg/max", "Eq. 3");
+  auto row = [&](const char* name, double ba, double bm, double aa, double am, double ta, double tm, bool bpa,
+                 bool bpm, bool apa, bool apm) {
+    out += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>12.6g} {:>12.6g}   {:>16}   {} -> {}\n", name, ba, bm, aa,
+                       am, fmt::format("{:g} / {:g}", ta, tm), verdict(bpa, bpm), verdict(apa, apm));
+  };
+  row("contact (deg)", before.c_avg, before.c_max, after.c_avg, after.c_max, t.c_avg, t.c_max, before.pass.c_avg,
+      before.pass.c_max, after.pass.c_avg, after.pass.c_max);
+  row("gap (/V)", before.g_avg, before.g_max, after.g_avg, after.g_max, t.g_avg, t.g_max, before.pass.g_avg,
+      before.pass.g_max, after.pass.g_avg, after.pass.g_max);
+  row("overlap (/V)", before.o_avg, before.o_max, after.o_avg, after.o_max, t.o_avg, t.o_max, before.pass.o_avg,
+      before.pass.o_max, after.pass.o_avg, after.pass.o_max);
+  auto eq3 = [](const Metrics& m) { return m.pass.all() ? "satisfied" : "NOT satisfied"; };
+  out += fmt::format("  Eq. 3: {} -> {}\n", eq3(before), eq3(after));
+  return out;
+}
+
+void write_merge_report(const std::filesystem::path& dir, const MergeResult& result, const MergeOptions& options,
+                        const Metrics& after) {
+  write_file_atomically(dir / "merge.json", merge_to_json(result, options, after));
+}
+
+}  // namespace voussoir

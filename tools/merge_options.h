@@ -1,0 +1,80 @@
+// The options of the cluster merge (§5.2), shared by `voussoir build --merge` and
+// `voussoir optimize-angles`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <string>
+
+#include "commands.h"
+#include "voussoir/optimize/merge_clusters.h"
+
+namespace voussoir::cli {
+
+/// A validator for whole numbers of at least `low`; `what` completes "must be a whole number
+/// ..." in the message.
+inline CLI::Validator whole_number_at_least(int low, std::string what) {
+  return CLI::Validator(
+      [low, what](std::string& text) -> std::string {
+        long long v = 0;
+        const char* end = text.data() + text.size();
+        const auto [p, ec] = std::from_chars(text.data(), end, v);
+        if (ec != std::errc() || p != end || v < low || v > 1'000'000'000)
+          return "must be a whole number " + what + ", got '" + text + "'";
+        return "";
+      },
+      low == 0 ? "COUNT" : "POSITIVE");
+}
+
+/// Registers the merge options on `cmd`, in their own group of the help, storing into
+/// `options` (which must outlive parsing):
+///   --modify-candidates M   m, the clusters to modify tried per round (default 10, 0 = all)
+///   --target-candidates N   n, the targets tried per cluster to modify (default 10, 0 = all)
+///   --exhaustive            m = n = 0 (excludes the two above)
+///   --target-templates K    fixed-count mode: merge past Eq. 3 down to K templates
+///   --fixed-boundary        keep boundary sides at 90° (change_boundary_sides = false)
+///   --time-budget SECONDS   stop after this long (the structure is valid at every stop)
+/// With `needs` (e.g. build's --merge flag), each of them requires that option.
+inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::string& group,
+                              CLI::Option* needs = nullptr) {
+  std::vector<CLI::Option*> added;
+  CLI::Option* m = cmd.add_option("--modify-candidates", options.modify_candidates,
+                                  "m: how many clusters to modify are tried per round, the cheapest on the "
+                                  "contact sharing graph (default 10; 0 = all)")
+                       ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
+  CLI::Option* n = cmd.add_option("--target-candidates", options.target_candidates,
+                                  "n: how many target clusters are tried for each cluster to modify, the "
+                                  "closest first (default 10; 0 = all)")
+                       ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
+  CLI::Option* exhaustive = cmd.add_flag_callback(
+      "--exhaustive",
+      [&options] {
+        options.modify_candidates = 0;
+        options.target_candidates = 0;
+      },
+      "try every cluster to modify and every target (m = n = 0; slow on large meshes)");
+  exhaustive->excludes(m)->excludes(n);
+  added = {m, n, exhaustive};
+  added.push_back(cmd.add_option("--target-templates", options.target_templates,
+                                 "fixed-count mode (Fig. 15): after the merges that keep Eq. 3, keep merging "
+                                 "past the thresholds, the lowest errors first, until at most K templates remain")
+                      ->type_name("K")
+                      ->check(whole_number_at_least(1, ">= 1")));
+  added.push_back(cmd.add_flag_callback(
+      "--fixed-boundary", [&options] { options.change_boundary_sides = false; },
+      "keep the boundary side faces at 90° (default: they may take any augmented angle)"));
+  added.push_back(cmd.add_option("--time-budget", options.time_budget_seconds,
+                                 "stop merging after this many seconds (default: no limit); the result is "
+                                 "valid at every stop")
+                      ->type_name("SECONDS")
+                      ->check(positive_number()));
+  m->type_name("M");
+  n->type_name("N");
+  for (CLI::Option* o : added) {
+    o->group(group);
+    if (needs) o->needs(needs);
+  }
+}
+
+}  // namespace voussoir::cli
