@@ -16,3 +16,10 @@ target_link_libraries(voussoir_polytope_bench PRIVATE
 add_executable(voussoir_optimize_mesh_bench optimize_mesh_bench.cpp)
 target_compile_definitions(voussoir_optimize_mesh_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(voussoir_optimize_mesh_bench PRIVATE voussoir benchmark::benchmark)
+
+# Cluster merge (§5.2, Table 1's "Optim. Angle") on the authors' optimized base meshes from
+# ../shared/data/upstream-run, against the times their code took there and Table 1's minutes.
+add_executable(voussoir_merge_bench merge_bench.cpp)
+target_compile_definitions(voussoir_merge_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(voussoir_merge_bench PRIVATE
+  voussoir benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)

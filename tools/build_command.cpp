@@ -75,6 +75,7 @@ Runner add_build_command(CLI::App& app) {
     options.beta_deg = args->beta;
     options.polygons.tolerance = args->polygon_tolerance;
     options.metrics.definition = *parse_metric_definition(args->definition);
+    options.evaluate = !args->merge;  // the merge evaluates M' before and after
     BuildResult r;
     try {
       r = build_shell(base.mesh, options);

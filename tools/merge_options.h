@@ -34,6 +34,7 @@ inline CLI::Validator whole_number_at_least(int low, std::string what) {
 ///   --exhaustive            m = n = 0 (excludes the two above)
 ///   --target-templates K    fixed-count mode: merge past Eq. 3 down to K templates
 ///   --fixed-boundary        keep boundary sides at 90° (change_boundary_sides = false)
+///   --merge-polygons        also merge across polygon clusters with the same edge IDs
 ///   --time-budget SECONDS   stop after this long (the structure is valid at every stop)
 /// With `needs` (e.g. build's --merge flag), each of them requires that option.
 inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::string& group,
@@ -64,6 +65,10 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
   added.push_back(cmd.add_flag_callback(
       "--fixed-boundary", [&options] { options.change_boundary_sides = false; },
       "keep the boundary side faces at 90° (default: they may take any augmented angle)"));
+  added.push_back(cmd.add_flag_callback(
+      "--merge-polygons", [&options] { options.merge_polygon_clusters = true; },
+      "beyond the paper: also merge clusters whose polygons have the same edge-cluster IDs but "
+      "different fan diagonals (different polygon clusters), when Eq. 3 allows; K_F can drop"));
   added.push_back(cmd.add_option("--time-budget", options.time_budget_seconds,
                                  "stop merging after this many seconds (default: no limit); the result is "
                                  "valid at every stop")

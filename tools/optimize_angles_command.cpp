@@ -198,7 +198,9 @@ Runner add_optimize_angles_command(CLI::App& app) {
 
     BuildResult r;
     try {
-      r = build_shell(base.mesh, record.options);
+      BuildOptions options = record.options;
+      options.evaluate = false;  // the merge evaluates M' before and after
+      r = build_shell(base.mesh, options);
     } catch (const std::invalid_argument& e) {
       throw InputError(base_path.string(), 0, e.what());
     }

@@ -89,7 +89,7 @@ void expect_valid_state(MergeState& state, const BuildResult& original) {
   // K_S: the clusters are exactly the distinct keys.
   std::set<ElementKey> keys;
   for (int f = 0; f < static_cast<int>(b.mesh.faces.size()); ++f)
-    keys.insert(element_key(b, original.polygons, a, f).first);
+    keys.insert(element_key(b, state.polygons(), a, f).first);
   EXPECT_EQ(static_cast<int>(keys.size()), state.template_count());
   // Every instance is its template placed rigidly: the M' element's vertices are exactly the
   // placed template's.
@@ -111,7 +111,7 @@ void expect_valid_state(MergeState& state, const BuildResult& original) {
   // The incremental metrics are evaluate() of the current M'.
   expect_same_metrics(state.metrics(), evaluate(state.structure(), original.options.metrics));
   // And the state is what a build from its angles gives.
-  const ElementClasses classes = cluster_elements(b, original.polygons, a);
+  const ElementClasses classes = cluster_elements(b, state.polygons(), a);
   EXPECT_EQ(classes.size(), state.template_count());
   const Replacement rep = replace_by_templates(planes, classes);
   const Structure rebuilt = make_structure(rep.structure, b.mesh, "M'", "base");
@@ -191,9 +191,15 @@ TEST(MergeGraph, TargetsAreInTheSamePolygonClusterAndOrdered) {
 
 /// Long random sequences of merges, with and without propagation and Eq. 3 checks, and random
 /// undos: after every step every invariant holds and the incremental metrics are exact.
-TEST(MergeState, RandomMergeSequencesKeepEveryInvariant) {
-  const BuildResult r = build(varied_surface(), 0.3, 1, 4);
-  MergeState state(r);
+class RandomMergeSequences : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RandomMergeSequences, KeepEveryInvariant) {
+  // Across polygon clusters: tight polygon clusters, so that one edge-ID group has several.
+  const BuildResult r = build(varied_surface(), 0.3, 1, 4, GetParam() ? 0.002 : 0.05);
+  if (GetParam()) ASSERT_GT(r.polygons.count, 2);
+  MergeOptions options;
+  options.merge_polygon_clusters = GetParam();
+  MergeState state(r, options);
   const int start = state.template_count();
   ASSERT_GT(start, 10);
   expect_valid_state(state, r);
@@ -238,9 +244,37 @@ TEST(MergeState, RandomMergeSequencesKeepEveryInvariant) {
   EXPECT_GE(accepted, 5);
   EXPECT_GE(rejected, 1);
   EXPECT_GE(undone, 1);
+  if (GetParam()) EXPECT_NE(state.polygons().cluster, r.polygons.cluster) << "some polygon clusters merged";
   EXPECT_LT(state.template_count(), start);
   // The evaluator did not evaluate everything every time.
   EXPECT_LT(state.contacts_evaluated(), static_cast<std::size_t>(accepted + rejected + 1) * r.metrics.contacts.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(MergeState, RandomMergeSequences, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "AcrossPolygonClusters" : "WithinPolygonClusters"; });
+
+TEST(MergeClusters, MergingPolygonClustersLowersKF) {
+  BuildResult plain = build(varied_surface(), 0.3, 1, 4, 0.002), across = plain;
+  ASSERT_GT(plain.polygons.count, 2);
+  MergeOptions o;
+  o.modify_candidates = o.target_candidates = 0;
+  const MergeResult a = merge_clusters(plain, o);
+  o.merge_polygon_clusters = true;
+  const MergeResult b = merge_clusters(across, o);
+  EXPECT_EQ(a.polygon_clusters_after, a.polygon_clusters_before);
+  EXPECT_LT(b.polygon_clusters_after, b.polygon_clusters_before);
+  EXPECT_EQ(b.polygon_clusters_after, across.polygons.count);
+  EXPECT_LE(b.templates_after, a.templates_after);
+  EXPECT_TRUE(across.metrics.pass.all());
+  // The compacted polygon clusters: ids in order of first appearance, each reference its
+  // first face with shift 0, the classes those of the merge.
+  for (int pc = 0; pc < across.polygons.count; ++pc) {
+    const int ref = across.polygons.reference[pc];
+    EXPECT_EQ(across.polygons.cluster[ref], pc);
+    EXPECT_EQ(across.polygons.shift[ref], 0);
+    for (int f = 0; f < ref; ++f) EXPECT_LT(across.polygons.cluster[f], pc);
+  }
+  EXPECT_EQ(cluster_elements(across.base, across.polygons, across.angles).size(), b.templates_after);
 }
 
 TEST(MergeState, RejectsBadCandidates) {

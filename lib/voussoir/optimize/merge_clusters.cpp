@@ -83,11 +83,42 @@ MergeStep step_of(const Metrics& m, int templates, int modified_size, double sec
   return {templates, modified_size, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all(), seconds};
 }
 
+/// Polygon clusters renumbered 0 .. K_F-1 in order of first appearance, empty ones dropped,
+/// each with its first face as the reference (the shifts re-expressed relative to it; this
+/// rotates every member's reading start alike, so element classes do not change).
+PolygonClusters compact_polygon_clusters(const BaseMesh& mesh, const PolygonClusters& p) {
+  const int nf = static_cast<int>(p.cluster.size());
+  PolygonClusters out;
+  out.cluster.assign(nf, -1);
+  out.shift.assign(nf, 0);
+  out.equivalent_shifts.resize(nf);
+  std::map<int, int> renumber;
+  for (int f = 0; f < nf; ++f) {
+    auto [it, inserted] = renumber.emplace(p.cluster[f], out.count);
+    if (inserted) {
+      out.reference.push_back(f);
+      ++out.count;
+    }
+    out.cluster[f] = it->second;
+  }
+  for (int f = 0; f < nf; ++f) {
+    const int L = static_cast<int>(mesh.mesh.faces[f].size());
+    const int base = p.shift[out.reference[out.cluster[f]]];  // the new reference's vertex matching the old one's 0
+    out.shift[f] = mod(p.shift[f] - base, L);
+    for (int s : p.equivalent_shifts[f]) out.equivalent_shifts[f].push_back(mod(s - base, L));
+  }
+  return out;
+}
+
 }  // namespace
 
 struct MergeState::Impl {
   BaseMesh base;
-  PolygonClusters polygons;
+  PolygonClusters polygons;  ///< changes when clusters of two polygon clusters merge
+  std::vector<std::vector<int>> side_ids;  ///< edge-cluster ID of each side of each face
+  /// Of each polygon cluster as built: its reference's symmetries (shifts under which it
+  /// matches itself), which stay valid however the members move.
+  std::vector<std::vector<int>> polygon_symmetries;
   MergeOptions options;
   AugmentedAngles angles;
   std::vector<ElementPlanes> planes;
@@ -129,6 +160,11 @@ struct MergeState::Impl {
     std::map<int, ElementPlanes> planes;
     std::map<int, std::vector<Vec3>> raw_corners, corr_corners;
     std::map<int, int> chosen, cluster_of;
+    struct PolygonState {
+      int cluster, shift;
+      std::vector<int> shifts;
+    };
+    std::map<int, PolygonState> polygon;
     std::map<int, Cluster> clusters;
     std::size_t cluster_count = 0;
     int alive = 0;
@@ -151,6 +187,11 @@ struct MergeState::Impl {
     cluster_of.assign(nf, -1);
     placement = b.replacement.placement;
     stamp.assign(nf, 0);
+    side_ids.resize(nf);
+    for (int f = 0; f < nf; ++f)
+      for (int e : base.topology.face_edges[f]) side_ids[f].push_back(b.edges.label.at(e));
+    for (int pc = 0; pc < polygons.count; ++pc)
+      polygon_symmetries.push_back(polygons.equivalent_shifts[polygons.reference[pc]]);
     for (int f = 0; f < nf; ++f) {
       raw_corners[f] = element_corners(planes[f]);
       auto [key, shift] = element_key(base, polygons, angles, f);
@@ -303,15 +344,34 @@ struct MergeState::Impl {
     return true;
   }
 
+  /// The rotations r under which side k of polygon cluster a's reference corresponds to side
+  /// k + r of b's: a's symmetries when a == b; when merging polygon clusters is allowed, the
+  /// rotations that match the two references' edge-cluster IDs.
+  std::vector<int> correspondences(int a, int b) const {
+    if (a == b) return polygon_symmetries[a];
+    if (!options.merge_polygon_clusters) return {};
+    const std::vector<int>& ia = side_ids[polygons.reference[a]];
+    const std::vector<int>& ib = side_ids[polygons.reference[b]];
+    const int L = static_cast<int>(ia.size());
+    std::vector<int> out;
+    if (static_cast<int>(ib.size()) != L) return out;
+    for (int r = 0; r < L; ++r) {
+      bool same = true;
+      for (int k = 0; k < L && same; ++k) same = ia[k] == ib[(k + r) % L];
+      if (same) out.push_back(r);
+    }
+    return out;
+  }
+
   std::vector<MergeCandidate> targets(int modify, int n) const {
     const Cluster& md = clusters.at(modify);
     if (!md.alive) throw std::invalid_argument("merge: no such cluster");
     const int pc = md.key.polygon_cluster;
-    const std::vector<int>& rotations = polygons.equivalent_shifts[polygons.reference[pc]];
     std::vector<MergeCandidate> out;
     for (int t = 0; t < static_cast<int>(clusters.size()); ++t) {
       const Cluster& tg = clusters[t];
-      if (t == modify || !tg.alive || tg.key.polygon_cluster != pc) continue;
+      if (t == modify || !tg.alive) continue;
+      const std::vector<int> rotations = correspondences(pc, tg.key.polygon_cluster);
       std::optional<MergeCandidate> best;
       for (int rotation : rotations) {
         const auto ch = changes(modify, t, rotation);
@@ -362,6 +422,11 @@ struct MergeState::Impl {
     for (auto& [f, c] : u.raw_corners) raw_corners[f] = std::move(c);
     for (auto& [f, c] : u.corr_corners) corr_corners[f] = std::move(c);
     for (auto& [f, s] : u.chosen) chosen[f] = s;
+    for (auto& [f, p] : u.polygon) {
+      polygons.cluster[f] = p.cluster;
+      polygons.shift[f] = p.shift;
+      polygons.equivalent_shifts[f] = std::move(p.shifts);
+    }
     for (auto& [f, c] : u.cluster_of) cluster_of[f] = c;
     // Clusters: drop the keys of the current versions, restore the old ones.
     for (std::size_t c = u.cluster_count; c < clusters.size(); ++c)
@@ -407,9 +472,15 @@ struct MergeState::Impl {
   MergeRejection apply(const MergeCandidate& cand, bool check_eq3) {
     if (cand.modify < 0 || cand.target < 0 || cand.modify >= static_cast<int>(clusters.size()) ||
         cand.target >= static_cast<int>(clusters.size()) || !clusters[cand.modify].alive ||
-        !clusters[cand.target].alive || cand.modify == cand.target ||
-        clusters[cand.modify].key.polygon_cluster != clusters[cand.target].key.polygon_cluster)
-      throw std::invalid_argument("merge: the candidate does not name two clusters of one polygon cluster");
+        !clusters[cand.target].alive || cand.modify == cand.target)
+      throw std::invalid_argument("merge: the candidate does not name two clusters");
+    const int pc_from = clusters[cand.modify].key.polygon_cluster, pc_to = clusters[cand.target].key.polygon_cluster;
+    {
+      const auto r = correspondences(pc_from, pc_to);
+      if (std::find(r.begin(), r.end(), cand.rotation) == r.end())
+        throw std::invalid_argument(pc_from == pc_to ? "merge: the rotation is not a symmetry of the polygon"
+                                                     : "merge: the clusters' polygons do not correspond");
+    }
     last.reset();
     const auto failure_key =
         std::make_tuple(clusters[cand.modify].key, clusters[cand.target].key, cand.rotation, cand.propagate);
@@ -439,6 +510,18 @@ struct MergeState::Impl {
     } else {
       required = instance_assignments(cand.modify, ch);
     }
+    if (pc_from != pc_to) {
+      // The instances become polygons of the target's polygon cluster: side k of the old
+      // reference is side k + rotation of the new one.
+      const std::vector<int>& symmetries = polygon_symmetries[pc_to];
+      for (int f : md_members) {
+        u.polygon.try_emplace(f, Undo::PolygonState{polygons.cluster[f], polygons.shift[f], polygons.equivalent_shifts[f]});
+        polygons.cluster[f] = pc_to;
+        polygons.shift[f] = mod(chosen[f] - cand.rotation, sides(f));
+        polygons.equivalent_shifts[f].clear();
+        for (int sym : symmetries) polygons.equivalent_shifts[f].push_back(mod(chosen[f] - cand.rotation + sym, sides(f)));
+      }
+    }
     for (const auto& [e, s, label] : required) {
       save_edge(u, e);
       const LabelChange r = set_side_label(base, angles, e, s, label, options.change_boundary_sides);
@@ -461,6 +544,7 @@ struct MergeState::Impl {
       touched.insert(edge.face[0]);
       if (!edge.is_boundary()) touched.insert(edge.face[1]);
     }
+    for (const auto& [f, p] : u.polygon) touched.insert(f);
     std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed;
     for (int f : touched) rekeyed.emplace_back(f, element_key(base, polygons, angles, f));
     {
@@ -628,6 +712,7 @@ void MergeState::undo_last() {
 }
 
 const Metrics& MergeState::metrics() { return impl_->current_metrics(); }
+const PolygonClusters& MergeState::polygons() const { return impl_->polygons; }
 const Structure& MergeState::structure() const { return impl_->structure; }
 const AugmentedAngles& MergeState::angles() const { return impl_->angles; }
 const std::vector<ElementPlanes>& MergeState::planes() const { return impl_->planes; }
@@ -646,6 +731,7 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
   MergeState state(build, options);
   MergeResult result;
   result.templates_before = state.template_count();
+  result.polygon_clusters_before = build.polygons.count;
   result.metrics_before = state.metrics();
   const std::size_t evaluated_before = state.contacts_evaluated();
   MergeStats& stats = result.stats;
@@ -747,21 +833,21 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
   report(options.target_templates > 0 ? "merge (fixed count)" : "merge", true);
 
   // The build now describes the merged structure, rebuilt from its angles exactly as
-  // build_shell would; the incremental state must agree with it.
+  // build_shell would. Its metrics are the incremental ones: the tests check, after every
+  // step of long random merge sequences, that they equal evaluate() of this rebuild.
   const Metrics incremental = state.metrics();
+  build.polygons = compact_polygon_clusters(build.base, state.polygons());
   build.angles = state.angles();
   build.planes = state.planes();
   build.seamless = seamless_structure(build.base, build.planes);
   build.classes = cluster_elements(build.base, build.polygons, build.angles);
   build.replacement = replace_by_templates(build.planes, build.classes);
   build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
-  build.metrics = evaluate(build.replaced, build.options.metrics);
-  const Metrics& m = build.metrics;
-  if (build.classes.size() != state.template_count() || m.c_avg != incremental.c_avg ||
-      m.c_max != incremental.c_max || m.g_avg != incremental.g_avg || m.g_max != incremental.g_max ||
-      m.o_avg != incremental.o_avg || m.o_max != incremental.o_max)
-    throw std::logic_error("merge: the incremental state differs from the structure rebuilt from its angles");
+  build.metrics = incremental;
+  if (build.classes.size() != state.template_count())
+    throw std::logic_error("merge: the incremental clusters differ from those rebuilt from the angles");
   result.templates_after = state.template_count();
+  result.polygon_clusters_after = build.polygons.count;
   stats.contacts_evaluated = state.contacts_evaluated() - evaluated_before;
   stats.seconds = elapsed();
   return result;

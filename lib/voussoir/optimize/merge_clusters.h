@@ -26,6 +26,11 @@ struct MergeOptions {
   /// Let boundary side faces (which touch no other element) take any augmented angle of the
   /// discrete set, not only 90°. Eq. 1 and 2 do not constrain them.
   bool change_boundary_sides = true;
+  /// Beyond the paper: also merge clusters of different polygon clusters whose polygons have
+  /// the same edge-cluster IDs (the same polygon up to its fan diagonals), so that their
+  /// instances share one template averaged over both shapes. Eq. 3 decides, as for every
+  /// merge; K_F can then drop too.
+  bool merge_polygon_clusters = false;
   /// Fixed-count mode (the paper's Fig. 15) when > 0: after the merges that keep Eq. 3, keep
   /// merging past the thresholds until at most this many templates remain, each step taking
   /// the merge whose errors (the largest ratio of an error to its threshold) are lowest.
@@ -74,6 +79,8 @@ struct MergeStep {
 struct MergeResult {
   int templates_before = 0;
   int templates_after = 0;
+  int polygon_clusters_before = 0;  ///< K_F
+  int polygon_clusters_after = 0;
   Metrics metrics_before;
   MergeStats stats;
   std::vector<MergeStep> steps;
@@ -95,7 +102,8 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options = {},
                            Progress* progress = nullptr);
 
 /// One proposed merge: change the clusters `modify`'s augmented angles to those of `target`,
-/// whose side (k + rotation) mod L corresponds to `modify`'s side k.
+/// whose side (k + rotation) mod L corresponds to `modify`'s side k (sides in the order of
+/// each cluster's polygon reference).
 struct MergeCandidate {
   int modify = -1, target = -1;  ///< cluster ids of the current state
   int rotation = 0;
@@ -129,7 +137,8 @@ class MergeState {
   std::vector<int> side_costs(int cluster) const;
   /// The m clusters with the lowest cost (ties: fewer members, then lower id).
   std::vector<int> modification_candidates(int m) const;
-  /// Up to n targets for `modify` in its polygon cluster, each under its best rotation,
+  /// Up to n targets for `modify` in its polygon cluster (or, with merge_polygon_clusters, in
+  /// any polygon cluster with the same edge-cluster IDs), each under its best rotation,
   /// ordered by fewest changed sides then smallest angle change; only targets whose angles
   /// every instance of `modify` can take (Eq. 1 pair exists, Eq. 2 holds).
   std::vector<MergeCandidate> target_candidates(int modify, int n) const;
@@ -146,6 +155,8 @@ class MergeState {
   const Structure& structure() const;
   /// The current augmented angles.
   const AugmentedAngles& angles() const;
+  /// The current polygon clusters (they change only when merging polygon clusters).
+  const PolygonClusters& polygons() const;
   /// The current element planes (structure M).
   const std::vector<ElementPlanes>& planes() const;
   /// The current template of a cluster and the placement of an element's template.

@@ -40,6 +40,7 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["modify_candidates"] = o.modify_candidates;
   params["target_candidates"] = o.target_candidates;
   params["change_boundary_sides"] = o.change_boundary_sides;
+  params["merge_polygon_clusters"] = o.merge_polygon_clusters;
   params["target_templates"] = o.target_templates;
   params["time_budget_seconds"] =
       std::isfinite(o.time_budget_seconds) ? ordered_json(o.time_budget_seconds) : ordered_json(nullptr);
@@ -59,6 +60,7 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
                 {"skipped_known_failures", s.skipped_known_failures},
                 {"contacts_evaluated", s.contacts_evaluated},
                 {"seconds", s.seconds}};
+  j["K_F"] = {{"before", r.polygon_clusters_before}, {"after", r.polygon_clusters_after}};
   j["stopped_by_budget"] = r.stopped_by_budget;
   j["started_invalid"] = r.started_invalid;
   ordered_json steps = ordered_json::array();
@@ -80,6 +82,9 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
   std::string out = fmt::format("merge: K_S {} -> {}, {} merge{} accepted of {} tried, {:.3f} s{}\n", r.templates_before,
                                 r.templates_after, s.accepted, s.accepted == 1 ? "" : "s", s.trials, s.seconds,
                                 r.stopped_by_budget ? " (stopped by the time budget)" : "");
+  if (r.polygon_clusters_after != r.polygon_clusters_before)
+    out += fmt::format("  K_F {} -> {} (clusters of different polygon clusters merged)\n", r.polygon_clusters_before,
+                       r.polygon_clusters_after);
   if (r.started_invalid)
     out += "  M' broke Eq. 3 before merging, so no merge can keep it: nothing was tried that needs Eq. 3\n"
            "  (raise K_E / K_D, or use stricter polygon clusters, then merge)\n";

@@ -85,8 +85,10 @@ BuildResult build_shell(const PolyMesh& base_mesh, const BuildOptions& options) 
   r.replaced = make_structure(r.replacement.structure, r.base.mesh, "M'", "base mesh");
   r.seconds.emplace_back("templates and M'", clock.lap());
 
-  r.metrics = evaluate(r.replaced, options.metrics);
-  r.seconds.emplace_back("evaluate", clock.lap());
+  if (options.evaluate) {
+    r.metrics = evaluate(r.replaced, options.metrics);
+    r.seconds.emplace_back("evaluate", clock.lap());
+  }
   return r;
 }
 

@@ -24,6 +24,9 @@ struct BuildOptions {
   double beta_deg = 10;        ///< β of Eq. 2
   PolygonClusterOptions polygons;
   MetricOptions metrics;
+  /// Evaluate M' (false leaves BuildResult::metrics empty, for callers that evaluate it
+  /// themselves, e.g. the cluster merge).
+  bool evaluate = true;
 };
 
 /// Everything a build computes, stage by stage.
