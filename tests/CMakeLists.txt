@@ -17,6 +17,10 @@ add_executable(voussoir_tests
   optimize/merge_clusters_test.cpp
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
+  remesh/map_tiling_test.cpp
+  remesh/parameterize_test.cpp
+  remesh/surfaces_test.cpp
+  remesh/tilings_test.cpp
   shell/augmented_angles_test.cpp
   shell/seamless_test.cpp
   shell/structure_test.cpp
@@ -28,6 +32,8 @@ add_executable(voussoir_tests
   tools/datasets_test.cpp
   tools/optimize_angles_cli_test.cpp
   tools/optimize_mesh_cli_test.cpp
+  tools/surface_cli_test.cpp
+  tools/tiling_cli_test.cpp
 )
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -38,6 +38,12 @@ Runner add_optimize_mesh_command(CLI::App& app);
 /// Adds `optimize-angles` to the app.
 Runner add_optimize_angles_command(CLI::App& app);
 
+/// Adds `tiling` (write an Archimedean tiling as OBJ) to the app.
+Runner add_tiling_command(CLI::App& app);
+
+/// Adds `surface` (write a procedural guiding surface as OBJ) to the app.
+Runner add_surface_command(CLI::App& app);
+
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).
 inline CLI::Validator positive_number() {

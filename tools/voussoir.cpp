@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<CLI::App*, cli::Runner> runners;
   for (auto add : {&cli::add_evaluate_command, &cli::add_optimize_mesh_command, &cli::add_build_command,
-                   &cli::add_optimize_angles_command}) {
+                   &cli::add_optimize_angles_command, &cli::add_tiling_command,
+                   &cli::add_surface_command}) {
     const cli::Runner r = add(app);
     runners[app.get_subcommands({}).back()] = r;
   }

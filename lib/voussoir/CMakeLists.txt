@@ -25,6 +25,10 @@ add_library(voussoir
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp
   pipeline/build.cpp
+  remesh/tilings.cpp
+  remesh/map_tiling.cpp
+  remesh/parameterize.cpp
+  remesh/surfaces.cpp
   shell/augmented_angles.cpp
   shell/seamless.cpp
   shell/structure.cpp
