@@ -1,7 +1,6 @@
 add_executable(voussoir_cli voussoir.cpp build_command.cpp evaluate_command.cpp
-  optimize_angles_command.cpp optimize_mesh_command.cpp)
-target_sources(voussoir_cli PRIVATE tiling_command.cpp)
-target_sources(voussoir_cli PRIVATE surface_command.cpp)
+  optimize_angles_command.cpp optimize_mesh_command.cpp run_command.cpp surface_command.cpp
+  tiling_command.cpp)
 set_target_properties(voussoir_cli PROPERTIES OUTPUT_NAME voussoir)
 target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::tbb nlohmann_json::nlohmann_json)
 

@@ -44,6 +44,12 @@ Runner add_tiling_command(CLI::App& app);
 /// Adds `surface` (write a procedural guiding surface as OBJ) to the app.
 Runner add_surface_command(CLI::App& app);
 
+/// Adds `run` (the whole pipeline) to the app.
+Runner add_run_command(CLI::App& app);
+
+/// Adds `demo` (`run` on the built-in default input) to the app.
+Runner add_demo_command(CLI::App& app);
+
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).
 inline CLI::Validator positive_number() {

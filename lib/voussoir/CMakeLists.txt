@@ -25,6 +25,7 @@ add_library(voussoir
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp
   pipeline/build.cpp
+  pipeline/run.cpp
   remesh/tilings.cpp
   remesh/map_tiling.cpp
   remesh/parameterize.cpp

@@ -1,0 +1,249 @@
+#include "voussoir/pipeline/run.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "voussoir/io/atomic_file.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/optimize/merge_report.h"
+#include "voussoir/optimize/mesh_report.h"
+#include "voussoir/remesh/tilings.h"
+
+namespace voussoir {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::string& stage, double seconds) {
+  for (auto& [name, v] : s)
+    if (name == stage) {
+      v += seconds;
+      return;
+    }
+  s.emplace_back(stage, seconds);
+}
+
+/// The tiling moved so that its bounding box is centred on the origin.
+PolyMesh centred(PolyMesh tiling) {
+  if (tiling.vertices.empty()) throw std::invalid_argument("the tiling has no vertices");
+  Vec3 lo = tiling.vertices[0], hi = lo;
+  for (const Vec3& p : tiling.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), 0};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), 0};
+  }
+  const Vec3 c = 0.5 * (lo + hi);
+  for (Vec3& p : tiling.vertices) p = {p.x - c.x, p.y - c.y, 0};
+  return tiling;
+}
+
+/// The bounding box of the uv domain.
+std::pair<Uv, Uv> domain_box(const Parameterization& p) {
+  Uv lo = p.uv.at(0), hi = lo;
+  for (const Uv& q : p.uv)
+    for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], q[i]), hi[i] = std::max(hi[i], q[i]);
+  return {lo, hi};
+}
+
+}  // namespace
+
+std::pair<int, int> outer_loop_clusters(int attempt) {
+  int ke = 1, kd = 1;
+  for (int k = 0; k < attempt; ++k) {
+    if (kd < 2 * ke) {
+      ++kd;
+    } else {
+      ++ke;
+    }
+  }
+  return {ke, kd};
+}
+
+RunResult run_pipeline(const RunOptions& o, Progress* progress) {
+  const auto start = Clock::now();
+  if (!(o.thickness > 0) || !std::isfinite(o.thickness)) throw std::invalid_argument("the thickness must be a positive number");
+  if ((o.edge_clusters == 0) != (o.dihedral_clusters == 0))
+    throw std::invalid_argument("give both K_E and K_D, or neither (the outer loop then chooses them)");
+  if (o.edge_clusters < 0 || o.dihedral_clusters < 0) throw std::invalid_argument("K_E and K_D must be positive");
+  if (o.max_attempts < 1) throw std::invalid_argument("the outer loop needs at least one attempt");
+  if (!(o.time_budget_seconds > 0)) throw std::invalid_argument("the time budget must be positive");
+  RunResult r;
+  auto report = [&](const std::string& stage, const std::string& message, bool final = true) {
+    if (progress) progress->report({stage, 0, 0, message}, final);
+  };
+
+  // 1. Remesh: ARAP parameterization of the surface, the tiling mapped through it.
+  const PolyMesh* surface = &o.surface;
+  if (o.base_mesh) {
+    r.base_mesh = *o.base_mesh;
+    if (o.surface.faces.empty()) surface = &r.base_mesh;
+  } else {
+    const auto t = Clock::now();
+    if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
+    if (o.tiling.faces.empty() && o.tiling_name.empty()) throw std::invalid_argument("no tiling given");
+    report("remesh", "parameterizing the surface (ARAP)", false);
+    r.parameterization = parameterize_arap(o.surface);
+    TilingPlacement placement = o.placement;
+    if (!(placement.scale > 0) || !std::isfinite(placement.scale))
+      throw std::invalid_argument("the tiling scale must be a positive number");
+    const auto [lo, hi] = domain_box(*r.parameterization);
+    placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]), o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
+    PolyMesh tiling = o.tiling;
+    if (!o.tiling_name.empty()) {
+      // Large enough for the domain at any rotation and offset shift.
+      const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+      const double shift = std::hypot(o.placement.offset[0], o.placement.offset[1]);
+      const double size = (diagonal + 2 * shift) / placement.scale + 4;
+      tiling = archimedean_tiling(o.tiling_name, size, size);
+    }
+    r.tiling_placed = centred(tiling);
+    for (Vec3& p : r.tiling_placed.vertices) {
+      const double a = placement.rotation_deg * std::numbers::pi / 180;
+      const double x = placement.scale * p.x, y = placement.scale * p.y;
+      p = {std::cos(a) * x - std::sin(a) * y + placement.offset[0], std::sin(a) * x + std::cos(a) * y + placement.offset[1], 0};
+    }
+    r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
+    r.base_mesh = r.remeshed->mesh;
+    add_seconds(r.seconds, "remesh", since(t));
+    report("remesh", fmt::format("{} polygons kept, {} outside the surface, {} disconnected or pinched; "
+                                 "distortion σ {:.3f}..{:.3f}, {} flipped triangles",
+                                 r.remeshed->kept, r.remeshed->dropped_outside,
+                                 r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
+                                 r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+                                 r.parameterization->flipped_triangles.size()));
+  }
+
+  // 2. The outer loop: optimise and build for growing (K_E, K_D) until Eq. 3 holds.
+  const bool fixed = o.edge_clusters > 0;
+  const int attempts = fixed ? 1 : o.max_attempts;
+  for (int k = 0; k < attempts; ++k) {
+    if (k > 0 && since(start) >= o.time_budget_seconds) {
+      r.stopped_by_budget = true;
+      break;
+    }
+    const auto [ke, kd] = fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
+    const auto t = Clock::now();
+    RunAttempt a;
+    a.edge_clusters = ke;
+    a.dihedral_clusters = kd;
+    PolyMesh base = r.base_mesh;
+    if (o.optimize_mesh) {
+      const auto t1 = Clock::now();
+      MeshOptimizationOptions mo = o.mesh;
+      mo.edge_clusters = ke;
+      mo.dihedral_clusters = kd;
+      r.optimized = optimize_mesh(r.base_mesh, *surface, mo, progress);
+      base = r.optimized->mesh;
+      add_seconds(r.seconds, "optimize mesh", since(t1));
+    }
+    const auto t2 = Clock::now();
+    BuildOptions bo = o.build;
+    bo.thickness = o.thickness;
+    bo.edge_clusters = ke;
+    bo.dihedral_clusters = kd;
+    r.build = build_shell(base, bo);
+    add_seconds(r.seconds, "build", since(t2));
+    const Metrics& m = r.build.metrics;
+    a.polygon_clusters = r.build.polygons.count;
+    a.templates = r.build.classes.size();
+    a.c_avg = m.c_avg, a.c_max = m.c_max, a.g_avg = m.g_avg, a.g_max = m.g_max, a.o_avg = m.o_avg, a.o_max = m.o_max;
+    a.eq3 = m.pass.all();
+    a.seconds = since(t);
+    r.attempts.push_back(a);
+    report("run", fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}, "
+                              "Eq. 3 {}",
+                              k + 1, ke, kd, a.polygon_clusters, a.templates, a.c_avg, a.c_max, a.g_avg, a.g_max,
+                              a.o_avg, a.o_max, a.eq3 ? "holds" : "fails"));
+    if (a.eq3) break;
+  }
+
+  // 3. Merge (§5.2) when Eq. 3 holds (a merge keeps it) or K_E, K_D were given.
+  r.eq3 = r.build.metrics.pass.all();
+  if (o.merge_clusters && (r.eq3 || fixed)) {
+    const auto t = Clock::now();
+    r.merge = merge_clusters(r.build, o.merge, progress);
+    add_seconds(r.seconds, "merge", since(t));
+    r.eq3 = r.build.metrics.pass.all();
+  }
+  return r;
+}
+
+std::string run_summary_line(const RunResult& r) {
+  std::string times;
+  double total = 0;
+  for (const auto& [stage, s] : r.seconds) {
+    times += fmt::format("{}{} {:.1f} s", times.empty() ? "" : ", ", stage, s);
+    total += s;
+  }
+  return fmt::format("{}  [{}; total {:.1f} s]", build_summary_line(r.build), times, total);
+}
+
+void write_run_outputs(const RunOptions& o, const RunResult& r, const std::filesystem::path& dir) {
+  using nlohmann::ordered_json;
+  std::filesystem::create_directories(dir);
+  ObjWriteOptions w;
+  if (r.remeshed) {
+    w.comments = {"voussoir run: the input surface"};
+    write_obj(dir / "surface.obj", o.surface, w);
+    w.comments = {"voussoir run: the tiling as placed in the surface's parameter domain (uv as x, y)"};
+    write_obj(dir / "tiling_placed.obj", r.tiling_placed, w);
+  }
+  w.comments = {r.remeshed ? "voussoir run: the tiling mapped onto the surface (ARAP)" : "voussoir run: the input base mesh"};
+  write_obj(dir / "base_mesh_remeshed.obj", r.base_mesh, w);
+  if (r.optimized) write_mesh_optimization_outputs(*r.optimized, o.mesh, dir);
+  write_build_outputs(r.build, dir);
+  if (r.merge) write_merge_report(dir, *r.merge, o.merge, r.build.metrics);
+
+  ordered_json j;
+  j["thickness"] = o.thickness;
+  j["outer_loop"] = o.edge_clusters == 0;
+  if (r.remeshed) {
+    const auto& d = r.parameterization->distortion;
+    j["remesh"] = {{"placement", {{"scale", o.placement.scale},
+                                  {"rotation_deg", o.placement.rotation_deg},
+                                  {"offset", {o.placement.offset[0], o.placement.offset[1]}}}},
+                   {"polygons_kept", r.remeshed->kept},
+                   {"dropped_outside", r.remeshed->dropped_outside},
+                   {"dropped_disconnected", r.remeshed->dropped_disconnected},
+                   {"dropped_nonmanifold", r.remeshed->dropped_nonmanifold},
+                   {"distortion", {{"sigma_min", d.sigma_min},
+                                   {"sigma_max", d.sigma_max},
+                                   {"area_ratio_min", d.area_ratio_min},
+                                   {"area_ratio_max", d.area_ratio_max}}},
+                   {"flipped_triangles", r.parameterization->flipped_triangles.size()}};
+  }
+  ordered_json attempts = ordered_json::array();
+  for (const RunAttempt& a : r.attempts)
+    attempts.push_back({{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"K_F", a.polygon_clusters},
+                        {"K_S", a.templates}, {"C_avg_deg", a.c_avg}, {"C_max_deg", a.c_max},
+                        {"G_avg", a.g_avg}, {"G_max", a.g_max}, {"O_avg", a.o_avg}, {"O_max", a.o_max},
+                        {"eq3", a.eq3}, {"seconds", a.seconds}});
+  j["attempts"] = std::move(attempts);
+  const Metrics& m = r.build.metrics;
+  const int n = static_cast<int>(r.build.base.mesh.faces.size());
+  j["result"] = {{"N", n},
+                 {"K_E", r.build.edges.centroid.size()},
+                 {"K_D", r.build.dihedrals.centroid.size()},
+                 {"K_F", r.build.polygons.count},
+                 {"K_S", r.build.classes.size()},
+                 {"N_over_K_S", static_cast<double>(n) / r.build.classes.size()},
+                 {"definition", std::string(to_string(m.definition))},
+                 {"C_avg_deg", m.c_avg}, {"C_max_deg", m.c_max}, {"G_avg", m.g_avg},
+                 {"G_max", m.g_max}, {"O_avg", m.o_avg}, {"O_max", m.o_max},
+                 {"eq3", r.eq3}};
+  ordered_json seconds;
+  for (const auto& [stage, s] : r.seconds) seconds[stage] = s;
+  j["seconds"] = std::move(seconds);
+  j["stopped_by_budget"] = r.stopped_by_budget;
+  write_file_atomically(dir / "run.json", j.dump(1) + "\n");
+}
+
+}  // namespace voussoir

@@ -1,0 +1,95 @@
+// `voussoir run`: the whole pipeline from a surface and a tiling (or a base mesh) to a merged
+// shell — remesh, optimize the base mesh, build, merge, evaluate — with the outer loop of §6
+// that raises K_E and K_D until Eq. 3 holds.
+#pragma once
+
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/optimize/optimize_mesh.h"
+#include "voussoir/pipeline/build.h"
+#include "voussoir/progress.h"
+#include "voussoir/remesh/map_tiling.h"
+#include "voussoir/remesh/parameterize.h"
+
+namespace voussoir {
+
+struct RunOptions {
+  /// The input: a triangle surface and a tiling (remeshed through ARAP), or a base mesh
+  /// (remeshing skipped; then `surface` is optional and, if empty, the base mesh itself is the
+  /// surface the optimisation stays close to).
+  PolyMesh surface;
+  /// The tiling: an Archimedean tiling by name (remesh/tilings.h), generated large enough to
+  /// cover the parameter domain at any rotation, or a given tiling (e.g. read_tiling()).
+  std::string tiling_name;
+  PolyMesh tiling;
+  std::optional<PolyMesh> base_mesh;
+  /// Where the tiling goes in the parameter domain: its bounding box is first centred on the
+  /// domain's, then scaled, rotated about its centre and moved by the offset (map_tiling).
+  TilingPlacement placement;
+  double thickness = 0;  ///< τ (required)
+  /// K_E and K_D; 0 for both: the outer loop chooses them.
+  int edge_clusters = 0, dihedral_clusters = 0;
+  /// Outer loop: at most this many attempts and this much time (seconds, all stages).
+  int max_attempts = 12;
+  double time_budget_seconds = std::numeric_limits<double>::infinity();
+  /// Stage options. The K_E/K_D fields inside them are set per attempt.
+  MeshOptimizationOptions mesh;
+  BuildOptions build;
+  MergeOptions merge;
+  bool optimize_mesh = true;  ///< false: build on the remeshed base mesh directly
+  bool merge_clusters = true;
+};
+
+/// One (K_E, K_D) tried by the outer loop.
+struct RunAttempt {
+  int edge_clusters = 0, dihedral_clusters = 0;
+  int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
+  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  bool eq3 = false;
+  double seconds = 0;
+};
+
+struct RunResult {
+  std::optional<Parameterization> parameterization;  ///< when remeshed
+  std::optional<MappedBaseMesh> remeshed;            ///< when remeshed
+  PolyMesh tiling_placed;                            ///< the tiling in the uv plane, when remeshed
+  PolyMesh base_mesh;                                ///< the base mesh the attempts start from
+  std::vector<RunAttempt> attempts;
+  /// The last attempt's (the first that met Eq. 3, or the last tried) stages.
+  std::optional<MeshOptimizationResult> optimized;
+  BuildResult build;  ///< merged when a merge ran
+  std::optional<MergeResult> merge;
+  bool eq3 = false;  ///< the final structure meets Eq. 3
+  bool stopped_by_budget = false;
+  /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge.
+  std::vector<std::pair<std::string, double>> seconds;
+};
+
+/// Runs the pipeline. With edge_clusters = dihedral_clusters = 0 the outer loop tries (K_E,
+/// K_D) = (1, 1), (1, 2), (2, 2), (2, 3), (2, 4), (3, 4), ... (K_D raised twice as often as
+/// K_E) until the built M' meets Eq. 3, then merges; otherwise one attempt with the given
+/// values. Throws std::invalid_argument for bad options or unusable inputs.
+RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
+
+/// Writes everything into `dir`: surface.obj (when remeshed), tiling_placed.obj (the tiling in
+/// the parameter domain), base_mesh_remeshed.obj, the optimisation outputs
+/// (base_mesh_optimized.obj, optimize_mesh.json), the build outputs of the final structure
+/// (see write_build_outputs), merge.json and run.json (options, attempts, the final row in
+/// the shape of Table 1 and the time of each stage).
+void write_run_outputs(const RunOptions& options, const RunResult& result, const std::filesystem::path& dir);
+
+/// The final row in the shape of Table 1: N, K_E, K_D, K_F, K_S, N/K_S, C/G/O avg and max,
+/// Eq. 3, and the time of each stage.
+std::string run_summary_line(const RunResult& result);
+
+/// The (K_E, K_D) of the outer loop's attempt k (0-based).
+std::pair<int, int> outer_loop_clusters(int attempt);
+
+}  // namespace voussoir

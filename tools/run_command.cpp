@@ -1,0 +1,207 @@
+// `voussoir run` (and `voussoir demo`): the whole pipeline from one command — surface + tiling
+// (or a base mesh) -> remesh -> optimize mesh -> build -> merge -> evaluate.
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "commands.h"
+#include "merge_options.h"
+#include "terminal_progress.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/metrics/report.h"
+#include "voussoir/optimize/merge_report.h"
+#include "voussoir/pipeline/run.h"
+#include "voussoir/remesh/surfaces.h"
+#include "voussoir/remesh/tilings.h"
+
+namespace voussoir::cli {
+
+namespace {
+
+/// The built-in default input: a spherical dome (radius 10, 60° cap) tiled with squares of
+/// edge 1.2, thickness 0.5 — 188 elements, done in seconds.
+constexpr double kDefaultScale = 1.2, kDefaultThickness = 0.5;
+constexpr const char* kDefaultTiling = "4^4";
+
+struct RunArgs {
+  std::filesystem::path surface, tiling_file, base_mesh, out = "voussoir-out";
+  std::string tiling;
+  double scale = 0, rotate = 0, thickness = 0;
+  std::string offset;
+  int ke = 0, kd = 0;
+  int max_attempts = 12;
+  double time_budget = 0;
+  double polygon_tolerance = PolygonClusterOptions{}.tolerance;
+  std::string definition = "rigorous";
+  bool no_optimize = false, no_merge = false, quiet = false;
+  int threads = 0;
+  MergeOptions merge;
+};
+
+std::array<double, 2> parse_offset(const std::string& text) {
+  std::array<double, 2> v{0, 0};
+  char comma = 0;
+  std::istringstream in(text);
+  if (!(in >> v[0] >> comma >> v[1]) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(v[0]) ||
+      !std::isfinite(v[1]))
+    throw InputError("--offset", 0, fmt::format("expected two numbers X,Y, got '{}'", text));
+  return v;
+}
+
+Runner add_run(CLI::App& app, const char* name, bool demo) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      name, demo ? "Run the whole pipeline on the built-in default (a dome tiled with squares) into ./voussoir-out;\n"
+                   "the same as `voussoir run` without an input."
+                 : "The whole pipeline from one command: remesh a surface with a tiling (ARAP parameterization,\n"
+                   "§3), optimize the base mesh (§5.1), build the shell, merge element clusters (§5.2) and\n"
+                   "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from 1 until\n"
+                   "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with squares).\n"
+                   "Writes into --out: surface.obj, tiling_placed.obj, base_mesh_remeshed.obj,\n"
+                   "base_mesh_optimized.obj, optimize_mesh.json, the build outputs of the final structure,\n"
+                   "merge.json and run.json.");
+  if (!demo) {
+    cmd->add_option("--surface", args->surface, "input surface: a triangle mesh OBJ of disk topology");
+    auto* t = cmd->add_option("--tiling", args->tiling,
+                              "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
+    auto* tf = cmd->add_option("--tiling-file", args->tiling_file, "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
+    t->excludes(tf);
+    cmd->add_option("--base-mesh", args->base_mesh,
+                    "start from this base mesh instead (no remeshing); --surface is then the surface it stays close to")
+        ->excludes(t)
+        ->excludes(tf);
+    cmd->add_option("--scale", args->scale, "tiling edge length in model units (default 1.2 for the built-in input, else 1)")
+        ->check(positive_number());
+    cmd->add_option("--rotate", args->rotate, "rotation of the tiling in degrees (counter-clockwise)");
+    cmd->add_option("--offset", args->offset, "shift of the tiling in the parameter domain, X,Y (model units)");
+    cmd->add_option("--thickness", args->thickness, "shell thickness τ (required with an input; default 0.5 for the built-in one)")
+        ->check(positive_number());
+    cmd->add_option("--ke", args->ke, "K_E (give with --kd; default: the outer loop chooses)")->check(positive_number());
+    cmd->add_option("--kd", args->kd, "K_D (give with --ke)")->check(positive_number());
+    cmd->add_option("--max-attempts", args->max_attempts, "outer loop: at most this many (K_E, K_D) (default 12)")
+        ->check(positive_number());
+    cmd->add_option("--loop-time-budget", args->time_budget, "outer loop: start no new attempt after this many seconds")
+        ->check(positive_number());
+    cmd->add_option("--polygon-tolerance", args->polygon_tolerance,
+                    "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction of the "
+                    "mean edge length (default 0.05)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--definition", args->definition, "metric definition: rigorous (default) or upstream")
+        ->check(CLI::IsMember({"rigorous", "upstream"}));
+    cmd->add_flag("--no-optimize", args->no_optimize, "build on the remeshed base mesh without optimizing it");
+    cmd->add_flag("--no-merge", args->no_merge, "do not merge element clusters");
+    add_merge_options(*cmd, args->merge, "Merge options");
+  }
+  cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
+  cmd->add_flag("--quiet", args->quiet, "print only the summary line");
+  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  return [args]() -> int {
+    const auto limit = limit_threads(args->threads);
+    RunOptions o;
+    const bool builtin = args->surface.empty() && args->base_mesh.empty();
+    std::vector<std::filesystem::path> inputs;
+    if (builtin) {
+      if (!args->tiling.empty() || !args->tiling_file.empty())
+        throw InputError("--tiling", 0, "a tiling needs a --surface");
+      o.surface = dome_surface();
+      o.tiling_name = kDefaultTiling;
+      o.placement.scale = args->scale > 0 ? args->scale : kDefaultScale;
+      o.thickness = args->thickness > 0 ? args->thickness : kDefaultThickness;
+    } else {
+      if (!(args->thickness > 0)) throw InputError("--thickness", 0, "give the shell thickness τ (model units)");
+      o.thickness = args->thickness;
+      o.placement.scale = args->scale > 0 ? args->scale : 1;
+      if (!args->surface.empty()) {
+        o.surface = read_obj(args->surface).mesh;
+        inputs.push_back(args->surface);
+      }
+      if (!args->base_mesh.empty()) {
+        ObjReadOptions read;
+        read.require_manifold = true;
+        o.base_mesh = read_obj(args->base_mesh, read).mesh;
+        inputs.push_back(args->base_mesh);
+      } else if (!args->tiling_file.empty()) {
+        o.tiling = read_tiling(args->tiling_file);
+        inputs.push_back(args->tiling_file);
+      } else if (!args->tiling.empty()) {
+        try {
+          find_archimedean_tiling(args->tiling);
+        } catch (const std::invalid_argument& e) {
+          throw InputError("--tiling", 0, e.what());
+        }
+        o.tiling_name = args->tiling;
+      } else {
+        throw InputError("--surface", 0, "give a tiling (--tiling NAME or --tiling-file P.obj) to remesh the surface with");
+      }
+    }
+    o.placement.rotation_deg = args->rotate;
+    if (!args->offset.empty()) o.placement.offset = parse_offset(args->offset);
+    if ((args->ke > 0) != (args->kd > 0)) throw InputError("--ke", 0, "give both --ke and --kd, or neither");
+    o.edge_clusters = args->ke;
+    o.dihedral_clusters = args->kd;
+    o.max_attempts = args->max_attempts;
+    if (args->time_budget > 0) o.time_budget_seconds = args->time_budget;
+    o.build.polygons.tolerance = args->polygon_tolerance;
+    o.mesh.polygons.tolerance = args->polygon_tolerance;
+    o.build.metrics.definition = *parse_metric_definition(args->definition);
+    o.optimize_mesh = !args->no_optimize;
+    o.merge_clusters = !args->no_merge;
+    o.merge = args->merge;
+    for (const auto& in : inputs) ensure_not_an_input(args->out / "run.json", {in});
+
+    TerminalProgress progress(args->quiet);
+    RunResult r;
+    try {
+      r = run_pipeline(o, &progress);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(builtin ? std::string("built-in input")
+                               : (!args->base_mesh.empty() ? args->base_mesh : args->surface).string(),
+                       0, e.what());
+    }
+    for (const auto& in : inputs) {
+      ensure_not_an_input(args->out / "base_mesh.obj", {in});
+      ensure_not_an_input(args->out / "surface.obj", {in});
+    }
+    write_run_outputs(o, r, args->out);
+    if (!args->quiet) {
+      if (builtin)
+        fmt::print("input: the built-in dome (radius 10, 60° cap) with {} tiles of edge {}, thickness {}\n",
+                   kDefaultTiling, o.placement.scale, o.thickness);
+      if (r.remeshed)
+        fmt::print("remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
+                   "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
+                   r.remeshed->kept, r.remeshed->dropped_outside,
+                   r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
+                   r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+                   r.parameterization->flipped_triangles.size());
+      for (std::size_t k = 0; k < r.attempts.size(); ++k) {
+        const RunAttempt& a = r.attempts[k];
+        fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}  "
+                   "Eq. 3 {}  ({:.1f} s)\n",
+                   k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates, a.c_avg, a.c_max,
+                   a.g_avg, a.g_max, a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.seconds);
+      }
+      if (r.merge)
+        fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
+      else
+        fmt::print("M' {}", metrics_table(r.build.metrics));
+      if (!r.eq3)
+        fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
+                   r.stopped_by_budget ? " (stopped by the time budget)" : "");
+      fmt::print("  wrote {}\n", (args->out / "run.json").string());
+    }
+    fmt::print("{}\n", run_summary_line(r));
+    return kOk;
+  };
+}
+
+}  // namespace
+
+Runner add_run_command(CLI::App& app) { return add_run(app, "run", false); }
+
+Runner add_demo_command(CLI::App& app) { return add_run(app, "demo", true); }
+
+}  // namespace voussoir::cli
