@@ -266,13 +266,15 @@ TEST(MergeClusters, MergingPolygonClustersLowersKF) {
   EXPECT_EQ(b.polygon_clusters_after, across.polygons.count);
   EXPECT_LE(b.templates_after, a.templates_after);
   EXPECT_TRUE(across.metrics.pass.all());
-  // The compacted polygon clusters: ids in order of first appearance, each reference its
-  // first face with shift 0, the classes those of the merge.
-  for (int pc = 0; pc < across.polygons.count; ++pc) {
-    const int ref = across.polygons.reference[pc];
-    EXPECT_EQ(across.polygons.cluster[ref], pc);
-    EXPECT_EQ(across.polygons.shift[ref], 0);
-    for (int f = 0; f < ref; ++f) EXPECT_LT(across.polygons.cluster[f], pc);
+  // The compacted polygon clusters: ids 0 .. K_F-1 in order of first appearance, the classes
+  // those of the merge.
+  std::set<int> used(across.polygons.cluster.begin(), across.polygons.cluster.end());
+  EXPECT_EQ(static_cast<int>(used.size()), across.polygons.count);
+  EXPECT_EQ(*used.rbegin(), across.polygons.count - 1);
+  int next = 0;
+  for (int c : across.polygons.cluster) {
+    EXPECT_LE(c, next);
+    if (c == next) ++next;
   }
   EXPECT_EQ(cluster_elements(across.base, across.polygons, across.angles).size(), b.templates_after);
 }

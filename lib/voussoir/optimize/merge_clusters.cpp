@@ -83,29 +83,23 @@ MergeStep step_of(const Metrics& m, int templates, int modified_size, double sec
   return {templates, modified_size, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all(), seconds};
 }
 
-/// Polygon clusters renumbered 0 .. K_F-1 in order of first appearance, empty ones dropped,
-/// each with its first face as the reference (the shifts re-expressed relative to it; this
-/// rotates every member's reading start alike, so element classes do not change).
-PolygonClusters compact_polygon_clusters(const BaseMesh& mesh, const PolygonClusters& p) {
+/// Polygon clusters renumbered 0 .. K_F-1 in order of first appearance, empty ones dropped.
+/// Each keeps its reference face, the polygon its members' shifts refer to (re-expressing
+/// them relative to another face could change which of a symmetric polygon's equivalent
+/// shifts gives the smallest label sequence, and so the element classes).
+PolygonClusters compact_polygon_clusters(const PolygonClusters& p) {
   const int nf = static_cast<int>(p.cluster.size());
-  PolygonClusters out;
-  out.cluster.assign(nf, -1);
-  out.shift.assign(nf, 0);
-  out.equivalent_shifts.resize(nf);
+  PolygonClusters out = p;
+  out.reference.clear();
+  out.count = 0;
   std::map<int, int> renumber;
   for (int f = 0; f < nf; ++f) {
     auto [it, inserted] = renumber.emplace(p.cluster[f], out.count);
     if (inserted) {
-      out.reference.push_back(f);
+      out.reference.push_back(p.reference[p.cluster[f]]);
       ++out.count;
     }
     out.cluster[f] = it->second;
-  }
-  for (int f = 0; f < nf; ++f) {
-    const int L = static_cast<int>(mesh.mesh.faces[f].size());
-    const int base = p.shift[out.reference[out.cluster[f]]];  // the new reference's vertex matching the old one's 0
-    out.shift[f] = mod(p.shift[f] - base, L);
-    for (int s : p.equivalent_shifts[f]) out.equivalent_shifts[f].push_back(mod(s - base, L));
   }
   return out;
 }
@@ -836,7 +830,7 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
   // build_shell would. Its metrics are the incremental ones: the tests check, after every
   // step of long random merge sequences, that they equal evaluate() of this rebuild.
   const Metrics incremental = state.metrics();
-  build.polygons = compact_polygon_clusters(build.base, state.polygons());
+  build.polygons = compact_polygon_clusters(state.polygons());
   build.angles = state.angles();
   build.planes = state.planes();
   build.seamless = seamless_structure(build.base, build.planes);
