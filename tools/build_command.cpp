@@ -94,7 +94,12 @@ Runner add_build_command(CLI::App& app) {
       r.seconds.emplace_back("merge", merged->stats.seconds);
     }
     write_build_outputs(r, args->out);
-    if (merged) write_merge_report(args->out, *merged, args->merge_options, r.metrics);
+    if (merged) {
+      write_merge_report(args->out, *merged, args->merge_options, r.metrics);
+    } else {
+      std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
+      std::filesystem::remove(args->out / "merge.json", ec);
+    }
     if (!args->quiet) {
       const BaseMesh& b = r.base;
       fmt::print(

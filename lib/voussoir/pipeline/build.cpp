@@ -143,6 +143,14 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
                          {"volume", volume(t.body)}});
   }
 
+  // Template files of an earlier build into the same directory beyond this K_S would be
+  // mistaken for this build's: remove them (only files named like ours).
+  for (int c = r.classes.size();; ++c) {
+    const auto stale = dir / fmt::format("templates/template_{:03}.obj", c + 1);
+    std::error_code ec;
+    if (!std::filesystem::remove(stale, ec)) break;
+  }
+
   ordered_json elements = ordered_json::array();
   for (std::size_t f = 0; f < r.base.mesh.faces.size(); ++f) {
     const int c = r.classes.cls[f];
