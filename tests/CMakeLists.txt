@@ -17,6 +17,7 @@ add_executable(voussoir_tests
   optimize/merge_clusters_test.cpp
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
+  pipeline/run_test.cpp
   remesh/map_tiling_test.cpp
   remesh/parameterize_test.cpp
   remesh/surfaces_test.cpp
@@ -32,6 +33,7 @@ add_executable(voussoir_tests
   tools/datasets_test.cpp
   tools/optimize_angles_cli_test.cpp
   tools/optimize_mesh_cli_test.cpp
+  tools/run_cli_test.cpp
   tools/surface_cli_test.cpp
   tools/tiling_cli_test.cpp
 )

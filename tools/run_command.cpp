@@ -2,9 +2,11 @@
 // (or a base mesh) -> remesh -> optimize mesh -> build -> merge -> evaluate.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <system_error>
 
 #include "commands.h"
 #include "merge_options.h"
@@ -33,6 +35,7 @@ struct RunArgs {
   std::string offset;
   int ke = 0, kd = 0;
   int max_attempts = 12;
+  double max_surface_distance = RunOptions{}.max_surface_distance;
   double time_budget = 0;
   double polygon_tolerance = PolygonClusterOptions{}.tolerance;
   std::string definition = "rigorous";
@@ -60,9 +63,9 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "§3), optimize the base mesh (§5.1), build the shell, merge element clusters (§5.2) and\n"
                    "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from 1 until\n"
                    "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with squares).\n"
-                   "Writes into --out: surface.obj, tiling_placed.obj, base_mesh_remeshed.obj,\n"
-                   "base_mesh_optimized.obj, optimize_mesh.json, the build outputs of the final structure,\n"
-                   "merge.json and run.json.");
+                   "Writes into --out: surface.obj and tiling_placed.obj (when remeshing), base_mesh_remeshed.obj,\n"
+                   "base_mesh_optimized.obj and optimize_mesh.json (unless --no-optimize), the build outputs of\n"
+                   "the final structure, merge.json (when merged) and run.json. See docs/run.md.");
   if (!demo) {
     cmd->add_option("--surface", args->surface, "input surface: a triangle mesh OBJ of disk topology");
     auto* t = cmd->add_option("--tiling", args->tiling,
@@ -73,7 +76,8 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                     "start from this base mesh instead (no remeshing); --surface is then the surface it stays close to")
         ->excludes(t)
         ->excludes(tf);
-    cmd->add_option("--scale", args->scale, "tiling edge length in model units (default 1.2 for the built-in input, else 1)")
+    cmd->add_option("--scale", args->scale, "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
+                    "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
         ->check(positive_number());
     cmd->add_option("--rotate", args->rotate, "rotation of the tiling in degrees (counter-clockwise)");
     cmd->add_option("--offset", args->offset, "shift of the tiling in the parameter domain, X,Y (model units)");
@@ -81,6 +85,10 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
         ->check(positive_number());
     cmd->add_option("--ke", args->ke, "K_E (give with --kd; default: the outer loop chooses)")->check(positive_number());
     cmd->add_option("--kd", args->kd, "K_D (give with --ke)")->check(positive_number());
+    cmd->add_option("--max-surface-distance", args->max_surface_distance,
+                    "outer loop: accept an attempt only if the optimized base mesh stays within this many mean "
+                    "edge lengths of the surface (default 0.5)")
+        ->check(positive_number());
     cmd->add_option("--max-attempts", args->max_attempts, "outer loop: at most this many (K_E, K_D) (default 12)")
         ->check(positive_number());
     cmd->add_option("--loop-time-budget", args->time_budget, "outer loop: start no new attempt after this many seconds")
@@ -143,6 +151,7 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
     o.edge_clusters = args->ke;
     o.dihedral_clusters = args->kd;
     o.max_attempts = args->max_attempts;
+    o.max_surface_distance = args->max_surface_distance;
     if (args->time_budget > 0) o.time_budget_seconds = args->time_budget;
     o.build.polygons.tolerance = args->polygon_tolerance;
     o.mesh.polygons.tolerance = args->polygon_tolerance;
@@ -150,7 +159,18 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
     o.optimize_mesh = !args->no_optimize;
     o.merge_clusters = !args->no_merge;
     o.merge = args->merge;
-    for (const auto& in : inputs) ensure_not_an_input(args->out / "run.json", {in});
+    // Every file the run writes, checked against the inputs before anything runs (a re-run
+    // from an earlier run's base_mesh_optimized.obj into the same --out must not overwrite it).
+    for (const char* name : {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
+                             "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
+                             "build.json", "merge.json", "run.json"})
+      ensure_not_an_input(args->out / name, inputs);
+    for (const auto& in : inputs) {
+      std::error_code ec;
+      if (in.filename().string().rfind("template_", 0) == 0 &&
+          std::filesystem::equivalent(in.parent_path().empty() ? "." : in.parent_path(), args->out / "templates", ec))
+        throw InputError(in.string(), 0, "refusing to overwrite an input file (it is in --out's templates/)");
+    }
 
     TerminalProgress progress(args->quiet);
     RunResult r;
@@ -160,10 +180,6 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
       throw InputError(builtin ? std::string("built-in input")
                                : (!args->base_mesh.empty() ? args->base_mesh : args->surface).string(),
                        0, e.what());
-    }
-    for (const auto& in : inputs) {
-      ensure_not_an_input(args->out / "base_mesh.obj", {in});
-      ensure_not_an_input(args->out / "surface.obj", {in});
     }
     write_run_outputs(o, r, args->out);
     if (!args->quiet) {
@@ -180,14 +196,19 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
       for (std::size_t k = 0; k < r.attempts.size(); ++k) {
         const RunAttempt& a = r.attempts[k];
         fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}  "
-                   "Eq. 3 {}  ({:.1f} s)\n",
+                   "Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
                    k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates, a.c_avg, a.c_max,
-                   a.g_avg, a.g_max, a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.seconds);
+                   a.g_avg, a.g_max, a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.surface_distance,
+                   a.close_to_surface ? "" : " (too far)", a.seconds);
       }
       if (r.merge)
         fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
       else
         fmt::print("M' {}", metrics_table(r.build.metrics));
+      if (!r.attempts.empty() && !r.attempts.back().close_to_surface)
+        fmt::print("the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): raise "
+                   "--max-attempts or --max-surface-distance\n",
+                   r.attempts.back().surface_distance, o.max_surface_distance);
       if (!r.eq3)
         fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
                    r.stopped_by_budget ? " (stopped by the time budget)" : "");

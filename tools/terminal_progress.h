@@ -20,15 +20,17 @@ class TerminalProgress : public Progress {
 
   void report(const ProgressEvent& e, bool final) override {
     if (quiet_) return;
-    const std::string total = e.total > 0 ? fmt::format("/{}", e.total) : "";
+    // "step/total " when known; a report without a count (step and total 0) shows none.
+    const std::string count =
+        e.total > 0 ? fmt::format("{}/{} ", e.step, e.total) : (e.step > 0 ? fmt::format("{} ", e.step) : "");
     if (!tty_) {
-      if (final) fmt::print(stderr, "[{}] {}{} {}\n", e.stage, e.step, total, e.message);
+      if (final) fmt::print(stderr, "[{}] {}{}\n", e.stage, count, e.message);
       return;
     }
     const auto now = std::chrono::steady_clock::now();
     if (!final && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
-    fmt::print(stderr, "\r\033[K[{}] {}{} {}", e.stage, e.step, total, e.message);
+    fmt::print(stderr, "\r\033[K[{}] {}{}", e.stage, count, e.message);
     open_ = true;
     if (final) end_line();
     std::fflush(stderr);

@@ -75,6 +75,7 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
   if (o.edge_clusters < 0 || o.dihedral_clusters < 0) throw std::invalid_argument("K_E and K_D must be positive");
   if (o.max_attempts < 1) throw std::invalid_argument("the outer loop needs at least one attempt");
   if (!(o.time_budget_seconds > 0)) throw std::invalid_argument("the time budget must be positive");
+  if (!(o.max_surface_distance > 0)) throw std::invalid_argument("the largest surface distance must be positive");
   RunResult r;
   auto report = [&](const std::string& stage, const std::string& message, bool final = true) {
     if (progress) progress->report({stage, 0, 0, message}, final);
@@ -142,6 +143,9 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
       mo.dihedral_clusters = kd;
       r.optimized = optimize_mesh(r.base_mesh, *surface, mo, progress);
       base = r.optimized->mesh;
+      const MeshQuality& q = r.optimized->after;
+      a.surface_distance = std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
+      a.close_to_surface = a.surface_distance <= o.max_surface_distance;
       add_seconds(r.seconds, "optimize mesh", since(t1));
     }
     const auto t2 = Clock::now();
@@ -159,10 +163,11 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     a.seconds = since(t);
     r.attempts.push_back(a);
     report("run", fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}, "
-                              "Eq. 3 {}",
+                              "Eq. 3 {}, surface distance {:.2f} h{}",
                               k + 1, ke, kd, a.polygon_clusters, a.templates, a.c_avg, a.c_max, a.g_avg, a.g_max,
-                              a.o_avg, a.o_max, a.eq3 ? "holds" : "fails"));
-    if (a.eq3) break;
+                              a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.surface_distance,
+                              a.close_to_surface ? "" : " (too far)"));
+    if (a.eq3 && a.close_to_surface) break;
   }
 
   // 3. Merge (§5.2) when Eq. 3 holds (a merge keeps it) or K_E, K_D were given.
@@ -201,10 +206,16 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   if (r.optimized) write_mesh_optimization_outputs(*r.optimized, o.mesh, dir);
   write_build_outputs(r.build, dir);
   if (r.merge) write_merge_report(dir, *r.merge, o.merge, r.build.metrics);
+  // Reports of an earlier run into the same directory that this one does not write (only
+  // these: the meshes an earlier run wrote may be this run's inputs).
+  std::error_code ec;
+  if (!r.merge) std::filesystem::remove(dir / "merge.json", ec);
+  if (!r.remeshed) std::filesystem::remove(dir / "tiling_placed.obj", ec);
 
   ordered_json j;
   j["thickness"] = o.thickness;
   j["outer_loop"] = o.edge_clusters == 0;
+  j["max_surface_distance_h"] = o.max_surface_distance;
   if (r.remeshed) {
     const auto& d = r.parameterization->distortion;
     j["remesh"] = {{"placement", {{"scale", o.placement.scale},
@@ -225,7 +236,8 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
     attempts.push_back({{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"K_F", a.polygon_clusters},
                         {"K_S", a.templates}, {"C_avg_deg", a.c_avg}, {"C_max_deg", a.c_max},
                         {"G_avg", a.g_avg}, {"G_max", a.g_max}, {"O_avg", a.o_avg}, {"O_max", a.o_max},
-                        {"eq3", a.eq3}, {"seconds", a.seconds}});
+                        {"eq3", a.eq3}, {"surface_distance_h", a.surface_distance},
+                        {"close_to_surface", a.close_to_surface}, {"seconds", a.seconds}});
   j["attempts"] = std::move(attempts);
   const Metrics& m = r.build.metrics;
   const int n = static_cast<int>(r.build.base.mesh.faces.size());

@@ -36,6 +36,11 @@ struct RunOptions {
   double thickness = 0;  ///< τ (required)
   /// K_E and K_D; 0 for both: the outer loop chooses them.
   int edge_clusters = 0, dihedral_clusters = 0;
+  /// Outer loop: an attempt is accepted when M' meets Eq. 3 and the optimised base mesh stays
+  /// within this many mean edge lengths of the surface (its worst vertex distance; the
+  /// closeness term is a penalty, so with few clusters the mesh can drift off the surface to
+  /// make its elements alike — that shell would not follow the design).
+  double max_surface_distance = 0.5;
   /// Outer loop: at most this many attempts and this much time (seconds, all stages).
   int max_attempts = 12;
   double time_budget_seconds = std::numeric_limits<double>::infinity();
@@ -53,6 +58,10 @@ struct RunAttempt {
   int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
   double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
   bool eq3 = false;
+  /// Worst distance of the optimised base mesh to the surface, in mean edge lengths (0 when
+  /// the mesh was not optimised), and whether it is within RunOptions::max_surface_distance.
+  double surface_distance = 0;
+  bool close_to_surface = true;
   double seconds = 0;
 };
 
@@ -74,8 +83,8 @@ struct RunResult {
 
 /// Runs the pipeline. With edge_clusters = dihedral_clusters = 0 the outer loop tries (K_E,
 /// K_D) = (1, 1), (1, 2), (2, 2), (2, 3), (2, 4), (3, 4), ... (K_D raised twice as often as
-/// K_E) until the built M' meets Eq. 3, then merges; otherwise one attempt with the given
-/// values. Throws std::invalid_argument for bad options or unusable inputs.
+/// K_E) until the built M' meets Eq. 3 with the optimised mesh close to the surface (see
+/// max_surface_distance), then merges; otherwise one attempt with the given values. Throws std::invalid_argument for bad options or unusable inputs.
 RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
 
 /// Writes everything into `dir`: surface.obj (when remeshed), tiling_placed.obj (the tiling in

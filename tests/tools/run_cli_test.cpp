@@ -1,0 +1,304 @@
+// `voussoir run` and `voussoir demo`: the built-in default meets Eq. 3 and writes every output
+// docs/run.md promises, the evaluator reproduces its metrics, demo is the same run, runs from
+// the authors' Model_remeshed/ base mesh and from a Model/ surface with a TilePattern/ tiling
+// complete (skipped without the data directory), and every kind of bad input is one error line
+// with exit status 2.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_fixtures.h"
+#include "test_data.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/remesh/surfaces.h"
+
+namespace voussoir {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::expect_bad_input;
+using testing::quote;
+using testing::read_text;
+using testing::RunResult;
+using testing::TempDir;
+using testing::write_text;
+
+std::string last_line(const std::string& s) {
+  std::string t = s;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const auto nl = t.rfind('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+const char* const kMetricKeys[] = {"C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg", "O_max"};
+
+/// The files every run writes (base_mesh_optimized.obj and optimize_mesh.json unless
+/// --no-optimize, merge.json unless the merge did not run).
+const char* const kRunFiles[] = {"base_mesh_remeshed.obj", "base_mesh_optimized.obj", "optimize_mesh.json",
+                                 "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj", "build.json",
+                                 "merge.json", "run.json", "templates/template_001.obj"};
+
+int template_files(const fs::path& dir) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "templates")) n += entry.is_regular_file();
+  return n;
+}
+
+/// run.json without its timings.
+json without_seconds(json j) {
+  j.erase("seconds");
+  for (json& a : j["attempts"]) a.erase("seconds");
+  return j;
+}
+
+/// The default run (`voussoir run --out DIR`), made once per test program.
+struct DefaultRun {
+  TempDir tmp{"voussoir_run_cli_test_default"};
+  fs::path out = tmp / "out";
+  RunResult result;
+  DefaultRun() { result = testing::run_cli(tmp, "run --out " + quote(out)); }
+};
+const DefaultRun& default_run() {
+  static const DefaultRun run;
+  return run;
+}
+
+/// A small disk surface (a coarse dome) written into `dir`.
+fs::path small_surface(const TempDir& dir) {
+  const fs::path p = dir / "dome.obj";
+  write_obj(p, dome_surface(10, 60, 6));
+  return p;
+}
+
+TEST(RunCli, DefaultMeetsEq3AndWritesEveryOutput) {
+  const DefaultRun& d = default_run();
+  ASSERT_EQ(d.result.status, 0) << d.result.err;
+  for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(d.out / name)) << name;
+  for (const char* name : {"surface.obj", "tiling_placed.obj"})
+    EXPECT_TRUE(fs::is_regular_file(d.out / name)) << name << " (remeshed)";
+
+  const json run = json::parse(read_text(d.out / "run.json"));
+  const json build = json::parse(read_text(d.out / "build.json"));
+  const json merge = json::parse(read_text(d.out / "merge.json"));
+  const json& result = run.at("result");
+  EXPECT_TRUE(result.at("eq3").get<bool>());
+  EXPECT_EQ(result.at("definition").get<std::string>(), "rigorous");
+  EXPECT_EQ(run.at("thickness").get<double>(), 0.5);
+  EXPECT_TRUE(run.at("outer_loop").get<bool>());
+  EXPECT_FALSE(run.at("stopped_by_budget").get<bool>());
+  EXPECT_EQ(run.at("remesh").at("placement").at("scale").get<double>(), 1.2);
+  EXPECT_EQ(run.at("remesh").at("flipped_triangles").get<int>(), 0);
+  const int n = result.at("N").get<int>(), ks = result.at("K_S").get<int>();
+  EXPECT_EQ(run.at("remesh").at("polygons_kept").get<int>(), n);
+  for (const char* stage : {"remesh", "optimize mesh", "build", "merge"})
+    EXPECT_TRUE(run.at("seconds").contains(stage)) << stage;
+
+  // The attempts of the outer loop: (1, 1), (1, 2), ..., the last one meets Eq. 3.
+  const json& attempts = run.at("attempts");
+  ASSERT_GE(attempts.size(), 1u);
+  EXPECT_EQ(attempts[0].at("K_E").get<int>(), 1);
+  EXPECT_EQ(attempts[0].at("K_D").get<int>(), 1);
+  EXPECT_TRUE(attempts.back().at("eq3").get<bool>());
+  EXPECT_EQ(attempts.back().at("K_E"), result.at("K_E"));
+  EXPECT_EQ(attempts.back().at("K_D"), result.at("K_D"));
+
+  // run.json, build.json and merge.json describe the same merged structure.
+  EXPECT_EQ(build.at("counts").at("N").get<int>(), n);
+  EXPECT_EQ(build.at("counts").at("K_S").get<int>(), ks);
+  EXPECT_EQ(build.at("counts").at("K_F"), result.at("K_F"));
+  EXPECT_EQ(template_files(d.out), ks);
+  EXPECT_EQ(merge.at("before").at("K_S"), attempts.back().at("K_S"));
+  EXPECT_EQ(merge.at("after").at("K_S").get<int>(), ks);
+  EXPECT_LE(ks, attempts.back().at("K_S").get<int>());
+  for (const char* key : kMetricKeys) {
+    EXPECT_EQ(result.at(key), build.at("metrics").at("summary").at(key)) << key;
+    EXPECT_EQ(result.at(key), merge.at("after").at(key)) << key;
+  }
+
+  // It says what the input was and ends with the Table 1-shaped line.
+  EXPECT_NE(d.result.out.find("input: the built-in dome"), std::string::npos) << d.result.out;
+  EXPECT_EQ(last_line(d.result.out).rfind("N " + std::to_string(n) + "  K_E ", 0), 0u) << d.result.out;
+  EXPECT_NE(last_line(d.result.out).find("K_S " + std::to_string(ks) + "  "), std::string::npos) << d.result.out;
+  EXPECT_NE(last_line(d.result.out).find("Eq. 3 satisfied"), std::string::npos) << d.result.out;
+}
+
+TEST(RunCli, EvaluateReproducesTheMetrics) {
+  const DefaultRun& d = default_run();
+  ASSERT_EQ(d.result.status, 0) << d.result.err;
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path x = tmp / "evaluation.json";
+  const RunResult e = testing::run_cli(tmp, "evaluate --structure " + quote(d.out / "structure_M_prime.obj") +
+                                                " --base-mesh " + quote(d.out / "base_mesh.obj") + " --quiet --json " +
+                                                quote(x));
+  ASSERT_EQ(e.status, 0) << e.err;
+  const json evaluated = json::parse(read_text(x));
+  const json result = json::parse(read_text(d.out / "run.json")).at("result");
+  for (const char* key : kMetricKeys) EXPECT_EQ(evaluated.at("summary").at(key), result.at(key)) << key;
+  EXPECT_EQ(evaluated.at("pass").at("eq3"), result.at("eq3"));
+  EXPECT_EQ(evaluated, json::parse(read_text(d.out / "build.json")).at("metrics"))
+      << "M' is written losslessly: the same metrics, bit for bit";
+}
+
+TEST(RunCli, DemoIsTheDefaultRun) {
+  const DefaultRun& d = default_run();
+  ASSERT_EQ(d.result.status, 0) << d.result.err;
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path out = tmp / "demo";
+  const RunResult r = testing::run_cli(tmp, "demo --quiet --out " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "no progress with --quiet";
+  EXPECT_EQ(testing::line_count(r.out), 1) << r.out;
+  const json a = json::parse(read_text(d.out / "run.json")), b = json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(b.at("result").at("K_S"), a.at("result").at("K_S"));
+  for (const char* key : kMetricKeys) EXPECT_EQ(b.at("result").at(key), a.at("result").at(key)) << key;
+  EXPECT_EQ(without_seconds(b), without_seconds(a)) << "deterministic: the same run.json apart from the timings";
+  EXPECT_EQ(read_text(out / "structure_M_prime.obj"), read_text(d.out / "structure_M_prime.obj"));
+}
+
+TEST(RunCli, RunsFromAModelRemeshedBaseMesh) {
+  VOUSSOIR_REQUIRE_UPSTREAM_DATA(data);
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path base = data / "Model_remeshed/Dome_F45.obj", out = tmp / "out";
+  ASSERT_TRUE(fs::is_regular_file(base)) << base;
+  const RunResult r =
+      testing::run_cli(tmp, "run --base-mesh " + quote(base) + " --thickness 0.18 --ke 4 --kd 6 --quiet --out " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_FALSE(run.contains("remesh"));
+  EXPECT_FALSE(run.at("outer_loop").get<bool>());
+  EXPECT_FALSE(run.at("seconds").contains("remesh"));
+  ASSERT_EQ(run.at("attempts").size(), 1u);
+  const json& result = run.at("result");
+  EXPECT_EQ(result.at("N").get<int>(), 45);
+  EXPECT_EQ(result.at("K_E").get<int>(), 4);
+  EXPECT_EQ(result.at("K_D").get<int>(), 6);
+  EXPECT_TRUE(result.at("eq3").get<bool>());
+  EXPECT_LE(result.at("K_S").get<int>(), run.at("attempts")[0].at("K_S").get<int>());
+  for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  EXPECT_FALSE(fs::exists(out / "surface.obj")) << "not remeshed";
+  EXPECT_FALSE(fs::exists(out / "tiling_placed.obj")) << "not remeshed";
+  EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), 45u) << "the input base mesh";
+}
+
+TEST(RunCli, RunsFromAModelSurfaceAndATilePattern) {
+  VOUSSOIR_REQUIRE_UPSTREAM_DATA(data);
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path surface = data / "Model/Roof.obj", tiling = data / "TilePattern/3^6_11100.obj", out = tmp / "out";
+  ASSERT_TRUE(fs::is_regular_file(surface)) << surface;
+  ASSERT_TRUE(fs::is_regular_file(tiling)) << tiling;
+  const RunResult r = testing::run_cli(tmp, "run --surface " + quote(surface) + " --tiling-file " + quote(tiling) +
+                                                " --scale 7.2 --thickness 0.04 --quiet --out " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_TRUE(run.at("outer_loop").get<bool>());
+  const json& remesh = run.at("remesh");
+  EXPECT_EQ(remesh.at("placement").at("scale").get<double>(), 7.2);
+  EXPECT_EQ(remesh.at("flipped_triangles").get<int>(), 0);
+  const int n = run.at("result").at("N").get<int>();
+  EXPECT_EQ(remesh.at("polygons_kept").get<int>(), n);
+  EXPECT_GT(n, 50);
+  EXPECT_TRUE(run.at("result").at("eq3").get<bool>());
+  for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  for (const char* name : {"surface.obj", "tiling_placed.obj"}) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), std::size_t(n));
+  EXPECT_EQ(last_line(r.out).rfind("N " + std::to_string(n) + "  K_E ", 0), 0u) << r.out;
+}
+
+// --- bad input ------------------------------------------------------------------------------
+
+TEST(RunCli, SurfaceWithoutTilingIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path s = small_surface(tmp);
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --thickness 0.5 --out " + quote(tmp / "out")),
+                   "--surface: give a tiling (--tiling NAME or --tiling-file P.obj)");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, TilingWithoutSurfaceIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  expect_bad_input(testing::run_cli(tmp, "run --tiling 4^4 --out " + quote(tmp / "out")),
+                   "--tiling: a tiling needs a --surface");
+  write_text(tmp / "tiling.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  expect_bad_input(testing::run_cli(tmp, "run --tiling-file " + quote(tmp / "tiling.obj") + " --thickness 0.5 --out " +
+                                             quote(tmp / "out")),
+                   "a tiling needs a --surface");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, KeWithoutKdIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  expect_bad_input(testing::run_cli(tmp, "run --ke 2 --out " + quote(tmp / "out")),
+                   "--ke: give both --ke and --kd, or neither");
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
+                                             " --tiling 4^4 --thickness 0.5 --kd 3 --out " + quote(tmp / "out")),
+                   "give both --ke and --kd");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, InputWithoutThicknessIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) + " --tiling 4^4 --out " +
+                                             quote(tmp / "out")),
+                   "--thickness: give the shell thickness");
+  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " +
+                                             quote(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj") +
+                                             " --out " + quote(tmp / "out")),
+                   "--thickness: give the shell thickness");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, UnknownTilingIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  const RunResult r = testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
+                                                " --tiling 5^5 --thickness 0.5 --out " + quote(tmp / "out"));
+  expect_bad_input(r, "--tiling: unknown tiling '5^5'");
+  EXPECT_NE(r.err.find("4.8^2"), std::string::npos) << "lists the supported tilings: " << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, NonDiskSurfaceIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  // A closed tetrahedron, outward: no boundary loop.
+  const fs::path s = tmp / "tetrahedron.obj";
+  write_text(s, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n");
+  const RunResult r =
+      testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling 4^4 --thickness 0.5 --out " + quote(tmp / "out"));
+  expect_bad_input(r, "tetrahedron.obj: the surface is not a topological disk");
+  EXPECT_NE(r.err.find("0 boundary loops and genus 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, MissingFileIsBadInput) {
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path s = small_surface(tmp);
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(tmp / "nowhere.obj") + " --tiling 4^4 --thickness 0.5 --out " + quote(tmp / "out")),
+                   "nowhere.obj: file not found");
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling-file " + quote(tmp / "none.obj") +
+                                             " --thickness 0.5 --out " + quote(tmp / "out")),
+                   "none.obj: file not found");
+  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " + quote(tmp / "missing.obj") + " --thickness 0.5 --out " + quote(tmp / "out")),
+                   "missing.obj: file not found");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(RunCli, OutputOverTheInputIsBadInput) {
+  // A re-run from an earlier run's optimized base mesh into the same directory must not
+  // overwrite it.
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path out = tmp / "out";
+  fs::create_directories(out);
+  fs::copy_file(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj", out / "base_mesh_optimized.obj");
+  const std::string before = read_text(out / "base_mesh_optimized.obj");
+  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " + quote(out / "base_mesh_optimized.obj") +
+                                             " --thickness 0.08 --ke 1 --kd 3 --out " + quote(out)),
+                   "base_mesh_optimized.obj: refusing to overwrite an input file");
+  EXPECT_EQ(read_text(out / "base_mesh_optimized.obj"), before);
+  EXPECT_FALSE(fs::exists(out / "run.json"));
+}
+
+}  // namespace
+}  // namespace voussoir
