@@ -283,8 +283,8 @@ TEST(MergeState, RejectsBadCandidates) {
   const BuildResult r = build(varied_surface(), 0.3, 1, 4);
   MergeState state(r);
   const int c = state.clusters()[0];
-  EXPECT_THROW(state.try_merge({c, c, 0}), std::invalid_argument);
-  EXPECT_THROW(state.try_merge({c, 100000, 0}), std::invalid_argument);
+  EXPECT_THROW(state.try_merge({c, c, 0, 0, 0, false}), std::invalid_argument);
+  EXPECT_THROW(state.try_merge({c, 100000, 0, 0, 0, false}), std::invalid_argument);
   EXPECT_THROW(state.undo_last(), std::logic_error);
 }
 

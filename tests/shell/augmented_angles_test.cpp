@@ -208,9 +208,9 @@ TEST(AugmentedAngles, OnlyTheViolatingEdgesFallBack) {
   expect_valid_angles(b, one, a, 10);
   EXPECT_EQ(a.unclustered_edges, 1);
   const std::vector<int> interior = interior_edges(b);
-  EXPECT_EQ(a.label[interior[0]][0], (AngleLabel{AngleLabel::Kind::kUnclustered, interior[0]}));
+  EXPECT_EQ(a.label[interior[0]][0], (AngleLabel{AngleLabel::Kind::kUnclustered, interior[0], {}}));
   for (int i = 1; i < 4; ++i) {
-    EXPECT_EQ(a.label[interior[i]][0], (AngleLabel{AngleLabel::Kind::kClusterBisector, 0}));
+    EXPECT_EQ(a.label[interior[i]][0], (AngleLabel{AngleLabel::Kind::kClusterBisector, 0, {}}));
     EXPECT_NEAR(a.theta_deg[interior[i]][0], 93.75, 1e-9);
     EXPECT_NEAR(a.theta_deg[interior[i]][1], 200 - 93.75, 1e-9);
   }

@@ -369,7 +369,7 @@ struct MergeState::Impl {
       std::optional<MergeCandidate> best;
       for (int rotation : rotations) {
         const auto ch = changes(modify, t, rotation);
-        MergeCandidate c{modify, t, rotation, static_cast<int>(ch.size()), 0};
+        MergeCandidate c{modify, t, rotation, static_cast<int>(ch.size()), 0, false};
         for (const auto& [k, label] : ch)
           c.angle_change_deg +=
               std::fabs(nominal_angle_deg(base, angles, label) - nominal_angle_deg(base, angles, md.key.labels[k]));

@@ -42,12 +42,12 @@ AugmentedAngles initial_angles(const BaseMesh& mesh, const Partition1D& dihedral
     a.edge_cluster[e] = k;
     if (std::fabs(bisector - alpha / 2) < beta_deg) {
       a.theta_deg[e] = {bisector, alpha - bisector};
-      a.label[e] = {AngleLabel{AngleLabel::Kind::kClusterBisector, k},
-                    AngleLabel{AngleLabel::Kind::kClusterBisector, k}};
+      a.label[e] = {AngleLabel{AngleLabel::Kind::kClusterBisector, k, {}},
+                    AngleLabel{AngleLabel::Kind::kClusterBisector, k, {}}};
     } else {
       a.theta_deg[e] = {alpha / 2, alpha - alpha / 2};
-      a.label[e] = {AngleLabel{AngleLabel::Kind::kUnclustered, e},
-                    AngleLabel{AngleLabel::Kind::kUnclustered, e}};
+      a.label[e] = {AngleLabel{AngleLabel::Kind::kUnclustered, e, {}},
+                    AngleLabel{AngleLabel::Kind::kUnclustered, e, {}}};
       ++a.unclustered_edges;
     }
   }
