@@ -23,3 +23,23 @@ add_executable(voussoir_merge_bench merge_bench.cpp)
 target_compile_definitions(voussoir_merge_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(voussoir_merge_bench PRIVATE
   voussoir benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)
+
+# Table 1 reproduction harness (a plain program, not a Google Benchmark): every row of
+# datasets/paper/table1.csv with an input in the authors' data, the authors' result shell, our
+# whole pipeline and build + merge on their optimized mesh; CSV + Markdown (scripts/bench table1).
+add_executable(voussoir_table1 table1.cpp)
+target_compile_definitions(voussoir_table1 PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(voussoir_table1 PRIVATE
+  voussoir CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+
+# Regression check of the Table 1 harness on its --quick rows against the reference values in
+# benchmarks/table1_reference.json (K_S and the six rigorous errors; regenerate with
+# `scripts/bench table1 --quick --write-reference`). Label "long": `scripts/test --long` runs
+# it; .ci/run runs the same check as its own step (`scripts/bench table1 --quick
+# --check-reference`). Without the authors' data it passes as skipped.
+if(VOUSSOIR_BUILD_TESTS)
+  add_test(NAME table1_quick_reference
+    COMMAND voussoir_table1 --quick --check-reference --quiet --out "${CMAKE_BINARY_DIR}/table1-check")
+  set_tests_properties(table1_quick_reference PROPERTIES
+    LABELS long TIMEOUT 900 SKIP_REGULAR_EXPRESSION "reference check skipped")
+endif()
