@@ -64,4 +64,12 @@ inline void expect_bad_input(const RunResult& r, const std::string& fragment) {
       << "stderr '" << r.err << "' lacks '" << fragment << "'";
 }
 
+/// The last line of a program's output (trailing newlines ignored).
+inline std::string last_line(const std::string& s) {
+  std::string t = s;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const auto nl = t.rfind('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
 }  // namespace voussoir::testing

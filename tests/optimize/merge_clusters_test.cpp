@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "fixtures.h"
+#include "metrics_compare.h"
 #include "test_data.h"
 #include "voussoir/io/obj.h"
 
@@ -35,21 +36,7 @@ BuildResult build(const PolyMesh& mesh, double relative_thickness, int ke, int k
 /// clusters at small K_D.
 PolyMesh varied_surface() { return testing::translation_surface(8, 0.08, -0.05); }
 
-void expect_same_metrics(const Metrics& a, const Metrics& b) {
-  EXPECT_EQ(a.c_avg, b.c_avg);
-  EXPECT_EQ(a.c_max, b.c_max);
-  EXPECT_EQ(a.g_avg, b.g_avg);
-  EXPECT_EQ(a.g_max, b.g_max);
-  EXPECT_EQ(a.o_avg, b.o_avg);
-  EXPECT_EQ(a.o_max, b.o_max);
-  EXPECT_EQ(a.mean_element_volume, b.mean_element_volume);
-  ASSERT_EQ(a.contacts.size(), b.contacts.size());
-  for (std::size_t k = 0; k < a.contacts.size(); ++k) {
-    EXPECT_EQ(a.contacts[k].contact_deg, b.contacts[k].contact_deg) << "contact " << k;
-    EXPECT_EQ(a.contacts[k].gap, b.contacts[k].gap) << "contact " << k;
-    EXPECT_EQ(a.contacts[k].overlap, b.contacts[k].overlap) << "contact " << k;
-  }
-}
+using testing::expect_same_metrics;
 
 /// θ equal bit for bit (NaN on the missing side of boundary edges equals NaN).
 bool same_angles(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "metrics_compare.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -54,30 +56,7 @@ double stage_seconds(const RunResult& r, const std::string& stage) {
   return -1;
 }
 
-/// Every number of two metric evaluations, compared bit for bit.
-void expect_same_metrics(const Metrics& a, const Metrics& b) {
-  EXPECT_EQ(a.definition, b.definition);
-  EXPECT_EQ(a.element_count, b.element_count);
-  EXPECT_EQ(a.contact_count, b.contact_count);
-  EXPECT_EQ(a.base_edge_count, b.base_edge_count);
-  EXPECT_EQ(a.mean_element_volume, b.mean_element_volume);
-  EXPECT_EQ(a.c_avg, b.c_avg);
-  EXPECT_EQ(a.c_max, b.c_max);
-  EXPECT_EQ(a.g_avg, b.g_avg);
-  EXPECT_EQ(a.g_max, b.g_max);
-  EXPECT_EQ(a.o_avg, b.o_avg);
-  EXPECT_EQ(a.o_max, b.o_max);
-  EXPECT_EQ(a.pass.all(), b.pass.all());
-  ASSERT_EQ(a.contacts.size(), b.contacts.size());
-  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
-    SCOPED_TRACE(i);
-    EXPECT_EQ(a.contacts[i].base_edge, b.contacts[i].base_edge);
-    EXPECT_EQ(a.contacts[i].element, b.contacts[i].element);
-    EXPECT_EQ(a.contacts[i].contact_deg, b.contacts[i].contact_deg);
-    EXPECT_EQ(a.contacts[i].gap, b.contacts[i].gap);
-    EXPECT_EQ(a.contacts[i].overlap, b.contacts[i].overlap);
-  }
-}
+using testing::expect_same_metrics;
 
 TEST(OuterLoop, RaisesKdTwiceAsOftenAsKe) {
   const std::pair<int, int> expected[] = {{1, 1}, {1, 2}, {2, 2}, {2, 3}, {2, 4}, {3, 4}, {3, 5}, {3, 6}, {4, 6}};

@@ -30,12 +30,7 @@ using testing::quote;
 using testing::RunResult;
 using testing::write_text;
 
-std::string last_line(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const auto nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
+using testing::last_line;
 
 fs::path vault() { return testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj"; }
 

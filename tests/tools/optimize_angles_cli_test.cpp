@@ -26,12 +26,7 @@ using testing::RunResult;
 using testing::TempDir;
 using testing::write_text;
 
-std::string last_line(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const auto nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
+using testing::last_line;
 
 /// The first line optimize-angles and build --merge print about the merge.
 std::string fmt_k_s(int before, int after) {

@@ -27,12 +27,7 @@ using testing::RunResult;
 using testing::TempDir;
 using testing::write_text;
 
-std::string last_line(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const auto nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
+using testing::last_line;
 
 const char* const kMetricKeys[] = {"C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg", "O_max"};
 

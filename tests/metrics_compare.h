@@ -1,0 +1,37 @@
+// Comparing two metric evaluations bit for bit (incremental vs from scratch, merged build vs
+// a rebuild, ...).
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "voussoir/metrics/metrics.h"
+
+namespace voussoir::testing {
+
+/// Every number of two evaluations, compared exactly (the diagnostics refined_contacts /
+/// exact_contacts excepted: they depend on which enclosures a cache happened to hold).
+inline void expect_same_metrics(const Metrics& a, const Metrics& b) {
+  EXPECT_EQ(a.definition, b.definition);
+  EXPECT_EQ(a.element_count, b.element_count);
+  EXPECT_EQ(a.contact_count, b.contact_count);
+  EXPECT_EQ(a.base_edge_count, b.base_edge_count);
+  EXPECT_EQ(a.mean_element_volume, b.mean_element_volume);
+  EXPECT_EQ(a.c_avg, b.c_avg);
+  EXPECT_EQ(a.c_max, b.c_max);
+  EXPECT_EQ(a.g_avg, b.g_avg);
+  EXPECT_EQ(a.g_max, b.g_max);
+  EXPECT_EQ(a.o_avg, b.o_avg);
+  EXPECT_EQ(a.o_max, b.o_max);
+  EXPECT_EQ(a.pass.all(), b.pass.all());
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(a.contacts[i].base_edge, b.contacts[i].base_edge);
+    EXPECT_EQ(a.contacts[i].element, b.contacts[i].element);
+    EXPECT_EQ(a.contacts[i].contact_deg, b.contacts[i].contact_deg);
+    EXPECT_EQ(a.contacts[i].gap, b.contacts[i].gap);
+    EXPECT_EQ(a.contacts[i].overlap, b.contacts[i].overlap);
+  }
+}
+
+}  // namespace voussoir::testing
