@@ -1213,6 +1213,7 @@ int run(Options& o) {
   std::printf("wrote %s, %s and %s\n", (o.out / "table1.md").string().c_str(), (o.out / "table1.csv").string().c_str(),
               (o.out / "table1.json").string().c_str());
 
+  std::fflush(stdout);  // before the reference messages on stderr
   int status = kOk;
   if (o.write_reference) {
     for (const RowResult& r : rows)
