@@ -13,6 +13,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -337,6 +338,17 @@ inline PolyMesh rotate_face_starts(PolyMesh m) {
     std::rotate(face.begin(), face.begin() + (f * 5 + 3) % face.size(), face.end());
   }
   return m;
+}
+
+/// The message of the std::invalid_argument that `f` throws ("" if none).
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace voussoir::testing

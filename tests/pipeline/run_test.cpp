@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fixtures.h"
+
 #include "metrics_compare.h"
 
 #include <cmath>
@@ -22,16 +24,7 @@
 namespace voussoir {
 namespace {
 
-/// The message of the std::invalid_argument that `f` throws ("" if none).
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 /// A small, fast input: a coarse spherical dome (radius 10, 60° cap, 12 rings) tiled with
 /// squares of edge 2, thickness 0.5 — a few dozen elements.

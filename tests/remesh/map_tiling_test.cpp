@@ -19,16 +19,7 @@ namespace {
 
 using testing::rect_grid;
 
-/// The message of the std::invalid_argument that `f` throws ("" if none).
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 /// The identity parameterization of a flat surface in z = 0: uv = (x, y).
 Parameterization flat_uv(const PolyMesh& surface) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fixtures.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -15,16 +17,7 @@
 namespace voussoir {
 namespace {
 
-/// The message of the std::invalid_argument that `f` throws ("" if none).
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 double uv_distance(const Uv& a, const Uv& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fixtures.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -162,16 +164,7 @@ TEST(Surfaces, DispatcherMatchesTheFunctions) {
         << kind.name;
 }
 
-/// The message of the std::invalid_argument that `f` throws ("" if none).
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 TEST(Surfaces, BadNamesAndParametersAreClearErrors) {
   EXPECT_NE(error_of([] { make_surface("cone"); }).find("unknown surface 'cone' (known: dome, disk,"),
