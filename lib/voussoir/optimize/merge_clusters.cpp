@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/metrics/incremental.h"
 
 namespace voussoir {
@@ -54,23 +55,6 @@ MergeRejection rejection_of(LabelChange c) {
 }
 
 int mod(int a, int n) { return ((a % n) + n) % n; }
-
-/// Union-find over the nodes of the contact sharing graph.
-struct DisjointSets {
-  std::vector<int> parent, size;
-  explicit DisjointSets(std::size_t n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a == b) return;
-    if (size[a] < size[b]) std::swap(a, b);
-    parent[b] = a;
-    size[a] += size[b];
-  }
-};
 
 /// Largest ratio of an error to its Eq. 3 threshold: below 1 when Eq. 3 holds.
 double error_score(const Metrics& m) {

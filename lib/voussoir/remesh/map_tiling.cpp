@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "voussoir/mesh/disjoint_sets.h"
+
 namespace voussoir {
 
 namespace {
@@ -126,20 +128,6 @@ class UvLocator {
   const std::vector<Uv>& uv_;
   Tree tree_;
   mutable std::vector<TreeValue> candidates_;
-};
-
-/// Union-find with path halving.
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
 };
 
 std::uint64_t edge_key(int a, int b) {

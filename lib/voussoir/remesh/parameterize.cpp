@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/mesh/topology.h"
 
 namespace voussoir {
@@ -59,20 +60,6 @@ void check_faces(const PolyMesh& mesh, bool triangles_only) {
     }
   }
 }
-
-/// Union-find with path halving.
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 /// Topology of a mesh that passed check_faces (throws for the defects listed in the header).
 SurfaceTopology count_topology(const PolyMesh& mesh) {

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/mesh/polygon.h"
@@ -25,16 +26,6 @@ namespace {
 namespace bg = boost::geometry;
 namespace bgi = boost::geometry::index;
 using BPoint = bg::model::point<double, 3, bg::cs::cartesian>;
-
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
 
 /// Faces of each connected component (faces connected through shared vertices), in order
 /// of their first face.
