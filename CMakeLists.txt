@@ -31,6 +31,10 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+# SLEEF (Debian libsleef-dev) has no CMake package: its deterministic scalar functions back
+# geometry/dmath.h.
+find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 add_subdirectory(lib/voussoir)
 add_subdirectory(tools)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "voussoir/geometry/convex_polytope.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/mesh/polygon.h"
@@ -39,7 +40,7 @@ PolyMesh vault_base_mesh(const VaultParameters& p) {
   for (int j = 0; j <= p.bands; ++j) {
     const double phi = std::numbers::pi * j / p.bands;
     for (int i = 0; i <= p.columns; ++i)
-      m.vertices.push_back({i * p.column_width, p.semi_axis_y * std::cos(phi), p.semi_axis_z * std::sin(phi)});
+      m.vertices.push_back({i * p.column_width, p.semi_axis_y * dmath::cos(phi), p.semi_axis_z * dmath::sin(phi)});
   }
   const int row = p.columns + 1;
   for (int j = 0; j < p.bands; ++j)

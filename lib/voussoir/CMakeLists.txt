@@ -3,6 +3,7 @@ add_library(voussoir
   cluster/kmeans1d.cpp
   cluster/polygon_clusters.cpp
   geometry/convex_polytope.cpp
+  geometry/dmath.cpp
   geometry/exact_vector.cpp
   geometry/orientation.cpp
   geometry/polytope_clip.cpp
@@ -41,4 +42,5 @@ add_library(voussoir::voussoir ALIAS voussoir)
 target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(voussoir
   PUBLIC fmt::fmt gmpxx gmp mpfr Eigen3::Eigen
-  PRIVATE CGAL::CGAL Boost::headers TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE CGAL::CGAL Boost::headers TBB::tbb nlohmann_json::nlohmann_json ${SLEEF_LIBRARY})
+target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR})

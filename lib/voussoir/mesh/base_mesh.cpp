@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/polygon.h"
 
 namespace voussoir {
@@ -220,7 +221,7 @@ BaseMesh analyze_base_mesh(const PolyMesh& input) {
     const Vec3 u_j = inward(b.normal[j], -d, b.centroid[j], m);
     const double x = dot(u_i, u_j);
     const double y = dot(d, cross(u_j, u_i));
-    double alpha = std::atan2(y, x) * (180.0 / std::numbers::pi);
+    double alpha = dmath::atan2(y, x) * (180.0 / std::numbers::pi);
     if (alpha < 0) alpha += 360.0;
     b.dihedral_deg[ei] = alpha + 0.0;  // no negative zero
   }

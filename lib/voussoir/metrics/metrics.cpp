@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/evaluation.h"
@@ -64,7 +65,7 @@ std::vector<Vec3> concat(const std::vector<Vec3>& a, const std::vector<Vec3>& b)
 
 /// Approximate angle in degrees between unit vectors.
 double approx_angle_deg(Vec3 a, Vec3 b) {
-  return std::atan2(norm(cross(a, b)), dot(a, b)) * 180 / std::numbers::pi;
+  return dmath::atan2(norm(cross(a, b)), dot(a, b)) * 180 / std::numbers::pi;
 }
 
 // ---- the "upstream" gap body -------------------------------------------------------------

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/base_mesh.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/optimize/surface_projector.h"
@@ -88,7 +89,10 @@ Problem make_problem(const PolyMesh& base, const PolyMesh& surface) {
 // 1 / target^2: the residual of a length constraint measured as a strain.
 std::vector<double> strain_weights(const std::vector<double>& targets, double fallback) {
   std::vector<double> w(targets.size());
-  for (std::size_t i = 0; i < targets.size(); ++i) w[i] = 1 / std::pow(targets[i] > 0 ? targets[i] : fallback, 2);
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const double length = targets[i] > 0 ? targets[i] : fallback;
+    w[i] = 1 / (length * length);
+  }
   return w;
 }
 
@@ -148,7 +152,7 @@ double corner_turn(const Points& x, const std::vector<int>& face, std::size_t k,
   const Eigen::RowVector3d normal(n.x, n.y, n.z);
   const Eigen::RowVector3d u = x.row(face[k]) - x.row(face[(k + L - 1) % L]);
   const Eigen::RowVector3d v = x.row(face[(k + 1) % L]) - x.row(face[k]);
-  return std::atan2(u.cross(v).dot(normal), u.dot(v)) * 180 / std::numbers::pi;
+  return dmath::atan2(u.cross(v).dot(normal), u.dot(v)) * 180 / std::numbers::pi;
 }
 
 PolyMesh with_positions(const PolyMesh& faces_from, const Points& x) {
@@ -223,7 +227,10 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
     std::vector<Vec3> loop;
     for (int v : face) loop.push_back(b.mesh.vertices[v]);
     const FittedPlane plane = best_fit_plane(loop);
-    for (Vec3 p : loop) q.terms.planarity += std::pow(dot(p - plane.point, plane.normal), 2);
+    for (Vec3 p : loop) {
+      const double off_plane = dot(p - plane.point, plane.normal);
+      q.terms.planarity += off_plane * off_plane;
+    }
   }
   for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
     const Vec3 p = mesh.vertices[v];
@@ -251,7 +258,7 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
   const std::vector<double> templates = diagonal_targets(d, x);
   for (std::size_t p = 0; p < d.pairs.size(); ++p) {
     const double len = (x.row(d.pairs[p].j) - x.row(d.pairs[p].i)).norm();
-    q.terms.polygon += std::pow(len - templates[p], 2);
+    q.terms.polygon += (len - templates[p]) * (len - templates[p]);
   }
   if (edges_out) *edges_out = edges;
   if (dihedrals_out) *dihedrals_out = dpart;
@@ -347,7 +354,7 @@ MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surfa
   // radians (hinge residual / wing radius), planarity in units of the mean edge length (a
   // local property of each face), distances to the surface (and the boundary) and the
   // smoothness term in units of the surface's bounding-box diagonal (global shape).
-  const double scale2 = std::pow(pb.length_scale, 2), edge2 = std::pow(b0.mean_edge_length, 2);
+  const double scale2 = pb.length_scale * pb.length_scale, edge2 = b0.mean_edge_length * b0.mean_edge_length;
   solver.add_group(edge_group, w.edge);
   if (dihedral_group) {
     std::vector<double> hinge_weights;

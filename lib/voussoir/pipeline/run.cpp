@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/optimize/merge_report.h"
@@ -100,8 +101,8 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     PolyMesh tiling = o.tiling;
     if (!o.tiling_name.empty()) {
       // Large enough for the domain at any rotation and offset shift.
-      const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-      const double shift = std::hypot(o.placement.offset[0], o.placement.offset[1]);
+      const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+      const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
       const double size = (diagonal + 2 * shift) / placement.scale + 4;
       tiling = archimedean_tiling(o.tiling_name, size, size);
     }
@@ -109,7 +110,7 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     for (Vec3& p : r.tiling_placed.vertices) {
       const double a = placement.rotation_deg * std::numbers::pi / 180;
       const double x = placement.scale * p.x, y = placement.scale * p.y;
-      p = {std::cos(a) * x - std::sin(a) * y + placement.offset[0], std::sin(a) * x + std::cos(a) * y + placement.offset[1], 0};
+      p = {dmath::cos(a) * x - dmath::sin(a) * y + placement.offset[0], dmath::sin(a) * x + dmath::cos(a) * y + placement.offset[1], 0};
     }
     r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
     r.base_mesh = r.remeshed->mesh;

@@ -16,6 +16,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/disjoint_sets.h"
 
 namespace voussoir {
@@ -237,7 +238,7 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv, c
 
   // Place and lift the tiling's vertices.
   const double angle = placement.rotation_deg * std::numbers::pi / 180;
-  const double cs = std::cos(angle), sn = std::sin(angle), s = placement.scale;
+  const double cs = dmath::cos(angle), sn = dmath::sin(angle), s = placement.scale;
   const int nt = static_cast<int>(tiling.vertices.size());
   std::vector<Uv> placed(nt);
   for (int i = 0; i < nt; ++i) {

@@ -1,31 +1,23 @@
-// ARAP parameterization through CGAL's Surface_mesh_parameterization, plus the input checks,
-// the placement of the result and its distortion measures.
-
-// CGAL's parameterizers default to Eigen solvers only when this is defined (CGAL's CMake
-// target CGAL::Eigen3_support would define it for the whole library; only this file needs it).
-#ifndef CGAL_EIGEN3_ENABLED
-#define CGAL_EIGEN3_ENABLED 1
-#endif
+// ARAP parameterization (a mean-value embedding, then local/global iterations), plus the input
+// checks, the placement of the result and its distortion measures.
 
 #include "voussoir/remesh/parameterize.h"
 
-#include <CGAL/Eigen_solver_traits.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_parameterization/ARAP_parameterizer_3.h>
-#include <CGAL/Surface_mesh_parameterization/Error_code.h>
-#include <CGAL/Surface_mesh_parameterization/parameterize.h>
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <memory>
-#include <numeric>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/mesh/topology.h"
 
@@ -146,91 +138,204 @@ void check_triangle_areas(const PolyMesh& mesh) {
   }
 }
 
-// --- CGAL -----------------------------------------------------------------------------------
+// --- ARAP -------------------------------------------------------------------------------------
+//
+// Written here rather than taken from CGAL's ARAP_parameterizer_3: CGAL computes its initial
+// embedding and its post-processing with glibc's tan, acos, sin and cos, whose last bits depend
+// on the processor (docs/determinism.md). What follows uses only IEEE basic operations, Eigen's
+// sparse factorizations and dmath.
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using SurfaceMesh = CGAL::Surface_mesh<K::Point_3>;
-using VertexIndex = SurfaceMesh::Vertex_index;
-
-/// A model of SparseLinearAlgebraTraits_d for ARAP's global step: its matrix is the same in
-/// every iteration (cotangent Laplacian with one pinned vertex), so it is factorized once
-/// (sparse LU: the pinned row makes it non-symmetric) instead of twice per iteration as
-/// CGAL::Eigen_solver_traits does. A new matrix object (address, size or non-zeros) is
-/// factorized again. Copies share the factorization (the parameterizer is copied before use).
-class FactorOnceSolver {
- public:
-  using Matrix = CGAL::Eigen_sparse_matrix<double>;
-  using Vector = CGAL::Eigen_vector<double>;
-  using NT = double;
-
-  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
-    D = 1;
-    const auto& a = A.eigen_object();
-    State& s = *state_;
-    if (s.matrix != &A || s.rows != a.rows() || s.nonzeros != a.nonZeros()) {
-      s.lu.compute(a);
-      s.ok = s.lu.info() == Eigen::Success;
-      s.matrix = &A;
-      s.rows = a.rows();
-      s.nonzeros = a.nonZeros();
-    }
-    if (!s.ok) return false;
-    ++s.solves;
-    X = s.lu.solve(B.eigen_object());
-    return s.lu.info() == Eigen::Success;
-  }
-  /// Systems solved so far (ARAP solves two per iteration, one for u and one for v).
-  int solves() const { return state_->solves; }
-
- private:
-  struct State {
-    Eigen::SparseLU<Matrix::EigenType> lu;
-    const Matrix* matrix = nullptr;
-    Eigen::Index rows = -1, nonzeros = -1;
-    bool ok = false;
-    int solves = 0;
-  };
-  std::shared_ptr<State> state_ = std::make_shared<State>();
+/// One triangle of the ARAP energy: its vertices, isometric 2D coordinates of its corners and
+/// the cotangent weight of each side (side k joins corner k to k + 1; its weight is the
+/// cotangent of the angle at corner k + 2).
+struct ArapTriangle {
+  std::array<int, 3> v{};
+  std::array<Uv, 3> x{};
+  std::array<double, 3> cot{};
 };
 
-/// Runs CGAL's ARAP on `mesh` (already normalized); returns uv per vertex and sets the
-/// number of iterations run.
-std::vector<Uv> run_cgal_arap(const PolyMesh& mesh, const ArapOptions& options, int& iterations) {
-  namespace SMP = CGAL::Surface_mesh_parameterization;
-  SurfaceMesh sm;
-  sm.reserve(mesh.vertices.size(), mesh.vertices.size() + mesh.faces.size(), mesh.faces.size());
-  for (const Vec3& p : mesh.vertices) sm.add_vertex(K::Point_3(p.x, p.y, p.z));
-  for (const auto& f : mesh.faces)
-    if (sm.add_face(VertexIndex(f[0]), VertexIndex(f[1]), VertexIndex(f[2])) == SurfaceMesh::null_face())
-      throw std::logic_error("parameterize_arap: CGAL rejected a face of a checked surface");
-  SurfaceMesh::Halfedge_index border;
-  for (auto h : sm.halfedges())
-    if (sm.is_border(h)) {
-      border = h;
-      break;
-    }
-  auto uvmap = sm.add_property_map<VertexIndex, K::Point_2>("v:uv").first;
+/// cot of the angle between a and b (non-parallel).
+double cotangent(Vec3 a, Vec3 b) { return dot(a, b) / norm(cross(a, b)); }
 
-  // lambda -> infinity is pure ARAP. CGAL takes its closed-form rotation step only when
-  // lambda dominates the face's cotangent-weighted terms (of the order of the squared edge
-  // length, 1 after normalization); otherwise it solves the hybrid model's cubic system
-  // exactly (slow, GMP). 1e14 makes the closed form apply to all but extreme slivers.
-  constexpr double kLambda = 1e14;
-  using Parameterizer = SMP::ARAP_parameterizer_3<SurfaceMesh, SMP::Two_vertices_parameterizer_3<SurfaceMesh>,
-                                                  FactorOnceSolver>;
-  const FactorOnceSolver solver;
-  const Parameterizer arap(SMP::Two_vertices_parameterizer_3<SurfaceMesh>(), solver, kLambda,
-                           static_cast<unsigned>(options.max_iterations), options.tolerance);
-  const SMP::Error_code status = SMP::parameterize(sm, arap, border, uvmap);
-  if (status != SMP::OK)
-    throw std::runtime_error(std::string("ARAP parameterization failed: ") + SMP::get_error_message(status));
-  iterations = solver.solves() / 2;
-  std::vector<Uv> uv(mesh.vertices.size());
-  for (std::size_t i = 0; i < uv.size(); ++i) {
-    const K::Point_2& p = uvmap[VertexIndex(static_cast<SurfaceMesh::size_type>(i))];
-    uv[i] = {p.x(), p.y()};
+std::vector<ArapTriangle> arap_triangles(const PolyMesh& mesh) {
+  std::vector<ArapTriangle> out(mesh.faces.size());
+  for (std::size_t t = 0; t < mesh.faces.size(); ++t) {
+    const auto& f = mesh.faces[t];
+    ArapTriangle& a = out[t];
+    const std::array<Vec3, 3> p = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]};
+    const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const Vec3 ex = normalized(e1), ey = normalized(cross(cross(e1, e2), e1));
+    a.x = {Uv{0, 0}, Uv{norm(e1), 0}, Uv{dot(e2, ex), dot(e2, ey)}};
+    for (int k = 0; k < 3; ++k) {
+      a.v[k] = f[k];
+      const Vec3 c = p[(k + 2) % 3];
+      a.cot[k] = cotangent(p[k] - c, p[(k + 1) % 3] - c);
+    }
   }
+  return out;
+}
+
+/// The boundary loop of a disk, in the surface's orientation (interior on the left), from its
+/// lowest vertex index.
+std::vector<int> boundary_loop(const PolyMesh& mesh) {
+  std::vector<int> next(mesh.vertices.size(), -1);
+  for (const MeshEdge& e : build_topology(mesh).edges)
+    if (e.is_boundary()) next[e.v[0]] = e.v[1];
+  const int start = static_cast<int>(std::find_if(next.begin(), next.end(), [](int n) { return n >= 0; }) - next.begin());
+  std::vector<int> loop;
+  for (int v = start; loop.empty() || v != start; v = next[v]) loop.push_back(v);
+  return loop;
+}
+
+/// tan(theta / 2) of the angle theta between a and b, without an angle: |a x b| / (|a||b| + a.b).
+double tan_half_angle(Vec3 a, Vec3 b) { return norm(cross(a, b)) / (norm(a) * norm(b) + dot(a, b)); }
+
+/// Floater's mean-value embedding (2003): the boundary on a circle of the same perimeter at
+/// its arc-length positions, every interior vertex the mean-value combination of its
+/// neighbours. One-to-one for any disk (positive weights, convex boundary).
+std::vector<Uv> mean_value_embedding(const PolyMesh& mesh, const std::vector<int>& loop) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<Uv> uv(nv, Uv{0, 0});
+  std::vector<int> unknown(nv, 0);  // index among the interior vertices, -1 on the boundary
+  double perimeter = 0;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    unknown[loop[k]] = -1;
+    perimeter += norm(mesh.vertices[loop[(k + 1) % loop.size()]] - mesh.vertices[loop[k]]);
+  }
+  const double radius = perimeter / (2 * std::numbers::pi);
+  double arc = 0;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const dmath::SinCos at = dmath::sincos(arc / radius);
+    uv[loop[k]] = {radius * at.cos, radius * at.sin};
+    arc += norm(mesh.vertices[loop[(k + 1) % loop.size()]] - mesh.vertices[loop[k]]);
+  }
+  int n = 0;
+  for (int& u : unknown)
+    if (u == 0) u = n++;
+  if (n == 0) return uv;
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n, 2);
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      const int i = f[k], row = unknown[i];
+      if (row < 0) continue;
+      const Vec3 a = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[i], b = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[i];
+      const double half = tan_half_angle(a, b);
+      for (const auto& [j, length] : {std::pair{f[(k + 1) % 3], norm(a)}, std::pair{f[(k + 2) % 3], norm(b)}}) {
+        const double w = half / length;
+        entries.emplace_back(row, row, w);
+        if (unknown[j] >= 0) entries.emplace_back(row, unknown[j], -w);
+        else rhs.row(row) += w * Eigen::RowVector2d(uv[j][0], uv[j][1]);
+      }
+    }
+  Eigen::SparseMatrix<double> a(n, n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(a);
+  if (lu.info() != Eigen::Success) throw std::runtime_error("ARAP parameterization: the mean-value system is singular");
+  const Eigen::MatrixX2d x = lu.solve(rhs);
+  for (int v = 0; v < nv; ++v)
+    if (unknown[v] >= 0) uv[v] = {x(unknown[v], 0), x(unknown[v], 1)};
   return uv;
+}
+
+/// The rotation (cosine, sine) closest to each triangle's map from x to uv (the local step).
+std::vector<dmath::SinCos> best_rotations(const std::vector<ArapTriangle>& tris, const std::vector<Uv>& uv) {
+  std::vector<dmath::SinCos> r(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const ArapTriangle& a = tris[t];
+    double trace = 0, skew = 0;  // S00 + S11 and S10 - S01 of S = sum cot du dx^T
+    for (int k = 0; k < 3; ++k) {
+      const int l = (k + 1) % 3;
+      const double dux = uv[a.v[k]][0] - uv[a.v[l]][0], duy = uv[a.v[k]][1] - uv[a.v[l]][1];
+      const double dxx = a.x[k][0] - a.x[l][0], dxy = a.x[k][1] - a.x[l][1];
+      trace += a.cot[k] * (dux * dxx + duy * dxy);
+      skew += a.cot[k] * (duy * dxx - dux * dxy);
+    }
+    const double length = dmath::hypot(trace, skew);
+    r[t] = length > 0 ? dmath::SinCos{skew / length, trace / length} : dmath::SinCos{0, 1};
+  }
+  return r;
+}
+
+/// R (x_k - x_l) for side k of a triangle, its vertices k -> l.
+Eigen::RowVector2d rotated_side(const ArapTriangle& a, int k, const dmath::SinCos& r) {
+  const int l = (k + 1) % 3;
+  const double dx = a.x[k][0] - a.x[l][0], dy = a.x[k][1] - a.x[l][1];
+  return {r.cos * dx - r.sin * dy, r.sin * dx + r.cos * dy};
+}
+
+/// The ARAP energy sum_t sum_k cot_k |(u_k - u_l) - R_t (x_k - x_l)|^2.
+double arap_energy(const std::vector<ArapTriangle>& tris, const std::vector<Uv>& uv,
+                   const std::vector<dmath::SinCos>& rotations) {
+  double e = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const ArapTriangle& a = tris[t];
+      const int i = a.v[k], j = a.v[(k + 1) % 3];
+      const Eigen::RowVector2d d = Eigen::RowVector2d(uv[i][0] - uv[j][0], uv[i][1] - uv[j][1]) -
+                                   rotated_side(a, k, rotations[t]);
+      e += a.cot[k] * d.squaredNorm();
+    }
+  return e;
+}
+
+/// The cotangent Laplacian without the row and column of vertex 0 (pinned): symmetric
+/// positive definite for a connected mesh, factorized once.
+Eigen::SparseMatrix<double> pinned_laplacian(const std::vector<ArapTriangle>& tris, int nv) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const ArapTriangle& a : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int i = a.v[k] - 1, j = a.v[(k + 1) % 3] - 1;
+      if (i >= 0) entries.emplace_back(i, i, a.cot[k]);
+      if (j >= 0) entries.emplace_back(j, j, a.cot[k]);
+      if (i >= 0 && j >= 0) {
+        entries.emplace_back(i, j, -a.cot[k]);
+        entries.emplace_back(j, i, -a.cot[k]);
+      }
+    }
+  Eigen::SparseMatrix<double> l(nv - 1, nv - 1);
+  l.setFromTriplets(entries.begin(), entries.end());
+  return l;
+}
+
+/// The right-hand side of the global step for the pinned Laplacian: row i (vertex i + 1) sums
+/// cot_k R_t (x_i - x_j) over the sides at vertex i, plus cot_k u_0 for a side to the pinned
+/// vertex 0 (its column moved to the right).
+Eigen::MatrixX2d global_rhs(const std::vector<ArapTriangle>& tris, const std::vector<dmath::SinCos>& rotations,
+                            const Uv& pinned_uv, int nv) {
+  const Eigen::RowVector2d pinned(pinned_uv[0], pinned_uv[1]);
+  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(nv - 1, 2);
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const ArapTriangle& a = tris[t];
+      const int i = a.v[k], j = a.v[(k + 1) % 3];
+      const Eigen::RowVector2d side = a.cot[k] * rotated_side(a, k, rotations[t]);
+      if (i > 0) rhs.row(i - 1) += j == 0 ? Eigen::RowVector2d(side + a.cot[k] * pinned) : side;
+      if (j > 0) rhs.row(j - 1) += i == 0 ? Eigen::RowVector2d(a.cot[k] * pinned - side) : Eigen::RowVector2d(-side);
+    }
+  return rhs;
+}
+
+/// Local/global ARAP iterations (Liu et al. 2008) from `uv`, vertex 0 pinned; sets the number
+/// of iterations run.
+std::vector<Uv> run_arap(const PolyMesh& mesh, std::vector<Uv> uv, const ArapOptions& options, int& iterations) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const std::vector<ArapTriangle> tris = arap_triangles(mesh);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> global(pinned_laplacian(tris, nv));
+  if (global.info() != Eigen::Success)
+    throw std::runtime_error("ARAP parameterization: the cotangent Laplacian could not be factorized");
+  double previous = std::numeric_limits<double>::infinity();
+  for (iterations = 1;; ++iterations) {
+    const std::vector<dmath::SinCos> rotations = best_rotations(tris, uv);
+    const Eigen::MatrixX2d rhs = global_rhs(tris, rotations, uv[0], nv);
+    const Eigen::MatrixX2d x = global.solve(rhs);
+    for (int v = 1; v < nv; ++v) uv[v] = {x(v - 1, 0), x(v - 1, 1)};
+    const double energy = arap_energy(tris, uv, rotations);
+    if (iterations >= options.max_iterations || !(energy > 0) ||
+        std::abs(previous - energy) <= options.tolerance * energy)
+      return uv;
+    previous = energy;
+  }
 }
 
 // --- placement and distortion -----------------------------------------------------------------
@@ -260,7 +365,7 @@ void place(const PolyMesh& surface, std::vector<Uv>& uv) {
     c += px * qx + py * qy;
     s += px * qy - py * qx;
   }
-  const double angle = std::atan2(s, c), cs = std::cos(angle), sn = std::sin(angle);
+  const double r = dmath::hypot(c, s), cs = r > 0 ? c / r : 1, sn = r > 0 ? s / r : 0;  // the best rotation
   for (Uv& p : uv) {
     const double px = p[0] - pc[0], py = p[1] - pc[1];
     p = {cs * px - sn * py + qc[0], sn * px + cs * py + qc[1]};
@@ -304,7 +409,7 @@ ParameterizationDistortion measure_distortion(const PolyMesh& surface, std::span
     const double a = u1x / l1, c = u1y / l1;
     const double b = (u2x - a * x2) / y2, dd = (u2y - c * x2) / y2;
     // Singular values of [a b; c dd]: (s1 ± s2) / 2, s1² - s2² = 4 det.
-    const double s1 = std::hypot(a + dd, c - b), s2 = std::hypot(a - dd, c + b);
+    const double s1 = dmath::hypot(a + dd, c - b), s2 = dmath::hypot(a - dd, c + b);
     const double sigma1 = 0.5 * (s1 + s2), sigma2 = 0.5 * std::abs(s1 - s2);
     det[t] = a * dd - b * c;
     const double a2 = std::abs(det[t]) * a3;
@@ -343,8 +448,8 @@ Parameterization parameterize_arap(const PolyMesh& surface, const ArapOptions& o
   check_triangle_areas(surface);
   require_disk(count_topology(surface));
 
-  // Normalize (centroid at the origin, mean edge length 1) so that CGAL's lambda test and
-  // tolerances see the same numbers at every model scale.
+  // Normalize (centroid at the origin, mean edge length 1) so that the solver sees the same
+  // numbers at every model scale.
   Vec3 centre{0, 0, 0};
   for (const Vec3& p : surface.vertices) centre += p / static_cast<double>(surface.vertices.size());
   double edge_sum = 0;
@@ -355,7 +460,8 @@ Parameterization parameterize_arap(const PolyMesh& surface, const ArapOptions& o
   for (Vec3& p : normalized.vertices) p = (p - centre) / scale;
 
   Parameterization result;
-  result.uv = run_cgal_arap(normalized, options, result.iterations);
+  result.uv = run_arap(normalized, mean_value_embedding(normalized, boundary_loop(normalized)), options,
+                       result.iterations);
   for (Uv& p : result.uv) p = {p[0] * scale, p[1] * scale};
   place(surface, result.uv);
   result.distortion = measure_distortion(surface, result.uv, &result.flipped_triangles);

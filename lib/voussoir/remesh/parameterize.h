@@ -56,11 +56,12 @@ struct ArapOptions {
 
 /// Computes the as-rigid-as-possible parameterization of a triangle surface of disk topology
 /// (Liu, Zhang, Xu, Gotsman, Gortler 2008, "A Local/Global Approach to Mesh
-/// Parameterization"), through CGAL's ARAP_parameterizer_3 in its pure ARAP limit
-/// (lambda -> infinity), initialised with a mean-value Tutte embedding. When the result is not
-/// one-to-one (flips or overlaps), CGAL replaces it by a mean-value embedding inside a convex
-/// virtual boundary (Karni et al. 2005), which may still hold flips on surfaces far from
-/// developable (e.g. a spherical cap beyond about 150°): they are listed, not hidden.
+/// Parameterization"): cotangent weights, the closest rotation per triangle (local step) and
+/// one sparse Cholesky factorization of the Laplacian with one vertex pinned (global step),
+/// initialised with Floater's mean-value embedding of the surface with its boundary on a
+/// circle (one-to-one). The ARAP result is not post-processed: where it folds (surfaces far
+/// from developable, e.g. a spherical cap beyond about 150°) the flipped triangles are listed,
+/// not hidden. Uses only IEEE basic operations and dmath, so it is the same on every CPU.
 ///
 /// Scale: ARAP's own, which preserves lengths on average (no rescaling; compare
 /// distortion.total_area_ratio with 1). Placement: the uv map keeps the orientation of the

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "voussoir/geometry/dmath.h"
+
 namespace voussoir {
 
 namespace {
@@ -116,7 +118,7 @@ int extrusion_segments(double length, double arc, int resolution) {
 /// The catenary parameter a > 0 with a (cosh(half_span / a) - 1) = rise (the left side
 /// decreases monotonically from +inf to 0 as a grows): bisection on log a.
 double catenary_parameter(double half_span, double rise) {
-  auto sag = [&](double a) { return a * (std::cosh(half_span / a) - 1) - rise; };
+  auto sag = [&](double a) { return a * (dmath::cosh(half_span / a) - 1) - rise; };
   double lo = half_span * 1e-3, hi = half_span;
   while (sag(lo) < 0) lo *= 0.5;  // rise very large relative to the span
   while (sag(hi) > 0) hi *= 2;    // rise very small
@@ -134,11 +136,11 @@ PolyMesh dome_surface(double radius, double cap_angle_deg, int resolution) {
   if (!(cap_angle_deg > 0 && cap_angle_deg < 180))
     throw std::invalid_argument(fmt::format("dome: cap-angle must be in (0, 180) degrees, got {}", cap_angle_deg));
   require_resolution("dome", resolution, 1);
-  const double cap = radians(cap_angle_deg), zc = -radius * std::cos(cap);
+  const double cap = radians(cap_angle_deg), zc = -radius * dmath::cos(cap);
   return ring_disk(resolution, [&](double rho, double phi) {
     const double theta = rho * cap;
-    return Vec3{radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi),
-                zc + radius * std::cos(theta)};
+    return Vec3{radius * dmath::sin(theta) * dmath::cos(phi), radius * dmath::sin(theta) * dmath::sin(phi),
+                zc + radius * dmath::cos(theta)};
   });
 }
 
@@ -146,7 +148,7 @@ PolyMesh disk_surface(double radius, int resolution) {
   require_positive("disk", "radius", radius);
   require_resolution("disk", resolution, 1);
   return ring_disk(resolution, [&](double rho, double phi) {
-    return Vec3{radius * rho * std::cos(phi), radius * rho * std::sin(phi), 0};
+    return Vec3{radius * rho * dmath::cos(phi), radius * rho * dmath::sin(phi), 0};
   });
 }
 
@@ -157,7 +159,7 @@ PolyMesh barrel_vault_surface(double radius, double length, int resolution) {
   const int nv = extrusion_segments(length, kPi * radius, resolution);
   return grid_patch(resolution, nv, [&](double u, double v) {
     const double phi = (u - 0.5) * kPi;
-    return Vec3{radius * std::sin(phi), v * length, radius * std::cos(phi)};
+    return Vec3{radius * dmath::sin(phi), v * length, radius * dmath::cos(phi)};
   });
 }
 
@@ -167,13 +169,13 @@ PolyMesh catenary_vault_surface(double span, double rise, double depth, int reso
   require_positive("catenary-vault", "depth", depth);
   require_resolution("catenary-vault", resolution, 2);
   const double h = span / 2, a = catenary_parameter(h, rise);
-  const double half_arc = a * std::sinh(h / a);  // arc length from the crown to a foot
+  const double half_arc = a * dmath::sinh(h / a);  // arc length from the crown to a foot
   const int nv = extrusion_segments(depth, 2 * half_arc, resolution);
   return grid_patch(resolution, nv, [&](double u, double v) {
     // Equal arc length: s = a sinh(x / a) from the crown.
     const double s = (2 * u - 1) * half_arc;
-    const double x = u == 0 ? -h : u == 1 ? h : a * std::asinh(s / a);
-    const double z = u == 0 || u == 1 ? 0.0 : a * (std::cosh(h / a) - std::cosh(x / a));
+    const double x = u == 0 ? -h : u == 1 ? h : a * dmath::asinh(s / a);
+    const double z = u == 0 || u == 1 ? 0.0 : a * (dmath::cosh(h / a) - dmath::cosh(x / a));
     return Vec3{x, v * depth, z};
   });
 }
@@ -195,7 +197,7 @@ PolyMesh monkey_saddle_surface(double radius, double height, int resolution) {
   require_resolution("monkey-saddle", resolution, 1);
   const double k = height / (radius * radius * radius);
   return ring_disk(resolution, [&](double rho, double phi) {
-    const double x = radius * rho * std::cos(phi), y = radius * rho * std::sin(phi);
+    const double x = radius * rho * dmath::cos(phi), y = radius * rho * dmath::sin(phi);
     return Vec3{x, y, k * (x * x * x - 3 * x * y * y)};
   });
 }

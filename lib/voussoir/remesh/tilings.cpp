@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 
@@ -43,11 +44,11 @@ double area2(const Tile& t) {
 
 /// The regular n-gon with unit edges, centre `c`, one corner at angle `phase_deg` (degrees).
 Tile regular(int n, P2 c, double phase_deg) {
-  const double r = 0.5 / std::sin(std::numbers::pi / n);  // circumradius of a unit edge
+  const double r = 0.5 / dmath::sin(std::numbers::pi / n);  // circumradius of a unit edge
   Tile t(n);
   for (int k = 0; k < n; ++k) {
     const double angle = (phase_deg + 360.0 * k / n) * std::numbers::pi / 180.0;
-    t[k] = {c.x + r * std::cos(angle), c.y + r * std::sin(angle)};
+    t[k] = {c.x + r * dmath::cos(angle), c.y + r * dmath::sin(angle)};
   }
   return t;
 }
@@ -300,13 +301,13 @@ bool interior_meets_rectangle(const Tile& t, double w, double h) {
 double diameter(const Tile& t) {
   double d = 0;
   for (const P2& p : t)
-    for (const P2& q : t) d = std::max(d, std::hypot(p.x - q.x, p.y - q.y));
+    for (const P2& q : t) d = std::max(d, dmath::hypot(p.x - q.x, p.y - q.y));
   return d;
 }
 
 /// Interior angle at corner p of a counter-clockwise loop (prev, p, next), in (0, 2π).
 double corner_angle(P2 prev, P2 p, P2 next) {
-  const double a = std::atan2(cross(next - p, prev - p), dot(next - p, prev - p));
+  const double a = dmath::atan2(cross(next - p, prev - p), dot(next - p, prev - p));
   return a < 0 ? a + 2 * std::numbers::pi : a;
 }
 
@@ -402,7 +403,7 @@ Patch make_patch(const Cell& cell, double x0, double y0, double x1, double y1) {
   for (std::size_t v = 0; v < patch.points.size(); ++v) {
     auto& ts = patch.around[v];
     const P2 p = patch.points[v];
-    auto angle_of = [&](int t) { const P2 d = patch.centroids[t] - p; return std::atan2(d.y, d.x); };
+    auto angle_of = [&](int t) { const P2 d = patch.centroids[t] - p; return dmath::atan2(d.y, d.x); };
     std::sort(ts.begin(), ts.end(), [&](int a, int b) { return angle_of(a) < angle_of(b); });
     double sum = 0;
     for (int t : ts) {
@@ -566,7 +567,7 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
     for (std::size_t k = 0; k < face.size(); ++k) {
       t.push_back(xy(face[k]));
       const P2 e = xy(face[(k + 1) % face.size()]) - xy(face[k]);
-      perimeter += std::hypot(e.x, e.y);
+      perimeter += dmath::hypot(e.x, e.y);
     }
     const double a2 = area2(t);
     if (!(std::abs(a2) > 1e-9 * perimeter * perimeter))

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "voussoir/geometry/dmath.h"
+
 namespace voussoir {
 
 namespace {
@@ -35,7 +37,7 @@ void update_partition_plane(const BaseMesh& mesh, const AugmentedAngles& angles,
   Vec3 w = cross(dir, u);
   if (dot(w, mesh.normal[f]) > 0) w = -w;
   const double theta = angles.theta_deg[e][0] * std::numbers::pi / 180;
-  const Vec3 d = std::cos(theta) * u + std::sin(theta) * w;  // in the partition plane
+  const Vec3 d = dmath::cos(theta) * u + dmath::sin(theta) * w;  // in the partition plane
   Vec3 normal = cross(dir, d);
   if (dot(normal, mesh.centroid[f] - a) > 0) normal = -normal;  // face f's element inside
   const Halfspace h{normal, -dot(normal, a)};

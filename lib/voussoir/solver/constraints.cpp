@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "voussoir/geometry/dmath.h"
+
 namespace voussoir::solver {
 
 namespace {
@@ -180,7 +182,7 @@ namespace {
 
 // The hinge angle in degrees, [0, 360), from the unit axis t and the wings' offsets from it.
 double hinge_angle_of_offsets(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
-  const double phi = std::atan2(t.dot(ua.cross(ub)), ua.dot(ub));  // counter-clockwise about t
+  const double phi = dmath::atan2(t.dot(ua.cross(ub)), ua.dot(ub));  // counter-clockwise about t
   double alpha = -phi / kDeg;
   if (alpha < 0) alpha += 360;
   if (alpha >= 360) alpha -= 360;
@@ -258,25 +260,33 @@ double wrapped_rad(double deg) {
   return g;
 }
 
+// v turned about the unit axis t by the angle whose cosine and sine are c and s (Rodrigues).
+Eigen::RowVector3d turned(const Eigen::RowVector3d& v, const Eigen::RowVector3d& t, double c, double s) {
+  return c * v + s * t.cross(v) + ((1 - c) * t.dot(v)) * t;
+}
+
 // Turns the wings of hinge x about its axis so that its angle becomes exactly `target_deg`,
 // splitting the turn delta = phi_a + phi_b so that the squared displacement
 // 2 r_a^2 (1 - cos phi_a) + 2 r_b^2 (1 - cos phi_b) is least:
 // phi_a = atan2(r_b^2 sin delta, r_a^2 + r_b^2 cos delta) (zero derivative; r_b^2 : r_a^2 for
-// small delta).
+// small delta). The cosines and sines of phi_a and phi_b follow from those of delta
+// algebraically, so only delta needs an elementary function.
 void turn_wings_to(Eigen::Matrix<double, 4, 3>& x, double target_deg) {
-  const Eigen::RowVector3d e0 = x.row(0), axis = x.row(1) - x.row(0);
-  const Eigen::Vector3d t = axis.normalized().transpose();
+  const Eigen::RowVector3d e0 = x.row(0), t = (x.row(1) - x.row(0)).normalized();
   auto radius2 = [&](const Eigen::RowVector3d& q) {
     const Eigen::RowVector3d d = q - e0;
-    return (d - d.dot(t.transpose()) * t.transpose()).squaredNorm();
+    return (d - d.dot(t) * t).squaredNorm();
   };
   const double ra2 = radius2(x.row(2)), rb2 = radius2(x.row(3));
-  const double delta = wrapped_rad(target_deg - hinge_angle_deg(x.row(0), x.row(1), x.row(2), x.row(3)));
+  const dmath::SinCos delta =
+      dmath::sincos(wrapped_rad(target_deg - hinge_angle_deg(x.row(0), x.row(1), x.row(2), x.row(3))));
   // alpha grows when a turns counter-clockwise about t and b clockwise.
-  const double phi_a = std::atan2(rb2 * std::sin(delta), ra2 + rb2 * std::cos(delta));
-  const Eigen::AngleAxisd turn_a(phi_a, t), turn_b(-(delta - phi_a), t);
-  x.row(2) = e0 + (turn_a * (x.row(2) - e0).transpose()).transpose();
-  x.row(3) = e0 + (turn_b * (x.row(3) - e0).transpose()).transpose();
+  const double ya = rb2 * delta.sin, xa = ra2 + rb2 * delta.cos, ra = dmath::hypot(xa, ya);
+  const double ca = ra > 0 ? xa / ra : 1, sa = ra > 0 ? ya / ra : 0;  // phi_a = atan2(0, 0) = 0
+  // phi_b = -(delta - phi_a).
+  const double cb = delta.cos * ca + delta.sin * sa, sb = delta.cos * sa - delta.sin * ca;
+  x.row(2) = e0 + turned(x.row(2) - e0, t, ca, sa);
+  x.row(3) = e0 + turned(x.row(3) - e0, t, cb, sb);
 }
 
 }  // namespace
@@ -316,7 +326,7 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
 // ---- convex corners ------------------------------------------------------------------------
 
 ConvexCornerConstraints::ConvexCornerConstraints(std::vector<Corner> corners, double min_turn_deg)
-    : corners_(std::move(corners)), min_turn_(min_turn_deg * kDeg),
+    : corners_(std::move(corners)), tan_min_turn_(dmath::tan(min_turn_deg * kDeg)),
       offsets_(uniform_offsets(static_cast<int>(corners_.size()), 2)) {
   if (!(min_turn_deg > 0 && min_turn_deg < 90)) throw std::invalid_argument("convexity: the turn must be in (0, 90) degrees");
   for (const Corner& c : corners_)
@@ -344,17 +354,15 @@ void ConvexCornerConstraints::project(const Points& ax, Points& p) const {
     const double len = chord.norm();
     if (!(len > 0)) continue;
     const Eigen::RowVector3d along = chord / len, side = along.cross(n);  // convex: offset > 0
-    const double a = std::clamp(u.dot(along), 0.05 * len, 0.95 * len), h = u.dot(side), z = u.dot(n);
-    auto turn = [&](double hh) { return std::atan2(hh, a) + std::atan2(hh, len - a); };
-    if (turn(h) >= min_turn_) continue;
-    // Smallest offset with the minimum turn: turn() increases with the offset; bisect.
-    double lo = std::max(h, 0.0), hi = len;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (turn(mid) < min_turn_ ? lo : hi) = mid;
-    }
+    const double a = std::clamp(u.dot(along), 0.05 * len, 0.95 * len), b = len - a, h = u.dot(side), z = u.dot(n);
+    // The turn atan(h / a) + atan(h / b) grows with the offset h >= 0 and has
+    // tan(turn) = h len / (a b - h^2), so it equals min_turn at the positive root h* of
+    // tan(min_turn) h^2 + len h - tan(min_turn) a b = 0 (h* < len, where the turn exceeds 90°).
+    const double k = tan_min_turn_ * a * b;
+    const double offset = 2 * k / (len + std::sqrt(len * len + 4 * tan_min_turn_ * k));
+    if (h >= offset) continue;
     const Eigen::RowVector3d chord_full = u + v;
-    const Eigen::RowVector3d u_new = a * along + hi * side + z * n;
+    const Eigen::RowVector3d u_new = a * along + offset * side + z * n;
     p.row(2 * c) = u_new;
     p.row(2 * c + 1) = chord_full - u_new;
   }

@@ -151,7 +151,7 @@ class ConvexCornerConstraints : public ConstraintGroup {
 
  private:
   std::vector<Corner> corners_;
-  double min_turn_;
+  double tan_min_turn_;
   std::vector<int> offsets_;
 };
 

@@ -1,0 +1,43 @@
+#include "voussoir/geometry/dmath.h"
+
+#include <sleef.h>
+
+#include <cmath>
+#include <utility>
+
+namespace voussoir::dmath {
+
+double sin(double x) { return Sleef_cinz_sind1_u10purec(x); }
+double cos(double x) { return Sleef_cinz_cosd1_u10purec(x); }
+SinCos sincos(double x) {
+  const Sleef_double_2 r = Sleef_cinz_sincosd1_u10purec(x);
+  return {r.x, r.y};
+}
+double tan(double x) { return Sleef_cinz_tand1_u10purec(x); }
+double asin(double x) { return Sleef_cinz_asind1_u10purec(x); }
+double acos(double x) { return Sleef_cinz_acosd1_u10purec(x); }
+double atan(double x) { return Sleef_cinz_atand1_u10purec(x); }
+double atan2(double y, double x) { return Sleef_cinz_atan2d1_u10purec(y, x); }
+double exp(double x) { return Sleef_cinz_expd1_u10purec(x); }
+double log(double x) { return Sleef_cinz_logd1_u10purec(x); }
+double pow(double x, double y) { return Sleef_cinz_powd1_u10purec(x, y); }
+double sinh(double x) { return Sleef_cinz_sinhd1_u10purec(x); }
+double cosh(double x) { return Sleef_cinz_coshd1_u10purec(x); }
+double asinh(double x) { return Sleef_cinz_asinhd1_u10purec(x); }
+
+// Written here because SLEEF's deterministic hypot is only accurate to 3.5 ULP and glibc's
+// is not covered by this module's rule: scale by a power of two (exact), take one correctly
+// rounded square root, scale back.
+double hypot(double x, double y) {
+  x = std::fabs(x);
+  y = std::fabs(y);
+  if (std::isinf(x) || std::isinf(y)) return INFINITY;
+  if (std::isnan(x) || std::isnan(y)) return x + y;
+  if (x < y) std::swap(x, y);
+  if (y == 0) return x;
+  const int e = std::ilogb(x);
+  const double xs = std::scalbn(x, -e), ys = std::scalbn(y, -e);  // xs in [1, 2)
+  return std::scalbn(std::sqrt(xs * xs + ys * ys), e);
+}
+
+}  // namespace voussoir::dmath
