@@ -19,8 +19,9 @@
 // decided by it) and the upstream one (the rules of the authors' code, which Table 1 uses).
 //
 // Writes table1.csv (one line per row and variant, all values at full precision, with the
-// paper's values and the ratios), table1.md (Markdown tables and a summary) and table1.json
-// into --out (default build/table1). --write-reference / --check-reference store and compare
+// paper's values and the ratios), table1_times.csv (the times of the same lines and the
+// speedups over the paper's), table1.md (Markdown tables and a summary) and table1.json (times
+// under "seconds") into --out (default build/table1). --write-reference / --check-reference store and compare
 // K_S and the six rigorous errors of every row and variant (benchmarks/table1_reference.json).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -472,30 +473,35 @@ bool beats_paper(const PaperRow& p, const VariantResult& v) {
   return v.ok() && v.ks > 0 && v.ks <= p.ks && v.rigorous && v.rigorous->eq3;
 }
 
+// table1.csv holds the results, table1_times.csv the times (and what is derived from them),
+// so that two runs can be compared file by file (scripts/compare-outputs).
 const std::vector<std::string> kCsvColumns = {
     "row", "fig", "surface", "tau", "variant", "status", "input", "N", "K_E", "K_D", "K_F", "K_S",
     "K_F_before_merge", "K_S_before_merge", "N_over_K_S", "C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg",
     "O_max", "eq3", "upstream_C_avg_deg", "upstream_C_max_deg", "upstream_G_avg", "upstream_G_max",
-    "upstream_O_avg", "upstream_O_max", "upstream_eq3", "optimize_mesh_s", "build_s", "merge_s", "total_s",
-    "evaluate_rigorous_s", "evaluate_upstream_s", "surface_distance_h", "worst_planarity_h", "stopped_by_budget", "merge_trials", "merge_accepted",
-    "paper_N", "paper_K_E", "paper_K_D", "paper_K_F", "paper_K_S", "paper_N_over_K_S", "paper_C_avg_deg",
-    "paper_C_max_deg", "paper_G_avg", "paper_G_max", "paper_O_avg", "paper_O_max", "paper_optim_mesh_min",
-    "paper_optim_angle_min", "K_S_ours_over_paper", "speedup_mesh_paper_over_ours",
-    "speedup_angle_paper_over_ours", "speedup_total_paper_over_ours", "note"};
+    "upstream_O_avg", "upstream_O_max", "upstream_eq3", "surface_distance_h", "worst_planarity_h",
+    "stopped_by_budget", "merge_trials", "merge_accepted", "paper_N", "paper_K_E", "paper_K_D", "paper_K_F",
+    "paper_K_S", "paper_N_over_K_S", "paper_C_avg_deg", "paper_C_max_deg", "paper_G_avg", "paper_G_max",
+    "paper_O_avg", "paper_O_max", "K_S_ours_over_paper", "note"};
+const std::vector<std::string> kTimeCsvColumns = {
+    "row", "surface", "variant", "optimize_mesh_s", "build_s", "merge_s", "total_s", "evaluate_rigorous_s",
+    "evaluate_upstream_s", "paper_optim_mesh_min", "paper_optim_angle_min", "speedup_mesh_paper_over_ours",
+    "speedup_angle_paper_over_ours", "speedup_total_paper_over_ours"};
 
-std::string csv_line(const std::map<std::string, std::string>& f) {
+std::string csv_line(const std::map<std::string, std::string>& f, const std::vector<std::string>& columns) {
   std::string line;
-  for (std::size_t i = 0; i < kCsvColumns.size(); ++i) {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i > 0) line += ',';
-    const auto it = f.find(kCsvColumns[i]);
+    const auto it = f.find(columns[i]);
     if (it != f.end()) line += csv_field(it->second);
   }
   return line + "\n";
 }
 
-std::string make_csv(const std::vector<RowResult>& rows) {
+/// The CSV of `columns` (kCsvColumns or kTimeCsvColumns), one line per row and variant.
+std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::string>& columns) {
   std::string out;
-  for (std::size_t i = 0; i < kCsvColumns.size(); ++i) out += (i > 0 ? "," : "") + kCsvColumns[i];
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i > 0 ? "," : "") + columns[i];
   out += "\n";
   for (const RowResult& r : rows) {
     const PaperRow& p = r.paper;
@@ -511,7 +517,7 @@ std::string make_csv(const std::vector<RowResult>& rows) {
       f["status"] = "skipped";
       f["input"] = p.input;
       f["note"] = r.skipped;
-      out += csv_line(f);
+      out += csv_line(f, columns);
       continue;
     }
     for (const VariantResult& v : r.variants) {
@@ -557,7 +563,7 @@ std::string make_csv(const std::vector<RowResult>& rows) {
         f["speedup_angle_paper_over_ours"] = num(speedup_angle(p, v));
         f["speedup_total_paper_over_ours"] = num(speedup_total(p, v));
       }
-      out += csv_line(f);
+      out += csv_line(f, columns);
     }
   }
   return out;
@@ -799,11 +805,11 @@ ordered_json options_json(const Options& o) {
 
 ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, double wall) {
   ordered_json j;
-  j["command"] = o.command;
+  // The command line (with its output directory) is in table1.md; here only what decides results.
   j["options"] = options_json(o);
   j["time_budget_s"] = o.time_budget > 0 ? ordered_json(o.time_budget) : ordered_json(nullptr);
   j["jobs"] = o.jobs;
-  j["wall_s"] = wall;
+  j["seconds"] = {{"wall", wall}};
   ordered_json list = ordered_json::array();
   for (const RowResult& r : rows) {
     ordered_json row = {{"row", r.paper.index}, {"fig", r.paper.fig}, {"surface", r.paper.surface},
@@ -1162,7 +1168,8 @@ int run(Options& o) {
     for (int k : chosen)
       if (results[k]) done.push_back(*results[k]);
     const double wall = since(start);
-    voussoir::write_file_atomically(o.out / "table1.csv", make_csv(done));
+    voussoir::write_file_atomically(o.out / "table1.csv", make_csv(done, kCsvColumns));
+    voussoir::write_file_atomically(o.out / "table1_times.csv", make_csv(done, kTimeCsvColumns));
     std::string md = make_markdown(done, o, wall);
     md.insert(md.find('\n') + 1, fmt::format("\n*In progress: {} of {} rows done.*\n", done.size(), chosen.size()));
     voussoir::write_file_atomically(o.out / "table1.md", md);
@@ -1202,7 +1209,8 @@ int run(Options& o) {
   for (const RowResult& r : rows)
     if (!r.skipped.empty()) log.line(fmt::format("{}: skipped: {}", r.paper.label(), r.skipped));
 
-  voussoir::write_file_atomically(o.out / "table1.csv", make_csv(rows));
+  voussoir::write_file_atomically(o.out / "table1.csv", make_csv(rows, kCsvColumns));
+  voussoir::write_file_atomically(o.out / "table1_times.csv", make_csv(rows, kTimeCsvColumns));
   const std::string md = make_markdown(rows, o, wall);
   voussoir::write_file_atomically(o.out / "table1.md", md);
   voussoir::write_file_atomically(o.out / "table1.json", make_json(rows, o, wall).dump(1) + "\n");
@@ -1210,7 +1218,8 @@ int run(Options& o) {
     std::printf("%s\n", md.c_str());
   else
     std::printf("%s\n", summary_text(summarize(rows), wall).c_str());
-  std::printf("wrote %s, %s and %s\n", (o.out / "table1.md").string().c_str(), (o.out / "table1.csv").string().c_str(),
+  std::printf("wrote %s, %s, %s and %s\n", (o.out / "table1.md").string().c_str(),
+              (o.out / "table1.csv").string().c_str(), (o.out / "table1_times.csv").string().c_str(),
               (o.out / "table1.json").string().c_str());
 
   std::fflush(stdout);  // before the reference messages on stderr
@@ -1253,7 +1262,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Reproduces Table 1 of Chen et al. 2023 on the authors' data: for each row with an input, evaluates the\n"
       "authors' result shell (variant result), runs voussoir's whole pipeline from the remeshed input (ours)\n"
-      "and build + merge on the authors' optimized base mesh (theirs-mesh); writes table1.csv, table1.md and\n"
+      "and build + merge on the authors' optimized base mesh (theirs-mesh); writes table1.csv, table1_times.csv,\n"
       "table1.json into --out with Table 1's values, times and ratios beside ours.",
       "voussoir_table1"};
   app.get_formatter()->column_width(34);

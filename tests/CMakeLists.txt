@@ -31,6 +31,7 @@ add_executable(voussoir_tests
   tools/build_cli_test.cpp
   tools/cli_test.cpp
   tools/datasets_test.cpp
+  tools/determinism_test.cpp
   tools/optimize_angles_cli_test.cpp
   tools/optimize_mesh_cli_test.cpp
   tools/run_cli_test.cpp
@@ -40,6 +41,12 @@ add_executable(voussoir_tests
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VOUSSOIR_CLI="$<TARGET_FILE:voussoir_cli>" VOUSSOIR_MAKE_DATASETS="$<TARGET_FILE:make_datasets>")
+target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_LIBRARY="$<TARGET_FILE:voussoir>")
 add_dependencies(voussoir_tests voussoir_cli make_datasets)
+if(VOUSSOIR_BUILD_BENCHMARKS)
+  # tools/determinism_test.cpp runs one Table 1 row and checks the program's imports.
+  target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_TABLE1="$<TARGET_FILE:voussoir_table1>")
+  add_dependencies(voussoir_tests voussoir_table1)
+endif()
 target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)

@@ -3,6 +3,7 @@
 #include <sleef.h>
 
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace voussoir::dmath {
@@ -12,6 +13,19 @@ double cos(double x) { return Sleef_cinz_cosd1_u10purec(x); }
 SinCos sincos(double x) {
   const Sleef_double_2 r = Sleef_cinz_sincosd1_u10purec(x);
   return {r.x, r.y};
+}
+SinCos sincos_deg(double degrees) {
+  if (!std::isfinite(degrees)) return sincos(degrees);  // NaN
+  double r = std::fmod(degrees, 360.0);  // exact
+  const double quadrant = std::nearbyint(r / 90);  // r - 90 q is exact: |r| < 360
+  r -= 90 * quadrant;
+  const SinCos a = sincos(r * (std::numbers::pi / 180));
+  switch (((static_cast<int>(quadrant) % 4) + 4) % 4) {
+    case 0: return a;
+    case 1: return {a.cos, -a.sin};
+    case 2: return {-a.sin, -a.cos};
+    default: return {-a.cos, a.sin};
+  }
 }
 double tan(double x) { return Sleef_cinz_tand1_u10purec(x); }
 double asin(double x) { return Sleef_cinz_asind1_u10purec(x); }

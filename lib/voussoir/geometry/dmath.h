@@ -30,6 +30,9 @@ struct SinCos {
 };
 /// Sine and cosine of x radians, at once.
 SinCos sincos(double x);
+/// Sine and cosine of an angle in degrees, reduced exactly to [-45°, 45°] first: multiples of
+/// 90° give exactly 0 and ±1 (sincos(pi) cannot: pi is not a double).
+SinCos sincos_deg(double degrees);
 /// Tangent of x radians.
 double tan(double x);
 /// Arc sine in [-pi/2, pi/2] radians.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -107,10 +106,10 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
       tiling = archimedean_tiling(o.tiling_name, size, size);
     }
     r.tiling_placed = centred(tiling);
+    const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
     for (Vec3& p : r.tiling_placed.vertices) {
-      const double a = placement.rotation_deg * std::numbers::pi / 180;
       const double x = placement.scale * p.x, y = placement.scale * p.y;
-      p = {dmath::cos(a) * x - dmath::sin(a) * y + placement.offset[0], dmath::sin(a) * x + dmath::cos(a) * y + placement.offset[1], 0};
+      p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1], 0};
     }
     r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
     r.base_mesh = r.remeshed->mesh;

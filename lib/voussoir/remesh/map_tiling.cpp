@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -237,8 +236,8 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv, c
   const double orientation = signed_total > 0 ? 1 : -1;
 
   // Place and lift the tiling's vertices.
-  const double angle = placement.rotation_deg * std::numbers::pi / 180;
-  const double cs = dmath::cos(angle), sn = dmath::sin(angle), s = placement.scale;
+  const dmath::SinCos angle = dmath::sincos_deg(placement.rotation_deg);
+  const double cs = angle.cos, sn = angle.sin, s = placement.scale;
   const int nt = static_cast<int>(tiling.vertices.size());
   std::vector<Uv> placed(nt);
   for (int i = 0; i < nt; ++i) {

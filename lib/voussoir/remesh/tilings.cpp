@@ -44,11 +44,11 @@ double area2(const Tile& t) {
 
 /// The regular n-gon with unit edges, centre `c`, one corner at angle `phase_deg` (degrees).
 Tile regular(int n, P2 c, double phase_deg) {
-  const double r = 0.5 / dmath::sin(std::numbers::pi / n);  // circumradius of a unit edge
+  const double r = 0.5 / dmath::sincos_deg(180.0 / n).sin;  // circumradius of a unit edge
   Tile t(n);
   for (int k = 0; k < n; ++k) {
-    const double angle = (phase_deg + 360.0 * k / n) * std::numbers::pi / 180.0;
-    t[k] = {c.x + r * dmath::cos(angle), c.y + r * dmath::sin(angle)};
+    const dmath::SinCos angle = dmath::sincos_deg(phase_deg + 360.0 * k / n);
+    t[k] = {c.x + r * angle.cos, c.y + r * angle.sin};
   }
   return t;
 }

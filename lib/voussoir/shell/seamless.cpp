@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 #include "voussoir/geometry/dmath.h"
@@ -36,8 +35,8 @@ void update_partition_plane(const BaseMesh& mesh, const AugmentedAngles& angles,
   if (dot(u, mesh.centroid[f] - 0.5 * (a + b)) < 0) u = -u;
   Vec3 w = cross(dir, u);
   if (dot(w, mesh.normal[f]) > 0) w = -w;
-  const double theta = angles.theta_deg[e][0] * std::numbers::pi / 180;
-  const Vec3 d = dmath::cos(theta) * u + dmath::sin(theta) * w;  // in the partition plane
+  const dmath::SinCos theta = dmath::sincos_deg(angles.theta_deg[e][0]);
+  const Vec3 d = theta.cos * u + theta.sin * w;  // in the partition plane
   Vec3 normal = cross(dir, d);
   if (dot(normal, mesh.centroid[f] - a) > 0) normal = -normal;  // face f's element inside
   const Halfspace h{normal, -dot(normal, a)};

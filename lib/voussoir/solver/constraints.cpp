@@ -177,16 +177,22 @@ void LaplacianConstraints::project(const Points& ax, Points& p) const {
 }
 
 // ---- hinge angles -------------------------------------------------------------------------
+//
+// Angles are carried as directions (cosine, sine), so that projecting a hinge needs no
+// elementary function: only its targets' directions, computed once in set_targets().
 
 namespace {
 
-// The hinge angle in degrees, [0, 360), from the unit axis t and the wings' offsets from it.
-double hinge_angle_of_offsets(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
-  const double phi = dmath::atan2(t.dot(ua.cross(ub)), ua.dot(ub));  // counter-clockwise about t
-  double alpha = -phi / kDeg;
-  if (alpha < 0) alpha += 360;
-  if (alpha >= 360) alpha -= 360;
-  return alpha;
+// The hinge angle alpha as a direction, from the unit axis t and the wings' offsets from it:
+// alpha = -phi, phi the angle from u_a to u_b counter-clockwise about t.
+dmath::SinCos hinge_direction(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
+  const double x = ua.dot(ub), y = -t.dot(ua.cross(ub)), r = dmath::hypot(x, y);
+  return {y / r, x / r};
+}
+
+// The direction of a - b from the directions of a and b.
+dmath::SinCos difference(const dmath::SinCos& a, const dmath::SinCos& b) {
+  return {a.sin * b.cos - a.cos * b.sin, a.cos * b.cos + a.sin * b.sin};
 }
 
 }  // namespace
@@ -195,7 +201,11 @@ double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e
                        const Eigen::RowVector3d& b) {
   const Eigen::RowVector3d t = (e1 - e0).normalized();
   const Eigen::RowVector3d da = a - e0, db = b - e0;
-  return hinge_angle_of_offsets(t, da - da.dot(t) * t, db - db.dot(t) * t);
+  const dmath::SinCos alpha = hinge_direction(t, da - da.dot(t) * t, db - db.dot(t) * t);
+  double deg = dmath::atan2(alpha.sin, alpha.cos) / kDeg;
+  if (deg < 0) deg += 360;
+  if (deg >= 360) deg -= 360;
+  return deg;
 }
 
 HingeAngleConstraints::HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg)
@@ -210,7 +220,8 @@ void HingeAngleConstraints::set_targets(std::vector<double> target_deg) {
   check_targets("dihedral", hinges_.size(), target_deg);
   for (double t : target_deg)
     if (!(t > 0 && t < 360)) throw std::invalid_argument("dihedral: a target angle outside (0, 360) degrees");
-  targets_ = std::move(target_deg);
+  targets_.resize(target_deg.size());
+  for (std::size_t c = 0; c < target_deg.size(); ++c) targets_[c] = dmath::sincos_deg(target_deg[c]);
 }
 
 int HingeAngleConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
@@ -226,14 +237,14 @@ int HingeAngleConstraints::append_rows(int first_row, std::vector<Eigen::Triplet
 
 namespace {
 
-// Hinge angle (radians, wrapped to within pi of `reference`) and its gradient with respect to
-// the four points, as a 4 x 3 block. With t the unit axis, u the wing offsets from the axis,
-// r their lengths and s their fractional positions along the edge:
+// Hinge angle (as a direction) and its gradient with respect to the four points, as a 4 x 3
+// block. With t the unit axis, u the wing offsets from the axis, r their lengths and s their
+// fractional positions along the edge:
 //   d alpha / d a = (t x u_a) / r_a^2,   d alpha / d b = -(t x u_b) / r_b^2,
 //   d alpha / d e0 = -(1 - s_a) d/da - (1 - s_b) d/db,   d alpha / d e1 = -s_a d/da - s_b d/db
 // (the gradient is invariant under translations and rotations of the whole hinge).
 // Returns false for a degenerate hinge.
-bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, double& alpha_deg, Eigen::Matrix<double, 4, 3>& grad) {
+bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, dmath::SinCos& alpha, Eigen::Matrix<double, 4, 3>& grad) {
   const Eigen::RowVector3d e0 = q.row(0), e1 = q.row(1), a = q.row(2), b = q.row(3);
   const Eigen::RowVector3d axis = e1 - e0;
   const double len2 = axis.squaredNorm();
@@ -249,15 +260,8 @@ bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, double& alpha_deg, Eig
   grad.row(3) = gb;
   grad.row(0) = -(1 - sa) * ga - (1 - sb) * gb;
   grad.row(1) = -sa * ga - sb * gb;
-  alpha_deg = hinge_angle_of_offsets(t, ua, ub);
+  alpha = hinge_direction(t, ua, ub);
   return true;
-}
-
-double wrapped_rad(double deg) {
-  double g = deg * kDeg;
-  if (g > std::numbers::pi) g -= 2 * std::numbers::pi;
-  if (g <= -std::numbers::pi) g += 2 * std::numbers::pi;
-  return g;
 }
 
 // v turned about the unit axis t by the angle whose cosine and sine are c and s (Rodrigues).
@@ -265,28 +269,24 @@ Eigen::RowVector3d turned(const Eigen::RowVector3d& v, const Eigen::RowVector3d&
   return c * v + s * t.cross(v) + ((1 - c) * t.dot(v)) * t;
 }
 
-// Turns the wings of hinge x about its axis so that its angle becomes exactly `target_deg`,
+// Turns the wings of hinge x about its axis so that its angle becomes exactly `target`,
 // splitting the turn delta = phi_a + phi_b so that the squared displacement
 // 2 r_a^2 (1 - cos phi_a) + 2 r_b^2 (1 - cos phi_b) is least:
 // phi_a = atan2(r_b^2 sin delta, r_a^2 + r_b^2 cos delta) (zero derivative; r_b^2 : r_a^2 for
-// small delta). The cosines and sines of phi_a and phi_b follow from those of delta
-// algebraically, so only delta needs an elementary function.
-void turn_wings_to(Eigen::Matrix<double, 4, 3>& x, double target_deg) {
+// small delta). The cosines and sines of delta, phi_a and phi_b follow algebraically.
+void turn_wings_to(Eigen::Matrix<double, 4, 3>& x, const dmath::SinCos& target) {
   const Eigen::RowVector3d e0 = x.row(0), t = (x.row(1) - x.row(0)).normalized();
-  auto radius2 = [&](const Eigen::RowVector3d& q) {
-    const Eigen::RowVector3d d = q - e0;
-    return (d - d.dot(t) * t).squaredNorm();
-  };
-  const double ra2 = radius2(x.row(2)), rb2 = radius2(x.row(3));
-  const dmath::SinCos delta =
-      dmath::sincos(wrapped_rad(target_deg - hinge_angle_deg(x.row(0), x.row(1), x.row(2), x.row(3))));
+  const Eigen::RowVector3d da = x.row(2) - e0, db = x.row(3) - e0;
+  const Eigen::RowVector3d ua = da - da.dot(t) * t, ub = db - db.dot(t) * t;
+  const double ra2 = ua.squaredNorm(), rb2 = ub.squaredNorm();
+  const dmath::SinCos delta = difference(target, hinge_direction(t, ua, ub));
   // alpha grows when a turns counter-clockwise about t and b clockwise.
   const double ya = rb2 * delta.sin, xa = ra2 + rb2 * delta.cos, ra = dmath::hypot(xa, ya);
   const double ca = ra > 0 ? xa / ra : 1, sa = ra > 0 ? ya / ra : 0;  // phi_a = atan2(0, 0) = 0
   // phi_b = -(delta - phi_a).
   const double cb = delta.cos * ca + delta.sin * sa, sb = delta.cos * sa - delta.sin * ca;
-  x.row(2) = e0 + turned(x.row(2) - e0, t, ca, sa);
-  x.row(3) = e0 + turned(x.row(3) - e0, t, cb, sb);
+  x.row(2) = e0 + turned(da, t, ca, sa);
+  x.row(3) = e0 + turned(db, t, cb, sb);
 }
 
 }  // namespace
@@ -295,7 +295,7 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
   for_each_constraint(size(), [&](int c) {
     const Eigen::Matrix<double, 4, 3> q = ax.middleRows(4 * c, 4);
     Eigen::Matrix<double, 4, 3> grad;
-    double alpha = 0;
+    dmath::SinCos alpha;
     if (!hinge_gradient(q, alpha, grad)) {  // degenerate hinge: nothing sensible to do
       p.middleRows(4 * c, 4) = q;
       return;
@@ -305,19 +305,22 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
     turn_wings_to(start, targets_[c]);
     // Toward the nearest feasible point by repeated linearisation: each step projects q onto
     // the tangent plane of {alpha = target} at the current estimate (converges linearly, fast
-    // for the small changes the solver asks for). Then an exact final turn of the wings.
+    // for the small changes the solver asks for). Then an exact final turn of the wings. The
+    // residual g = alpha - target is taken as 2 tan(g / 2) = 2 sin g / (1 + cos g): g to third
+    // order, zero only at g = 0, and free of elementary functions.
     Eigen::Matrix<double, 4, 3> x = start;
     for (int step = 0; step < 16; ++step) {
       if (!hinge_gradient(x, alpha, grad)) break;
-      const double g = wrapped_rad(alpha - targets_[c]);
-      const double lambda = (g + (grad.array() * (q - x).array()).sum()) / grad.squaredNorm();
+      const dmath::SinCos g = difference(alpha, targets_[c]);
+      if (!(1 + g.cos > 0)) break;  // half a turn from the target: no useful linearisation
+      const double residual = 2 * g.sin / (1 + g.cos);
+      const double lambda = (residual + (grad.array() * (q - x).array()).sum()) / grad.squaredNorm();
       const Eigen::Matrix<double, 4, 3> next = q - lambda * grad;
       const double moved = (next - x).norm();
       x = next;
       if (moved <= 1e-12 * (q.norm() + 1)) break;
     }
-    double unused = 0;
-    if (hinge_gradient(x, unused, grad)) turn_wings_to(x, targets_[c]);
+    if (hinge_gradient(x, alpha, grad)) turn_wings_to(x, targets_[c]);
     const bool ok = x.allFinite() && (x - q).squaredNorm() <= (start - q).squaredNorm();
     p.middleRows(4 * c, 4) = ok ? x : start;
   });

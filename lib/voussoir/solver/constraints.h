@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/solver/local_global.h"
 
 namespace voussoir::solver {
@@ -125,7 +126,7 @@ class HingeAngleConstraints : public ConstraintGroup {
 
  private:
   std::vector<Hinge> hinges_;
-  std::vector<double> targets_;
+  std::vector<dmath::SinCos> targets_;  ///< target angles as directions
   std::vector<int> offsets_;
 };
 
