@@ -72,6 +72,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// The merge's default work budget per variant (--trial-budget): about ten minutes of this
+/// 2-core machine on the slowest row (#17 Blob 250, 7.5 ms a trial); every other row needs
+/// fewer (at most 64 121, Vouga on the authors' mesh).
+constexpr int kDefaultTrialBudget = 80'000;
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -185,7 +189,10 @@ struct Options {
   int m = 0, n = 0, jobs = 1, threads = 0;
   bool merge_polygons = true;
   double polygon_tolerance = voussoir::PolygonClusterOptions{}.tolerance;
-  double time_budget = 600;  ///< seconds per variant for the merge; 0: none
+  double time_budget = 0;  ///< seconds per variant for the merge; 0: none
+  /// Merge trials per variant; 0: none. A work budget rather than a time budget, so that a
+  /// row it stops gives the same result on every machine.
+  int trial_budget = kDefaultTrialBudget;
   double check_rel_tol = 1e-9;
   std::string command;  ///< how the run was started (for the Markdown)
 };
@@ -211,6 +218,7 @@ struct VariantResult {
   double t_total = kNaN;  ///< optimize mesh + build + merge (result: reading + both evaluations)
   bool stopped_by_budget = false;
   int merge_trials = -1, merge_accepted = -1;
+  long long merge_contacts = -1;  ///< contact evaluations of the merge
   /// ours: the optimised base mesh's worst vertex distance to the surface (here: the input
   /// mesh) and worst planarity, in mean edge lengths.
   double surface_distance = kNaN, worst_planarity = kNaN;
@@ -287,6 +295,7 @@ voussoir::MergeOptions merge_options(const Options& o) {
   mo.target_candidates = o.n;
   mo.merge_polygon_clusters = o.merge_polygons;
   if (o.time_budget > 0) mo.time_budget_seconds = o.time_budget;
+  if (o.trial_budget > 0) mo.trial_budget = o.trial_budget;
   return mo;
 }
 
@@ -309,6 +318,7 @@ void take_build(VariantResult& v, const voussoir::BuildResult& b, const voussoir
   v.stopped_by_budget = m.stopped_by_budget;
   v.merge_trials = m.stats.trials;
   v.merge_accepted = m.stats.accepted;
+  v.merge_contacts = static_cast<long long>(m.stats.contacts_evaluated);
   const auto t = Clock::now();
   v.upstream = errors_of(voussoir::evaluate(b.replaced, upstream_metrics()));
   v.t_eval_upstream = since(t);
@@ -480,7 +490,7 @@ const std::vector<std::string> kCsvColumns = {
     "K_F_before_merge", "K_S_before_merge", "N_over_K_S", "C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg",
     "O_max", "eq3", "upstream_C_avg_deg", "upstream_C_max_deg", "upstream_G_avg", "upstream_G_max",
     "upstream_O_avg", "upstream_O_max", "upstream_eq3", "surface_distance_h", "worst_planarity_h",
-    "stopped_by_budget", "merge_trials", "merge_accepted", "paper_N", "paper_K_E", "paper_K_D", "paper_K_F",
+    "stopped_by_budget", "merge_trials", "merge_accepted", "merge_contacts", "paper_N", "paper_K_E", "paper_K_D", "paper_K_F",
     "paper_K_S", "paper_N_over_K_S", "paper_C_avg_deg", "paper_C_max_deg", "paper_G_avg", "paper_G_max",
     "paper_O_avg", "paper_O_max", "K_S_ours_over_paper", "note"};
 const std::vector<std::string> kTimeCsvColumns = {
@@ -558,6 +568,7 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         if (v.variant != "result") f["stopped_by_budget"] = v.stopped_by_budget ? "1" : "0";
         f["merge_trials"] = num(v.merge_trials);
         f["merge_accepted"] = num(v.merge_accepted);
+        f["merge_contacts"] = v.merge_contacts >= 0 ? std::to_string(v.merge_contacts) : std::string();
         f["K_S_ours_over_paper"] = num(ks_ratio(p, v));
         f["speedup_mesh_paper_over_ours"] = num(speedup_mesh(p, v));
         f["speedup_angle_paper_over_ours"] = num(speedup_angle(p, v));
@@ -656,6 +667,14 @@ std::string machine_line(const Options& o, double wall) {
                      nl == 3 ? fmt::format("{:.2f}, {:.2f}, {:.2f}", load[0], load[1], load[2]) : "?", secs(wall));
 }
 
+/// ", trial budget N per variant" and ", time budget S s per variant", as set.
+std::string budget_text(const Options& o) {
+  std::string out;
+  if (o.trial_budget > 0) out += fmt::format(", trial budget {} per variant", o.trial_budget);
+  if (o.time_budget > 0) out += fmt::format(", time budget {} s per variant", o.time_budget);
+  return out;
+}
+
 std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, double wall) {
   std::string md;
   md += "# Table 1, reproduced\n\n";
@@ -667,7 +686,7 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       "merge on the authors' optimized base mesh. Table 1's errors are under the authors' (upstream) rules; "
       "Eq. 3 is decided by the rigorous ones.\n\n",
       o.m, o.n, o.merge_polygons ? "on" : "off", o.polygon_tolerance,
-      o.time_budget > 0 ? fmt::format(", time budget {} s per variant", o.time_budget) : std::string());
+      budget_text(o));
 
   auto err = [](const std::optional<Errors>& e, int which) -> std::string {
     if (!e) return "–";
@@ -808,6 +827,7 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
   // The command line (with its output directory) is in table1.md; here only what decides results.
   j["options"] = options_json(o);
   j["time_budget_s"] = o.time_budget > 0 ? ordered_json(o.time_budget) : ordered_json(nullptr);
+  j["trial_budget"] = o.trial_budget > 0 ? ordered_json(o.trial_budget) : ordered_json(nullptr);
   j["jobs"] = o.jobs;
   j["seconds"] = {{"wall", wall}};
   ordered_json list = ordered_json::array();
@@ -841,7 +861,8 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
         if (!std::isnan(v.surface_distance))
           x["mesh"] = {{"surface_distance_h", v.surface_distance}, {"worst_planarity_h", v.worst_planarity}};
         x["stopped_by_budget"] = v.stopped_by_budget;
-        if (v.merge_trials >= 0) x["merge"] = {{"trials", v.merge_trials}, {"accepted", v.merge_accepted}};
+        if (v.merge_trials >= 0)
+          x["merge"] = {{"trials", v.merge_trials}, {"accepted", v.merge_accepted}, {"contacts", v.merge_contacts}};
       }
       vs[v.variant] = std::move(x);
     }
@@ -1298,8 +1319,13 @@ int main(int argc, char** argv) {
                  "other way round")
       ->check(CLI::IsMember({"run", "result"}));
   app.add_option("--time-budget", o.time_budget,
-                 "seconds per variant given to the merge, which stops (valid) when they run out; the mesh "
-                 "optimisation has no budget (default 600; 0 = none)")
+                 "seconds per variant given to the merge, which stops (valid) when they run out; where it is "
+                 "reached, the result depends on the machine's speed (default 0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--trial-budget", o.trial_budget,
+                 fmt::format("merge trials per variant, after which the merge stops (valid): the same result on "
+                             "every machine; the mesh optimisation has no budget (default {}; 0 = none)",
+                             kDefaultTrialBudget))
       ->check(CLI::NonNegativeNumber);
   app.add_option("--jobs", o.jobs, "rows run in parallel, each on its own thread with a TBB arena (default 1)")
       ->check(CLI::PositiveNumber);

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/geometry/vec3.h"
 #include "voussoir/mesh/poly_mesh.h"
 
@@ -152,7 +153,7 @@ inline std::vector<Vec3> regular_polygon(Vec3 centre, int sides, double r, doubl
   std::vector<Vec3> p;
   for (int k = 0; k < sides; ++k) {
     const double a = (first_deg + 360.0 * k / sides) * std::numbers::pi / 180;
-    p.push_back(centre + Vec3{r * std::cos(a), r * std::sin(a), 0});
+    p.push_back(centre + Vec3{r * dmath::cos(a), r * dmath::sin(a), 0});
   }
   return p;
 }
@@ -173,7 +174,7 @@ inline PolyMesh rect_grid(int nx, int ny, double w = 1, double h = 1) {
 /// row by row) then the (n-1)² squares between them.
 inline PolyMesh tiling_4_8_8(int n, double a = 1) {
   const double s = a * (1 + std::numbers::sqrt2);  // centre spacing of the octagons
-  const double r8 = a / (2 * std::sin(std::numbers::pi / 8));
+  const double r8 = a / (2 * dmath::sin(std::numbers::pi / 8));
   MeshBuilder b;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) b.add_face(regular_polygon({i * s, j * s, 0}, 8, r8, 22.5));
@@ -187,8 +188,8 @@ inline PolyMesh tiling_4_8_8(int n, double a = 1) {
 /// piece of a triangular lattice (faces 0 .. n²-1), then the triangles between every three
 /// mutually adjacent dodecagons.
 inline PolyMesh tiling_3_12_12(int n, double a = 1) {
-  const double t = std::tan(std::numbers::pi / 12), r = a / (2 * t);  // inradius
-  const double rc = a / (2 * std::sin(std::numbers::pi / 12));         // circumradius
+  const double t = dmath::tan(std::numbers::pi / 12), r = a / (2 * t);  // inradius
+  const double rc = a / (2 * dmath::sin(std::numbers::pi / 12));         // circumradius
   const Vec3 e1{2 * r, 0, 0}, e2{r, std::sqrt(3.0) * r, 0};
   auto centre = [&](int i, int j) { return double(i) * e1 + double(j) * e2; };
   MeshBuilder b;
@@ -199,7 +200,7 @@ inline PolyMesh tiling_3_12_12(int n, double a = 1) {
     for (const Vec3& p : b.mesh().vertices)
       if (norm(p - g) < 0.8 * a) corners.push_back(p);
     std::sort(corners.begin(), corners.end(), [&](Vec3 p, Vec3 q) {
-      return std::atan2(p.y - g.y, p.x - g.x) < std::atan2(q.y - g.y, q.x - g.x);
+      return dmath::atan2(p.y - g.y, p.x - g.x) < dmath::atan2(q.y - g.y, q.x - g.x);
     });
     b.add_face(corners);
   };
@@ -233,7 +234,7 @@ inline PolyMesh polygon_fan(const std::vector<int>& sizes, double r = 1) {
     const int m = sizes[k] - 2;  // arcs of the sector
     for (int i = 0; i <= m; ++i) {
       const double a = 2 * std::numbers::pi * (k + double(i) / m) / n;
-      loop.push_back({r * std::cos(a), r * std::sin(a), 0});
+      loop.push_back({r * dmath::cos(a), r * dmath::sin(a), 0});
     }
     b.add_face(loop);
   }
@@ -248,7 +249,7 @@ inline PolyMesh rhombus_column(const std::vector<double>& angles_deg) {
   Vec3 q{0, 0, 0};
   for (double a : angles_deg) {
     const double t = a * std::numbers::pi / 180;
-    const Vec3 d{std::cos(t), std::sin(t), 0}, x{1, 0, 0};
+    const Vec3 d{dmath::cos(t), dmath::sin(t), 0}, x{1, 0, 0};
     b.add_face({q, q + x, q + x + d, q + d});
     q = q + d;
   }
@@ -263,7 +264,7 @@ inline PolyMesh cylinder_grid(int nu, int nv, double r, double span_deg, double 
   for (int j = 0; j <= nv; ++j)
     for (int i = 0; i <= nu; ++i) {
       const double phi = (double(i) / nu - 0.5) * span_deg * std::numbers::pi / 180;
-      b.vertices.push_back({r * std::sin(phi), j * h, r * std::cos(phi)});
+      b.vertices.push_back({r * dmath::sin(phi), j * h, r * dmath::cos(phi)});
     }
   auto v = [nu](int i, int j) { return j * (nu + 1) + i; };
   for (int j = 0; j < nv; ++j)
@@ -297,8 +298,8 @@ inline PolyMesh sphere_cap(int rings, int segments, double r, double cap_deg) {
     const double theta = cap_deg * i / rings * std::numbers::pi / 180;
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * std::numbers::pi * j / segments;
-      b.vertices.push_back({r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi),
-                            r * std::cos(theta)});
+      b.vertices.push_back({r * dmath::sin(theta) * dmath::cos(phi), r * dmath::sin(theta) * dmath::sin(phi),
+                            r * dmath::cos(theta)});
     }
   }
   auto v = [segments](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
@@ -317,7 +318,7 @@ inline PolyMesh folded_strip(const std::vector<double>& turns_deg, double width 
   double psi = 0;
   std::vector<Vec3> profile{p};
   for (std::size_t k = 0; k <= turns_deg.size(); ++k) {
-    p = p + Vec3{std::cos(psi), 0, std::sin(psi)};
+    p = p + Vec3{dmath::cos(psi), 0, dmath::sin(psi)};
     profile.push_back(p);
     if (k < turns_deg.size()) psi += turns_deg[k] * std::numbers::pi / 180;
   }

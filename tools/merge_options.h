@@ -36,6 +36,7 @@ inline CLI::Validator whole_number_at_least(int low, std::string what) {
 ///   --fixed-boundary        keep boundary sides at 90° (change_boundary_sides = false)
 ///   --merge-polygons        also merge across polygon clusters with the same edge IDs
 ///   --time-budget SECONDS   stop after this long (the structure is valid at every stop)
+///   --trial-budget N        stop after N merge trials (the same result on every machine)
 /// With `needs` (e.g. build's --merge flag), each of them requires that option.
 inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::string& group,
                               CLI::Option* needs = nullptr) {
@@ -74,6 +75,11 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
                                  "valid at every stop")
                       ->type_name("SECONDS")
                       ->check(positive_number()));
+  added.push_back(cmd.add_option("--trial-budget", options.trial_budget,
+                                 "stop merging after this many merge trials (default: no limit); unlike "
+                                 "--time-budget, the result is the same on every machine")
+                      ->type_name("N")
+                      ->check(whole_number_at_least(1, ">= 1")));
   m->type_name("M");
   n->type_name("N");
   for (CLI::Option* o : added) {

@@ -16,6 +16,7 @@
 
 #include "fixtures.h"
 #include "test_data.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/geometry/rigid.h"
 
@@ -369,7 +370,7 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
   const std::vector<double> angles{50, 65, 80, 50.4, 65.4, 80.4, 50.8};
   const PolyMesh m = rhombus_column(angles);
   const std::vector<int> group{0, 1, 2, 0, 1, 2, 0};
-  auto diagonal = [](double a) { return 2 * std::cos(a / 2 * std::numbers::pi / 180); };
+  auto diagonal = [](double a) { return 2 * dmath::cos(a / 2 * std::numbers::pi / 180); };
   for (std::size_t i = 0; i < angles.size(); ++i)
     for (std::size_t j = 0; j < angles.size(); ++j) {
       const double d = std::fabs(diagonal(angles[i]) - diagonal(angles[j]));
@@ -405,7 +406,7 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
       // rhombus is within the tolerance of a square — its quarter turn misfits by
       // 2 sin|45° - a/2| at the far corners.
       EXPECT_EQ(c.pc.shift[f] % 2, 0) << f;
-      const double quarter = 2 * std::fabs(std::sin((45 - angles[f] / 2) * std::numbers::pi / 180));
+      const double quarter = 2 * std::fabs(dmath::sin((45 - angles[f] / 2) * std::numbers::pi / 180));
       const std::vector<int> expected =
           quarter <= k.tolerance ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 2};
       EXPECT_EQ(c.pc.equivalent_shifts[f], expected) << f;
@@ -433,7 +434,7 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
     for (int f = 0; f < 7; ++f) {
       const bool acute = start_offset(c.pc.reference[c.pc.cluster[f]], 4) % 2 == 0;
       const double a = angles[f] / 2 * std::numbers::pi / 180;
-      EXPECT_NEAR(fan_diagonals(c.base.mesh, f, c.pc.shift[f])[0], acute ? 2 * std::cos(a) : 2 * std::sin(a), 1e-12)
+      EXPECT_NEAR(fan_diagonals(c.base.mesh, f, c.pc.shift[f])[0], acute ? 2 * dmath::cos(a) : 2 * dmath::sin(a), 1e-12)
           << f;
     }
   }

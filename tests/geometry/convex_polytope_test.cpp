@@ -1,6 +1,7 @@
 // Exact convex polytopes: closed-form volumes, dimensions of degenerate intersections,
 // construction from halfspaces and points.
 #include "voussoir/geometry/convex_polytope.h"
+#include "voussoir/geometry/dmath.h"
 
 #include <gtest/gtest.h>
 
@@ -58,12 +59,12 @@ TEST(ConvexPolytope, CubeAgainstRotatedCube) {
   // b = (1 - (1 - sin theta)/cos theta)/2 (corner triangles cut by the rotated square).
   const ConvexPolytope a = cube({-0.5, -0.5, -0.5});
   for (double deg : {10.0, 30.0, 45.0, 60.0}) {
-    const double t = deg * std::numbers::pi / 180, c = std::cos(t), s = std::sin(t);
+    const double t = deg * std::numbers::pi / 180, c = dmath::cos(t), s = dmath::sin(t);
     std::vector<Vec3> r;
     for (Vec3 p : box_points({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}))
       r.push_back({c * p.x - s * p.y, s * p.x + c * p.y, p.z});
     const ConvexPolytope i = intersect(a, convex_hull(r));
-    const double ta = 0.5 * (1 - std::tan(t / 2)), tb = 0.5 * (1 - (1 - s) / c);
+    const double ta = 0.5 * (1 - dmath::tan(t / 2)), tb = 0.5 * (1 - (1 - s) / c);
     EXPECT_EQ(i.dimension(), 3);
     EXPECT_EQ(i.face_count(), 10u);
     EXPECT_NEAR(volume(i), 1 - 2 * ta * tb, 1e-14) << deg;
@@ -100,8 +101,8 @@ TEST(ConvexPolytope, WedgesPrismsAndTetrahedra) {
   std::vector<Vec3> hex;
   for (int k = 0; k < 6; ++k) {
     const double t = k * std::numbers::pi / 3;
-    hex.push_back({std::cos(t), std::sin(t), 0});
-    hex.push_back({std::cos(t), std::sin(t), 2});
+    hex.push_back({dmath::cos(t), dmath::sin(t), 0});
+    hex.push_back({dmath::cos(t), dmath::sin(t), 2});
   }
   const ConvexPolytope prism = convex_hull(hex);
   EXPECT_EQ(prism.face_count(), 8u);

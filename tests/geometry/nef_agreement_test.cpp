@@ -33,6 +33,7 @@
 
 #include "fixtures.h"
 #include "voussoir/geometry/convex_polytope.h"
+#include "voussoir/geometry/dmath.h"
 
 namespace voussoir {
 namespace {
@@ -390,7 +391,7 @@ void report(const char* family, const Stats& st) {
 double uniform(Rng& g, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
 int uniform_int(Rng& g, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
 double log_uniform(Rng& g, double lo, double hi) {
-  return std::exp(uniform(g, std::log(lo), std::log(hi)));
+  return dmath::exp(uniform(g, dmath::log(lo), dmath::log(hi)));
 }
 Vec3 in_unit_ball(Rng& g) {
   for (;;) {

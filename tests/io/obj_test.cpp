@@ -13,6 +13,7 @@
 #include <string>
 
 #include "fixtures.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 
@@ -435,7 +436,7 @@ TEST(ObjRead, ParsesTwentyThousandVerticesQuickly) {
   PolyMesh mesh;
   const int n = 142;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) mesh.vertices.push_back({i * 0.0137, j * 0.0291, std::sin(i * j * 1e-3)});
+    for (int j = 0; j < n; ++j) mesh.vertices.push_back({i * 0.0137, j * 0.0291, dmath::sin(i * j * 1e-3)});
   for (int i = 0; i + 1 < n; ++i)
     for (int j = 0; j + 1 < n; ++j)
       mesh.faces.push_back({i * n + j, (i + 1) * n + j, (i + 1) * n + j + 1, i * n + j + 1});

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "test_data.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/obj.h"
 
 namespace voussoir {
@@ -48,7 +49,7 @@ PolyMesh cube() {
 /// quad 1 leaving the edge in the direction (0, cos phi, -sin phi): folded down (toward -N)
 /// for phi > 0, up for phi < 0. Expected alpha = 180° - phi.
 PolyMesh folded_pair(double phi_deg) {
-  const double phi = phi_deg / kDeg, c = std::cos(phi), s = std::sin(phi);
+  const double phi = phi_deg / kDeg, c = dmath::cos(phi), s = dmath::sin(phi);
   PolyMesh mesh;
   mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, -1, 0}, {1, -1, 0}, {0, c, -s}, {1, c, -s}};
   mesh.faces = {{2, 3, 1, 0}, {0, 1, 5, 4}};
@@ -86,7 +87,7 @@ double reference_alpha(const BaseMesh& b, int e) {
   };
   const int i = edge.face[0], j = edge.face[1];
   const Vec3 ui = inward(i), uj = inward(j);
-  const double angle = std::acos(std::clamp(dot(ui, uj), -1.0, 1.0)) * kDeg;
+  const double angle = dmath::acos(std::clamp(dot(ui, uj), -1.0, 1.0)) * kDeg;
   return dot(ui + uj, b.normal[i] + b.normal[j]) < 0 ? angle : 360.0 - angle;
 }
 
@@ -153,7 +154,7 @@ TEST(BaseMesh, OctahedronWithMixedOrientation) {
       for (int sz : {0, 1}) mesh.faces.push_back({sx, 2 + sy, 4 + sz});
   const BaseMesh b = analyze_base_mesh(mesh);
   EXPECT_EQ(b.flipped_faces, 4);
-  const double expected = std::acos(-1.0 / 3.0) * kDeg;  // 109.47°: a convex solid, outward
+  const double expected = dmath::acos(-1.0 / 3.0) * kDeg;  // 109.47°: a convex solid, outward
   for (double a : b.dihedral_deg) EXPECT_NEAR(a, expected, 1e-12);
   for (std::size_t f = 0; f < 8; ++f) EXPECT_GT(dot(b.normal[f], b.centroid[f]), 0) << f;
 }
@@ -171,8 +172,8 @@ TEST(BaseMesh, FoldedPairGivesExactAngle) {
       EXPECT_GT(b.dihedral_deg[e], 180.0);
     }
     // Both faces are planar: the second normal is (0, sin phi, cos phi).
-    EXPECT_NEAR(b.normal[1].y, std::sin(phi / kDeg), 1e-14);
-    EXPECT_NEAR(b.normal[1].z, std::cos(phi / kDeg), 1e-14);
+    EXPECT_NEAR(b.normal[1].y, dmath::sin(phi / kDeg), 1e-14);
+    EXPECT_NEAR(b.normal[1].z, dmath::cos(phi / kDeg), 1e-14);
     if (std::fabs(phi) > 1e-3) {
       EXPECT_NEAR(b.dihedral_deg[e], reference_alpha(b, e), 1e-9);
     }
@@ -209,8 +210,8 @@ TEST(BaseMesh, DihedralIsSymmetric) {
   PolyMesh bumpy = grid(5, 4);
   for (std::size_t v = 0; v < bumpy.vertices.size(); ++v) {
     Vec3& p = bumpy.vertices[v];
-    p.z = 0.3 * std::sin(1.3 * p.x + 0.4) * std::cos(0.9 * p.y) + 0.05 * std::sin(7.0 * double(v));
-    p.x += 0.1 * std::cos(3.0 * double(v));
+    p.z = 0.3 * dmath::sin(1.3 * p.x + 0.4) * dmath::cos(0.9 * p.y) + 0.05 * dmath::sin(7.0 * double(v));
+    p.x += 0.1 * dmath::cos(3.0 * double(v));
   }
   PolyMesh backward = bumpy;
   std::reverse(backward.faces.begin(), backward.faces.end());
@@ -297,8 +298,8 @@ TEST(BaseMesh, MoebiusStripThrows) {
   PolyMesh mesh;
   for (int k = 0; k < n; ++k) {
     const double theta = 2 * kPi * k / n, psi = theta / 2;
-    const Vec3 radial{std::cos(theta), std::sin(theta), 0}, up{0, 0, 1};
-    const Vec3 c = 3.0 * radial, w = std::cos(psi) * radial + std::sin(psi) * up;
+    const Vec3 radial{dmath::cos(theta), dmath::sin(theta), 0}, up{0, 0, 1};
+    const Vec3 c = 3.0 * radial, w = dmath::cos(psi) * radial + dmath::sin(psi) * up;
     mesh.vertices.push_back(c + 0.5 * w);  // top: 2k
     mesh.vertices.push_back(c - 0.5 * w);  // bottom: 2k + 1
   }
@@ -314,8 +315,8 @@ TEST(BaseMesh, MoebiusStripThrows) {
   band.faces.back() = {2 * (n - 1), 2 * (n - 1) + 1, 1, 0};
   for (int k = 0; k < n; ++k) {
     const double theta = 2 * kPi * k / n;
-    band.vertices[2 * k] = {3 * std::cos(theta), 3 * std::sin(theta), 0.5};
-    band.vertices[2 * k + 1] = {3 * std::cos(theta), 3 * std::sin(theta), -0.5};
+    band.vertices[2 * k] = {3 * dmath::cos(theta), 3 * dmath::sin(theta), 0.5};
+    band.vertices[2 * k + 1] = {3 * dmath::cos(theta), 3 * dmath::sin(theta), -0.5};
   }
   const BaseMesh b = analyze_base_mesh(band);
   EXPECT_EQ(b.topology.interior_edge_count, n);
@@ -379,7 +380,7 @@ TEST(BaseMesh, PlanarityOfTwistedQuads) {
   lifted.faces = {{0, 1, 2, 3}};
   const double tr = 1 + 0.75 * h * h, det = 0.25 * h * h;
   const double lambda = 0.5 * (tr - std::sqrt(tr * tr - 4 * det));
-  const double nt0 = h / std::sqrt(2.0), nz0 = lambda - 1, len = std::hypot(nt0, nz0);
+  const double nt0 = h / std::sqrt(2.0), nz0 = lambda - 1, len = dmath::hypot(nt0, nz0);
   const double nt = nt0 / len, nz = nz0 / len;
   const double t[4] = {0, -1 / std::sqrt(2.0), 0, 1 / std::sqrt(2.0)};
   const double z[4] = {-h / 4, -h / 4, -h / 4, 3 * h / 4};
@@ -426,7 +427,7 @@ TEST(BaseMesh, DartIsLeastConvex) {
 
   // Regular hexagon: every turning angle is 60°.
   PolyMesh hex;
-  for (int k = 0; k < 6; ++k) hex.vertices.push_back({std::cos(k * kPi / 3), std::sin(k * kPi / 3), 0});
+  for (int k = 0; k < 6; ++k) hex.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
   hex.faces = {{0, 1, 2, 3, 4, 5}};
   EXPECT_NEAR(analyze_base_mesh(hex).convexity[0], std::sqrt(3.0) / 2, 1e-15);
 
@@ -439,7 +440,7 @@ TEST(BaseMesh, DartIsLeastConvex) {
 
 TEST(BaseMesh, FanDiagonals) {
   PolyMesh mesh;
-  for (int k = 0; k < 6; ++k) mesh.vertices.push_back({std::cos(k * kPi / 3), std::sin(k * kPi / 3), 0});
+  for (int k = 0; k < 6; ++k) mesh.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
   mesh.vertices.push_back({3, 0, 0});
   mesh.vertices.push_back({4, 0, 0});
   mesh.vertices.push_back({4, 1, 0});

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fixtures.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/metrics/report.h"
 
 namespace voussoir {
@@ -191,7 +192,7 @@ TEST(MetricsTwoCubes, TiltedFacingFaceRigorous) {
   EXPECT_EQ(m.g_max, 0.03125);
   EXPECT_EQ(m.g_avg, 0.03125);
   const double expected_deg = atan_quarter_degrees();
-  EXPECT_DOUBLE_EQ(m.c_max, std::atan(0.25) * 180 / std::numbers::pi);
+  EXPECT_DOUBLE_EQ(m.c_max, dmath::atan(0.25) * 180 / std::numbers::pi);
   EXPECT_EQ(m.c_max, expected_deg);
   EXPECT_EQ(m.c_avg, expected_deg);
   ASSERT_EQ(m.contacts.size(), 1u);
@@ -305,7 +306,7 @@ Structure perturbed_grid(std::uint64_t seed) {
       Vec3 axis{2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1};
       axis = normalized(axis);
       const double angle = 0.03 * (2 * uniform() - 1);
-      const double co = std::cos(angle), si = std::sin(angle);
+      const double co = dmath::cos(angle), si = dmath::sin(angle);
       std::array<Vec3, 8> p = box_corners({double(i), double(j), 0}, {i + 1.0, j + 1.0, 1});
       for (Vec3& v : p) {  // Rodrigues' rotation about the centre
         const Vec3 r = v - c;

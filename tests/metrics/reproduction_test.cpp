@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "test_data.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/shell/structure.h"
 
@@ -46,7 +47,7 @@ std::vector<Row> read_table1() {
 double last_digit_unit(const std::string& printed) {
   const auto dot = printed.find('.');
   const int decimals = dot == std::string::npos ? 0 : static_cast<int>(printed.size() - dot - 1);
-  return std::pow(10.0, -decimals);
+  return dmath::pow(10.0, -decimals);
 }
 
 struct Case {

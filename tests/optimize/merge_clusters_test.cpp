@@ -371,6 +371,30 @@ TEST(MergeClusters, RejectsBadOptions) {
   o = {};
   o.time_budget_seconds = 0;
   EXPECT_THROW(merge_clusters(r, o), std::invalid_argument);
+  o = {};
+  o.trial_budget = 0;
+  EXPECT_THROW(merge_clusters(r, o), std::invalid_argument);
+}
+
+TEST(MergeClusters, TrialBudgetStopsAtTheSameStructureEveryTime) {
+  const BuildResult initial = build(varied_surface(), 0.3, 1, 4);
+  BuildResult full = initial;
+  MergeOptions o;
+  o.modify_candidates = o.target_candidates = 0;
+  const MergeResult unlimited = merge_clusters(full, o);
+  ASSERT_GT(unlimited.stats.trials, 4);
+  o.trial_budget = 4;
+  BuildResult a = initial, b = initial;
+  const MergeResult ra = merge_clusters(a, o), rb = merge_clusters(b, o);
+  EXPECT_TRUE(ra.stopped_by_budget);
+  EXPECT_FALSE(unlimited.stopped_by_budget);
+  EXPECT_GE(ra.stats.trials, 4);  // checked after each cluster to modify
+  EXPECT_LT(ra.stats.trials, unlimited.stats.trials);
+  EXPECT_GE(ra.templates_after, unlimited.templates_after);
+  EXPECT_EQ(ra.stats.trials, rb.stats.trials);
+  EXPECT_EQ(a.classes.cls, b.classes.cls);
+  expect_same_metrics(a.metrics, b.metrics);
+  EXPECT_TRUE(a.metrics.pass.all());
 }
 
 /// The authors' optimized Dome and Hyperbolic base meshes (their code run here): K_S after

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/base_mesh.h"
 
 namespace voussoir {
@@ -26,7 +27,7 @@ PolyMesh grid(int n, double jitter, double radius = 0, unsigned seed = 3) {
       const bool interior = i > 0 && j > 0 && i < n && j < n;
       double s = i + (interior ? u(rng) : 0), t = j + (interior ? u(rng) : 0);
       if (radius > 0)
-        m.vertices.push_back({radius * std::sin(s / radius), t, radius * std::cos(s / radius)});
+        m.vertices.push_back({radius * dmath::sin(s / radius), t, radius * dmath::cos(s / radius)});
       else
         m.vertices.push_back({s, t, 0});
     }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fixtures.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/base_mesh.h"
 #include "voussoir/remesh/parameterize.h"
 #include "voussoir/remesh/surfaces.h"
@@ -120,7 +121,7 @@ TEST(MapTiling, OntoADomeGivesAnOutwardBaseMeshWithNearUnitEdges) {
   EXPECT_EQ(r.kept + r.dropped_outside + r.dropped_disconnected + r.dropped_nonmanifold, 400);
   const BaseMesh base = analyze_base_mesh(r.mesh);
   EXPECT_EQ(base.flipped_faces, 0);
-  const double c = -10 * std::cos(60 * std::numbers::pi / 180);
+  const double c = -10 * dmath::cos(60 * std::numbers::pi / 180);
   for (std::size_t f = 0; f < r.mesh.faces.size(); ++f)
     EXPECT_GT(dot(base.normal[f], base.centroid[f] - Vec3{0, 0, c}), 0) << "face " << f << " points inward";
   // Unit tiling edges stretch by the parameterization's singular values (chords: a bit less).

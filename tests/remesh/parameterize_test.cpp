@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/remesh/surfaces.h"
 
 namespace voussoir {
@@ -19,7 +20,7 @@ namespace {
 
 using testing::error_of;
 
-double uv_distance(const Uv& a, const Uv& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+double uv_distance(const Uv& a, const Uv& b) { return dmath::hypot(a[0] - b[0], a[1] - b[1]); }
 
 /// Every edge keeps its 3D length in uv to `tol` (relative).
 void expect_edges_preserved(const PolyMesh& m, const Parameterization& p, double tol) {
@@ -58,7 +59,7 @@ TEST(ParameterizeArap, TiltedFlatDiskIsARigidMotionAndKeepsItsOrientation) {
   PolyMesh m = disk_surface(1, 6);
   const double t = 120 * std::numbers::pi / 180;
   for (Vec3& p : m.vertices)
-    p = Vec3{p.x + 3, std::cos(t) * p.y - std::sin(t) * p.z - 2, std::sin(t) * p.y + std::cos(t) * p.z + 7};
+    p = Vec3{p.x + 3, dmath::cos(t) * p.y - dmath::sin(t) * p.z - 2, dmath::sin(t) * p.y + dmath::cos(t) * p.z + 7};
   const Parameterization p = parameterize_arap(m);
   EXPECT_NEAR(p.distortion.sigma_min, 1, 1e-6);
   EXPECT_NEAR(p.distortion.sigma_max, 1, 1e-6);
@@ -100,7 +101,7 @@ TEST(ParameterizeArap, SphericalCapHasBoundedDistortion) {
   EXPECT_LT(d.arap_energy, 0.02);
   EXPECT_LT(p.iterations, ArapOptions{}.max_iterations);  // converged by the energy tolerance
   // Placed over the plan view: the apex (vertex 0, at the centre) stays near the origin.
-  EXPECT_LT(std::hypot(p.uv[0][0], p.uv[0][1]), 0.05);
+  EXPECT_LT(dmath::hypot(p.uv[0][0], p.uv[0][1]), 0.05);
 }
 
 TEST(ParameterizeArap, ReportsFlippedTrianglesOfANearlyClosedCap) {
@@ -160,14 +161,14 @@ TEST(MeasureDistortion, ReportsFlippedTriangles) {
   PolyMesh m;
   m.vertices.push_back({0, 0, 0});
   for (int k = 0; k < 6; ++k)
-    m.vertices.push_back({std::cos(k * std::numbers::pi / 3), std::sin(k * std::numbers::pi / 3), 0});
+    m.vertices.push_back({dmath::cos(k * std::numbers::pi / 3), dmath::sin(k * std::numbers::pi / 3), 0});
   for (int k = 0; k < 6; ++k) m.faces.push_back({0, 1 + k, 1 + (k + 1) % 6});
   std::vector<Uv> uv;
   for (const Vec3& p : m.vertices) uv.push_back({p.x, p.y});
   std::vector<int> flipped;
   measure_distortion(m, uv, &flipped);
   EXPECT_TRUE(flipped.empty());
-  uv[0] = {1.2 * std::cos(std::numbers::pi / 6), 1.2 * std::sin(std::numbers::pi / 6)};  // past edge 1-2
+  uv[0] = {1.2 * dmath::cos(std::numbers::pi / 6), 1.2 * dmath::sin(std::numbers::pi / 6)};  // past edge 1-2
   const ParameterizationDistortion d = measure_distortion(m, uv, &flipped);
   EXPECT_EQ(flipped, std::vector<int>{0});
   EXPECT_GT(d.sigma_max, 1);
@@ -198,9 +199,9 @@ PolyMesh periodic_grid(int n, int m, bool torus) {
     for (int i = 0; i < n; ++i) {
       const double a = 2 * std::numbers::pi * i / n, b = 2 * std::numbers::pi * j / m;
       if (torus)
-        mesh.vertices.push_back({(3 + std::cos(b)) * std::cos(a), (3 + std::cos(b)) * std::sin(a), std::sin(b)});
+        mesh.vertices.push_back({(3 + dmath::cos(b)) * dmath::cos(a), (3 + dmath::cos(b)) * dmath::sin(a), dmath::sin(b)});
       else
-        mesh.vertices.push_back({(2 + j) * std::cos(a), (2 + j) * std::sin(a), 0});
+        mesh.vertices.push_back({(2 + j) * dmath::cos(a), (2 + j) * dmath::sin(a), 0});
     }
   auto v = [&](int i, int j) { return (j % rows) * n + i % n; };
   for (int j = 0; j < m; ++j)

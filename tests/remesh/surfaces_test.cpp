@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/topology.h"
 #include "voussoir/remesh/parameterize.h"
 
@@ -30,7 +31,7 @@ double min_angle_deg(const PolyMesh& m) {
     for (int c = 0; c < 3; ++c) {
       const Vec3 a = m.vertices[f[c]], b = m.vertices[f[(c + 1) % 3]], d = m.vertices[f[(c + 2) % 3]];
       const double cosine = std::clamp(dot(normalized(b - a), normalized(d - a)), -1.0, 1.0);
-      least = std::min(least, std::acos(cosine) * 180 / std::numbers::pi);
+      least = std::min(least, dmath::acos(cosine) * 180 / std::numbers::pi);
     }
   return least;
 }
@@ -62,11 +63,11 @@ void expect_surface(const std::string& name, const PolyMesh& m, const std::funct
 TEST(Surfaces, DomeIsASphericalCapOnTheGround) {
   const double r = 10, cap = 60;
   const PolyMesh m = dome_surface(r, cap, 12);
-  const Vec3 centre{0, 0, -r * std::cos(cap * std::numbers::pi / 180)};
+  const Vec3 centre{0, 0, -r * dmath::cos(cap * std::numbers::pi / 180)};
   expect_surface("dome", m, [&](Vec3 p) { return norm(p - centre) - r; }, [&](Vec3 p) { return p - centre; });
   for (int v : boundary_vertices(m)) EXPECT_NEAR(m.vertices[v].z, 0, 1e-12);
   EXPECT_EQ(m.vertices[0].x, 0);  // the apex
-  EXPECT_NEAR(m.vertices[0].z, r * (1 - std::cos(cap * std::numbers::pi / 180)), 1e-12);
+  EXPECT_NEAR(m.vertices[0].z, r * (1 - dmath::cos(cap * std::numbers::pi / 180)), 1e-12);
   // A hemisphere and a larger-than-hemisphere cap are disks too.
   for (double angle : {90.0, 150.0}) EXPECT_TRUE(surface_topology(dome_surface(r, angle, 8)).is_disk());
 }
@@ -75,13 +76,13 @@ TEST(Surfaces, FlatDiskIsTheHexagonalDisk) {
   const PolyMesh m = disk_surface(2, 5);
   expect_surface("disk", m, [](Vec3 p) { return p.z; }, [](Vec3) { return Vec3{0, 0, 1}; });
   EXPECT_EQ(m.faces.size(), 6u * 5 * 5);
-  for (int v : boundary_vertices(m)) EXPECT_NEAR(std::hypot(m.vertices[v].x, m.vertices[v].y), 2, 1e-12);
+  for (int v : boundary_vertices(m)) EXPECT_NEAR(dmath::hypot(m.vertices[v].x, m.vertices[v].y), 2, 1e-12);
 }
 
 TEST(Surfaces, BarrelVaultIsAHalfCylinder) {
   const double r = 3, length = 7;
   const PolyMesh m = barrel_vault_surface(r, length, 12);
-  expect_surface("barrel-vault", m, [&](Vec3 p) { return std::hypot(p.x, p.z) - r; },
+  expect_surface("barrel-vault", m, [&](Vec3 p) { return dmath::hypot(p.x, p.z) - r; },
                  [](Vec3 p) { return Vec3{p.x, 0, p.z}; });
   double ymin = 1e9, ymax = -1e9, zmin = 1e9;
   for (const Vec3& p : m.vertices) ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y), zmin = std::min(zmin, p.z);
@@ -101,12 +102,12 @@ TEST(Surfaces, CatenaryVaultHasTheGivenSpanAndRise) {
   double lo = 1e-3, hi = 1e3;  // a (cosh(4 / a) - 1) = 6
   for (int i = 0; i < 200; ++i) {
     const double a = std::sqrt(lo * hi);
-    (a * (std::cosh(span / 2 / a) - 1) > rise ? lo : hi) = a;
+    (a * (dmath::cosh(span / 2 / a) - 1) > rise ? lo : hi) = a;
   }
   const double a = lo;
   expect_surface(
-      "catenary-vault", m, [&](Vec3 p) { return p.z - a * (std::cosh(span / 2 / a) - std::cosh(p.x / a)); },
-      [&](Vec3 p) { return Vec3{std::sinh(p.x / a), 0, 1}; });
+      "catenary-vault", m, [&](Vec3 p) { return p.z - a * (dmath::cosh(span / 2 / a) - dmath::cosh(p.x / a)); },
+      [&](Vec3 p) { return Vec3{dmath::sinh(p.x / a), 0, 1}; });
   double xmin = 1e9, xmax = -1e9;
   for (const Vec3& p : m.vertices) xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
   EXPECT_EQ(xmin, -span / 2);

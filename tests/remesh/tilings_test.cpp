@@ -19,6 +19,7 @@
 
 #include "cli_fixtures.h"
 #include "test_data.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/mesh/topology.h"
@@ -79,7 +80,7 @@ Vec3 centroid(const PolyMesh& m, const std::vector<int>& f) {
 }
 
 /// Area of the regular n-gon with unit edges.
-double regular_area(int n) { return n / (4 * std::tan(std::numbers::pi / n)); }
+double regular_area(int n) { return n / (4 * dmath::tan(std::numbers::pi / n)); }
 
 /// True if p is inside the counter-clockwise convex face (or on its boundary).
 bool inside(const PolyMesh& m, const std::vector<int>& f, double x, double y) {
@@ -123,7 +124,7 @@ Analysis analyse(const PolyMesh& m) {
     const Vec3 p = m.vertices[v];
     auto angle = [&](int f) {
       const Vec3 d = centroid(m, m.faces[f]) - p;
-      return std::atan2(d.y, d.x);
+      return dmath::atan2(d.y, d.x);
     };
     std::sort(fs.begin(), fs.end(), [&](int x, int y) { return angle(x) < angle(y); });
     std::vector<int> sizes;
@@ -182,7 +183,7 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
   std::sort(xy.begin(), xy.end());
   for (std::size_t i = 0; i + 1 < xy.size(); ++i)
     for (std::size_t j = i + 1; j < xy.size() && xy[j].first - xy[i].first < 0.5; ++j)
-      EXPECT_GT(std::hypot(xy[j].first - xy[i].first, xy[j].second - xy[i].second), 0.5) << "unwelded vertices";
+      EXPECT_GT(dmath::hypot(xy[j].first - xy[i].first, xy[j].second - xy[i].second), 0.5) << "unwelded vertices";
   // A manifold, consistently oriented, connected disk.
   std::set<std::pair<int, int>> directed;
   for (const auto& f : m.faces)
@@ -207,7 +208,7 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
   for (const auto& f : m.faces) {
     const Vec3 c = centroid(m, f);
     const double dx = std::max({0.0, -c.x, c.x - w}), dy = std::max({0.0, -c.y, c.y - h});
-    EXPECT_LT(std::hypot(dx, dy), 2 * 3.87) << "tile far from the rectangle";
+    EXPECT_LT(dmath::hypot(dx, dy), 2 * 3.87) << "tile far from the rectangle";
   }
 }
 

@@ -17,6 +17,7 @@
 
 #include "fixtures.h"
 #include "test_data.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/metrics.h"
 
@@ -183,7 +184,7 @@ double measured_theta(const Shell& sh, int e, int s) {
   const Halfspace& h = sh.planes[f].side[edge.side[s]];
   Vec3 d = normalized(cross(h.normal, dir));  // in the plane, perpendicular to the edge
   if (dot(d, w) < 0) d = -d;
-  return std::atan2(dot(d, w), dot(d, u)) * 180 / std::numbers::pi;
+  return dmath::atan2(dot(d, w), dot(d, u)) * 180 / std::numbers::pi;
 }
 
 TEST(Seamless, SyntheticShellsAreExactlySeamless) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/base_mesh.h"
 
 namespace voussoir::solver {
@@ -106,7 +107,7 @@ TEST(LaplacianConstraints, RowIsTheOffsetFromTheNeighbourMeanAndProjectsToZero) 
 PolyMesh folded_pair(double fold_deg) {
   const double a = fold_deg * std::numbers::pi / 180;
   PolyMesh m;
-  m.vertices = {{0, 0, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0}, {std::cos(a), 1, -std::sin(a)}, {std::cos(a), 0, -std::sin(a)}};
+  m.vertices = {{0, 0, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0}, {dmath::cos(a), 1, -dmath::sin(a)}, {dmath::cos(a), 0, -dmath::sin(a)}};
   m.faces = {{0, 1, 2, 3}, {1, 0, 5, 4}};
   return m;
 }
@@ -151,7 +152,7 @@ TEST(HingeAngleConstraints, ProjectionIsTheNearestHingeWithTheTargetAngle) {
   for (int v = 0; v < 6; ++v) x.row(v) << b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z;
   // An asymmetric hinge: wing b stretched away from the axis (same angle).
   const double fold = 30 * std::numbers::pi / 180;
-  for (int v : {4, 5}) x.row(v) += 0.7 * Eigen::RowVector3d(std::cos(fold), 0, -std::sin(fold));
+  for (int v : {4, 5}) x.row(v) += 0.7 * Eigen::RowVector3d(dmath::cos(fold), 0, -dmath::sin(fold));
   for (double target : {150.0, 120.0, 179.0, 200.0, 300.0, 10.0}) {
     HingeAngleConstraints g({{e.v[0], e.v[1], b.mesh.faces[e.face[0]], b.mesh.faces[e.face[1]]}}, {target});
     const Points ax = apply(g, x);
@@ -176,7 +177,7 @@ TEST(HingeAngleConstraints, ProjectionIsTheNearestHingeWithTheTargetAngle) {
     auto rotate = [&](Eigen::RowVector3d v, double angle) {
       const Eigen::RowVector3d o = ax.row(0), d0 = v - o;
       const Eigen::RowVector3d along = d0.dot(t) * t, perp = d0 - along;
-      return Eigen::RowVector3d(o + along + std::cos(angle) * perp + std::sin(angle) * t.cross(perp));
+      return Eigen::RowVector3d(o + along + dmath::cos(angle) * perp + dmath::sin(angle) * t.cross(perp));
     };
     Points turned = ax;
     turned.row(2) = rotate(ax.row(2), turn);  // alpha grows when a turns counter-clockwise

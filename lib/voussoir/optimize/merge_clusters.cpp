@@ -704,6 +704,7 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
     throw std::invalid_argument("merge: m and n must be at least 1 (or 0 for all)");
   if (options.target_templates < 0) throw std::invalid_argument("merge: the target template count must be positive");
   if (!(options.time_budget_seconds > 0)) throw std::invalid_argument("merge: the time budget must be positive");
+  if (options.trial_budget < 1) throw std::invalid_argument("merge: the trial budget must be positive");
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   MergeState state(build, options);
@@ -728,8 +729,8 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
     result.steps.push_back(step_of(state.metrics(), state.template_count(), modified_size, elapsed()));
     (void)c;
   };
-  auto out_of_time = [&] {
-    if (elapsed() < options.time_budget_seconds) return false;
+  auto out_of_budget = [&] {
+    if (elapsed() < options.time_budget_seconds && stats.trials < options.trial_budget) return false;
     result.stopped_by_budget = true;
     return true;
   };
@@ -762,7 +763,7 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
   result.started_invalid = !result.metrics_before.pass.all();
   bool keep_going = !result.started_invalid &&
                     !(options.target_templates > 0 && state.template_count() <= options.target_templates);
-  while (keep_going && !out_of_time()) {
+  while (keep_going && !out_of_budget()) {
     bool merged = false;
     for (const auto& targets : candidates()) {
       for (MergeCandidate c : targets) {
@@ -781,13 +782,13 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
         }
       }
       report("merge", false);
-      if (merged || out_of_time()) break;
+      if (merged || out_of_budget()) break;
     }
     keep_going = merged && !(options.target_templates > 0 && state.template_count() <= options.target_templates);
   }
 
   // Fixed-count mode: past the thresholds, the merge with the lowest errors each step.
-  while (options.target_templates > 0 && state.template_count() > options.target_templates && !out_of_time()) {
+  while (options.target_templates > 0 && state.template_count() > options.target_templates && !out_of_budget()) {
     std::optional<MergeCandidate> best;
     double best_score = std::numeric_limits<double>::infinity();
     for (const auto& targets : candidates())

@@ -35,8 +35,12 @@ struct MergeOptions {
   /// merging past the thresholds until at most this many templates remain, each step taking
   /// the merge whose errors (the largest ratio of an error to its threshold) are lowest.
   int target_templates = 0;
-  /// Stop after this many seconds (the structure is valid at every stop).
+  /// Stop after this many seconds (the structure is valid at every stop). Where it is
+  /// reached the result depends on the machine's speed; trial_budget does not.
   double time_budget_seconds = std::numeric_limits<double>::infinity();
+  /// Stop after this many merge trials (MergeStats::trials): a budget whose result is the
+  /// same on every machine.
+  int trial_budget = std::numeric_limits<int>::max();
 };
 
 /// Why a merge trial did not go through.
@@ -84,7 +88,7 @@ struct MergeResult {
   Metrics metrics_before;
   MergeStats stats;
   std::vector<MergeStep> steps;
-  bool stopped_by_budget = false;
+  bool stopped_by_budget = false;  ///< the time or the contact budget ran out
   /// M' broke Eq. 3 before merging, so no merge could keep it and none was tried (except in
   /// the fixed-count mode's second phase).
   bool started_invalid = false;

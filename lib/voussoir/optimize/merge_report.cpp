@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "voussoir/io/atomic_file.h"
@@ -44,6 +45,8 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["target_templates"] = o.target_templates;
   params["time_budget_seconds"] =
       std::isfinite(o.time_budget_seconds) ? ordered_json(o.time_budget_seconds) : ordered_json(nullptr);
+  params["trial_budget"] =
+      o.trial_budget < std::numeric_limits<int>::max() ? ordered_json(o.trial_budget) : ordered_json(nullptr);
   params["definition"] = std::string(to_string(after.definition));
   params["thresholds"] = {{"C_avg_deg", t.c_avg}, {"C_max_deg", t.c_max}, {"G_avg", t.g_avg},
                           {"G_max", t.g_max},     {"O_avg", t.o_avg},     {"O_max", t.o_max}};
@@ -81,7 +84,7 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
   const Thresholds& t = after.thresholds;
   std::string out = fmt::format("merge: K_S {} -> {}, {} merge{} accepted of {} tried, {:.3f} s{}\n", r.templates_before,
                                 r.templates_after, s.accepted, s.accepted == 1 ? "" : "s", s.trials, s.seconds,
-                                r.stopped_by_budget ? " (stopped by the time budget)" : "");
+                                r.stopped_by_budget ? " (stopped by the budget)" : "");
   if (r.polygon_clusters_after != r.polygon_clusters_before)
     out += fmt::format("  K_F {} -> {} (clusters of different polygon clusters merged)\n", r.polygon_clusters_before,
                        r.polygon_clusters_after);

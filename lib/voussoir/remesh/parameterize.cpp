@@ -190,25 +190,27 @@ std::vector<int> boundary_loop(const PolyMesh& mesh) {
 /// tan(theta / 2) of the angle theta between a and b, without an angle: |a x b| / (|a||b| + a.b).
 double tan_half_angle(Vec3 a, Vec3 b) { return norm(cross(a, b)) / (norm(a) * norm(b) + dot(a, b)); }
 
-/// Floater's mean-value embedding (2003): the boundary on a circle of the same perimeter at
-/// its arc-length positions, every interior vertex the mean-value combination of its
-/// neighbours. One-to-one for any disk (positive weights, convex boundary).
+/// uv of the boundary loop on a circle of the same perimeter, at its arc-length positions.
+void place_on_circle(const PolyMesh& mesh, const std::vector<int>& loop, std::vector<Uv>& uv) {
+  std::vector<double> arc(loop.size() + 1, 0);  // arc[k]: length from loop[0] to loop[k]
+  for (std::size_t k = 0; k < loop.size(); ++k)
+    arc[k + 1] = arc[k] + norm(mesh.vertices[loop[(k + 1) % loop.size()]] - mesh.vertices[loop[k]]);
+  const double radius = arc.back() / (2 * std::numbers::pi);
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const dmath::SinCos at = dmath::sincos(arc[k] / radius);
+    uv[loop[k]] = {radius * at.cos, radius * at.sin};
+  }
+}
+
+/// Floater's mean-value embedding (2003): the boundary on a circle (place_on_circle), every
+/// interior vertex the mean-value combination of its neighbours. One-to-one for any disk
+/// (positive weights, convex boundary).
 std::vector<Uv> mean_value_embedding(const PolyMesh& mesh, const std::vector<int>& loop) {
   const int nv = static_cast<int>(mesh.vertices.size());
   std::vector<Uv> uv(nv, Uv{0, 0});
+  place_on_circle(mesh, loop, uv);
   std::vector<int> unknown(nv, 0);  // index among the interior vertices, -1 on the boundary
-  double perimeter = 0;
-  for (std::size_t k = 0; k < loop.size(); ++k) {
-    unknown[loop[k]] = -1;
-    perimeter += norm(mesh.vertices[loop[(k + 1) % loop.size()]] - mesh.vertices[loop[k]]);
-  }
-  const double radius = perimeter / (2 * std::numbers::pi);
-  double arc = 0;
-  for (std::size_t k = 0; k < loop.size(); ++k) {
-    const dmath::SinCos at = dmath::sincos(arc / radius);
-    uv[loop[k]] = {radius * at.cos, radius * at.sin};
-    arc += norm(mesh.vertices[loop[(k + 1) % loop.size()]] - mesh.vertices[loop[k]]);
-  }
+  for (int v : loop) unknown[v] = -1;
   int n = 0;
   for (int& u : unknown)
     if (u == 0) u = n++;
