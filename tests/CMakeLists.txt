@@ -7,6 +7,7 @@ add_executable(voussoir_tests
   cluster/polygon_clusters_test.cpp
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
+  geometry/dmath_test.cpp
   geometry/nef_agreement_test.cpp
   io/obj_test.cpp
   mesh/base_mesh_test.cpp
