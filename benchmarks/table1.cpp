@@ -21,8 +21,9 @@
 // Writes table1.csv (one line per row and variant, all values at full precision, with the
 // paper's values and the ratios), table1_times.csv (the times of the same lines and the
 // speedups over the paper's), table1.md (Markdown tables and a summary) and table1.json (times
-// under "seconds") into --out (default build/table1). --write-reference / --check-reference store and compare
-// K_S and the six rigorous errors of every row and variant (benchmarks/table1_reference.json).
+// under "seconds") into --out (default build/table1). --write-reference / --check-reference
+// store and compare K_S and the six rigorous errors of every row and variant
+// (benchmarks/table1_reference.json).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/global_control.h>

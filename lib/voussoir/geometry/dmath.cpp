@@ -39,9 +39,10 @@ double sinh(double x) { return Sleef_cinz_sinhd1_u10purec(x); }
 double cosh(double x) { return Sleef_cinz_coshd1_u10purec(x); }
 double asinh(double x) { return Sleef_cinz_asinhd1_u10purec(x); }
 
-// Written here because SLEEF's deterministic hypot is only accurate to 3.5 ULP and glibc's
-// is not covered by this module's rule: scale by a power of two (exact), take one correctly
-// rounded square root, scale back.
+// Written here: SLEEF's deterministic hypot is accurate to 3.5 ULP only, and glibc's, though
+// not CPU-dispatched today, would break the simple rule that tests/tools/determinism_test.cpp
+// checks (no libm function but the exactly specified ones). Scale by a power of two (exact),
+// take one correctly rounded square root, scale back.
 double hypot(double x, double y) {
   x = std::fabs(x);
   y = std::fabs(y);

@@ -88,7 +88,7 @@ struct MergeResult {
   Metrics metrics_before;
   MergeStats stats;
   std::vector<MergeStep> steps;
-  bool stopped_by_budget = false;  ///< the time or the contact budget ran out
+  bool stopped_by_budget = false;  ///< the time or the trial budget ran out
   /// M' broke Eq. 3 before merging, so no merge could keep it and none was tried (except in
   /// the fixed-count mode's second phase).
   bool started_invalid = false;

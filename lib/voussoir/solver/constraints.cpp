@@ -184,10 +184,11 @@ void LaplacianConstraints::project(const Points& ax, Points& p) const {
 namespace {
 
 // The hinge angle alpha as a direction, from the unit axis t and the wings' offsets from it:
-// alpha = -phi, phi the angle from u_a to u_b counter-clockwise about t.
+// alpha = -phi, phi the angle from u_a to u_b counter-clockwise about t (0 for a zero offset,
+// as atan2(0, 0)).
 dmath::SinCos hinge_direction(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
   const double x = ua.dot(ub), y = -t.dot(ua.cross(ub)), r = dmath::hypot(x, y);
-  return {y / r, x / r};
+  return r > 0 ? dmath::SinCos{y / r, x / r} : dmath::SinCos{0, 1};
 }
 
 // The direction of a - b from the directions of a and b.
