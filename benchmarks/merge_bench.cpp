@@ -56,8 +56,8 @@
 #include <vector>
 
 #include "voussoir/io/obj.h"
-#include "voussoir/optimize/merge_clusters.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/build.h"
 #include "voussoir/progress.h"
 
 namespace fs = std::filesystem;

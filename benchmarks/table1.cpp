@@ -61,8 +61,8 @@
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/metrics.h"
-#include "voussoir/optimize/merge_clusters.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/build.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/shell/structure.h"
 

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # Default suite: every test here runs in CI and must stay well under 15 minutes in total.
 add_executable(voussoir_tests
+  build/merge_clusters_test.cpp
   cluster/kmeans1d_test.cpp
   cluster/polygon_clusters_test.cpp
   geometry/certified_test.cpp
@@ -15,7 +16,6 @@ add_executable(voussoir_tests
   metrics/incremental_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
-  optimize/merge_clusters_test.cpp
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
   pipeline/run_test.cpp
@@ -51,3 +51,9 @@ if(VOUSSOIR_BUILD_BENCHMARKS)
 endif()
 target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)
+
+# The folders of lib/voussoir include only downwards, in the order docs/architecture.md gives.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME IncludeOrder COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_order_test.py
+                                   ${PROJECT_SOURCE_DIR})
+set_tests_properties(IncludeOrder PROPERTIES LABELS default)

@@ -10,9 +10,9 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
-#include "voussoir/optimize/merge_clusters.h"
-#include "voussoir/optimize/merge_report.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/merge_report.h"
+#include "voussoir/build/build.h"
 
 namespace voussoir::cli {
 

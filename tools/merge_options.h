@@ -8,7 +8,7 @@
 #include <string>
 
 #include "commands.h"
-#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/build/merge_clusters.h"
 
 namespace voussoir::cli {
 

@@ -14,7 +14,7 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
-#include "voussoir/optimize/merge_report.h"
+#include "voussoir/build/merge_report.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/remesh/surfaces.h"
 #include "voussoir/remesh/tilings.h"

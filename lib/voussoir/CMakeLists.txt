@@ -1,5 +1,8 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
+  build/build.cpp
+  build/merge_clusters.cpp
+  build/merge_report.cpp
   cluster/kmeans1d.cpp
   cluster/polygon_clusters.cpp
   geometry/convex_polytope.cpp
@@ -20,12 +23,9 @@ add_library(voussoir
   metrics/incremental.cpp
   metrics/metrics.cpp
   metrics/report.cpp
-  optimize/merge_clusters.cpp
-  optimize/merge_report.cpp
   optimize/mesh_report.cpp
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp
-  pipeline/build.cpp
   pipeline/run.cpp
   remesh/tilings.cpp
   remesh/map_tiling.cpp

@@ -17,7 +17,7 @@
 
 #include "fixtures.h"
 #include "voussoir/mesh/base_mesh.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/build.h"
 
 namespace voussoir {
 namespace {

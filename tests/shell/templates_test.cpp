@@ -15,7 +15,7 @@
 #include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/io/obj.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/build.h"
 
 namespace voussoir {
 namespace {

@@ -41,14 +41,6 @@ std::span<const int> ConvexPolytope::face(std::size_t f) const {
   return {c.data(), c.size()};
 }
 
-PolyMesh ConvexPolytope::to_mesh() const {
-  PolyMesh m;
-  for (const auto& v : data_->vertices) m.vertices.push_back(v.p);
-  if (data_->dim >= 2)
-    for (const auto& f : data_->faces) m.faces.emplace_back(f.cycle.begin(), f.cycle.end());
-  return m;
-}
-
 int face_of_halfspace(const ConvexPolytope& p, const Halfspace& h) {
   const PolytopeData& d = p.data();
   if (d.dim < 3) return -1;

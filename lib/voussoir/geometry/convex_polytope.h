@@ -20,7 +20,6 @@
 #include "voussoir/geometry/certified.h"
 #include "voussoir/geometry/rational.h"
 #include "voussoir/geometry/vec3.h"
-#include "voussoir/mesh/poly_mesh.h"
 
 namespace voussoir {
 
@@ -59,9 +58,6 @@ class ConvexPolytope {
   /// Vertex indices of face f in cyclic order (counter-clockwise seen from outside for a
   /// solid).
   std::span<const int> face(std::size_t f) const;
-
-  /// The faces as a polygon mesh with double vertex approximations (solid or polygon).
-  PolyMesh to_mesh() const;
 
   const detail::PolytopeData& data() const { return *data_; }
 

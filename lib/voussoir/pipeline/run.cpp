@@ -11,7 +11,7 @@
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/obj.h"
-#include "voussoir/optimize/merge_report.h"
+#include "voussoir/build/merge_report.h"
 #include "voussoir/optimize/mesh_report.h"
 #include "voussoir/remesh/tilings.h"
 

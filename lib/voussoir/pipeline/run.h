@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "voussoir/mesh/poly_mesh.h"
-#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/build/merge_clusters.h"
 #include "voussoir/optimize/optimize_mesh.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/build.h"
 #include "voussoir/progress.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"

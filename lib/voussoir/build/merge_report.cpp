@@ -1,4 +1,4 @@
-#include "voussoir/optimize/merge_report.h"
+#include "voussoir/build/merge_report.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/build/merge_clusters.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>

@@ -1,4 +1,4 @@
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/build.h"
 
 #include <fmt/format.h>
 

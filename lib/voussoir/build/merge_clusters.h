@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "voussoir/metrics/metrics.h"
-#include "voussoir/pipeline/build.h"
+#include "voussoir/build/build.h"
 #include "voussoir/progress.h"
 
 namespace voussoir {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "voussoir/metrics/metrics.h"
-#include "voussoir/optimize/merge_clusters.h"
+#include "voussoir/build/merge_clusters.h"
 
 namespace voussoir {
 
