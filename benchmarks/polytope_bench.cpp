@@ -403,7 +403,7 @@ void BM_Cylinder_evaluate(benchmark::State& state, voussoir::MetricDefinition de
   for (auto _ : state) {
     const voussoir::Metrics m = voussoir::evaluate(d.structure, options);
     exact_contacts = m.exact_contacts;
-    benchmark::DoNotOptimize(m.c_avg);
+    benchmark::DoNotOptimize(m.errors.c_avg);
   }
   state.counters["contacts"] = static_cast<double>(d.structure.contacts.size());
   state.counters["exact_contacts"] = exact_contacts;

@@ -60,7 +60,9 @@
 
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/metrics.h"
+#include "voussoir/metrics/report.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/build.h"
 #include "voussoir/pipeline/run.h"
@@ -92,13 +94,15 @@ enum Exit : int { kOk = 0, kCheckFailed = 1, kBadInput = 2, kInternal = 3 };
 // ---------------------------------------------------------------------------------------------
 // Table 1 (the published values)
 
+using voussoir::ErrorSummary;
+
 struct PaperRow {
   int index = 0;  ///< 1-based, in the order of table1.csv
   std::string fig, surface;
   double tau = 0;
   int n = 0, ke = 0, kd = 0, kf = 0, ks = 0;
   double n_over_ks = 0;
-  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  ErrorSummary errors;  ///< Table 1's six errors (eq3 unused: it reports none)
   double optim_mesh_min = 0, optim_angle_min = 0;
   std::string input, result;  ///< relative to the data directory; may be empty
 
@@ -161,12 +165,12 @@ std::vector<PaperRow> read_table1(const fs::path& path) {
       r.kf = std::stoi(f[c_kf]);
       r.ks = std::stoi(f[c_ks]);
       r.n_over_ks = std::stod(f[c_nks]);
-      r.c_avg = std::stod(f[c_cavg]);
-      r.c_max = std::stod(f[c_cmax]);
-      r.g_avg = std::stod(f[c_gavg]);
-      r.g_max = std::stod(f[c_gmax]);
-      r.o_avg = std::stod(f[c_oavg]);
-      r.o_max = std::stod(f[c_omax]);
+      r.errors.c_avg = std::stod(f[c_cavg]);
+      r.errors.c_max = std::stod(f[c_cmax]);
+      r.errors.g_avg = std::stod(f[c_gavg]);
+      r.errors.g_max = std::stod(f[c_gmax]);
+      r.errors.o_avg = std::stod(f[c_oavg]);
+      r.errors.o_max = std::stod(f[c_omax]);
       r.optim_mesh_min = std::stod(f[c_tm]);
       r.optim_angle_min = std::stod(f[c_ta]);
     } catch (const std::exception&) {
@@ -198,23 +202,13 @@ struct Options {
   std::string command;  ///< how the run was started (for the Markdown)
 };
 
-struct Errors {
-  double c_avg = kNaN, c_max = kNaN, g_avg = kNaN, g_max = kNaN, o_avg = kNaN, o_max = kNaN;
-  bool eq3 = false;
-  int refined = 0, exact = 0;
-};
-
-Errors errors_of(const voussoir::Metrics& m) {
-  return {m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all(), m.refined_contacts, m.exact_contacts};
-}
-
 struct VariantResult {
   std::string variant;
   std::string input;  ///< the file it starts from, relative to the data directory when inside it
   std::string status = "not run";  ///< "ok" or "failed"
   std::string error;
   int n = -1, ke = -1, kd = -1, kf = -1, ks = -1, ks_before = -1, kf_before = -1;
-  std::optional<Errors> rigorous, upstream;
+  std::optional<ErrorSummary> rigorous, upstream;
   double t_optimize = kNaN, t_build = kNaN, t_merge = kNaN, t_eval_rigorous = kNaN, t_eval_upstream = kNaN;
   double t_total = kNaN;  ///< optimize mesh + build + merge (result: reading + both evaluations)
   bool stopped_by_budget = false;
@@ -315,13 +309,13 @@ void take_build(VariantResult& v, const voussoir::BuildResult& b, const voussoir
   v.ks = b.classes.size();
   v.ks_before = m.templates_before;
   v.kf_before = m.polygon_clusters_before;
-  v.rigorous = errors_of(b.metrics);
+  v.rigorous = b.metrics.errors;
   v.stopped_by_budget = m.stopped_by_budget;
   v.merge_trials = m.stats.trials;
   v.merge_accepted = m.stats.accepted;
   v.merge_contacts = static_cast<long long>(m.stats.contacts_evaluated);
   const auto t = Clock::now();
-  v.upstream = errors_of(voussoir::evaluate(b.replaced, upstream_metrics()));
+  v.upstream = voussoir::evaluate(b.replaced, upstream_metrics()).errors;
   v.t_eval_upstream = since(t);
 }
 
@@ -335,10 +329,10 @@ VariantResult run_result(const PaperRow& row, const Options& o) {
   const voussoir::Structure s = voussoir::read_structure(shell, base);
   v.n = static_cast<int>(s.elements.size());
   auto t = Clock::now();
-  v.rigorous = errors_of(voussoir::evaluate(s));
+  v.rigorous = voussoir::evaluate(s).errors;
   v.t_eval_rigorous = since(t);
   t = Clock::now();
-  v.upstream = errors_of(voussoir::evaluate(s, upstream_metrics()));
+  v.upstream = voussoir::evaluate(s, upstream_metrics()).errors;
   v.t_eval_upstream = since(t);
   v.t_total = since(t0);
   v.status = "ok";
@@ -519,9 +513,9 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
     std::map<std::string, std::string> base = {
         {"row", num(p.index)}, {"fig", p.fig}, {"surface", p.surface}, {"tau", num(p.tau)},
         {"paper_N", num(p.n)}, {"paper_K_E", num(p.ke)}, {"paper_K_D", num(p.kd)}, {"paper_K_F", num(p.kf)},
-        {"paper_K_S", num(p.ks)}, {"paper_N_over_K_S", num(p.n_over_ks)}, {"paper_C_avg_deg", num(p.c_avg)},
-        {"paper_C_max_deg", num(p.c_max)}, {"paper_G_avg", num(p.g_avg)}, {"paper_G_max", num(p.g_max)},
-        {"paper_O_avg", num(p.o_avg)}, {"paper_O_max", num(p.o_max)},
+        {"paper_K_S", num(p.ks)}, {"paper_N_over_K_S", num(p.n_over_ks)}, {"paper_C_avg_deg", num(p.errors.c_avg)},
+        {"paper_C_max_deg", num(p.errors.c_max)}, {"paper_G_avg", num(p.errors.g_avg)}, {"paper_G_max", num(p.errors.g_max)},
+        {"paper_O_avg", num(p.errors.o_avg)}, {"paper_O_max", num(p.errors.o_max)},
         {"paper_optim_mesh_min", num(p.optim_mesh_min)}, {"paper_optim_angle_min", num(p.optim_angle_min)}};
     if (!r.skipped.empty()) {
       auto f = base;
@@ -546,7 +540,7 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         f["K_F_before_merge"] = num(v.kf_before);
         f["K_S_before_merge"] = num(v.ks_before);
         if (v.ks > 0) f["N_over_K_S"] = num(static_cast<double>(v.n) / v.ks);
-        auto put = [&](const std::string& prefix, const std::optional<Errors>& e) {
+        auto put = [&](const std::string& prefix, const std::optional<ErrorSummary>& e) {
           if (!e) return;
           f[prefix + "C_avg_deg"] = num(e->c_avg);
           f[prefix + "C_max_deg"] = num(e->c_max);
@@ -689,16 +683,16 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       o.m, o.n, o.merge_polygons ? "on" : "off", o.polygon_tolerance,
       budget_text(o));
 
-  auto err = [](const std::optional<Errors>& e, int which) -> std::string {
+  auto err = [](const std::optional<ErrorSummary>& e, int which) -> std::string {
     if (!e) return "–";
     if (which == 0) return fixed(e->c_avg, 3) + " / " + fixed(e->c_max, 3);
     if (which == 1) return fixed(e->g_avg, 4) + " / " + fixed(e->g_max, 4);
     return fixed(e->o_avg, 4) + " / " + fixed(e->o_max, 4);
   };
   auto paper_err = [](const PaperRow& p, int which) -> std::string {
-    if (which == 0) return fixed(p.c_avg, 3) + " / " + fixed(p.c_max, 3);
-    if (which == 1) return fixed(p.g_avg, 4) + " / " + fixed(p.g_max, 4);
-    return fixed(p.o_avg, 4) + " / " + fixed(p.o_max, 4);
+    if (which == 0) return fixed(p.errors.c_avg, 3) + " / " + fixed(p.errors.c_max, 3);
+    if (which == 1) return fixed(p.errors.g_avg, 4) + " / " + fixed(p.errors.g_max, 4);
+    return fixed(p.errors.o_avg, 4) + " / " + fixed(p.errors.o_max, 4);
   };
   auto row_name = [](const PaperRow& p) { return fmt::format("{} {} ({}, τ {})", p.index, p.surface, p.fig, p.tau); };
 
@@ -809,10 +803,8 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   return md;
 }
 
-ordered_json errors_json(const std::optional<Errors>& e) {
-  if (!e) return nullptr;
-  return {{"C_avg_deg", e->c_avg}, {"C_max_deg", e->c_max}, {"G_avg", e->g_avg}, {"G_max", e->g_max},
-          {"O_avg", e->o_avg},     {"O_max", e->o_max},     {"eq3", e->eq3}};
+ordered_json errors_json(const std::optional<ErrorSummary>& e) {
+  return e ? voussoir::detail::error_json(*e) : ordered_json(nullptr);
 }
 
 ordered_json options_json(const Options& o) {
@@ -878,8 +870,6 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
 // ---------------------------------------------------------------------------------------------
 // The reference (regression check)
 
-const char* const kErrorKeys[] = {"C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg", "O_max"};
-
 ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o) {
   ordered_json j;
   j["about"] =
@@ -897,9 +887,7 @@ ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o
       ordered_json x;
       x["input"] = v.input;
       x["K_S"] = v.ks > 0 ? ordered_json(v.ks) : ordered_json(nullptr);
-      const ordered_json e = errors_json(v.rigorous);
-      for (const char* k : kErrorKeys) x[k] = e[k];
-      x["eq3"] = e["eq3"];
+      x.update(errors_json(v.rigorous));
       vs[v.variant] = std::move(x);
     }
     list.push_back({{"row", r.paper.index}, {"surface", r.paper.surface}, {"input", r.paper.input_stem()},
@@ -920,16 +908,6 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
   for (const auto& r : ref.at("rows")) by_input[r.at("input").get<std::string>()] = &r;
   int compared = 0, worse = 0, better = 0;
   std::vector<std::string> notes;
-  auto value = [](const VariantResult& v, const char* key) {
-    const Errors& e = *v.rigorous;
-    const std::string k = key;
-    return k == "C_avg_deg" ? e.c_avg
-           : k == "C_max_deg" ? e.c_max
-           : k == "G_avg"     ? e.g_avg
-           : k == "G_max"     ? e.g_max
-           : k == "O_avg"     ? e.o_avg
-                              : e.o_max;
-  };
   for (const RowResult& r : rows) {
     const std::string name = fmt::format("#{} {} ({})", r.paper.index, r.paper.surface, r.paper.input_stem());
     const auto it = by_input.find(r.paper.input_stem());
@@ -978,9 +956,11 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
         ++worse;
       }
       if (ks_change < 0) continue;  // fewer templates: the errors describe another structure
-      for (const char* k : kErrorKeys) {
+      const ordered_json now_json = errors_json(v.rigorous);
+      for (int i = 0; i < 6; ++i) {
+        const char* k = voussoir::detail::error_keys()[i];
         if (x[k].is_null()) continue;
-        const double ref_v = x[k].get<double>(), now = value(v, k);
+        const double ref_v = x[k].get<double>(), now = now_json[k].get<double>();
         const double slack = o.check_rel_tol * std::abs(ref_v) + 1e-300;
         if (now > ref_v + slack || std::isnan(now)) {
           std::fprintf(stderr, "  WORSE  %s: %s %.17g, reference %.17g (+%.3g relative)\n", what.c_str(), k, now,
@@ -1061,9 +1041,7 @@ std::string variant_line(const PaperRow& p, const VariantResult& v) {
   std::string s = fmt::format("#{} {} {}: N {}", p.index, p.surface, v.variant, v.n);
   if (v.ks > 0) s += fmt::format("  K_F {} K_S {} -> {} (Table 1: {})", v.kf, v.ks_before, v.ks, p.ks);
   if (v.rigorous)
-    s += fmt::format("  C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f} Eq. 3 {}", v.rigorous->c_avg,
-                     v.rigorous->c_max, v.rigorous->g_avg, v.rigorous->g_max, v.rigorous->o_avg, v.rigorous->o_max,
-                     v.rigorous->eq3 ? "pass" : "FAIL");
+    s += fmt::format("  {} Eq. 3 {}", voussoir::errors_text(*v.rigorous), v.rigorous->eq3 ? "pass" : "FAIL");
   if (v.variant == "ours")
     s += fmt::format("  [optimize mesh {} s, build {} s, merge {} s{}]", secs(v.t_optimize), secs(v.t_build),
                      secs(v.t_merge), v.stopped_by_budget ? ", stopped by the budget" : "");

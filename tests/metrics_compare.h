@@ -16,12 +16,12 @@ inline void expect_same_metrics(const Metrics& a, const Metrics& b) {
   EXPECT_EQ(a.contact_count, b.contact_count);
   EXPECT_EQ(a.base_edge_count, b.base_edge_count);
   EXPECT_EQ(a.mean_element_volume, b.mean_element_volume);
-  EXPECT_EQ(a.c_avg, b.c_avg);
-  EXPECT_EQ(a.c_max, b.c_max);
-  EXPECT_EQ(a.g_avg, b.g_avg);
-  EXPECT_EQ(a.g_max, b.g_max);
-  EXPECT_EQ(a.o_avg, b.o_avg);
-  EXPECT_EQ(a.o_max, b.o_max);
+  EXPECT_EQ(a.errors.c_avg, b.errors.c_avg);
+  EXPECT_EQ(a.errors.c_max, b.errors.c_max);
+  EXPECT_EQ(a.errors.g_avg, b.errors.g_avg);
+  EXPECT_EQ(a.errors.g_max, b.errors.g_max);
+  EXPECT_EQ(a.errors.o_avg, b.errors.o_avg);
+  EXPECT_EQ(a.errors.o_max, b.errors.o_max);
   EXPECT_EQ(a.pass.all(), b.pass.all());
   ASSERT_EQ(a.contacts.size(), b.contacts.size());
   for (std::size_t i = 0; i < a.contacts.size(); ++i) {

@@ -20,6 +20,7 @@
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/build/build.h"
+#include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir::cli {
 
@@ -130,17 +131,10 @@ BuildRecord read_build_record(const fs::path& path) {
   o.metrics.definition = *d;
   // The thresholds the build's Eq. 3 was checked against (recorded with its metrics).
   if (j.has("metrics", "thresholds")) {
-    const json& t = j.at("metrics", "thresholds");
-    Thresholds& th = o.metrics.thresholds;
-    const std::pair<const char*, double*> slots[] = {{"C_avg_deg", &th.c_avg}, {"C_max_deg", &th.c_max},
-                                                     {"G_avg", &th.g_avg},     {"G_max", &th.g_max},
-                                                     {"O_avg", &th.o_avg},     {"O_max", &th.o_max}};
-    for (const auto& [name, slot] : slots) {
-      if (!t.is_object() || !t.contains(name)) j.fail(fmt::format("\"metrics.thresholds\" has no \"{}\"", name));
-      const json& v = t[name];
-      if (!v.is_number() || !(v.get<double>() >= 0) || !std::isfinite(v.get<double>()))
-        j.fail(fmt::format("\"metrics.thresholds.{}\" must be a non-negative number, got {}", name, v.dump()));
-      *slot = v.get<double>();
+    try {
+      o.metrics.thresholds = detail::thresholds_from_json(j.at("metrics", "thresholds"), "metrics.thresholds");
+    } catch (const std::invalid_argument& e) {
+      j.fail(e.what());
     }
   }
   r.faces = j.positive_integer("counts", "N");

@@ -195,10 +195,9 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    r.parameterization->flipped_triangles.size());
       for (std::size_t k = 0; k < r.attempts.size(); ++k) {
         const RunAttempt& a = r.attempts[k];
-        fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}  "
-                   "Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
-                   k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates, a.c_avg, a.c_max,
-                   a.g_avg, a.g_max, a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.surface_distance,
+        fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
+                   k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
+                   errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
                    a.close_to_surface ? "" : " (too far)", a.seconds);
       }
       if (r.merge)
@@ -209,7 +208,7 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
         fmt::print("the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): raise "
                    "--max-attempts or --max-surface-distance\n",
                    r.attempts.back().surface_distance, o.max_surface_distance);
-      if (!r.eq3)
+      if (!r.build.metrics.errors.eq3)
         fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
                    r.stopped_by_budget ? " (stopped by the time budget)" : "");
       fmt::print("  wrote {}\n", (args->out / "run.json").string());

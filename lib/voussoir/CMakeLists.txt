@@ -20,6 +20,7 @@ add_library(voussoir
   mesh/base_mesh.cpp
   mesh/polygon.cpp
   mesh/topology.cpp
+  metrics/error_summary.cpp
   metrics/incremental.cpp
   metrics/metrics.cpp
   metrics/report.cpp

@@ -291,7 +291,7 @@ TEST(MergeClusters, MergesKeepEq3AndDescribeTheBuild) {
   int last = before;
   for (const MergeStep& s : m.steps) {
     EXPECT_LT(s.templates, last);
-    EXPECT_TRUE(s.eq3);
+    EXPECT_TRUE(s.errors.eq3);
     last = s.templates;
   }
   EXPECT_EQ(last, m.templates_after);
@@ -330,8 +330,8 @@ TEST(MergeClusters, FixedCountModeGoesPastTheThresholdsAndReportsTheErrors) {
   b.dihedral_clusters = 4;
   const Metrics m0 = build_shell(varied_surface(), b).metrics;
   auto above = [](double v) { return 1.5 * v + 1e-9; };
-  b.metrics.thresholds = {above(m0.c_avg), above(m0.c_max), above(m0.g_avg),
-                          above(m0.g_max), above(m0.o_avg), above(m0.o_max)};
+  b.metrics.thresholds = {above(m0.errors.c_avg), above(m0.errors.c_max), above(m0.errors.g_avg),
+                          above(m0.errors.g_max), above(m0.errors.o_avg), above(m0.errors.o_max)};
   const BuildResult initial = build_shell(varied_surface(), b);
   BuildResult normal = initial, r = initial;
   const MergeResult plain = merge_clusters(normal);
@@ -345,10 +345,10 @@ TEST(MergeClusters, FixedCountModeGoesPastTheThresholdsAndReportsTheErrors) {
   EXPECT_FALSE(r.metrics.pass.all()) << "past the thresholds";
   ASSERT_FALSE(m.steps.empty());
   EXPECT_EQ(m.steps.back().templates, m.templates_after);
-  EXPECT_EQ(m.steps.back().c_max, r.metrics.c_max);
-  EXPECT_EQ(m.steps.back().g_max, r.metrics.g_max);
-  EXPECT_EQ(m.steps.back().o_avg, r.metrics.o_avg);
-  EXPECT_EQ(m.steps.back().eq3, r.metrics.pass.all());
+  EXPECT_EQ(m.steps.back().errors.c_max, r.metrics.errors.c_max);
+  EXPECT_EQ(m.steps.back().errors.g_max, r.metrics.errors.g_max);
+  EXPECT_EQ(m.steps.back().errors.o_avg, r.metrics.errors.o_avg);
+  EXPECT_EQ(m.steps.back().errors.eq3, r.metrics.pass.all());
   int last = m.templates_before;
   for (const MergeStep& s : m.steps) EXPECT_LT(s.templates, std::exchange(last, s.templates));
   // A reachable target: merging stops as soon as K_S is at most the target.

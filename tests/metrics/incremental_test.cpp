@@ -40,12 +40,12 @@ void expect_identical(const Metrics& incremental, const Metrics& scratch) {
   EXPECT_EQ(a.contact_count, b.contact_count);
   EXPECT_EQ(a.base_edge_count, b.base_edge_count);
   EXPECT_PRED_FORMAT2(same_bits, a.mean_element_volume, b.mean_element_volume);
-  EXPECT_PRED_FORMAT2(same_bits, a.c_avg, b.c_avg);
-  EXPECT_PRED_FORMAT2(same_bits, a.c_max, b.c_max);
-  EXPECT_PRED_FORMAT2(same_bits, a.g_avg, b.g_avg);
-  EXPECT_PRED_FORMAT2(same_bits, a.g_max, b.g_max);
-  EXPECT_PRED_FORMAT2(same_bits, a.o_avg, b.o_avg);
-  EXPECT_PRED_FORMAT2(same_bits, a.o_max, b.o_max);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.c_avg, b.errors.c_avg);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.c_max, b.errors.c_max);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.g_avg, b.errors.g_avg);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.g_max, b.errors.g_max);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.o_avg, b.errors.o_avg);
+  EXPECT_PRED_FORMAT2(same_bits, a.errors.o_max, b.errors.o_max);
   EXPECT_EQ(a.pass.c_avg, b.pass.c_avg);
   EXPECT_EQ(a.pass.c_max, b.pass.c_max);
   EXPECT_EQ(a.pass.g_avg, b.pass.g_avg);

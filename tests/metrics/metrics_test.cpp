@@ -96,12 +96,12 @@ TEST(MetricsTwoCubes, TouchingExactly) {
   EXPECT_EQ(m.contact_count, 1);
   EXPECT_EQ(m.base_edge_count, 7);
   EXPECT_EQ(m.mean_element_volume, 1.0);
-  EXPECT_EQ(m.c_avg, 0.0);
-  EXPECT_EQ(m.c_max, 0.0);
-  EXPECT_EQ(m.g_avg, 0.0);
-  EXPECT_EQ(m.g_max, 0.0);
-  EXPECT_EQ(m.o_avg, 0.0);
-  EXPECT_EQ(m.o_max, 0.0);
+  EXPECT_EQ(m.errors.c_avg, 0.0);
+  EXPECT_EQ(m.errors.c_max, 0.0);
+  EXPECT_EQ(m.errors.g_avg, 0.0);
+  EXPECT_EQ(m.errors.g_max, 0.0);
+  EXPECT_EQ(m.errors.o_avg, 0.0);
+  EXPECT_EQ(m.errors.o_max, 0.0);
   ASSERT_EQ(m.contacts.size(), 1u);
   EXPECT_EQ(m.contacts[0].base_edge, 1);
   EXPECT_EQ(m.contacts[0].element, (std::array<int, 2>{0, 1}));
@@ -113,12 +113,12 @@ TEST(MetricsTwoCubes, TouchingExactly) {
   const Metrics u = evaluate(s, upstream());
   EXPECT_EQ(u.definition, MetricDefinition::kUpstream);
   EXPECT_EQ(u.mean_element_volume, 1.0);
-  EXPECT_EQ(u.c_avg, 0.0);
-  EXPECT_EQ(u.c_max, 0.0);
-  EXPECT_EQ(u.g_avg, 0.0);
-  EXPECT_EQ(u.g_max, 0.0);
-  EXPECT_EQ(u.o_avg, 0.0);
-  EXPECT_EQ(u.o_max, 0.0);
+  EXPECT_EQ(u.errors.c_avg, 0.0);
+  EXPECT_EQ(u.errors.c_max, 0.0);
+  EXPECT_EQ(u.errors.g_avg, 0.0);
+  EXPECT_EQ(u.errors.g_max, 0.0);
+  EXPECT_EQ(u.errors.o_avg, 0.0);
+  EXPECT_EQ(u.errors.o_max, 0.0);
   expect_all_pass(u);
 }
 
@@ -126,12 +126,12 @@ TEST(MetricsTwoCubes, Overlap) {
   const Structure s = two_cubes(-0.25);
   const Metrics m = evaluate(s);
   EXPECT_EQ(m.mean_element_volume, 1.0);
-  EXPECT_EQ(m.c_max, 0.0);
-  EXPECT_EQ(m.o_avg, 0.25);
-  EXPECT_EQ(m.o_max, 0.25);
+  EXPECT_EQ(m.errors.c_max, 0.0);
+  EXPECT_EQ(m.errors.o_avg, 0.25);
+  EXPECT_EQ(m.errors.o_max, 0.25);
   // The hull of the two facing faces, [0.75, 1] x [0, 1]^2, lies inside the union.
-  EXPECT_EQ(m.g_avg, 0.0);
-  EXPECT_EQ(m.g_max, 0.0);
+  EXPECT_EQ(m.errors.g_avg, 0.0);
+  EXPECT_EQ(m.errors.g_max, 0.0);
   ASSERT_EQ(m.contacts.size(), 1u);
   EXPECT_EQ(m.contacts[0].overlap, 0.25);
   EXPECT_EQ(m.contacts[0].gap, 0.0);
@@ -140,22 +140,22 @@ TEST(MetricsTwoCubes, Overlap) {
   EXPECT_TRUE(m.pass.g_avg && m.pass.g_max && m.pass.c_avg && m.pass.c_max);
 
   const Metrics u = evaluate(s, upstream());
-  EXPECT_EQ(u.c_max, 0.0);
-  EXPECT_EQ(u.o_max, 0.25);
-  EXPECT_EQ(u.o_avg, over7(1, 4));  // averaged over all 7 base edges
-  EXPECT_EQ(u.g_max, 0.0);
-  EXPECT_EQ(u.g_avg, 0.0);
+  EXPECT_EQ(u.errors.c_max, 0.0);
+  EXPECT_EQ(u.errors.o_max, 0.25);
+  EXPECT_EQ(u.errors.o_avg, over7(1, 4));  // averaged over all 7 base edges
+  EXPECT_EQ(u.errors.g_max, 0.0);
+  EXPECT_EQ(u.errors.g_avg, 0.0);
 }
 
 TEST(MetricsTwoCubes, Gap) {
   const Structure s = two_cubes(0.25);
   const Metrics m = evaluate(s);
   EXPECT_EQ(m.mean_element_volume, 1.0);
-  EXPECT_EQ(m.c_max, 0.0);
-  EXPECT_EQ(m.g_avg, 0.25);
-  EXPECT_EQ(m.g_max, 0.25);
-  EXPECT_EQ(m.o_avg, 0.0);
-  EXPECT_EQ(m.o_max, 0.0);
+  EXPECT_EQ(m.errors.c_max, 0.0);
+  EXPECT_EQ(m.errors.g_avg, 0.25);
+  EXPECT_EQ(m.errors.g_max, 0.25);
+  EXPECT_EQ(m.errors.o_avg, 0.0);
+  EXPECT_EQ(m.errors.o_max, 0.0);
   EXPECT_FALSE(m.pass.g_avg);
   EXPECT_FALSE(m.pass.g_max);
   EXPECT_TRUE(m.pass.o_avg && m.pass.o_max && m.pass.c_avg && m.pass.c_max);
@@ -163,11 +163,11 @@ TEST(MetricsTwoCubes, Gap) {
   // Upstream: the hexahedron between the cap corners nearest the edge's ends is the box
   // [1, 1.25] x [0, 1]^2.
   const Metrics u = evaluate(s, upstream());
-  EXPECT_EQ(u.g_max, 0.25);
-  EXPECT_EQ(u.g_avg, over7(1, 4));
-  EXPECT_EQ(u.o_max, 0.0);
-  EXPECT_EQ(u.o_avg, 0.0);
-  EXPECT_EQ(u.c_max, 0.0);
+  EXPECT_EQ(u.errors.g_max, 0.25);
+  EXPECT_EQ(u.errors.g_avg, over7(1, 4));
+  EXPECT_EQ(u.errors.o_max, 0.0);
+  EXPECT_EQ(u.errors.o_avg, 0.0);
+  EXPECT_EQ(u.errors.c_max, 0.0);
 }
 
 TEST(MetricsTwoCubes, GapScalesWithMeanVolume) {
@@ -177,8 +177,8 @@ TEST(MetricsTwoCubes, GapScalesWithMeanVolume) {
   add_box(m, {1.25, 0, -0.5}, {2.25, 1, 1.5});
   const Metrics r = evaluate(make_structure(m, two_squares(), "s.obj", "b.obj"));
   EXPECT_EQ(r.mean_element_volume, 2.0);
-  EXPECT_EQ(r.g_max, 0.25);
-  EXPECT_EQ(r.o_max, 0.0);
+  EXPECT_EQ(r.errors.g_max, 0.25);
+  EXPECT_EQ(r.errors.o_max, 0.0);
 }
 
 TEST(MetricsTwoCubes, TiltedFacingFaceRigorous) {
@@ -187,14 +187,14 @@ TEST(MetricsTwoCubes, TiltedFacingFaceRigorous) {
   const Metrics m = evaluate(s);
   EXPECT_EQ(m.mean_element_volume, 1.0);
   // A crossing contact: overlap below z = 1/2, gap above, each a triangle of 1/8 x 1/2.
-  EXPECT_EQ(m.o_max, 0.03125);
-  EXPECT_EQ(m.o_avg, 0.03125);
-  EXPECT_EQ(m.g_max, 0.03125);
-  EXPECT_EQ(m.g_avg, 0.03125);
+  EXPECT_EQ(m.errors.o_max, 0.03125);
+  EXPECT_EQ(m.errors.o_avg, 0.03125);
+  EXPECT_EQ(m.errors.g_max, 0.03125);
+  EXPECT_EQ(m.errors.g_avg, 0.03125);
   const double expected_deg = atan_quarter_degrees();
-  EXPECT_DOUBLE_EQ(m.c_max, dmath::atan(0.25) * 180 / std::numbers::pi);
-  EXPECT_EQ(m.c_max, expected_deg);
-  EXPECT_EQ(m.c_avg, expected_deg);
+  EXPECT_DOUBLE_EQ(m.errors.c_max, dmath::atan(0.25) * 180 / std::numbers::pi);
+  EXPECT_EQ(m.errors.c_max, expected_deg);
+  EXPECT_EQ(m.errors.c_avg, expected_deg);
   ASSERT_EQ(m.contacts.size(), 1u);
   EXPECT_EQ(m.contacts[0].contact_deg, expected_deg);
   EXPECT_EQ(m.contacts[0].overlap, 0.03125);
@@ -205,14 +205,14 @@ TEST(MetricsTwoCubes, TiltedFacingFaceUpstream) {
   const Metrics u = evaluate(tilted(), upstream());
   EXPECT_EQ(u.mean_element_volume, 1.0);
   // The minimum over all pairs of side faces finds the parallel y = 0 / y = 1 faces.
-  EXPECT_EQ(u.c_max, 0.0);
-  EXPECT_EQ(u.c_avg, 0.0);
-  EXPECT_EQ(u.o_max, 0.03125);
-  EXPECT_EQ(u.o_avg, over7(1, 32));
-  EXPECT_EQ(u.o_avg, round_to_nearest(Rational(1, 32) / 7));
+  EXPECT_EQ(u.errors.c_max, 0.0);
+  EXPECT_EQ(u.errors.c_avg, 0.0);
+  EXPECT_EQ(u.errors.o_max, 0.03125);
+  EXPECT_EQ(u.errors.o_avg, over7(1, 32));
+  EXPECT_EQ(u.errors.o_avg, round_to_nearest(Rational(1, 32) / 7));
   // No gap where there is overlap.
-  EXPECT_EQ(u.g_max, 0.0);
-  EXPECT_EQ(u.g_avg, 0.0);
+  EXPECT_EQ(u.errors.g_max, 0.0);
+  EXPECT_EQ(u.errors.g_avg, 0.0);
   ASSERT_EQ(u.contacts.size(), 1u);
   EXPECT_EQ(u.contacts[0].gap, 0.0);
   EXPECT_EQ(u.contacts[0].overlap, 0.03125);
@@ -237,7 +237,7 @@ std::array<bool, 6> flags(const ThresholdCheck& p) {
   return {p.c_avg, p.c_max, p.g_avg, p.g_max, p.o_avg, p.o_max};
 }
 std::array<double, 6> values(const Metrics& m) {
-  return {m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max};
+  return {m.errors.c_avg, m.errors.c_max, m.errors.g_avg, m.errors.g_max, m.errors.o_avg, m.errors.o_max};
 }
 
 TEST(MetricsThresholds, Defaults) {
@@ -350,8 +350,8 @@ TEST(MetricsDeterminism, RepeatsAndThreadCounts) {
     expect_bitwise_equal(first, second);
     expect_bitwise_equal(first, serial);
     // A perturbed structure: some contacts really have gaps and overlaps.
-    EXPECT_GT(first.o_max, 0);
-    EXPECT_GT(first.c_max, 0);
+    EXPECT_GT(first.errors.o_max, 0);
+    EXPECT_GT(first.errors.c_max, 0);
   }
   // Rebuilding the structure from the same seed gives the same numbers.
   expect_bitwise_equal(evaluate(s), evaluate(perturbed_grid(20230801)));
@@ -400,13 +400,13 @@ TEST(MetricsDeterminism, OverlapAgreesWithIndependentExactComputation) {
     sum_u += u.contacts[k].contact_deg;
     EXPECT_LE(u.contacts[k].contact_deg, r.contacts[k].contact_deg) << k;  // min over pairs
   }
-  EXPECT_NEAR(r.c_avg, sum_r / 12, 1e-13);
-  EXPECT_NEAR(u.c_avg, sum_u / 24, 1e-13);
-  EXPECT_GT(r.c_avg, 0);
-  EXPECT_EQ(r.o_max, max);
-  EXPECT_EQ(r.o_avg, round_to_nearest(sum * n / (total * Rational(12))));
-  EXPECT_EQ(u.o_avg, round_to_nearest(sum * n / (total * Rational(24))));  // all 24 edges
-  EXPECT_EQ(r.g_avg, round_to_nearest(sum_gap * n / (total * Rational(12))));
+  EXPECT_NEAR(r.errors.c_avg, sum_r / 12, 1e-13);
+  EXPECT_NEAR(u.errors.c_avg, sum_u / 24, 1e-13);
+  EXPECT_GT(r.errors.c_avg, 0);
+  EXPECT_EQ(r.errors.o_max, max);
+  EXPECT_EQ(r.errors.o_avg, round_to_nearest(sum * n / (total * Rational(12))));
+  EXPECT_EQ(u.errors.o_avg, round_to_nearest(sum * n / (total * Rational(24))));  // all 24 edges
+  EXPECT_EQ(r.errors.g_avg, round_to_nearest(sum_gap * n / (total * Rational(12))));
 }
 
 // --- JSON and CSV -----------------------------------------------------------------------

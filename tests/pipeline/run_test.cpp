@@ -88,14 +88,14 @@ TEST(RunPipeline, SmallDomeMeetsEq3) {
     EXPECT_EQ(std::make_pair(a.edge_clusters, a.dihedral_clusters), outer_loop_clusters(static_cast<int>(k)));
     EXPECT_GE(a.polygon_clusters, 1);
     EXPECT_GE(a.templates, a.polygon_clusters);
-    EXPECT_EQ(a.eq3, k + 1 == r.attempts.size()) << "the loop stops at the first attempt that meets Eq. 3";
+    EXPECT_EQ(a.errors.eq3, k + 1 == r.attempts.size()) << "the loop stops at the first attempt that meets Eq. 3";
     EXPECT_GT(a.seconds, 0);
-    for (double v : {a.c_avg, a.c_max, a.g_avg, a.g_max, a.o_avg, a.o_max}) EXPECT_TRUE(std::isfinite(v) && v >= 0);
+    for (double v : {a.errors.c_avg, a.errors.c_max, a.errors.g_avg, a.errors.g_max, a.errors.o_avg, a.errors.o_max}) EXPECT_TRUE(std::isfinite(v) && v >= 0);
   }
   EXPECT_FALSE(r.stopped_by_budget);
 
   // Eq. 3 holds on the final (merged) structure, whose metrics are evaluate() of its M'.
-  EXPECT_TRUE(r.eq3);
+  EXPECT_TRUE(r.build.metrics.errors.eq3);
   EXPECT_TRUE(r.build.metrics.pass.all());
   EXPECT_EQ(r.build.metrics.definition, MetricDefinition::kRigorous);
   EXPECT_EQ(r.build.metrics.element_count, static_cast<int>(r.base_mesh.faces.size()));
@@ -132,12 +132,12 @@ TEST(RunPipeline, RaisesClustersUntilEq3Holds) {
     SCOPED_TRACE(k);
     const RunAttempt& a = r.attempts[k];
     EXPECT_EQ(std::make_pair(a.edge_clusters, a.dihedral_clusters), outer_loop_clusters(k));
-    EXPECT_EQ(a.eq3, k == 1);
+    EXPECT_EQ(a.errors.eq3, k == 1);
   }
-  EXPECT_GT(r.attempts[0].g_avg, 0.005);
+  EXPECT_GT(r.attempts[0].errors.g_avg, 0.005);
   EXPECT_FALSE(r.optimized.has_value());
   EXPECT_LT(stage_seconds(r, "optimize mesh"), 0);
-  EXPECT_TRUE(r.eq3);
+  EXPECT_TRUE(r.build.metrics.errors.eq3);
   EXPECT_EQ(r.build.edges.centroid.size(), 1u);
   EXPECT_EQ(r.build.dihedrals.centroid.size(), 2u);
   ASSERT_TRUE(r.merge.has_value());
@@ -160,8 +160,8 @@ TEST(RunPipeline, GivenClustersMakeOneAttempt) {
   EXPECT_EQ(r.build.edges.centroid.size(), 2u);
   EXPECT_EQ(r.build.dihedrals.centroid.size(), 3u);
   EXPECT_EQ(r.attempts[0].templates, static_cast<int>(r.build.classes.size()));
-  EXPECT_EQ(r.eq3, r.build.metrics.pass.all());
-  EXPECT_EQ(r.attempts[0].eq3, r.eq3);
+  EXPECT_EQ(r.build.metrics.errors.eq3, r.build.metrics.pass.all());
+  EXPECT_EQ(r.attempts[0].errors.eq3, r.build.metrics.errors.eq3);
   EXPECT_FALSE(r.merge.has_value()) << "merge_clusters = false";
   EXPECT_LT(stage_seconds(r, "merge"), 0);
   expect_same_metrics(evaluate(r.build.replaced, r.build.options.metrics), r.build.metrics);
@@ -210,9 +210,9 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
   ASSERT_EQ(r.attempts.size(), 3u);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(std::make_pair(r.attempts[k].edge_clusters, r.attempts[k].dihedral_clusters), outer_loop_clusters(k));
-    EXPECT_FALSE(r.attempts[k].eq3);
+    EXPECT_FALSE(r.attempts[k].errors.eq3);
   }
-  EXPECT_FALSE(r.eq3);
+  EXPECT_FALSE(r.build.metrics.errors.eq3);
   EXPECT_FALSE(r.merge.has_value()) << "no merge without Eq. 3 in the outer loop";
   EXPECT_LT(stage_seconds(r, "merge"), 0);
   EXPECT_FALSE(r.stopped_by_budget);
@@ -225,7 +225,7 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
   const RunResult b = run_pipeline(o);
   EXPECT_EQ(b.attempts.size(), 1u);
   EXPECT_TRUE(b.stopped_by_budget);
-  EXPECT_FALSE(b.eq3);
+  EXPECT_FALSE(b.build.metrics.errors.eq3);
   EXPECT_FALSE(b.merge.has_value());
 }
 

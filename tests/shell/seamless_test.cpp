@@ -91,12 +91,12 @@ bool negated(const Halfspace& a, const Halfspace& b) {
 }
 
 void expect_exact_zero(const Metrics& m) {
-  EXPECT_EQ(m.c_avg, 0.0);
-  EXPECT_EQ(m.c_max, 0.0);
-  EXPECT_EQ(m.g_avg, 0.0);
-  EXPECT_EQ(m.g_max, 0.0);
-  EXPECT_EQ(m.o_avg, 0.0);
-  EXPECT_EQ(m.o_max, 0.0);
+  EXPECT_EQ(m.errors.c_avg, 0.0);
+  EXPECT_EQ(m.errors.c_max, 0.0);
+  EXPECT_EQ(m.errors.g_avg, 0.0);
+  EXPECT_EQ(m.errors.g_max, 0.0);
+  EXPECT_EQ(m.errors.o_avg, 0.0);
+  EXPECT_EQ(m.errors.o_max, 0.0);
   EXPECT_TRUE(m.pass.all());
 }
 

@@ -192,9 +192,9 @@ int exact_kd(const PolyMesh& mesh) { return distinct(interior_dihedral_angles(an
 int exact_ke(const PolyMesh& mesh) { return distinct(analyze_base_mesh(mesh).edge_length, 1e-12); }
 
 void expect_near_zero(const Metrics& m) {
-  EXPECT_LT(m.c_max, 1e-6);
-  EXPECT_LT(m.g_max, 1e-9);
-  EXPECT_LT(m.o_max, 1e-9);
+  EXPECT_LT(m.errors.c_max, 1e-6);
+  EXPECT_LT(m.errors.g_max, 1e-9);
+  EXPECT_LT(m.errors.o_max, 1e-9);
   EXPECT_TRUE(m.pass.all());
 }
 

@@ -34,9 +34,9 @@ TEST(Datasets, EllipticVaultEvaluates) {
   EXPECT_EQ(s.contacts.size(), 126u);
   const Metrics m = evaluate(s);
   // Template replacement leaves real but acceptable errors.
-  EXPECT_GT(m.c_max, 1.0);
-  EXPECT_GT(m.g_avg, 0.0);
-  EXPECT_GT(m.o_avg, 0.0);
+  EXPECT_GT(m.errors.c_max, 1.0);
+  EXPECT_GT(m.errors.g_avg, 0.0);
+  EXPECT_GT(m.errors.o_avg, 0.0);
   EXPECT_TRUE(m.pass.all());
 }
 

@@ -96,11 +96,9 @@ std::string build_summary_line(const BuildResult& r) {
   const Metrics& m = r.metrics;
   const int n = static_cast<int>(r.base.mesh.faces.size());
   return fmt::format(
-      "N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  C {:.3f}/{:.3f}  G {:.4f}/{:.4f}  "
-      "O {:.4f}/{:.4f}  ({}; Eq. 3 {})",
-      n, r.edges.centroid.size(), r.dihedrals.centroid.size(), r.polygons.count, r.classes.size(),
-      static_cast<double>(n) / r.classes.size(), m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg,
-      m.o_max, to_string(m.definition), m.pass.all() ? "satisfied" : "NOT satisfied");
+      "N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {})", n, r.edges.centroid.size(),
+      r.dihedrals.centroid.size(), r.polygons.count, r.classes.size(), static_cast<double>(n) / r.classes.size(),
+      errors_text(m.errors, "  "), to_string(m.definition), m.errors.eq3 ? "satisfied" : "NOT satisfied");
 }
 
 void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir) {

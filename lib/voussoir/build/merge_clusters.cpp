@@ -16,6 +16,7 @@
 
 #include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/metrics/incremental.h"
+#include "voussoir/metrics/report.h"
 
 namespace voussoir {
 
@@ -59,12 +60,12 @@ int mod(int a, int n) { return ((a % n) + n) % n; }
 /// Largest ratio of an error to its Eq. 3 threshold: below 1 when Eq. 3 holds.
 double error_score(const Metrics& m) {
   const Thresholds& t = m.thresholds;
-  return std::max({m.c_avg / t.c_avg, m.c_max / t.c_max, m.g_avg / t.g_avg, m.g_max / t.g_max,
-                   m.o_avg / t.o_avg, m.o_max / t.o_max});
+  return std::max({m.errors.c_avg / t.c_avg, m.errors.c_max / t.c_max, m.errors.g_avg / t.g_avg, m.errors.g_max / t.g_max,
+                   m.errors.o_avg / t.o_avg, m.errors.o_max / t.o_max});
 }
 
 MergeStep step_of(const Metrics& m, int templates, int modified_size, double seconds) {
-  return {templates, modified_size, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all(), seconds};
+  return {templates, modified_size, m.errors, seconds};
 }
 
 /// Polygon clusters renumbered 0 .. K_F-1 in order of first appearance, empty ones dropped.
@@ -718,10 +719,8 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
     if (!progress) return;
     const Metrics& m = state.metrics();
     progress->report({stage, stats.trials, 0,
-                      fmt::format("K_S {} -> {}, {} accepted of {} tried; C {:.3f}/{:.3f} G {:.4f}/{:.4f} "
-                                  "O {:.4f}/{:.4f}",
-                                  result.templates_before, state.template_count(), stats.accepted, stats.trials,
-                                  m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max)},
+                      fmt::format("K_S {} -> {}, {} accepted of {} tried; {}", result.templates_before,
+                                  state.template_count(), stats.accepted, stats.trials, errors_text(m.errors))},
                      final);
   };
   auto record = [&](const MergeCandidate& c, int modified_size) {

@@ -75,8 +75,7 @@ struct MergeStats {
 struct MergeStep {
   int templates = 0;  ///< K_S after the merge
   int modified_class_size = 0;
-  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
-  bool eq3 = false;
+  ErrorSummary errors;
   double seconds = 0;  ///< since the merge loop started
 };
 

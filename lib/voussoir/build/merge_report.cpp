@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir {
 
@@ -15,22 +16,11 @@ namespace {
 using nlohmann::ordered_json;
 
 /// K_S, the six errors and Eq. 3 of one state of the merge.
-ordered_json state_json(int templates, double c_avg, double c_max, double g_avg, double g_max, double o_avg,
-                        double o_max, bool eq3) {
+ordered_json state_json(int templates, const ErrorSummary& errors) {
   ordered_json j;
   j["K_S"] = templates;
-  j["C_avg_deg"] = c_avg;
-  j["C_max_deg"] = c_max;
-  j["G_avg"] = g_avg;
-  j["G_max"] = g_max;
-  j["O_avg"] = o_avg;
-  j["O_max"] = o_max;
-  j["eq3"] = eq3;
+  j.update(detail::error_json(errors));
   return j;
-}
-
-ordered_json state_json(int templates, const Metrics& m) {
-  return state_json(templates, m.c_avg, m.c_max, m.g_avg, m.g_max, m.o_avg, m.o_max, m.pass.all());
 }
 
 }  // namespace
@@ -48,12 +38,11 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["trial_budget"] =
       o.trial_budget < std::numeric_limits<int>::max() ? ordered_json(o.trial_budget) : ordered_json(nullptr);
   params["definition"] = std::string(to_string(after.definition));
-  params["thresholds"] = {{"C_avg_deg", t.c_avg}, {"C_max_deg", t.c_max}, {"G_avg", t.g_avg},
-                          {"G_max", t.g_max},     {"O_avg", t.o_avg},     {"O_max", t.o_max}};
+  params["thresholds"] = detail::thresholds_json(t);
   ordered_json j;
   j["parameters"] = std::move(params);
-  j["before"] = state_json(r.templates_before, r.metrics_before);
-  j["after"] = state_json(r.templates_after, after);
+  j["before"] = state_json(r.templates_before, r.metrics_before.errors);
+  j["after"] = state_json(r.templates_after, after.errors);
   const MergeStats& s = r.stats;
   j["stats"] = {{"trials", s.trials},
                 {"accepted", s.accepted},
@@ -68,8 +57,7 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   j["started_invalid"] = r.started_invalid;
   ordered_json steps = ordered_json::array();
   for (const MergeStep& step : r.steps) {
-    ordered_json e = state_json(step.templates, step.c_avg, step.c_max, step.g_avg, step.g_max, step.o_avg,
-                                step.o_max, step.eq3);
+    ordered_json e = state_json(step.templates, step.errors);
     e["modified_class_size"] = step.modified_class_size;
     e["seconds"] = step.seconds;
     steps.push_back(std::move(e));
@@ -105,11 +93,11 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
     out += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>12.6g} {:>12.6g}   {:>16}   {} -> {}\n", name, ba, bm, aa,
                        am, fmt::format("{:g} / {:g}", ta, tm), verdict(bpa, bpm), verdict(apa, apm));
   };
-  row("contact (deg)", before.c_avg, before.c_max, after.c_avg, after.c_max, t.c_avg, t.c_max, before.pass.c_avg,
+  row("contact (deg)", before.errors.c_avg, before.errors.c_max, after.errors.c_avg, after.errors.c_max, t.c_avg, t.c_max, before.pass.c_avg,
       before.pass.c_max, after.pass.c_avg, after.pass.c_max);
-  row("gap (/V)", before.g_avg, before.g_max, after.g_avg, after.g_max, t.g_avg, t.g_max, before.pass.g_avg,
+  row("gap (/V)", before.errors.g_avg, before.errors.g_max, after.errors.g_avg, after.errors.g_max, t.g_avg, t.g_max, before.pass.g_avg,
       before.pass.g_max, after.pass.g_avg, after.pass.g_max);
-  row("overlap (/V)", before.o_avg, before.o_max, after.o_avg, after.o_max, t.o_avg, t.o_max, before.pass.o_avg,
+  row("overlap (/V)", before.errors.o_avg, before.errors.o_max, after.errors.o_avg, after.errors.o_max, t.o_avg, t.o_max, before.pass.o_avg,
       before.pass.o_max, after.pass.o_avg, after.pass.o_max);
   auto eq3 = [](const Metrics& m) { return m.pass.all() ? "satisfied" : "NOT satisfied"; };
   out += fmt::format("  Eq. 3: {} -> {}\n", eq3(before), eq3(after));

@@ -459,9 +459,9 @@ Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<
                       [&]() -> Rational { return exact_of(k).first * Rational(N) / exact_total(); });
     cm.overlap = round_or(ratio(raw[k].overlap_volume),
                           [&]() -> Rational { return exact_of(k).second * Rational(N) / exact_total(); });
-    m.c_max = std::max(m.c_max, cm.contact_deg);
-    m.g_max = std::max(m.g_max, cm.gap);
-    m.o_max = std::max(m.o_max, cm.overlap);
+    m.errors.c_max = std::max(m.errors.c_max, cm.contact_deg);
+    m.errors.g_max = std::max(m.errors.g_max, cm.gap);
+    m.errors.o_max = std::max(m.errors.o_max, cm.overlap);
   }
 
   // Averages: over contacts (rigorous) or over all base edges (upstream).
@@ -492,18 +492,18 @@ Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<
       return round_to_nearest(sum * Rational(N) /
                               (Rational(static_cast<double>(count)) * exact_total()));
     };
-    m.g_avg = mean_of(&ContactRaw::gap_volume, true);
-    m.o_avg = mean_of(&ContactRaw::overlap_volume, false);
+    m.errors.g_avg = mean_of(&ContactRaw::gap_volume, true);
+    m.errors.o_avg = mean_of(&ContactRaw::overlap_volume, false);
     ApproxDD csum(0.0);
     for (const auto& r : raw) csum = csum + r.contact_dd;
     const auto cmean = certified::divide(csum, ApproxDD(static_cast<double>(count)));
     const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt;
     if (crounded) {
-      m.c_avg = *crounded;
+      m.errors.c_avg = *crounded;
     } else {
       std::vector<const ContactRaw*> ptrs;
       for (const auto& r : raw) ptrs.push_back(&r);
-      m.c_avg = mean_angle(ptrs, count);
+      m.errors.c_avg = mean_angle(ptrs, count);
     }
   }
 
@@ -512,8 +512,8 @@ Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<
     m.exact_contacts += r.level == 2;
   }
   const Thresholds& t = options.thresholds;
-  m.pass = {m.c_avg < t.c_avg, m.c_max < t.c_max, m.g_avg < t.g_avg,
-            m.g_max < t.g_max, m.o_avg < t.o_avg, m.o_max < t.o_max};
+  m.pass = check_thresholds(m.errors, t);
+  m.errors.eq3 = m.pass.all();
   return m;
 }
 

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "voussoir/metrics/error_summary.h"
 #include "voussoir/shell/structure.h"
 
 namespace voussoir {
@@ -27,12 +28,6 @@ std::string_view to_string(MetricDefinition d);
 /// Parses "rigorous" / "upstream".
 std::optional<MetricDefinition> parse_metric_definition(std::string_view s);
 
-/// Eq. 3 thresholds (the paper's defaults). Contact in degrees; gap and overlap as fractions
-/// of the mean element volume.
-struct Thresholds {
-  double c_avg = 2, c_max = 10, g_avg = 0.005, g_max = 0.05, o_avg = 0.005, o_max = 0.05;
-};
-
 struct MetricOptions {
   MetricDefinition definition = MetricDefinition::kRigorous;
   Thresholds thresholds;
@@ -47,12 +42,6 @@ struct ContactMetrics {
   double overlap = 0;      ///< O_ij, fraction of the mean element volume
 };
 
-/// Which Eq. 3 conditions hold (strict inequalities, as in the paper).
-struct ThresholdCheck {
-  bool c_avg = false, c_max = false, g_avg = false, g_max = false, o_avg = false, o_max = false;
-  bool all() const { return c_avg && c_max && g_avg && g_max && o_avg && o_max; }
-};
-
 /// The metrics of a structure. Every value is the double nearest to the exact value
 /// (volumes as exact rationals; angles correctly rounded through MPFR).
 struct Metrics {
@@ -62,7 +51,7 @@ struct Metrics {
   int contact_count = 0;
   int base_edge_count = 0;
   double mean_element_volume = 0;  ///< V̄, the mean element volume
-  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  ErrorSummary errors;  ///< errors.eq3 == pass.all()
   ThresholdCheck pass;
   std::vector<ContactMetrics> contacts;
   /// Contacts whose volumes double-double enclosures could not round correctly and that were

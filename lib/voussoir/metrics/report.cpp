@@ -4,24 +4,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "voussoir/metrics/detail/error_json.h"
+
 namespace voussoir {
 
 std::string metrics_to_json(const Metrics& m) {
   using nlohmann::ordered_json;
-  const Thresholds& t = m.thresholds;
   ordered_json j;
   j["definition"] = std::string(to_string(m.definition));
   j["element_count"] = m.element_count;
   j["contact_count"] = m.contact_count;
   j["base_edge_count"] = m.base_edge_count;
   j["mean_element_volume"] = m.mean_element_volume;
-  j["summary"] = {{"C_avg_deg", m.c_avg}, {"C_max_deg", m.c_max}, {"G_avg", m.g_avg},
-                  {"G_max", m.g_max},     {"O_avg", m.o_avg},     {"O_max", m.o_max}};
-  j["thresholds"] = {{"C_avg_deg", t.c_avg}, {"C_max_deg", t.c_max}, {"G_avg", t.g_avg},
-                     {"G_max", t.g_max},     {"O_avg", t.o_avg},     {"O_max", t.o_max}};
-  j["pass"] = {{"C_avg_deg", m.pass.c_avg}, {"C_max_deg", m.pass.c_max}, {"G_avg", m.pass.g_avg},
-               {"G_max", m.pass.g_max},     {"O_avg", m.pass.o_avg},     {"O_max", m.pass.o_max},
-               {"eq3", m.pass.all()}};
+  j["summary"] = detail::error_json(m.errors, false);
+  j["thresholds"] = detail::thresholds_json(m.thresholds);
+  j["pass"] = detail::threshold_check_json(m.pass);
   ordered_json contacts = ordered_json::array();
   for (const ContactMetrics& c : m.contacts)
     contacts.push_back({{"base_edge", c.base_edge},
@@ -52,16 +49,21 @@ std::string metrics_table(const Metrics& m) {
                    m.mean_element_volume);
   s += fmt::format("  {:<16} {:>12} {:>12}   {:>16}   {}\n", "metric", "average", "max",
                    "threshold avg/max", "Eq. 3");
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "contact (deg)", m.c_avg,
-                   m.c_max, fmt::format("{:g} / {:g}", t.c_avg, t.c_max),
+  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "contact (deg)", m.errors.c_avg,
+                   m.errors.c_max, fmt::format("{:g} / {:g}", t.c_avg, t.c_max),
                    verdict(m.pass.c_avg, m.pass.c_max));
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "gap (/V)", m.g_avg, m.g_max,
+  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "gap (/V)", m.errors.g_avg, m.errors.g_max,
                    fmt::format("{:g} / {:g}", t.g_avg, t.g_max), verdict(m.pass.g_avg, m.pass.g_max));
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "overlap (/V)", m.o_avg,
-                   m.o_max, fmt::format("{:g} / {:g}", t.o_avg, t.o_max),
+  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "overlap (/V)", m.errors.o_avg,
+                   m.errors.o_max, fmt::format("{:g} / {:g}", t.o_avg, t.o_max),
                    verdict(m.pass.o_avg, m.pass.o_max));
   s += fmt::format("  Eq. 3: {}\n", m.pass.all() ? "satisfied" : "NOT satisfied");
   return s;
+}
+
+std::string errors_text(const ErrorSummary& e, std::string_view separator) {
+  return fmt::format("C {:.3f}/{:.3f}{}G {:.4f}/{:.4f}{}O {:.4f}/{:.4f}", e.c_avg, e.c_max, separator, e.g_avg,
+                     e.g_max, separator, e.o_avg, e.o_max);
 }
 
 }  // namespace voussoir

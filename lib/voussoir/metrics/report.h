@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "voussoir/metrics/metrics.h"
 
@@ -17,5 +18,9 @@ std::string contacts_to_csv(const Metrics& m);
 
 /// A readable summary table (several lines, ends with a newline).
 std::string metrics_table(const Metrics& m);
+
+/// "C 1.230/4.177 G 0.0039/0.0166 O 0.0035/0.0152" (averages / maxima; contact to 3 decimals,
+/// gap and overlap to 4), the three parts joined by `separator`.
+std::string errors_text(const ErrorSummary& errors, std::string_view separator = " ");
 
 }  // namespace voussoir

@@ -10,8 +10,10 @@
 
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
-#include "voussoir/io/obj.h"
 #include "voussoir/build/merge_report.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/metrics/detail/error_json.h"
+#include "voussoir/metrics/report.h"
 #include "voussoir/optimize/mesh_report.h"
 #include "voussoir/remesh/tilings.h"
 
@@ -158,25 +160,21 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     const Metrics& m = r.build.metrics;
     a.polygon_clusters = r.build.polygons.count;
     a.templates = r.build.classes.size();
-    a.c_avg = m.c_avg, a.c_max = m.c_max, a.g_avg = m.g_avg, a.g_max = m.g_max, a.o_avg = m.o_avg, a.o_max = m.o_max;
-    a.eq3 = m.pass.all();
+    a.errors = m.errors;
     a.seconds = since(t);
     r.attempts.push_back(a);
-    report("run", fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, C {:.3f}/{:.3f} G {:.4f}/{:.4f} O {:.4f}/{:.4f}, "
-                              "Eq. 3 {}, surface distance {:.2f} h{}",
-                              k + 1, ke, kd, a.polygon_clusters, a.templates, a.c_avg, a.c_max, a.g_avg, a.g_max,
-                              a.o_avg, a.o_max, a.eq3 ? "holds" : "fails", a.surface_distance,
+    report("run", fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
+                              k + 1, ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors),
+                              a.errors.eq3 ? "holds" : "fails", a.surface_distance,
                               a.close_to_surface ? "" : " (too far)"));
-    if (a.eq3 && a.close_to_surface) break;
+    if (a.errors.eq3 && a.close_to_surface) break;
   }
 
   // 3. Merge (§5.2) when Eq. 3 holds (a merge keeps it) or K_E, K_D were given.
-  r.eq3 = r.build.metrics.pass.all();
-  if (o.merge_clusters && (r.eq3 || fixed)) {
+  if (o.merge_clusters && (r.build.metrics.errors.eq3 || fixed)) {
     const auto t = Clock::now();
     r.merge = merge_clusters(r.build, o.merge, progress);
     add_seconds(r.seconds, "merge", since(t));
-    r.eq3 = r.build.metrics.pass.all();
   }
   return r;
 }
@@ -232,12 +230,15 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                    {"flipped_triangles", r.parameterization->flipped_triangles.size()}};
   }
   ordered_json attempts = ordered_json::array();
-  for (const RunAttempt& a : r.attempts)
-    attempts.push_back({{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"K_F", a.polygon_clusters},
-                        {"K_S", a.templates}, {"C_avg_deg", a.c_avg}, {"C_max_deg", a.c_max},
-                        {"G_avg", a.g_avg}, {"G_max", a.g_max}, {"O_avg", a.o_avg}, {"O_max", a.o_max},
-                        {"eq3", a.eq3}, {"surface_distance_h", a.surface_distance},
-                        {"close_to_surface", a.close_to_surface}, {"seconds", a.seconds}});
+  for (const RunAttempt& a : r.attempts) {
+    ordered_json x = {{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"K_F", a.polygon_clusters},
+                      {"K_S", a.templates}};
+    x.update(detail::error_json(a.errors));
+    x["surface_distance_h"] = a.surface_distance;
+    x["close_to_surface"] = a.close_to_surface;
+    x["seconds"] = a.seconds;
+    attempts.push_back(std::move(x));
+  }
   j["attempts"] = std::move(attempts);
   const Metrics& m = r.build.metrics;
   const int n = static_cast<int>(r.build.base.mesh.faces.size());
@@ -247,10 +248,8 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                  {"K_F", r.build.polygons.count},
                  {"K_S", r.build.classes.size()},
                  {"N_over_K_S", static_cast<double>(n) / r.build.classes.size()},
-                 {"definition", std::string(to_string(m.definition))},
-                 {"C_avg_deg", m.c_avg}, {"C_max_deg", m.c_max}, {"G_avg", m.g_avg},
-                 {"G_max", m.g_max}, {"O_avg", m.o_avg}, {"O_max", m.o_max},
-                 {"eq3", r.eq3}};
+                 {"definition", std::string(to_string(m.definition))}};
+  j["result"].update(detail::error_json(m.errors));
   ordered_json seconds;
   for (const auto& [stage, s] : r.seconds) seconds[stage] = s;
   j["seconds"] = std::move(seconds);

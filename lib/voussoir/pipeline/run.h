@@ -56,8 +56,7 @@ struct RunOptions {
 struct RunAttempt {
   int edge_clusters = 0, dihedral_clusters = 0;
   int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
-  double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
-  bool eq3 = false;
+  ErrorSummary errors;  ///< of the build (before merging)
   /// Worst distance of the optimised base mesh to the surface, in mean edge lengths (0 when
   /// the mesh was not optimised), and whether it is within RunOptions::max_surface_distance.
   double surface_distance = 0;
@@ -73,9 +72,8 @@ struct RunResult {
   std::vector<RunAttempt> attempts;
   /// The last attempt's (the first that met Eq. 3, or the last tried) stages.
   std::optional<MeshOptimizationResult> optimized;
-  BuildResult build;  ///< merged when a merge ran
+  BuildResult build;  ///< merged when a merge ran; build.metrics.errors.eq3: the final verdict
   std::optional<MergeResult> merge;
-  bool eq3 = false;  ///< the final structure meets Eq. 3
   bool stopped_by_budget = false;
   /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge.
   std::vector<std::pair<std::string, double>> seconds;
