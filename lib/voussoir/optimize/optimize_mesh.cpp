@@ -294,6 +294,264 @@ void check_options(const MeshOptimizationOptions& o) {
   if (!(o.planarize_factor >= 1)) throw std::invalid_argument("the planarize factor must be at least 1");
 }
 
+/// The constraint groups of §5.1's energy on one base mesh, and the solver that minimises it.
+struct EnergyGroups {
+  std::shared_ptr<solver::DistanceConstraints> edge;
+  std::vector<solver::HingeAngleConstraints::Hinge> hinges;
+  std::shared_ptr<solver::HingeAngleConstraints> dihedral;  ///< null without interior edges
+  int planarity_index = -1;                                  ///< -1 without polygons beyond triangles
+};
+
+/// One run of optimize_mesh(): the problem, the solver, the positions and the clusters, with
+/// one member function per phase (groups, E1 / E2 rounds, convexity guard, planarize).
+class MeshOptimizer {
+ public:
+  MeshOptimizer(const PolyMesh& base, const PolyMesh& surface, const MeshOptimizationOptions& options,
+                Progress* progress)
+      : options_(options), progress_(progress), pb_(make_problem(base, surface)), b0_(pb_.base),
+        solver_(static_cast<int>(base.vertices.size())), x_(to_points(b0_.mesh.vertices)) {
+    const double edge2 = b0_.mean_edge_length * b0_.mean_edge_length;
+    planarity_weight_ = options.weights.planarity / edge2;
+  }
+
+  MeshOptimizationResult run(const PolyMesh& base) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int ke = options_.edge_clusters, kd = options_.dihedral_clusters;
+    result_.before = measure(pb_, b0_.mesh, ke, kd, options_.polygons);
+    add_groups();
+    recluster();
+    init_corner_minima();
+    stage("E1", [] {});
+    if (options_.polygon_stage) polygon_stage();
+    if (groups_.planarity_index >= 0 && options_.planarize_factor > 1) planarize();
+    result_.mesh = with_positions(base, x_);
+    result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons, &result_.edges,
+                            &result_.dihedrals, &result_.polygons);
+    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(result_);
+  }
+
+ private:
+  /// The closest-point functions of the closeness group: the surface, and for boundary
+  /// vertices the surface's boundary (the surface itself when it has none).
+  std::vector<solver::ClosenessConstraints::ClosestPoint> closest_points() const {
+    std::vector<solver::ClosenessConstraints::ClosestPoint> closest(2);
+    const Problem* pb = &pb_;
+    closest[0] = [pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
+      return to_row(pb->surface->closest_point(to_vec(p), to_vec(hint)));
+    };
+    if (pb_.boundary)
+      closest[1] = [pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
+        return to_row(pb->boundary->closest_boundary_point(to_vec(p), to_vec(hint)));
+      };
+    else
+      closest[1] = closest[0];
+    return closest;
+  }
+
+  /// The groups of the energy, each weighted so that it is dimensionless: edge and diagonal
+  /// lengths as strains (residual / target length), dihedral angles in radians (hinge residual
+  /// / wing radius), planarity in units of the mean edge length (a local property of each
+  /// face), distances to the surface (and the boundary) and the smoothness term in units of
+  /// the surface's bounding-box diagonal (global shape). Targets are set before each solve.
+  void add_groups() {
+    const auto& edges = b0_.topology.edges;
+    const int n = static_cast<int>(b0_.mesh.vertices.size());
+    std::vector<solver::DistanceConstraints::Pair> edge_pairs;
+    for (const MeshEdge& e : edges) edge_pairs.push_back({e.v[0], e.v[1]});
+    groups_.edge = std::make_shared<solver::DistanceConstraints>("edge", edge_pairs, b0_.edge_length);
+    for (int e : pb_.interior_edges) {
+      const MeshEdge& edge = edges[e];
+      groups_.hinges.push_back({edge.v[0], edge.v[1], b0_.mesh.faces[edge.face[0]], b0_.mesh.faces[edge.face[1]]});
+    }
+    if (!groups_.hinges.empty())
+      groups_.dihedral =
+          std::make_shared<solver::HingeAngleConstraints>(groups_.hinges, interior_dihedrals(b0_, pb_.interior_edges));
+    std::vector<std::vector<int>> planar_loops;
+    for (const auto& face : b0_.mesh.faces)
+      if (face.size() > 3) planar_loops.push_back(face);
+    std::vector<int> all_points(n), target_set(n);
+    for (int v = 0; v < n; ++v) all_points[v] = v, target_set[v] = pb_.on_boundary[v] ? 1 : 0;
+
+    const MeshEnergyWeights& w = options_.weights;
+    const double scale2 = pb_.length_scale * pb_.length_scale;
+    solver_.add_group(groups_.edge, w.edge);
+    if (groups_.dihedral) {
+      std::vector<double> hinge_weights;
+      for (const auto& h : groups_.hinges) hinge_weights.push_back(hinge_weight(b0_.mesh, h));
+      groups_.dihedral->set_weights(std::move(hinge_weights));
+      solver_.add_group(groups_.dihedral, w.dihedral);
+    }
+    if (!planar_loops.empty())
+      groups_.planarity_index =
+          solver_.add_group(std::make_shared<solver::PlanarityConstraints>(planar_loops), planarity_weight_);
+    solver_.add_group(std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points()),
+                      w.surface / scale2);
+    solver_.add_group(std::make_shared<solver::LaplacianConstraints>(
+                          all_points, pb_.neighbours,
+                          options_.tangential_smoothing ? smoothing_projectors(pb_) : std::vector<Eigen::Matrix3d>{}),
+                      w.smoothness / scale2);
+  }
+
+  /// Optimal 1-D clusters of the current edge lengths and dihedral angles.
+  void recluster() {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
+    edge_part_ = cluster_edge_lengths(b, options_.edge_clusters);
+    if (groups_.dihedral) dihedral_part_ = kmeans1d(interior_dihedrals(b, pb_.interior_edges), options_.dihedral_clusters);
+  }
+
+  /// Edge and dihedral targets: the centroids of the current clusters.
+  void set_cluster_targets() {
+    const auto& edges = b0_.topology.edges;
+    std::vector<double> lengths(edges.size());
+    for (std::size_t e = 0; e < edges.size(); ++e) lengths[e] = edge_part_.centroid[edge_part_.label[e]];
+    groups_.edge->set_weights(strain_weights(lengths, b0_.mean_edge_length));
+    groups_.edge->set_targets(std::move(lengths));
+    if (groups_.dihedral) {
+      std::vector<double> angles(pb_.interior_edges.size());
+      for (std::size_t i = 0; i < angles.size(); ++i) angles[i] = dihedral_part_.centroid[dihedral_part_.label[i]];
+      groups_.dihedral->set_targets(std::move(angles));
+    }
+  }
+
+  /// One solve to convergence (or the iteration limit), recorded.
+  MeshSolveRecord solve(const std::string& stage, int round, const std::function<void()>& before_solve) {
+    before_solve();
+    MeshSolveRecord rec;
+    rec.stage = stage;
+    rec.round = round;
+    const solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
+    const solver::SolveReport r = solver_.solve(x_, solve_options, [&](int it, double energy) {
+      if (progress_)
+        progress_->report({fmt::format("optimize-mesh {}", stage), it, options_.max_iterations,
+                           fmt::format("round {}, energy {:.4g}", round, energy)});
+    });
+    rec.iterations = r.iterations;
+    rec.converged = r.converged;
+    rec.energy_start = r.energy.front();
+    rec.energy_end = r.energy.back();
+    result_.energy_trace.insert(result_.energy_trace.end(), r.energy.begin(), r.energy.end());
+    result_.iterations += r.iterations;
+    return rec;
+  }
+
+  /// Each corner's minimum turn: the options' minimum, or half the initial turn if smaller.
+  void init_corner_minima() {
+    const auto& faces = b0_.mesh.faces;
+    corner_active_.resize(faces.size());
+    corner_min_turn_.resize(faces.size());
+    const Points x0 = to_points(b0_.mesh.vertices);
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      corner_active_[f].assign(faces[f].size(), false);
+      for (std::size_t k = 0; k < faces[f].size(); ++k) {
+        const double initial = corner_turn(x0, faces[f], k, b0_.normal[f]);
+        corner_min_turn_[f].push_back(std::min(options_.min_corner_turn_deg, 0.5 * initial));
+      }
+    }
+  }
+
+  /// Convexity: corners that are about to turn reflex (turn below twice their minimum) get a
+  /// constraint, from then on, that keeps their turn at or above the minimum. Returns the
+  /// number of corners added.
+  int guard_convexity() {
+    int added = 0;
+    for (std::size_t f = 0; f < b0_.mesh.faces.size(); ++f) {
+      const auto& face = b0_.mesh.faces[f];
+      const int L = static_cast<int>(face.size());
+      for (int k = 0; k < L; ++k) {
+        if (corner_active_[f][k] || !(corner_min_turn_[f][k] > 0)) continue;
+        if (corner_turn(x_, face, k, b0_.normal[f]) >= 2 * corner_min_turn_[f][k]) continue;
+        corner_active_[f][k] = true;
+        const Vec3 n = b0_.normal[f];
+        corners_.push_back({face[(k + L - 1) % L], face[k], face[(k + 1) % L], Eigen::RowVector3d(n.x, n.y, n.z)});
+        ++added;
+      }
+    }
+    if (added == 0) return 0;
+    // One minimum for the whole group: the smallest of the active corners' minima.
+    double min_turn = options_.min_corner_turn_deg;
+    for (std::size_t f = 0; f < corner_active_.size(); ++f)
+      for (std::size_t k = 0; k < corner_active_[f].size(); ++k)
+        if (corner_active_[f][k]) min_turn = std::min(min_turn, corner_min_turn_[f][k]);
+    auto group = std::make_shared<solver::ConvexCornerConstraints>(corners_, min_turn);
+    if (convexity_index_ < 0)
+      convexity_index_ = solver_.add_group(group, planarity_weight_ * options_.planarize_factor);
+    else
+      solver_.replace_group(convexity_index_, group);
+    result_.convexity_constraints = static_cast<int>(corners_.size());
+    return added;
+  }
+
+  /// Rounds of solving with the current targets, then re-clustering, until the assignment,
+  /// the convexity constraints and the targets are stable (or the round limit).
+  void stage(const std::string& name, const std::function<void()>& extra_targets) {
+    for (int round = 1; round <= options_.max_rounds; ++round) {
+      MeshSolveRecord rec = solve(name, round, [&] {
+        set_cluster_targets();
+        extra_targets();
+      });
+      const Partition1D old_edges = edge_part_, old_dihedrals = dihedral_part_;
+      recluster();
+      rec.label_changes =
+          label_changes(old_edges.label, edge_part_.label) + label_changes(old_dihedrals.label, dihedral_part_.label);
+      // How far the targets moved: edge centroids relative to the mean edge, dihedral ones in degrees.
+      rec.target_shift = std::max(centroid_shift(old_edges, edge_part_) / b0_.mean_edge_length,
+                                  centroid_shift(old_dihedrals, dihedral_part_));
+      rec.convexity_added = guard_convexity();
+      result_.solves.push_back(rec);
+      if (progress_)
+        progress_->report({fmt::format("optimize-mesh {}", name), round, options_.max_rounds,
+                           fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
+                                       rec.iterations, rec.energy_end, rec.label_changes)},
+                          true);
+      if (rec.label_changes == 0 && rec.convexity_added == 0 && rec.target_shift <= options_.target_tolerance) break;
+    }
+  }
+
+  /// Stage E2: cluster the polygons, pull each polygon's fan diagonals to its cluster's mean.
+  void polygon_stage() {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
+    PolygonClusterOptions coarse;
+    coarse.tolerance = options_.e2_polygon_tolerance;
+    const PolygonClusters pc = cluster_polygons(b, edge_part_, coarse);
+    const DiagonalTemplates d = diagonal_templates(b, pc);
+    if (d.pairs.empty()) return;
+    auto polygon_group = std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x_));
+    solver_.add_group(polygon_group, options_.weights.polygon);
+    stage("E2", [&] {
+      std::vector<double> targets = diagonal_targets(d, x_);
+      polygon_group->set_weights(strain_weights(targets, b0_.mean_edge_length));
+      polygon_group->set_targets(std::move(targets));
+    });
+  }
+
+  /// Planarize: the same energy with a much larger planarity weight, targets fixed.
+  void planarize() {
+    solver_.set_lambda(groups_.planarity_index, planarity_weight_ * options_.planarize_factor);
+    for (int round = 1; round <= 3; ++round) {
+      MeshSolveRecord rec = solve("planarize", round, [] {});
+      rec.convexity_added = guard_convexity();
+      result_.solves.push_back(rec);
+      if (rec.convexity_added == 0) break;
+    }
+  }
+
+  const MeshOptimizationOptions& options_;
+  Progress* progress_;
+  const Problem pb_;
+  const BaseMesh& b0_;
+  solver::LocalGlobalSolver solver_;
+  Points x_;
+  double planarity_weight_ = 0;  ///< λ3 over the squared mean edge length
+  EnergyGroups groups_;
+  Partition1D edge_part_, dihedral_part_;
+  std::vector<solver::ConvexCornerConstraints::Corner> corners_;
+  std::vector<std::vector<bool>> corner_active_;
+  std::vector<std::vector<double>> corner_min_turn_;
+  int convexity_index_ = -1;
+  MeshOptimizationResult result_;
+};
+
 }  // namespace
 
 MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, const PolyMesh& reference,
@@ -307,219 +565,7 @@ MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, 
 MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surface,
                                      const MeshOptimizationOptions& options, Progress* progress) {
   check_options(options);
-  const auto t0 = std::chrono::steady_clock::now();
-  const Problem pb = make_problem(base, surface);
-  const BaseMesh& b0 = pb.base;
-  const int n = static_cast<int>(base.vertices.size());
-  const int ke = options.edge_clusters, kd = options.dihedral_clusters;
-  MeshOptimizationResult result;
-  result.before = measure(pb, b0.mesh, ke, kd, options.polygons);
-
-  // Constraint groups. Targets are set before each solve.
-  const auto& edges = b0.topology.edges;
-  std::vector<solver::DistanceConstraints::Pair> edge_pairs;
-  for (const MeshEdge& e : edges) edge_pairs.push_back({e.v[0], e.v[1]});
-  auto edge_group = std::make_shared<solver::DistanceConstraints>("edge", edge_pairs, b0.edge_length);
-
-  std::vector<solver::HingeAngleConstraints::Hinge> hinges;
-  for (int e : pb.interior_edges) {
-    const MeshEdge& edge = edges[e];
-    hinges.push_back({edge.v[0], edge.v[1], b0.mesh.faces[edge.face[0]], b0.mesh.faces[edge.face[1]]});
-  }
-  std::shared_ptr<solver::HingeAngleConstraints> dihedral_group;
-  if (!hinges.empty())
-    dihedral_group = std::make_shared<solver::HingeAngleConstraints>(hinges, interior_dihedrals(b0, pb.interior_edges));
-
-  std::vector<std::vector<int>> planar_loops;
-  for (const auto& face : b0.mesh.faces)
-    if (face.size() > 3) planar_loops.push_back(face);
-
-  std::vector<int> all_points(n), target_set(n);
-  for (int v = 0; v < n; ++v) all_points[v] = v, target_set[v] = pb.on_boundary[v] ? 1 : 0;
-  std::vector<solver::ClosenessConstraints::ClosestPoint> closest(2);
-  closest[0] = [&pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
-    return to_row(pb.surface->closest_point(to_vec(p), to_vec(hint)));
-  };
-  if (pb.boundary)
-    closest[1] = [&pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
-      return to_row(pb.boundary->closest_boundary_point(to_vec(p), to_vec(hint)));
-    };
-  else
-    closest[1] = closest[0];
-
-  solver::LocalGlobalSolver solver(n);
-  const MeshEnergyWeights& w = options.weights;
-  // Every term is made dimensionless so that the weights mean the same at any model scale:
-  // edge and diagonal lengths as strains (residual / target length), dihedral angles in
-  // radians (hinge residual / wing radius), planarity in units of the mean edge length (a
-  // local property of each face), distances to the surface (and the boundary) and the
-  // smoothness term in units of the surface's bounding-box diagonal (global shape).
-  const double scale2 = pb.length_scale * pb.length_scale, edge2 = b0.mean_edge_length * b0.mean_edge_length;
-  solver.add_group(edge_group, w.edge);
-  if (dihedral_group) {
-    std::vector<double> hinge_weights;
-    for (const auto& h : hinges) hinge_weights.push_back(hinge_weight(b0.mesh, h));
-    dihedral_group->set_weights(std::move(hinge_weights));
-    solver.add_group(dihedral_group, w.dihedral);
-  }
-  int planarity_index = -1;
-  if (!planar_loops.empty())
-    planarity_index =
-        solver.add_group(std::make_shared<solver::PlanarityConstraints>(planar_loops), w.planarity / edge2);
-  auto closeness = std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest);
-  solver.add_group(closeness, w.surface / scale2);
-  solver.add_group(std::make_shared<solver::LaplacianConstraints>(
-                       all_points, pb.neighbours,
-                       options.tangential_smoothing ? smoothing_projectors(pb) : std::vector<Eigen::Matrix3d>{}),
-                   w.smoothness / scale2);
-
-  Points x = to_points(b0.mesh.vertices);
-  solver::SolveOptions solve_options{options.relative_tolerance, options.max_iterations};
-
-  // Clusters of the current positions; targets from them.
-  Partition1D edge_part, dihedral_part;
-  auto recluster = [&](const Points& at) {
-    const BaseMesh b = analyze_base_mesh(with_positions(b0.mesh, at));
-    edge_part = cluster_edge_lengths(b, ke);
-    if (dihedral_group) dihedral_part = kmeans1d(interior_dihedrals(b, pb.interior_edges), kd);
-  };
-  auto set_targets = [&]() {
-    std::vector<double> lengths(edges.size());
-    for (std::size_t e = 0; e < edges.size(); ++e) lengths[e] = edge_part.centroid[edge_part.label[e]];
-    edge_group->set_weights(strain_weights(lengths, b0.mean_edge_length));
-    edge_group->set_targets(std::move(lengths));
-    if (dihedral_group) {
-      std::vector<double> angles(pb.interior_edges.size());
-      for (std::size_t i = 0; i < angles.size(); ++i) angles[i] = dihedral_part.centroid[dihedral_part.label[i]];
-      dihedral_group->set_targets(std::move(angles));
-    }
-  };
-
-  auto run = [&](const std::string& stage, int round, const std::function<void()>& before_solve) {
-    before_solve();
-    MeshSolveRecord rec;
-    rec.stage = stage;
-    rec.round = round;
-    const solver::SolveReport r = solver.solve(x, solve_options, [&](int it, double energy) {
-      if (progress)
-        progress->report({fmt::format("optimize-mesh {}", stage), it, options.max_iterations,
-                          fmt::format("round {}, energy {:.4g}", round, energy)});
-    });
-    rec.iterations = r.iterations;
-    rec.converged = r.converged;
-    rec.energy_start = r.energy.front();
-    rec.energy_end = r.energy.back();
-    result.energy_trace.insert(result.energy_trace.end(), r.energy.begin(), r.energy.end());
-    result.iterations += r.iterations;
-    return rec;
-  };
-
-  // Stage E1: alternate optimal 1-D re-clustering and solving until the assignment is stable.
-  recluster(x);
-  // Convexity: corners that are about to turn reflex (turn below twice their minimum) get a
-  // constraint, from then on, that keeps their turn at or above the minimum. Returns the
-  // number of corners added.
-  std::vector<solver::ConvexCornerConstraints::Corner> corners;
-  std::vector<std::vector<bool>> corner_active(b0.mesh.faces.size());
-  std::vector<std::vector<double>> corner_min_turn(b0.mesh.faces.size());
-  const Points x0 = to_points(b0.mesh.vertices);
-  for (std::size_t f = 0; f < b0.mesh.faces.size(); ++f) {
-    const auto& face = b0.mesh.faces[f];
-    corner_active[f].assign(face.size(), false);
-    for (std::size_t k = 0; k < face.size(); ++k) {
-      const double initial = corner_turn(x0, face, k, b0.normal[f]);
-      corner_min_turn[f].push_back(std::min(options.min_corner_turn_deg, 0.5 * initial));
-    }
-  }
-  int convexity_index = -1;
-  auto guard_convexity = [&]() {
-    int added = 0;
-    for (std::size_t f = 0; f < b0.mesh.faces.size(); ++f) {
-      const auto& face = b0.mesh.faces[f];
-      const int L = static_cast<int>(face.size());
-      for (int k = 0; k < L; ++k) {
-        if (corner_active[f][k] || !(corner_min_turn[f][k] > 0)) continue;
-        if (corner_turn(x, face, k, b0.normal[f]) >= 2 * corner_min_turn[f][k]) continue;
-        corner_active[f][k] = true;
-        const Vec3 n = b0.normal[f];
-        corners.push_back({face[(k + L - 1) % L], face[k], face[(k + 1) % L], Eigen::RowVector3d(n.x, n.y, n.z)});
-        ++added;
-      }
-    }
-    if (added == 0) return 0;
-    // One minimum for the whole group: the smallest of the active corners' minima.
-    double min_turn = options.min_corner_turn_deg;
-    for (std::size_t f = 0; f < corner_active.size(); ++f)
-      for (std::size_t k = 0; k < corner_active[f].size(); ++k)
-        if (corner_active[f][k]) min_turn = std::min(min_turn, corner_min_turn[f][k]);
-    auto group = std::make_shared<solver::ConvexCornerConstraints>(corners, min_turn);
-    if (convexity_index < 0)
-      convexity_index = solver.add_group(group, w.planarity / edge2 * options.planarize_factor);
-    else
-      solver.replace_group(convexity_index, group);
-    result.convexity_constraints = static_cast<int>(corners.size());
-    return added;
-  };
-
-  auto stage = [&](const std::string& name, const std::function<void()>& extra_targets) {
-    for (int round = 1; round <= options.max_rounds; ++round) {
-      MeshSolveRecord rec = run(name, round, [&] {
-        set_targets();
-        extra_targets();
-      });
-      const Partition1D old_edges = edge_part, old_dihedrals = dihedral_part;
-      recluster(x);
-      rec.label_changes =
-          label_changes(old_edges.label, edge_part.label) + label_changes(old_dihedrals.label, dihedral_part.label);
-      // How far the targets moved: edge centroids relative to the mean edge, dihedral ones in degrees.
-      rec.target_shift = std::max(centroid_shift(old_edges, edge_part) / b0.mean_edge_length,
-                                  centroid_shift(old_dihedrals, dihedral_part));
-      rec.convexity_added = guard_convexity();
-      result.solves.push_back(rec);
-      if (progress)
-        progress->report({fmt::format("optimize-mesh {}", name), round, options.max_rounds,
-                          fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
-                                      rec.iterations, rec.energy_end, rec.label_changes)},
-                         true);
-      if (rec.label_changes == 0 && rec.convexity_added == 0 && rec.target_shift <= options.target_tolerance) break;
-    }
-  };
-  stage("E1", [] {});
-
-  // Stage E2: cluster the polygons, pull each polygon's fan diagonals to its cluster's mean.
-  if (options.polygon_stage) {
-    const BaseMesh b = analyze_base_mesh(with_positions(b0.mesh, x));
-    PolygonClusterOptions coarse;
-    coarse.tolerance = options.e2_polygon_tolerance;
-    const PolygonClusters pc = cluster_polygons(b, edge_part, coarse);
-    const DiagonalTemplates d = diagonal_templates(b, pc);
-    if (!d.pairs.empty()) {
-      auto polygon_group = std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x));
-      solver.add_group(polygon_group, w.polygon);
-      stage("E2", [&] {
-        std::vector<double> targets = diagonal_targets(d, x);
-        polygon_group->set_weights(strain_weights(targets, b0.mean_edge_length));
-        polygon_group->set_targets(std::move(targets));
-      });
-    }
-  }
-
-  // Planarize: the same energy with a much larger planarity weight, targets fixed.
-  if (planarity_index >= 0 && options.planarize_factor > 1) {
-    solver.set_lambda(planarity_index, w.planarity / edge2 * options.planarize_factor);
-    for (int round = 1; round <= 3; ++round) {
-      MeshSolveRecord rec = run("planarize", round, [] {});
-      rec.convexity_added = guard_convexity();
-      result.solves.push_back(rec);
-      if (rec.convexity_added == 0) break;
-    }
-  }
-
-  result.mesh = with_positions(base, x);
-  result.after = measure(pb, with_positions(b0.mesh, x), ke, kd, options.polygons, &result.edges, &result.dihedrals,
-                         &result.polygons);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return MeshOptimizer(base, surface, options, progress).run(base);
 }
 
 }  // namespace voussoir
