@@ -120,7 +120,7 @@ struct MergeState::Impl {
     std::vector<int> involved;                 ///< elements whose contacts were evaluated
     std::vector<int> modify_members, target_members;
   };
-  std::map<std::tuple<ElementKey, ElementKey, int, bool>, Failure> failures;
+  std::map<std::tuple<ElementKey, ElementKey, int, bool>, Failure> failures;  // by FailureKey
   /// Bumped whenever an applied merge is kept or undone: what the graph cache is valid for.
   std::uint64_t state_version = 0;
   /// The contact sharing graph: node offset[c] + k is side k of cluster c; adjacency through
@@ -448,40 +448,41 @@ struct MergeState::Impl {
       if (e) std::rethrow_exception(e);
   }
 
-  MergeRejection apply(const MergeCandidate& cand, bool check_eq3) {
+  /// Throws std::invalid_argument unless the candidate names two live clusters whose polygons
+  /// correspond under its rotation.
+  void check_candidate(const MergeCandidate& cand) const {
     if (cand.modify < 0 || cand.target < 0 || cand.modify >= static_cast<int>(clusters.size()) ||
         cand.target >= static_cast<int>(clusters.size()) || !clusters[cand.modify].alive ||
         !clusters[cand.target].alive || cand.modify == cand.target)
       throw std::invalid_argument("merge: the candidate does not name two clusters");
     const int pc_from = clusters[cand.modify].key.polygon_cluster, pc_to = clusters[cand.target].key.polygon_cluster;
-    {
-      const auto r = correspondences(pc_from, pc_to);
-      if (std::find(r.begin(), r.end(), cand.rotation) == r.end())
-        throw std::invalid_argument(pc_from == pc_to ? "merge: the rotation is not a symmetry of the polygon"
-                                                     : "merge: the clusters' polygons do not correspond");
-    }
-    last.reset();
-    const auto failure_key =
-        std::make_tuple(clusters[cand.modify].key, clusters[cand.target].key, cand.rotation, cand.propagate);
-    if (check_eq3) {
-      if (auto it = failures.find(failure_key); it != failures.end()) {
-        bool unchanged = it->second.modify_members == clusters[cand.modify].members &&
-                         it->second.target_members == clusters[cand.target].members;
-        for (int f : it->second.involved) unchanged = unchanged && stamp[f] <= it->second.version;
-        if (unchanged) return MergeRejection::kKnownFailure;
-        failures.erase(it);
-      }
-    }
-    Undo u;
-    u.unclustered = angles.unclustered_edges;
-    u.cluster_count = clusters.size();
-    u.alive = alive;
-    u.metrics = metrics;
-    const auto ch = changes(cand.modify, cand.target, cand.rotation);
-    const std::vector<int> md_members = clusters[cand.modify].members;
+    const auto r = correspondences(pc_from, pc_to);
+    if (std::find(r.begin(), r.end(), cand.rotation) == r.end())
+      throw std::invalid_argument(pc_from == pc_to ? "merge: the rotation is not a symmetry of the polygon"
+                                                   : "merge: the clusters' polygons do not correspond");
+  }
 
-    // 1. Labels: every instance of `modify` takes the target's angles, and Eq. 1 moves the
-    // facing sides of its neighbours (or, propagating, of their whole templates) with them.
+  using FailureKey = std::tuple<ElementKey, ElementKey, int, bool>;
+
+  /// Whether the candidate failed Eq. 3 before and nothing it touched has changed since (a
+  /// stale record is dropped).
+  bool known_failure(const MergeCandidate& cand, const FailureKey& key) {
+    const auto it = failures.find(key);
+    if (it == failures.end()) return false;
+    bool unchanged = it->second.modify_members == clusters[cand.modify].members &&
+                     it->second.target_members == clusters[cand.target].members;
+    for (int f : it->second.involved) unchanged = unchanged && stamp[f] <= it->second.version;
+    if (unchanged) return true;
+    failures.erase(it);
+    return false;
+  }
+
+  /// Step 1, the labels: every instance of `modify` takes the target's angles, and Eq. 1
+  /// moves the facing sides of its neighbours (or, propagating, of their whole templates) with
+  /// them; instances of another polygon cluster move to the target's.
+  MergeRejection assign_labels(const MergeCandidate& cand, const std::vector<int>& members, Undo& u) {
+    const int pc_from = clusters[cand.modify].key.polygon_cluster, pc_to = clusters[cand.target].key.polygon_cluster;
+    const auto ch = changes(cand.modify, cand.target, cand.rotation);
     Assignments required;
     if (cand.propagate) {
       const MergeRejection r = template_assignments(cand.modify, ch, required);
@@ -493,7 +494,7 @@ struct MergeState::Impl {
       // The instances become polygons of the target's polygon cluster: side k of the old
       // reference is side k + rotation of the new one.
       const std::vector<int>& symmetries = polygon_symmetries[pc_to];
-      for (int f : md_members) {
+      for (int f : members) {
         u.polygon.try_emplace(f, Undo::PolygonState{polygons.cluster[f], polygons.shift[f], polygons.equivalent_shifts[f]});
         polygons.cluster[f] = pc_to;
         polygons.shift[f] = mod(chosen[f] - cand.rotation, sides(f));
@@ -514,9 +515,12 @@ struct MergeState::Impl {
         restore(u);
         return MergeRejection::kConflict;
       }
+    return MergeRejection::kNone;
+  }
 
-    // 2. Clusters: re-key every element next to a changed edge; K_S must decrease.
-    std::set<int> touched;  // elements whose side labels may have changed
+  /// Elements whose side labels may have changed (next to a changed edge, or moved to another
+  /// polygon cluster), with their new keys and chosen shifts.
+  std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed_elements(const Undo& u, std::set<int>& touched) const {
     for (const auto& [e, old] : u.edges) {
       if (angles.label[e] == old.second) continue;
       const MeshEdge& edge = base.topology.edges[e];
@@ -526,28 +530,35 @@ struct MergeState::Impl {
     for (const auto& [f, p] : u.polygon) touched.insert(f);
     std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed;
     for (int f : touched) rekeyed.emplace_back(f, element_key(base, polygons, angles, f));
-    {
-      std::map<int, int> leaving;      // cluster -> members leaving it
-      std::set<ElementKey> arriving;   // keys gaining members that no live cluster has
-      for (const auto& [f, kv] : rekeyed) {
-        if (kv.first == clusters[cluster_of[f]].key) continue;
-        ++leaving[cluster_of[f]];
-        auto it = cluster_by_key.find(kv.first);
-        if (it == cluster_by_key.end()) {
-          arriving.insert(kv.first);
-        } else {
-          --leaving[it->second];  // an arrival keeps a cluster alive
-        }
-      }
-      int emptied = 0;
-      for (const auto& [c, n] : leaving)
-        if (n == static_cast<int>(clusters[c].members.size())) ++emptied;
-      // A cluster that loses all its members but gains some is counted by the arrivals above.
-      if (static_cast<int>(arriving.size()) - emptied >= 0) {
-        restore(u);
-        return MergeRejection::kNoDecrease;
+    return rekeyed;
+  }
+
+  /// Whether the new keys lower K_S: more clusters emptied than keys that no live cluster has.
+  bool lowers_template_count(const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed) const {
+    std::map<int, int> leaving;     // cluster -> members leaving it
+    std::set<ElementKey> arriving;  // keys gaining members that no live cluster has
+    for (const auto& [f, kv] : rekeyed) {
+      if (kv.first == clusters[cluster_of[f]].key) continue;
+      ++leaving[cluster_of[f]];
+      auto it = cluster_by_key.find(kv.first);
+      if (it == cluster_by_key.end()) {
+        arriving.insert(kv.first);
+      } else {
+        --leaving[it->second];  // an arrival keeps a cluster alive
       }
     }
+    int emptied = 0;
+    for (const auto& [c, n] : leaving)
+      if (n == static_cast<int>(clusters[c].members.size())) ++emptied;
+    // A cluster that loses all its members but gains some is counted by the arrivals above.
+    return static_cast<int>(arriving.size()) - emptied < 0;
+  }
+
+  /// Step 2, the clusters: moves the re-keyed elements to the clusters of their new keys
+  /// (made as needed) and retires emptied ones. Returns the clusters whose members or shapes
+  /// changed.
+  std::set<int> move_to_new_clusters(const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed,
+                                     const std::set<int>& touched, Undo& u) {
     std::set<int> changed_clusters;
     for (auto& [f, kv] : rekeyed) {
       save_face(u, f);
@@ -584,10 +595,13 @@ struct MergeState::Impl {
       }
     }
     if (alive >= u.alive) throw std::logic_error("merge: K_S bookkeeping went wrong");
+    return changed_clusters;
+  }
 
-    // 3. Geometry: partition planes of the changed edges, corners, then the templates of the
-    // changed clusters and the M' elements of all their members.
-    std::vector<int> changed_elements;
+  /// Step 3, the geometry: partition planes of the changed edges, corners, then the templates
+  /// of the changed clusters and the M' elements of all their members, and the facing sides of
+  /// their contacts. Returns the changed elements; false when one is not a valid element.
+  bool rebuild_geometry(const std::set<int>& changed_clusters, Undo& u, std::vector<int>& changed_elements) {
     try {
       for (const auto& [e, old] : u.edges) {
         const MeshEdge& edge = base.topology.edges[e];
@@ -601,8 +615,7 @@ struct MergeState::Impl {
       for (int c : changed_clusters)
         if (clusters[c].alive) rebuild_cluster(u, c);
     } catch (const std::exception&) {
-      restore(u);
-      return MergeRejection::kInvalidElement;
+      return false;
     }
     for (const auto& [f, e] : u.elements) {
       changed_elements.push_back(f);
@@ -613,8 +626,51 @@ struct MergeState::Impl {
                   structure.elements[c.element[1]].side_of_edge[edge.side[1]]};
       }
     }
+    return true;
+  }
 
-    // 4. Eq. 3, evaluating only the contacts of changed elements.
+  /// The record of a trial that broke Eq. 3: the members it started from and every element
+  /// in contact with a changed one.
+  Failure failure_record(const MergeCandidate& cand, const std::vector<int>& members, const Undo& u,
+                         const std::vector<int>& changed_elements) const {
+    Failure fail{version, {}, members,
+                 u.clusters.count(cand.target) ? u.clusters.at(cand.target).members : clusters[cand.target].members};
+    std::set<int> involved;
+    for (int f : changed_elements)
+      for (int k : evaluator->contacts_of(f))
+        for (int g : structure.contacts[k].element) involved.insert(g);
+    fail.involved.assign(involved.begin(), involved.end());
+    return fail;
+  }
+
+  MergeRejection apply(const MergeCandidate& cand, bool check_eq3) {
+    check_candidate(cand);
+    last.reset();
+    const FailureKey failure_key{clusters[cand.modify].key, clusters[cand.target].key, cand.rotation, cand.propagate};
+    if (check_eq3 && known_failure(cand, failure_key)) return MergeRejection::kKnownFailure;
+    Undo u;
+    u.unclustered = angles.unclustered_edges;
+    u.cluster_count = clusters.size();
+    u.alive = alive;
+    u.metrics = metrics;
+    const std::vector<int> members = clusters[cand.modify].members;
+    if (const MergeRejection r = assign_labels(cand, members, u); r != MergeRejection::kNone) return r;
+
+    // K_S must decrease.
+    std::set<int> touched;
+    const auto rekeyed = rekeyed_elements(u, touched);
+    if (!lowers_template_count(rekeyed)) {
+      restore(u);
+      return MergeRejection::kNoDecrease;
+    }
+    const std::set<int> changed_clusters = move_to_new_clusters(rekeyed, touched, u);
+    std::vector<int> changed_elements;
+    if (!rebuild_geometry(changed_clusters, u, changed_elements)) {
+      restore(u);
+      return MergeRejection::kInvalidElement;
+    }
+
+    // Step 4, Eq. 3, evaluating only the contacts of changed elements.
     try {
       u.evaluation = evaluator->update(changed_elements);
     } catch (const std::exception&) {
@@ -623,13 +679,7 @@ struct MergeState::Impl {
     }
     metrics.reset();
     if (check_eq3 && !current_metrics().pass.all()) {
-      Failure fail{version, {}, md_members, u.clusters.count(cand.target) ? u.clusters.at(cand.target).members
-                                                                          : clusters[cand.target].members};
-      std::set<int> involved;
-      for (int f : changed_elements)
-        for (int k : evaluator->contacts_of(f))
-          for (int g : structure.contacts[k].element) involved.insert(g);
-      fail.involved.assign(involved.begin(), involved.end());
+      Failure fail = failure_record(cand, members, u, changed_elements);
       restore(u);
       failures[failure_key] = std::move(fail);
       return MergeRejection::kViolatesEq3;
@@ -700,40 +750,69 @@ const RigidTransform& MergeState::placement(int element) const { return impl_->p
 int MergeState::cluster_of(int element) const { return impl_->cluster_of.at(element); }
 std::size_t MergeState::contacts_evaluated() const { return impl_->evaluator->contacts_evaluated(); }
 
-MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Progress* progress) {
+namespace {
+
+void check_merge_options(const MergeOptions& options) {
   if (options.modify_candidates < 0 || options.target_candidates < 0)
     throw std::invalid_argument("merge: m and n must be at least 1 (or 0 for all)");
   if (options.target_templates < 0) throw std::invalid_argument("merge: the target template count must be positive");
   if (!(options.time_budget_seconds > 0)) throw std::invalid_argument("merge: the time budget must be positive");
   if (options.trial_budget < 1) throw std::invalid_argument("merge: the trial budget must be positive");
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  MergeState state(build, options);
-  MergeResult result;
-  result.templates_before = state.template_count();
-  result.polygon_clusters_before = build.polygons.count;
-  result.metrics_before = state.metrics();
-  const std::size_t evaluated_before = state.contacts_evaluated();
-  MergeStats& stats = result.stats;
-  auto report = [&](const char* stage, bool final) {
-    if (!progress) return;
-    const Metrics& m = state.metrics();
-    progress->report({stage, stats.trials, 0,
-                      fmt::format("K_S {} -> {}, {} accepted of {} tried; {}", result.templates_before,
-                                  state.template_count(), stats.accepted, stats.trials, errors_text(m.errors))},
-                     final);
-  };
-  auto record = [&](const MergeCandidate& c, int modified_size) {
-    ++stats.accepted;
-    result.steps.push_back(step_of(state.metrics(), state.template_count(), modified_size, elapsed()));
-    (void)c;
-  };
-  auto out_of_budget = [&] {
-    if (elapsed() < options.time_budget_seconds && stats.trials < options.trial_budget) return false;
-    result.stopped_by_budget = true;
+}
+
+/// The merge loop of merge_clusters(): the state, the counts, the budgets and the two phases
+/// (merges that keep Eq. 3, then the fixed-count mode).
+class MergeLoop {
+ public:
+  MergeLoop(const BuildResult& build, const MergeOptions& options, Progress* progress)
+      : options_(options), progress_(progress), start_(std::chrono::steady_clock::now()), state_(build, options) {
+    result_.templates_before = state_.template_count();
+    result_.polygon_clusters_before = build.polygons.count;
+    result_.metrics_before = state_.metrics();
+    evaluated_before_ = state_.contacts_evaluated();
+  }
+
+  /// Runs both phases, then describes the merged structure in `build`.
+  MergeResult run(BuildResult& build) {
+    keep_eq3_phase();
+    fixed_count_phase();
+    report(options_.target_templates > 0 ? "merge (fixed count)" : "merge", true);
+    update_build(build);
+    result_.templates_after = state_.template_count();
+    result_.polygon_clusters_after = build.polygons.count;
+    result_.stats.contacts_evaluated = state_.contacts_evaluated() - evaluated_before_;
+    result_.stats.seconds = elapsed();
+    return std::move(result_);
+  }
+
+ private:
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  void report(const char* stage, bool final) {
+    if (!progress_) return;
+    const MergeStats& stats = result_.stats;
+    progress_->report({stage, stats.trials, 0,
+                       fmt::format("K_S {} -> {}, {} accepted of {} tried; {}", result_.templates_before,
+                                   state_.template_count(), stats.accepted, stats.trials,
+                                   errors_text(state_.metrics().errors))},
+                      final);
+  }
+
+  void record(int modified_size) {
+    ++result_.stats.accepted;
+    result_.steps.push_back(step_of(state_.metrics(), state_.template_count(), modified_size, elapsed()));
+  }
+
+  bool out_of_budget() {
+    if (elapsed() < options_.time_budget_seconds && result_.stats.trials < options_.trial_budget) return false;
+    result_.stopped_by_budget = true;
     return true;
-  };
-  auto count = [&](MergeRejection r) {
+  }
+
+  void count(MergeRejection r) {
+    MergeStats& stats = result_.stats;
     switch (r) {
       case MergeRejection::kNone: break;
       case MergeRejection::kNoDecrease: ++stats.rejected_no_decrease; break;
@@ -743,92 +822,120 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Prog
       default: ++stats.rejected_labels; break;
     }
     ++stats.trials;
-  };
-  // Clusters worth modifying: the m cheapest that have at least one feasible target.
-  auto candidates = [&]() {
+  }
+
+  /// Clusters worth modifying: the m cheapest that have at least one feasible target, each
+  /// with its n closest targets.
+  std::vector<std::vector<MergeCandidate>> candidates() const {
     std::vector<std::vector<MergeCandidate>> out;
-    const int m = options.modify_candidates > 0 ? options.modify_candidates : std::numeric_limits<int>::max();
-    const int n = options.target_candidates > 0 ? options.target_candidates : std::numeric_limits<int>::max();
-    for (int c : state.modification_candidates(state.template_count())) {
+    const int m = options_.modify_candidates > 0 ? options_.modify_candidates : std::numeric_limits<int>::max();
+    const int n = options_.target_candidates > 0 ? options_.target_candidates : std::numeric_limits<int>::max();
+    for (int c : state_.modification_candidates(state_.template_count())) {
       if (static_cast<int>(out.size()) >= m) break;
-      auto t = state.target_candidates(c, n);
+      auto t = state_.target_candidates(c, n);
       if (!t.empty()) out.push_back(std::move(t));
     }
     return out;
-  };
-
-  // Merges that keep Eq. 3 (§5.2), until a round finds none. A structure that breaks Eq. 3
-  // before merging cannot keep it: nothing to try (the fixed-count mode still goes on).
-  result.started_invalid = !result.metrics_before.pass.all();
-  bool keep_going = !result.started_invalid &&
-                    !(options.target_templates > 0 && state.template_count() <= options.target_templates);
-  while (keep_going && !out_of_budget()) {
-    bool merged = false;
-    for (const auto& targets : candidates()) {
-      for (MergeCandidate c : targets) {
-        const int size = static_cast<int>(state.members(c.modify).size());
-        MergeRejection r = state.try_merge(c);
-        count(r);
-        if (r == MergeRejection::kNoDecrease || r == MergeRejection::kConflict) {
-          c.propagate = true;  // let the neighbours' templates change as a whole
-          r = state.try_merge(c);
-          count(r);
-        }
-        if (r == MergeRejection::kNone) {
-          record(c, size);
-          merged = true;
-          break;
-        }
-      }
-      report("merge", false);
-      if (merged || out_of_budget()) break;
-    }
-    keep_going = merged && !(options.target_templates > 0 && state.template_count() <= options.target_templates);
   }
 
-  // Fixed-count mode: past the thresholds, the merge with the lowest errors each step.
-  while (options.target_templates > 0 && state.template_count() > options.target_templates && !out_of_budget()) {
+  bool reached_target() const {
+    return options_.target_templates > 0 && state_.template_count() <= options_.target_templates;
+  }
+
+  /// One candidate, and if the instances alone would not lower K_S, with the neighbours'
+  /// templates changing as a whole. True when it was applied.
+  bool try_candidate(MergeCandidate c) {
+    const int size = static_cast<int>(state_.members(c.modify).size());
+    MergeRejection r = state_.try_merge(c);
+    count(r);
+    if (r == MergeRejection::kNoDecrease || r == MergeRejection::kConflict) {
+      c.propagate = true;
+      r = state_.try_merge(c);
+      count(r);
+    }
+    if (r != MergeRejection::kNone) return false;
+    record(size);
+    return true;
+  }
+
+  /// Merges that keep Eq. 3 (§5.2), until a round finds none. A structure that breaks Eq. 3
+  /// before merging cannot keep it: nothing to try (the fixed-count mode still goes on).
+  void keep_eq3_phase() {
+    result_.started_invalid = !result_.metrics_before.pass.all();
+    bool keep_going = !result_.started_invalid && !reached_target();
+    while (keep_going && !out_of_budget()) {
+      bool merged = false;
+      for (const auto& targets : candidates()) {
+        for (const MergeCandidate& c : targets)
+          if ((merged = try_candidate(c))) break;
+        report("merge", false);
+        if (merged || out_of_budget()) break;
+      }
+      keep_going = merged && !reached_target();
+    }
+  }
+
+  /// The candidate (either way of propagating) whose merge has the lowest errors, Eq. 3 aside.
+  std::optional<MergeCandidate> best_candidate() {
     std::optional<MergeCandidate> best;
     double best_score = std::numeric_limits<double>::infinity();
     for (const auto& targets : candidates())
       for (MergeCandidate c : targets)
         for (bool propagate : {false, true}) {
           c.propagate = propagate;
-          const MergeRejection r = state.try_merge(c, false);
+          const MergeRejection r = state_.try_merge(c, false);
           count(r);
           if (r != MergeRejection::kNone) continue;
-          const double score = error_score(state.metrics());
-          state.undo_last();
+          const double score = error_score(state_.metrics());
+          state_.undo_last();
           if (score < best_score) best_score = score, best = c;
         }
-    if (!best) break;
-    const int size = static_cast<int>(state.members(best->modify).size());
-    if (state.try_merge(*best, false) != MergeRejection::kNone)
-      throw std::logic_error("merge: a merge that was valid a moment ago failed");
-    record(*best, size);
-    report("merge (fixed count)", false);
+    return best;
   }
-  report(options.target_templates > 0 ? "merge (fixed count)" : "merge", true);
 
-  // The build now describes the merged structure, rebuilt from its angles exactly as
-  // build_shell would. Its metrics are the incremental ones: the tests check, after every
-  // step of long random merge sequences, that they equal evaluate() of this rebuild.
-  const Metrics incremental = state.metrics();
-  build.polygons = compact_polygon_clusters(state.polygons());
-  build.angles = state.angles();
-  build.planes = state.planes();
-  build.seamless = seamless_structure(build.base, build.planes);
-  build.classes = cluster_elements(build.base, build.polygons, build.angles);
-  build.replacement = replace_by_templates(build.planes, build.classes);
-  build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
-  build.metrics = incremental;
-  if (build.classes.size() != state.template_count())
-    throw std::logic_error("merge: the incremental clusters differ from those rebuilt from the angles");
-  result.templates_after = state.template_count();
-  result.polygon_clusters_after = build.polygons.count;
-  stats.contacts_evaluated = state.contacts_evaluated() - evaluated_before;
-  stats.seconds = elapsed();
-  return result;
+  /// Fixed-count mode: past the thresholds, the merge with the lowest errors each step.
+  void fixed_count_phase() {
+    while (options_.target_templates > 0 && state_.template_count() > options_.target_templates && !out_of_budget()) {
+      const std::optional<MergeCandidate> best = best_candidate();
+      if (!best) break;
+      const int size = static_cast<int>(state_.members(best->modify).size());
+      if (state_.try_merge(*best, false) != MergeRejection::kNone)
+        throw std::logic_error("merge: a merge that was valid a moment ago failed");
+      record(size);
+      report("merge (fixed count)", false);
+    }
+  }
+
+  /// The build now describes the merged structure, rebuilt from its angles exactly as
+  /// build_shell would. Its metrics are the incremental ones: the tests check, after every
+  /// step of long random merge sequences, that they equal evaluate() of this rebuild.
+  void update_build(BuildResult& build) {
+    const Metrics incremental = state_.metrics();
+    build.polygons = compact_polygon_clusters(state_.polygons());
+    build.angles = state_.angles();
+    build.planes = state_.planes();
+    build.seamless = seamless_structure(build.base, build.planes);
+    build.classes = cluster_elements(build.base, build.polygons, build.angles);
+    build.replacement = replace_by_templates(build.planes, build.classes);
+    build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
+    build.metrics = incremental;
+    if (build.classes.size() != state_.template_count())
+      throw std::logic_error("merge: the incremental clusters differ from those rebuilt from the angles");
+  }
+
+  const MergeOptions& options_;
+  Progress* progress_;
+  const std::chrono::steady_clock::time_point start_;
+  MergeState state_;
+  MergeResult result_;
+  std::size_t evaluated_before_ = 0;
+};
+
+}  // namespace
+
+MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Progress* progress) {
+  check_merge_options(options);
+  return MergeLoop(build, options, progress).run(build);
 }
 
 }  // namespace voussoir
