@@ -51,18 +51,16 @@ Runner add_build_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output directory (default voussoir-out); existing files are "
                                       "replaced only when the whole build succeeded");
   cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")->check(positive_number());
-  cmd->add_option("--polygon-tolerance", args->polygon_tolerance,
-                  "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
-                  "fraction of the mean edge length (default 0.05)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--definition", args->definition, "metric definition for M': rigorous (default) or upstream")
-      ->check(CLI::IsMember({"rigorous", "upstream"}));
+  add_polygon_tolerance_option(*cmd, args->polygon_tolerance,
+                               "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
+                               "fraction of the mean edge length (default 0.05)");
+  add_definition_option(*cmd, args->definition, "metric definition for M': rigorous (default) or upstream");
   CLI::Option* merge = cmd->add_flag("--merge", args->merge,
                                      "then merge element clusters (§5.2; see `voussoir optimize-angles`); "
                                      "the outputs describe the merged structure");
   add_merge_options(*cmd, args->merge_options, "Merge options (with --merge)", merge);
-  cmd->add_flag("--quiet", args->quiet, "print only the summary line");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  add_quiet_flag(*cmd, args->quiet);
+  add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
     ObjReadOptions read;

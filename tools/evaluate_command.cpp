@@ -87,11 +87,10 @@ Runner add_evaluate_command(CLI::App& app) {
       ->required();
   cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold polygon mesh)")
       ->required();
-  cmd->add_option("--definition", args->definition,
-                  "rigorous (default): facing faces, gap = hull of the facing faces minus both "
-                  "elements, averages over contacts; upstream: the paper authors' rules, "
-                  "which reproduce their Table 1")
-      ->check(CLI::IsMember({"rigorous", "upstream"}));
+  add_definition_option(*cmd, args->definition,
+                        "rigorous (default): facing faces, gap = hull of the facing faces minus both "
+                        "elements, averages over contacts; upstream: the paper authors' rules, "
+                        "which reproduce their Table 1");
   cmd->add_option("--thresholds", args->thresholds,
                   "Eq. 3 thresholds: C_avg,C_max,G_avg,G_max,O_avg,O_max (degrees; fractions of "
                   "the mean element volume), default 2,10,0.005,0.05,0.005,0.05; or name=value "
@@ -104,9 +103,8 @@ Runner add_evaluate_command(CLI::App& app) {
                   "are evaluated as the convex hulls of their vertices")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check", args->check, "exit with status 1 if any threshold fails");
-  cmd->add_flag("--quiet", args->quiet, "print nothing on success");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_quiet_flag(*cmd, args->quiet, "print nothing on success");
+  add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
     const std::vector<std::filesystem::path> inputs{args->structure, args->base_mesh};

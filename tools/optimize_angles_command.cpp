@@ -160,12 +160,11 @@ Runner add_optimize_angles_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output directory (default DIR/merged); never one of the inputs")
       ->type_name("OUT");
   add_merge_options(*cmd, args->merge, "Merge options");
-  cmd->add_option("--definition", args->definition,
-                  "metric definition of Eq. 3 during the merge and in the outputs: rigorous or upstream "
-                  "(default: the build's)")
-      ->check(CLI::IsMember({"rigorous", "upstream"}));
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--quiet", args->quiet, "print only the summary line (no progress)");
+  add_definition_option(*cmd, args->definition,
+                        "metric definition of Eq. 3 during the merge and in the outputs: rigorous or upstream "
+                        "(default: the build's)");
+  add_threads_option(*cmd, args->threads);
+  add_quiet_flag(*cmd, args->quiet, "print only the summary line (no progress)");
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
     const fs::path dir = args->build;

@@ -53,17 +53,16 @@ Runner add_optimize_mesh_command(CLI::App& app) {
   cmd->add_option("--planarize", o.planarize_factor,
                   "planarity weight factor of the final solve (default 1e4; 1 skips it)")
       ->check(CLI::Range(1.0, 1e12));
-  cmd->add_option("--polygon-tolerance", o.polygons.tolerance,
-                  "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of the "
-                  "mean edge length (default 0.05, as in `voussoir build`)")
-      ->check(CLI::NonNegativeNumber);
+  add_polygon_tolerance_option(*cmd, o.polygons.tolerance,
+                               "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "
+                               "the mean edge length (default 0.05, as in `voussoir build`)");
   cmd->add_option("--e2-polygon-tolerance", o.e2_polygon_tolerance,
                   "fan-diagonal tolerance of the polygon clusters E2 pulls together, as a fraction of "
                   "the mean edge length (default inf: group by edge-cluster IDs alone, as the authors' code)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-e2", args->no_e2, "stop after E1 (no polygon stage)");
-  cmd->add_flag("--quiet", args->quiet, "print only the summary line");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  add_quiet_flag(*cmd, args->quiet);
+  add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
     MeshOptimizationOptions options = args->options;

@@ -54,6 +54,171 @@ std::array<double, 2> parse_offset(const std::string& text) {
   return v;
 }
 
+/// The options of `run` that `demo` does not take (its input is fixed).
+void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
+  cmd.add_option("--surface", args.surface, "input surface: a triangle mesh OBJ of disk topology");
+  auto* t = cmd.add_option("--tiling", args.tiling,
+                           "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
+  auto* tf = cmd.add_option("--tiling-file", args.tiling_file, "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
+  t->excludes(tf);
+  cmd.add_option("--base-mesh", args.base_mesh,
+                 "start from this base mesh instead (no remeshing); --surface is then the surface it stays close to")
+      ->excludes(t)
+      ->excludes(tf);
+  cmd.add_option("--scale", args.scale, "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
+                 "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
+      ->check(positive_number());
+  cmd.add_option("--rotate", args.rotate, "rotation of the tiling in degrees (counter-clockwise)");
+  cmd.add_option("--offset", args.offset, "shift of the tiling in the parameter domain, X,Y (model units)");
+  cmd.add_option("--thickness", args.thickness, "shell thickness τ (required with an input; default 0.5 for the built-in one)")
+      ->check(positive_number());
+  cmd.add_option("--ke", args.ke, "K_E (give with --kd; default: the outer loop chooses)")->check(positive_number());
+  cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(positive_number());
+  cmd.add_option("--max-surface-distance", args.max_surface_distance,
+                 "outer loop: accept an attempt only if the optimized base mesh stays within this many mean "
+                 "edge lengths of the surface (default 0.5)")
+      ->check(positive_number());
+  cmd.add_option("--max-attempts", args.max_attempts, "outer loop: at most this many (K_E, K_D) (default 12)")
+      ->check(positive_number());
+  cmd.add_option("--loop-time-budget", args.time_budget, "outer loop: start no new attempt after this many seconds")
+      ->check(positive_number());
+  add_polygon_tolerance_option(cmd, args.polygon_tolerance,
+                               "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction "
+                               "of the mean edge length (default 0.05)");
+  add_definition_option(cmd, args.definition, "metric definition: rigorous (default) or upstream");
+  cmd.add_flag("--no-optimize", args.no_optimize, "build on the remeshed base mesh without optimizing it");
+  cmd.add_flag("--no-merge", args.no_merge, "do not merge element clusters");
+  add_merge_options(cmd, args.merge, "Merge options");
+}
+
+/// The input of the run: the built-in dome, or the files named (read and checked here), which
+/// are appended to `inputs`.
+void read_run_input(const RunArgs& args, bool builtin, RunOptions& o, std::vector<std::filesystem::path>& inputs) {
+  if (builtin) {
+    if (!args.tiling.empty() || !args.tiling_file.empty()) throw InputError("--tiling", 0, "a tiling needs a --surface");
+    o.surface = dome_surface();
+    o.tiling_name = kDefaultTiling;
+    o.placement.scale = args.scale > 0 ? args.scale : kDefaultScale;
+    o.thickness = args.thickness > 0 ? args.thickness : kDefaultThickness;
+    return;
+  }
+  if (!(args.thickness > 0)) throw InputError("--thickness", 0, "give the shell thickness τ (model units)");
+  o.thickness = args.thickness;
+  o.placement.scale = args.scale > 0 ? args.scale : 1;
+  if (!args.surface.empty()) {
+    o.surface = read_obj(args.surface).mesh;
+    inputs.push_back(args.surface);
+  }
+  if (!args.base_mesh.empty()) {
+    ObjReadOptions read;
+    read.require_manifold = true;
+    o.base_mesh = read_obj(args.base_mesh, read).mesh;
+    inputs.push_back(args.base_mesh);
+  } else if (!args.tiling_file.empty()) {
+    o.tiling = read_tiling(args.tiling_file);
+    inputs.push_back(args.tiling_file);
+  } else if (!args.tiling.empty()) {
+    try {
+      find_archimedean_tiling(args.tiling);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--tiling", 0, e.what());
+    }
+    o.tiling_name = args.tiling;
+  } else {
+    throw InputError("--surface", 0, "give a tiling (--tiling NAME or --tiling-file P.obj) to remesh the surface with");
+  }
+}
+
+/// The stage options of the run from the arguments.
+void set_stage_options(const RunArgs& args, RunOptions& o) {
+  o.placement.rotation_deg = args.rotate;
+  if (!args.offset.empty()) o.placement.offset = parse_offset(args.offset);
+  if ((args.ke > 0) != (args.kd > 0)) throw InputError("--ke", 0, "give both --ke and --kd, or neither");
+  o.edge_clusters = args.ke;
+  o.dihedral_clusters = args.kd;
+  o.max_attempts = args.max_attempts;
+  o.max_surface_distance = args.max_surface_distance;
+  if (args.time_budget > 0) o.time_budget_seconds = args.time_budget;
+  o.build.polygons.tolerance = args.polygon_tolerance;
+  o.mesh.polygons.tolerance = args.polygon_tolerance;
+  o.build.metrics.definition = *parse_metric_definition(args.definition);
+  o.optimize_mesh = !args.no_optimize;
+  o.merge_clusters = !args.no_merge;
+  o.merge = args.merge;
+}
+
+/// Every file the run writes, checked against the inputs before anything runs (a re-run from
+/// an earlier run's base_mesh_optimized.obj into the same --out must not overwrite it).
+void check_outputs_are_not_inputs(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs) {
+  for (const char* name : {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
+                           "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
+                           "build.json", "merge.json", "run.json"})
+    ensure_not_an_input(out / name, inputs);
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (in.filename().string().rfind("template_", 0) == 0 &&
+        std::filesystem::equivalent(in.parent_path().empty() ? "." : in.parent_path(), out / "templates", ec))
+      throw InputError(in.string(), 0, "refusing to overwrite an input file (it is in --out's templates/)");
+  }
+}
+
+/// What the run did, stage by stage, on stdout (all but the summary line).
+void print_run_report(const RunOptions& o, const RunResult& r, bool builtin, const std::filesystem::path& out) {
+  if (builtin)
+    fmt::print("input: the built-in dome (radius 10, 60° cap) with {} tiles of edge {}, thickness {}\n",
+               kDefaultTiling, o.placement.scale, o.thickness);
+  if (r.remeshed)
+    fmt::print("remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
+               "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
+               r.remeshed->kept, r.remeshed->dropped_outside,
+               r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
+               r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+               r.parameterization->flipped_triangles.size());
+  for (std::size_t k = 0; k < r.attempts.size(); ++k) {
+    const RunAttempt& a = r.attempts[k];
+    fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
+               k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates, errors_text(a.errors),
+               a.errors.eq3 ? "holds" : "fails", a.surface_distance, a.close_to_surface ? "" : " (too far)",
+               a.seconds);
+  }
+  if (r.merge)
+    fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
+  else
+    fmt::print("M' {}", metrics_table(r.build.metrics));
+  if (!r.attempts.empty() && !r.attempts.back().close_to_surface)
+    fmt::print("the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): raise "
+               "--max-attempts or --max-surface-distance\n",
+               r.attempts.back().surface_distance, o.max_surface_distance);
+  if (!r.build.metrics.errors.eq3)
+    fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
+               r.stopped_by_budget ? " (stopped by the time budget)" : "");
+  fmt::print("  wrote {}\n", (out / "run.json").string());
+}
+
+/// Runs the pipeline as the arguments say, writes its outputs and prints its report.
+int run_command(const RunArgs& args) {
+  const auto limit = limit_threads(args.threads);
+  RunOptions o;
+  const bool builtin = args.surface.empty() && args.base_mesh.empty();
+  std::vector<std::filesystem::path> inputs;
+  read_run_input(args, builtin, o, inputs);
+  set_stage_options(args, o);
+  check_outputs_are_not_inputs(args.out, inputs);
+  TerminalProgress progress(args.quiet);
+  RunResult r;
+  try {
+    r = run_pipeline(o, &progress);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(builtin ? std::string("built-in input")
+                             : (!args.base_mesh.empty() ? args.base_mesh : args.surface).string(),
+                     0, e.what());
+  }
+  write_run_outputs(o, r, args.out);
+  if (!args.quiet) print_run_report(o, r, builtin, args.out);
+  fmt::print("{}\n", run_summary_line(r));
+  return kOk;
+}
+
 Runner add_run(CLI::App& app, const char* name, bool demo) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -66,156 +231,11 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "Writes into --out: surface.obj and tiling_placed.obj (when remeshing), base_mesh_remeshed.obj,\n"
                    "base_mesh_optimized.obj and optimize_mesh.json (unless --no-optimize), the build outputs of\n"
                    "the final structure, merge.json (when merged) and run.json. See docs/run.md.");
-  if (!demo) {
-    cmd->add_option("--surface", args->surface, "input surface: a triangle mesh OBJ of disk topology");
-    auto* t = cmd->add_option("--tiling", args->tiling,
-                              "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
-    auto* tf = cmd->add_option("--tiling-file", args->tiling_file, "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
-    t->excludes(tf);
-    cmd->add_option("--base-mesh", args->base_mesh,
-                    "start from this base mesh instead (no remeshing); --surface is then the surface it stays close to")
-        ->excludes(t)
-        ->excludes(tf);
-    cmd->add_option("--scale", args->scale, "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
-                    "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
-        ->check(positive_number());
-    cmd->add_option("--rotate", args->rotate, "rotation of the tiling in degrees (counter-clockwise)");
-    cmd->add_option("--offset", args->offset, "shift of the tiling in the parameter domain, X,Y (model units)");
-    cmd->add_option("--thickness", args->thickness, "shell thickness τ (required with an input; default 0.5 for the built-in one)")
-        ->check(positive_number());
-    cmd->add_option("--ke", args->ke, "K_E (give with --kd; default: the outer loop chooses)")->check(positive_number());
-    cmd->add_option("--kd", args->kd, "K_D (give with --ke)")->check(positive_number());
-    cmd->add_option("--max-surface-distance", args->max_surface_distance,
-                    "outer loop: accept an attempt only if the optimized base mesh stays within this many mean "
-                    "edge lengths of the surface (default 0.5)")
-        ->check(positive_number());
-    cmd->add_option("--max-attempts", args->max_attempts, "outer loop: at most this many (K_E, K_D) (default 12)")
-        ->check(positive_number());
-    cmd->add_option("--loop-time-budget", args->time_budget, "outer loop: start no new attempt after this many seconds")
-        ->check(positive_number());
-    cmd->add_option("--polygon-tolerance", args->polygon_tolerance,
-                    "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction of the "
-                    "mean edge length (default 0.05)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--definition", args->definition, "metric definition: rigorous (default) or upstream")
-        ->check(CLI::IsMember({"rigorous", "upstream"}));
-    cmd->add_flag("--no-optimize", args->no_optimize, "build on the remeshed base mesh without optimizing it");
-    cmd->add_flag("--no-merge", args->no_merge, "do not merge element clusters");
-    add_merge_options(*cmd, args->merge, "Merge options");
-  }
+  if (!demo) add_input_and_stage_options(*cmd, *args);
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
-  cmd->add_flag("--quiet", args->quiet, "print only the summary line");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  return [args]() -> int {
-    const auto limit = limit_threads(args->threads);
-    RunOptions o;
-    const bool builtin = args->surface.empty() && args->base_mesh.empty();
-    std::vector<std::filesystem::path> inputs;
-    if (builtin) {
-      if (!args->tiling.empty() || !args->tiling_file.empty())
-        throw InputError("--tiling", 0, "a tiling needs a --surface");
-      o.surface = dome_surface();
-      o.tiling_name = kDefaultTiling;
-      o.placement.scale = args->scale > 0 ? args->scale : kDefaultScale;
-      o.thickness = args->thickness > 0 ? args->thickness : kDefaultThickness;
-    } else {
-      if (!(args->thickness > 0)) throw InputError("--thickness", 0, "give the shell thickness τ (model units)");
-      o.thickness = args->thickness;
-      o.placement.scale = args->scale > 0 ? args->scale : 1;
-      if (!args->surface.empty()) {
-        o.surface = read_obj(args->surface).mesh;
-        inputs.push_back(args->surface);
-      }
-      if (!args->base_mesh.empty()) {
-        ObjReadOptions read;
-        read.require_manifold = true;
-        o.base_mesh = read_obj(args->base_mesh, read).mesh;
-        inputs.push_back(args->base_mesh);
-      } else if (!args->tiling_file.empty()) {
-        o.tiling = read_tiling(args->tiling_file);
-        inputs.push_back(args->tiling_file);
-      } else if (!args->tiling.empty()) {
-        try {
-          find_archimedean_tiling(args->tiling);
-        } catch (const std::invalid_argument& e) {
-          throw InputError("--tiling", 0, e.what());
-        }
-        o.tiling_name = args->tiling;
-      } else {
-        throw InputError("--surface", 0, "give a tiling (--tiling NAME or --tiling-file P.obj) to remesh the surface with");
-      }
-    }
-    o.placement.rotation_deg = args->rotate;
-    if (!args->offset.empty()) o.placement.offset = parse_offset(args->offset);
-    if ((args->ke > 0) != (args->kd > 0)) throw InputError("--ke", 0, "give both --ke and --kd, or neither");
-    o.edge_clusters = args->ke;
-    o.dihedral_clusters = args->kd;
-    o.max_attempts = args->max_attempts;
-    o.max_surface_distance = args->max_surface_distance;
-    if (args->time_budget > 0) o.time_budget_seconds = args->time_budget;
-    o.build.polygons.tolerance = args->polygon_tolerance;
-    o.mesh.polygons.tolerance = args->polygon_tolerance;
-    o.build.metrics.definition = *parse_metric_definition(args->definition);
-    o.optimize_mesh = !args->no_optimize;
-    o.merge_clusters = !args->no_merge;
-    o.merge = args->merge;
-    // Every file the run writes, checked against the inputs before anything runs (a re-run
-    // from an earlier run's base_mesh_optimized.obj into the same --out must not overwrite it).
-    for (const char* name : {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
-                             "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
-                             "build.json", "merge.json", "run.json"})
-      ensure_not_an_input(args->out / name, inputs);
-    for (const auto& in : inputs) {
-      std::error_code ec;
-      if (in.filename().string().rfind("template_", 0) == 0 &&
-          std::filesystem::equivalent(in.parent_path().empty() ? "." : in.parent_path(), args->out / "templates", ec))
-        throw InputError(in.string(), 0, "refusing to overwrite an input file (it is in --out's templates/)");
-    }
-
-    TerminalProgress progress(args->quiet);
-    RunResult r;
-    try {
-      r = run_pipeline(o, &progress);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(builtin ? std::string("built-in input")
-                               : (!args->base_mesh.empty() ? args->base_mesh : args->surface).string(),
-                       0, e.what());
-    }
-    write_run_outputs(o, r, args->out);
-    if (!args->quiet) {
-      if (builtin)
-        fmt::print("input: the built-in dome (radius 10, 60° cap) with {} tiles of edge {}, thickness {}\n",
-                   kDefaultTiling, o.placement.scale, o.thickness);
-      if (r.remeshed)
-        fmt::print("remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
-                   "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
-                   r.remeshed->kept, r.remeshed->dropped_outside,
-                   r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
-                   r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
-                   r.parameterization->flipped_triangles.size());
-      for (std::size_t k = 0; k < r.attempts.size(); ++k) {
-        const RunAttempt& a = r.attempts[k];
-        fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
-                   k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
-                   errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
-                   a.close_to_surface ? "" : " (too far)", a.seconds);
-      }
-      if (r.merge)
-        fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
-      else
-        fmt::print("M' {}", metrics_table(r.build.metrics));
-      if (!r.attempts.empty() && !r.attempts.back().close_to_surface)
-        fmt::print("the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): raise "
-                   "--max-attempts or --max-surface-distance\n",
-                   r.attempts.back().surface_distance, o.max_surface_distance);
-      if (!r.build.metrics.errors.eq3)
-        fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
-                   r.stopped_by_budget ? " (stopped by the time budget)" : "");
-      fmt::print("  wrote {}\n", (args->out / "run.json").string());
-    }
-    fmt::print("{}\n", run_summary_line(r));
-    return kOk;
-  };
+  add_quiet_flag(*cmd, args->quiet);
+  add_threads_option(*cmd, args->threads);
+  return [args]() -> int { return run_command(*args); };
 }
 
 }  // namespace
