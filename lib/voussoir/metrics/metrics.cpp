@@ -396,123 +396,156 @@ std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition d
   return raw;
 }
 
+namespace {
+
+/// The averages and maxima of the cached per-element volumes and per-contact values, each
+/// rounded correctly: enclosures first, high precision or exact arithmetic where they are too
+/// loose to round (refining the cache in place).
+class Aggregation {
+ public:
+  Aggregation(const Structure& s, MetricDefinition def, std::vector<ElementVolume>& vols, std::vector<ContactRaw>& raw)
+      : s_(s), def_(def), vols_(vols), raw_(raw), n_(s.elements.size()), nc_(s.contacts.size()),
+        N_(static_cast<double>(n_)), total_(total_volume(vols)) {}
+
+  /// V̄ = (sum of volumes) / N.
+  double mean_element_volume() {
+    return round_or(certified::divide(total_, ApproxDD(N_)), [&]() -> Rational { return exact_total() / Rational(N_); });
+  }
+
+  /// A contact whose ratios its enclosures cannot round gets high-precision enclosures, then,
+  /// if those cannot either, exact volumes.
+  void refine_loose_contacts() {
+    auto rounds = [&](const ApproxDD& x) {
+      const auto r = ratio(x);
+      return r && certified::round_certified(*r);
+    };
+    for (int round = 0; round < 2; ++round) {
+      std::vector<std::size_t> loose;
+      for (std::size_t k = 0; k < nc_; ++k)
+        if (raw_[k].level < 2 && (!rounds(raw_[k].overlap_volume) || !rounds(raw_[k].gap_volume)))
+          loose.push_back(k);
+      tbb::parallel_for(std::size_t(0), loose.size(),
+                        [&](std::size_t i) { refine(raw_[loose[i]], s_, s_.contacts[loose[i]], def_); });
+    }
+  }
+
+  /// Each contact's errors (ratios to V̄), and the maxima into `m`.
+  void contact_errors(Metrics& m) {
+    m.contacts.resize(nc_);
+    for (std::size_t k = 0; k < nc_; ++k) {
+      ContactMetrics& cm = m.contacts[k];
+      cm.base_edge = s_.contacts[k].base_edge;
+      cm.element = s_.contacts[k].element;
+      cm.contact_deg = raw_[k].contact_deg;
+      cm.gap = round_or(ratio(raw_[k].gap_volume),
+                        [&]() -> Rational { return exact_of(k).first * Rational(N_) / exact_total(); });
+      cm.overlap = round_or(ratio(raw_[k].overlap_volume),
+                            [&]() -> Rational { return exact_of(k).second * Rational(N_) / exact_total(); });
+      m.errors.c_max = std::max(m.errors.c_max, cm.contact_deg);
+      m.errors.g_max = std::max(m.errors.g_max, cm.gap);
+      m.errors.o_max = std::max(m.errors.o_max, cm.overlap);
+    }
+  }
+
+  /// The mean of one volume field over `count` (contacts or base edges) as a ratio to V̄,
+  /// correctly rounded: when the summed enclosures are too loose, the loosest contacts are
+  /// refined (in growing batches) until they are not.
+  double mean_volume_ratio(ApproxDD ContactRaw::*field, bool gap, std::size_t count) {
+    const ApproxDD denom = ApproxDD(static_cast<double>(count)) * total_;
+    for (std::size_t batch = 16;; batch *= 2) {
+      ApproxDD sum(0.0);
+      for (const auto& r : raw_) sum = sum + r.*field;
+      if (auto q = certified::divide(sum * ApproxDD(N_), denom))
+        if (auto v = certified::round_certified(*q)) return *v;
+      std::vector<std::size_t> order;
+      for (std::size_t k = 0; k < nc_; ++k)
+        if (raw_[k].level < 2) order.push_back(k);
+      if (order.empty()) break;
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t x, std::size_t y) { return (raw_[x].*field).e > (raw_[y].*field).e; });
+      order.resize(std::min(order.size(), batch));
+      tbb::parallel_for(std::size_t(0), order.size(),
+                        [&](std::size_t i) { refine(raw_[order[i]], s_, s_.contacts[order[i]], def_); });
+    }
+    Rational sum(0);  // every contact exact
+    for (std::size_t k = 0; k < nc_; ++k) sum += gap ? exact_of(k).first : exact_of(k).second;
+    return round_to_nearest(sum * Rational(N_) / (Rational(static_cast<double>(count)) * exact_total()));
+  }
+
+  /// The mean contact angle over `count`, correctly rounded.
+  double mean_contact_angle(std::size_t count) const {
+    ApproxDD csum(0.0);
+    for (const auto& r : raw_) csum = csum + r.contact_dd;
+    const auto cmean = certified::divide(csum, ApproxDD(static_cast<double>(count)));
+    if (const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt) return *crounded;
+    std::vector<const ContactRaw*> ptrs;
+    for (const auto& r : raw_) ptrs.push_back(&r);
+    return mean_angle(ptrs, count);
+  }
+
+ private:
+  std::optional<ApproxDD> ratio(const ApproxDD& x) const { return certified::divide(x * ApproxDD(N_), total_); }
+
+  /// The exact total volume, computing the missing exact element volumes once.
+  const Rational& exact_total() {
+    if (!exact_total_) {
+      std::vector<std::size_t> missing;
+      for (std::size_t i = 0; i < n_; ++i)
+        if (!vols_[i].exact) missing.push_back(i);
+      tbb::parallel_for(std::size_t(0), missing.size(), [&](std::size_t j) {
+        vols_[missing[j]].exact = exact_volume(s_.elements[missing[j]].body);
+      });
+      Rational t(0);
+      for (const ElementVolume& v : vols_) t += *v.exact;
+      exact_total_ = std::move(t);
+    }
+    return *exact_total_;
+  }
+
+  const std::pair<Rational, Rational>& exact_of(std::size_t k) {
+    if (!raw_[k].exact) raw_[k].exact = exact_contact_volumes(s_, s_.contacts[k], def_);
+    return *raw_[k].exact;
+  }
+
+  const Structure& s_;
+  const MetricDefinition def_;
+  std::vector<ElementVolume>& vols_;
+  std::vector<ContactRaw>& raw_;
+  const std::size_t n_, nc_;
+  const double N_;
+  const ApproxDD total_;
+  std::optional<Rational> exact_total_;
+};
+
+}  // namespace
+
 Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<ElementVolume>& vols,
                   std::vector<ContactRaw>& raw) {
   const MetricDefinition def = options.definition;
-  const std::size_t n = s.elements.size(), nc = s.contacts.size();
-  if (vols.size() != n || raw.size() != nc)
+  if (vols.size() != s.elements.size() || raw.size() != s.contacts.size())
     throw std::logic_error("aggregate: cached volumes or contacts do not match the structure");
   Metrics m;
   m.definition = def;
   m.thresholds = options.thresholds;
-  m.element_count = static_cast<int>(n);
-  m.contact_count = static_cast<int>(nc);
+  m.element_count = static_cast<int>(s.elements.size());
+  m.contact_count = static_cast<int>(s.contacts.size());
   m.base_edge_count = s.base_edge_count;
-
-  // Mean element volume V̄ = (sum of volumes) / N.
-  const ApproxDD total = total_volume(vols);
-  std::optional<Rational> exact_total_cache;
-  auto exact_total = [&]() -> const Rational& {
-    if (!exact_total_cache) {
-      std::vector<std::size_t> missing;
-      for (std::size_t i = 0; i < n; ++i)
-        if (!vols[i].exact) missing.push_back(i);
-      tbb::parallel_for(std::size_t(0), missing.size(), [&](std::size_t j) {
-        vols[missing[j]].exact = exact_volume(s.elements[missing[j]].body);
-      });
-      Rational t(0);
-      for (const ElementVolume& v : vols) t += *v.exact;
-      exact_total_cache = std::move(t);
-    }
-    return *exact_total_cache;
-  };
-  const double N = static_cast<double>(n);
-  m.mean_element_volume =
-      round_or(certified::divide(total, ApproxDD(N)), [&]() -> Rational { return exact_total() / Rational(N); });
-
-  // Ratios to V̄: x * N / total. A contact whose ratios its enclosures cannot round gets
-  // high-precision enclosures, then, if those cannot either, exact volumes.
-  auto ratio = [&](const ApproxDD& x) { return certified::divide(x * ApproxDD(N), total); };
-  auto rounds = [&](const ApproxDD& x) {
-    const auto r = ratio(x);
-    return r && certified::round_certified(*r);
-  };
-  for (int round = 0; round < 2; ++round) {
-    std::vector<std::size_t> loose;
-    for (std::size_t k = 0; k < nc; ++k)
-      if (raw[k].level < 2 && (!rounds(raw[k].overlap_volume) || !rounds(raw[k].gap_volume)))
-        loose.push_back(k);
-    tbb::parallel_for(std::size_t(0), loose.size(),
-                      [&](std::size_t i) { refine(raw[loose[i]], s, s.contacts[loose[i]], def); });
-  }
-  auto exact_of = [&](std::size_t k) -> const std::pair<Rational, Rational>& {
-    if (!raw[k].exact) raw[k].exact = exact_contact_volumes(s, s.contacts[k], def);
-    return *raw[k].exact;
-  };
-  m.contacts.resize(nc);
-  for (std::size_t k = 0; k < nc; ++k) {
-    ContactMetrics& cm = m.contacts[k];
-    cm.base_edge = s.contacts[k].base_edge;
-    cm.element = s.contacts[k].element;
-    cm.contact_deg = raw[k].contact_deg;
-    cm.gap = round_or(ratio(raw[k].gap_volume),
-                      [&]() -> Rational { return exact_of(k).first * Rational(N) / exact_total(); });
-    cm.overlap = round_or(ratio(raw[k].overlap_volume),
-                          [&]() -> Rational { return exact_of(k).second * Rational(N) / exact_total(); });
-    m.errors.c_max = std::max(m.errors.c_max, cm.contact_deg);
-    m.errors.g_max = std::max(m.errors.g_max, cm.gap);
-    m.errors.o_max = std::max(m.errors.o_max, cm.overlap);
-  }
-
+  Aggregation agg(s, def, vols, raw);
+  m.mean_element_volume = agg.mean_element_volume();
+  agg.refine_loose_contacts();
+  agg.contact_errors(m);
   // Averages: over contacts (rigorous) or over all base edges (upstream).
-  const std::size_t count = def == MetricDefinition::kRigorous ? nc : static_cast<std::size_t>(s.base_edge_count);
+  const std::size_t count = def == MetricDefinition::kRigorous ? s.contacts.size() : static_cast<std::size_t>(s.base_edge_count);
   if (count > 0) {
-    const ApproxDD denom = ApproxDD(static_cast<double>(count)) * total;
-    // The mean of one volume field, correctly rounded: when the summed enclosures are too
-    // loose, the loosest contacts are refined (in growing batches) until they are not.
-    auto mean_of = [&](ApproxDD ContactRaw::*field, bool gap) {
-      for (std::size_t batch = 16;; batch *= 2) {
-        ApproxDD sum(0.0);
-        for (const auto& r : raw) sum = sum + r.*field;
-        if (auto q = certified::divide(sum * ApproxDD(N), denom))
-          if (auto v = certified::round_certified(*q)) return *v;
-        std::vector<std::size_t> order;
-        for (std::size_t k = 0; k < nc; ++k)
-          if (raw[k].level < 2) order.push_back(k);
-        if (order.empty()) break;
-        std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-          return (raw[x].*field).e > (raw[y].*field).e;
-        });
-        order.resize(std::min(order.size(), batch));
-        tbb::parallel_for(std::size_t(0), order.size(),
-                          [&](std::size_t i) { refine(raw[order[i]], s, s.contacts[order[i]], def); });
-      }
-      Rational sum(0);  // every contact exact
-      for (std::size_t k = 0; k < nc; ++k) sum += gap ? exact_of(k).first : exact_of(k).second;
-      return round_to_nearest(sum * Rational(N) /
-                              (Rational(static_cast<double>(count)) * exact_total()));
-    };
-    m.errors.g_avg = mean_of(&ContactRaw::gap_volume, true);
-    m.errors.o_avg = mean_of(&ContactRaw::overlap_volume, false);
-    ApproxDD csum(0.0);
-    for (const auto& r : raw) csum = csum + r.contact_dd;
-    const auto cmean = certified::divide(csum, ApproxDD(static_cast<double>(count)));
-    const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt;
-    if (crounded) {
-      m.errors.c_avg = *crounded;
-    } else {
-      std::vector<const ContactRaw*> ptrs;
-      for (const auto& r : raw) ptrs.push_back(&r);
-      m.errors.c_avg = mean_angle(ptrs, count);
-    }
+    m.errors.g_avg = agg.mean_volume_ratio(&ContactRaw::gap_volume, true, count);
+    m.errors.o_avg = agg.mean_volume_ratio(&ContactRaw::overlap_volume, false, count);
+    m.errors.c_avg = agg.mean_contact_angle(count);
   }
-
   for (const auto& r : raw) {
     m.refined_contacts += r.level >= 1;
     m.exact_contacts += r.level == 2;
   }
-  const Thresholds& t = options.thresholds;
-  m.pass = check_thresholds(m.errors, t);
+  m.pass = check_thresholds(m.errors, options.thresholds);
   m.errors.eq3 = m.pass.all();
   return m;
 }
