@@ -174,68 +174,82 @@ class Solver {
   double tolerance_ = 0;              // screening bound
 };
 
-}  // namespace
+/// The values sorted (stably in the original index, for determinism), with equal values merged.
+struct SortedValues {
+  std::vector<int> order;         ///< input indices in increasing order of value
+  std::vector<double> distinct;   ///< distinct values, increasing
+  std::vector<int> multiplicity;  ///< count of each distinct value
+  std::vector<int> distinct_of;   ///< distinct index of each input value
+};
 
-Partition1D kmeans1d(std::span<const double> values, int k) {
+void check_input(std::span<const double> values, int k) {
   if (k < 1)
     throw std::invalid_argument("kmeans1d: the number of clusters k must be at least 1 (got " +
                                 std::to_string(k) + ")");
   if (values.empty()) throw std::invalid_argument("kmeans1d: no values to cluster");
-  const std::size_t n = values.size();
-  for (std::size_t t = 0; t < n; ++t)
+  for (std::size_t t = 0; t < values.size(); ++t)
     if (!std::isfinite(values[t]))
       throw std::invalid_argument("kmeans1d: value " + std::to_string(t) + " is not finite");
-  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+  if (values.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::invalid_argument("kmeans1d: too many values");
+}
 
-  // Sort (stable in the original index, for determinism) and merge equal values.
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+SortedValues sort_values(std::span<const double> values) {
+  const std::size_t n = values.size();
+  SortedValues sv;
+  sv.order.resize(n);
+  std::iota(sv.order.begin(), sv.order.end(), 0);
+  std::stable_sort(sv.order.begin(), sv.order.end(), [&](int a, int b) {
     return values[static_cast<std::size_t>(a)] < values[static_cast<std::size_t>(b)];
   });
-  std::vector<double> distinct;     // distinct values, increasing
-  std::vector<int> multiplicity;    // count of each distinct value
-  std::vector<int> distinct_of(n);  // distinct index of each input value
-  for (int t : order) {
+  sv.distinct_of.resize(n);
+  for (int t : sv.order) {
     const double x = values[static_cast<std::size_t>(t)];
-    if (distinct.empty() || x != distinct.back()) {
-      distinct.push_back(x == 0 ? 0.0 : x);  // -0 and +0 are one value, stored as +0
-      multiplicity.push_back(0);
+    if (sv.distinct.empty() || x != sv.distinct.back()) {
+      sv.distinct.push_back(x == 0 ? 0.0 : x);  // -0 and +0 are one value, stored as +0
+      sv.multiplicity.push_back(0);
     }
-    multiplicity.back() += 1;
-    distinct_of[static_cast<std::size_t>(t)] = static_cast<int>(distinct.size()) - 1;
+    sv.multiplicity.back() += 1;
+    sv.distinct_of[static_cast<std::size_t>(t)] = static_cast<int>(sv.distinct.size()) - 1;
   }
-  const int m = static_cast<int>(distinct.size());
-  const int K = std::min(k, m);
+  return sv;
+}
 
-  // start[c][j]: smallest optimal start of cluster c when clusters 0..c cover distinct 0..j.
-  // Layer c only needs j in [c, m - K + c] (the remaining K - 1 - c clusters need values).
+/// start[c * m + j]: smallest optimal start of cluster c when clusters 0..c cover distinct
+/// 0..j (K clusters over m distinct values of n in all; empty for K = 1). Layer c only needs
+/// j in [c, m - K + c] (the remaining K - 1 - c clusters need values).
+std::vector<int> optimal_starts(const SortedValues& sv, int K, std::size_t n) {
+  const int m = static_cast<int>(sv.distinct.size());
   std::vector<int> start;
-  if (K > 1) {
-    // Prefix sums of values shifted by their mean: costs are then differences of quantities of
-    // the size of the total scatter rather than of sum x^2 (matters for angles near 180). The
-    // shift is computed from the distinct values, so the result (tie-breaking included)
-    // depends only on the multiset of values, not on their order.
-    long double shift = 0;
-    for (int d = 0; d < m; ++d)
-      shift += static_cast<long double>(multiplicity[static_cast<std::size_t>(d)]) *
-               distinct[static_cast<std::size_t>(d)];
-    shift /= static_cast<long double>(n);
-    Solver solver(distinct, multiplicity, shift);
-    start.assign(static_cast<std::size_t>(K) * static_cast<std::size_t>(m), 0);
-    std::vector<long double> prev(static_cast<std::size_t>(m)), cur(static_cast<std::size_t>(m));
-    for (int j = 0; j <= m - K; ++j) prev[static_cast<std::size_t>(j)] = solver.cost(0, j);
-    for (int c = 1; c < K; ++c) {
-      int* arg = start.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
-      solver.fill_layer(c, K, prev, c >= 2 ? arg - m : nullptr, cur, arg);
-      std::swap(prev, cur);
-    }
+  if (K <= 1) return start;
+  // Prefix sums of values shifted by their mean: costs are then differences of quantities of
+  // the size of the total scatter rather than of sum x^2 (matters for angles near 180). The
+  // shift is computed from the distinct values, so the result (tie-breaking included)
+  // depends only on the multiset of values, not on their order.
+  long double shift = 0;
+  for (int d = 0; d < m; ++d)
+    shift += static_cast<long double>(sv.multiplicity[static_cast<std::size_t>(d)]) *
+             sv.distinct[static_cast<std::size_t>(d)];
+  shift /= static_cast<long double>(n);
+  Solver solver(sv.distinct, sv.multiplicity, shift);
+  start.assign(static_cast<std::size_t>(K) * static_cast<std::size_t>(m), 0);
+  std::vector<long double> prev(static_cast<std::size_t>(m)), cur(static_cast<std::size_t>(m));
+  for (int j = 0; j <= m - K; ++j) prev[static_cast<std::size_t>(j)] = solver.cost(0, j);
+  for (int c = 1; c < K; ++c) {
+    int* arg = start.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
+    solver.fill_layer(c, K, prev, c >= 2 ? arg - m : nullptr, cur, arg);
+    std::swap(prev, cur);
   }
+  return start;
+}
 
-  // Backtrack the cluster of each distinct value.
+/// The label of every value and each cluster's size, by backtracking the optimal starts; sets
+/// `first_distinct[c]`, the first distinct value of cluster c.
+void label_values(const SortedValues& sv, const std::vector<int>& start, int K, Partition1D& r,
+                  std::vector<int>& first_distinct) {
+  const int m = static_cast<int>(sv.distinct.size());
   std::vector<int> cluster_of(static_cast<std::size_t>(m));
-  std::vector<int> first_distinct(static_cast<std::size_t>(K));
+  first_distinct.assign(static_cast<std::size_t>(K), 0);
   int j = m - 1;
   for (int c = K - 1; c >= 0; --c) {
     const int i = c == 0 ? 0
@@ -245,34 +259,35 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
     first_distinct[static_cast<std::size_t>(c)] = i;
     j = i - 1;
   }
-
-  Partition1D r;
+  const std::size_t n = sv.distinct_of.size();
   r.label.resize(n);
   r.size.assign(static_cast<std::size_t>(K), 0);
   for (std::size_t t = 0; t < n; ++t) {
-    const int c = cluster_of[static_cast<std::size_t>(distinct_of[t])];
+    const int c = cluster_of[static_cast<std::size_t>(sv.distinct_of[t])];
     r.label[t] = c;
     ++r.size[static_cast<std::size_t>(c)];
   }
+}
 
-  // Centroids and energy directly from the labels, two passes in long double over the values in
-  // sorted order (so the result is bitwise independent of the input order). Each cluster is
-  // shifted by its smallest value, so a cluster of equal values has exactly that centroid and
-  // zero energy.
-  std::vector<long double> base(static_cast<std::size_t>(K)), sum(static_cast<std::size_t>(K), 0);
-  for (int c = 0; c < K; ++c)
-    base[static_cast<std::size_t>(c)] =
-        distinct[static_cast<std::size_t>(first_distinct[static_cast<std::size_t>(c)])];
-  for (int ti : order) {  // sorted order: the sums do not depend on the input order
+/// Centroids and energy directly from the labels, two passes in long double over the values in
+/// sorted order (so the result is bitwise independent of the input order). Each cluster is
+/// shifted by its smallest value, so a cluster of equal values has exactly that centroid and
+/// zero energy.
+void centroids_and_energy(std::span<const double> values, const SortedValues& sv,
+                          const std::vector<int>& first_distinct, Partition1D& r) {
+  const std::size_t K = first_distinct.size();
+  const int m = static_cast<int>(sv.distinct.size());
+  std::vector<long double> base(K), sum(K, 0);
+  for (std::size_t c = 0; c < K; ++c) base[c] = sv.distinct[static_cast<std::size_t>(first_distinct[c])];
+  for (int ti : sv.order) {  // sorted order: the sums do not depend on the input order
     const auto t = static_cast<std::size_t>(ti);
     const auto c = static_cast<std::size_t>(r.label[t]);
     sum[c] += static_cast<long double>(values[t]) - base[c];
   }
-  std::vector<long double> mean(static_cast<std::size_t>(K));
-  for (std::size_t c = 0; c < static_cast<std::size_t>(K); ++c)
-    mean[c] = base[c] + sum[c] / static_cast<long double>(r.size[c]);
-  std::vector<long double> dev(static_cast<std::size_t>(K), 0), sq(static_cast<std::size_t>(K), 0);
-  for (int ti : order) {
+  std::vector<long double> mean(K);
+  for (std::size_t c = 0; c < K; ++c) mean[c] = base[c] + sum[c] / static_cast<long double>(r.size[c]);
+  std::vector<long double> dev(K, 0), sq(K, 0);
+  for (int ti : sv.order) {
     const auto t = static_cast<std::size_t>(ti);
     const auto c = static_cast<std::size_t>(r.label[t]);
     const long double e = static_cast<long double>(values[t]) - mean[c];
@@ -280,19 +295,31 @@ Partition1D kmeans1d(std::span<const double> values, int k) {
     sq[c] += e * e;
   }
   long double energy = 0;
-  r.centroid.resize(static_cast<std::size_t>(K));
-  for (std::size_t c = 0; c < static_cast<std::size_t>(K); ++c) {
+  r.centroid.resize(K);
+  for (std::size_t c = 0; c < K; ++c) {
     // Corrected two-pass formula: removes the residual of the rounded mean.
     const long double e = sq[c] - dev[c] * dev[c] / static_cast<long double>(r.size[c]);
     energy += e > 0 ? e : 0;
     // The mean lies within the cluster's range; clamping keeps centroids strictly increasing
     // (clusters are disjoint ranges of sorted values) despite rounding.
-    const double lo = distinct[static_cast<std::size_t>(first_distinct[c])];
-    const double hi = distinct[static_cast<std::size_t>(
-        c + 1 < static_cast<std::size_t>(K) ? first_distinct[c + 1] - 1 : m - 1)];
+    const double lo = sv.distinct[static_cast<std::size_t>(first_distinct[c])];
+    const double hi = sv.distinct[static_cast<std::size_t>(c + 1 < K ? first_distinct[c + 1] - 1 : m - 1)];
     r.centroid[c] = std::clamp(static_cast<double>(mean[c]), lo, hi);
   }
   r.energy = static_cast<double>(energy);
+}
+
+}  // namespace
+
+Partition1D kmeans1d(std::span<const double> values, int k) {
+  check_input(values, k);
+  const SortedValues sv = sort_values(values);
+  const int K = std::min(k, static_cast<int>(sv.distinct.size()));
+  const std::vector<int> start = optimal_starts(sv, K, values.size());
+  Partition1D r;
+  std::vector<int> first_distinct;
+  label_values(sv, start, K, r, first_distinct);
+  centroids_and_energy(values, sv, first_distinct, r);
   return r;
 }
 
