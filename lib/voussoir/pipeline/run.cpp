@@ -69,8 +69,9 @@ std::pair<int, int> outer_loop_clusters(int attempt) {
   return {ke, kd};
 }
 
-RunResult run_pipeline(const RunOptions& o, Progress* progress) {
-  const auto start = Clock::now();
+namespace {
+
+void check_run_options(const RunOptions& o) {
   if (!(o.thickness > 0) || !std::isfinite(o.thickness)) throw std::invalid_argument("the thickness must be a positive number");
   if ((o.edge_clusters == 0) != (o.dihedral_clusters == 0))
     throw std::invalid_argument("give both K_E and K_D, or neither (the outer loop then chooses them)");
@@ -78,50 +79,102 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
   if (o.max_attempts < 1) throw std::invalid_argument("the outer loop needs at least one attempt");
   if (!(o.time_budget_seconds > 0)) throw std::invalid_argument("the time budget must be positive");
   if (!(o.max_surface_distance > 0)) throw std::invalid_argument("the largest surface distance must be positive");
-  RunResult r;
-  auto report = [&](const std::string& stage, const std::string& message, bool final = true) {
-    if (progress) progress->report({stage, 0, 0, message}, final);
-  };
+}
 
-  // 1. Remesh: ARAP parameterization of the surface, the tiling mapped through it.
+void report(Progress* progress, const std::string& stage, const std::string& message, bool final = true) {
+  if (progress) progress->report({stage, 0, 0, message}, final);
+}
+
+/// The tiling centred, scaled, rotated and moved in the uv plane as map_tiling() places it.
+PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement) {
+  PolyMesh placed = centred(tiling);
+  const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
+  for (Vec3& p : placed.vertices) {
+    const double x = placement.scale * p.x, y = placement.scale * p.y;
+    p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1], 0};
+  }
+  return placed;
+}
+
+/// Stage 1, remesh: ARAP parameterization of the surface, the tiling mapped through it.
+void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
+  const auto t = Clock::now();
+  if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
+  if (o.tiling.faces.empty() && o.tiling_name.empty()) throw std::invalid_argument("no tiling given");
+  report(progress, "remesh", "parameterizing the surface (ARAP)", false);
+  r.parameterization = parameterize_arap(o.surface);
+  TilingPlacement placement = o.placement;
+  if (!(placement.scale > 0) || !std::isfinite(placement.scale))
+    throw std::invalid_argument("the tiling scale must be a positive number");
+  const auto [lo, hi] = domain_box(*r.parameterization);
+  placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]), o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
+  PolyMesh tiling = o.tiling;
+  if (!o.tiling_name.empty()) {
+    // Large enough for the domain at any rotation and offset shift.
+    const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+    const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
+    const double size = (diagonal + 2 * shift) / placement.scale + 4;
+    tiling = archimedean_tiling(o.tiling_name, size, size);
+  }
+  r.tiling_placed = placed_tiling(tiling, placement);
+  r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
+  r.base_mesh = r.remeshed->mesh;
+  add_seconds(r.seconds, "remesh", since(t));
+  report(progress, "remesh",
+         fmt::format("{} polygons kept, {} outside the surface, {} disconnected or pinched; "
+                     "distortion σ {:.3f}..{:.3f}, {} flipped triangles",
+                     r.remeshed->kept, r.remeshed->dropped_outside,
+                     r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
+                     r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+                     r.parameterization->flipped_triangles.size()));
+}
+
+/// One attempt of the outer loop with (K_E, K_D): optimise the base mesh (unless asked not
+/// to) and build; r.optimized and r.build describe it afterwards.
+RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd, RunResult& r, Progress* progress) {
+  const auto t = Clock::now();
+  RunAttempt a;
+  a.edge_clusters = ke;
+  a.dihedral_clusters = kd;
+  PolyMesh base = r.base_mesh;
+  if (o.optimize_mesh) {
+    const auto t1 = Clock::now();
+    MeshOptimizationOptions mo = o.mesh;
+    mo.edge_clusters = ke;
+    mo.dihedral_clusters = kd;
+    r.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
+    base = r.optimized->mesh;
+    const MeshQuality& q = r.optimized->after;
+    a.surface_distance = std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
+    a.close_to_surface = a.surface_distance <= o.max_surface_distance;
+    add_seconds(r.seconds, "optimize mesh", since(t1));
+  }
+  const auto t2 = Clock::now();
+  BuildOptions bo = o.build;
+  bo.thickness = o.thickness;
+  bo.edge_clusters = ke;
+  bo.dihedral_clusters = kd;
+  r.build = build_shell(base, bo);
+  add_seconds(r.seconds, "build", since(t2));
+  a.polygon_clusters = r.build.polygons.count;
+  a.templates = r.build.classes.size();
+  a.errors = r.build.metrics.errors;
+  a.seconds = since(t);
+  return a;
+}
+
+}  // namespace
+
+RunResult run_pipeline(const RunOptions& o, Progress* progress) {
+  const auto start = Clock::now();
+  check_run_options(o);
+  RunResult r;
   const PolyMesh* surface = &o.surface;
   if (o.base_mesh) {
     r.base_mesh = *o.base_mesh;
     if (o.surface.faces.empty()) surface = &r.base_mesh;
   } else {
-    const auto t = Clock::now();
-    if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
-    if (o.tiling.faces.empty() && o.tiling_name.empty()) throw std::invalid_argument("no tiling given");
-    report("remesh", "parameterizing the surface (ARAP)", false);
-    r.parameterization = parameterize_arap(o.surface);
-    TilingPlacement placement = o.placement;
-    if (!(placement.scale > 0) || !std::isfinite(placement.scale))
-      throw std::invalid_argument("the tiling scale must be a positive number");
-    const auto [lo, hi] = domain_box(*r.parameterization);
-    placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]), o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
-    PolyMesh tiling = o.tiling;
-    if (!o.tiling_name.empty()) {
-      // Large enough for the domain at any rotation and offset shift.
-      const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-      const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
-      const double size = (diagonal + 2 * shift) / placement.scale + 4;
-      tiling = archimedean_tiling(o.tiling_name, size, size);
-    }
-    r.tiling_placed = centred(tiling);
-    const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
-    for (Vec3& p : r.tiling_placed.vertices) {
-      const double x = placement.scale * p.x, y = placement.scale * p.y;
-      p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1], 0};
-    }
-    r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
-    r.base_mesh = r.remeshed->mesh;
-    add_seconds(r.seconds, "remesh", since(t));
-    report("remesh", fmt::format("{} polygons kept, {} outside the surface, {} disconnected or pinched; "
-                                 "distortion σ {:.3f}..{:.3f}, {} flipped triangles",
-                                 r.remeshed->kept, r.remeshed->dropped_outside,
-                                 r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
-                                 r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
-                                 r.parameterization->flipped_triangles.size()));
+    remesh(o, r, progress);
   }
 
   // 2. The outer loop: optimise and build for growing (K_E, K_D) until Eq. 3 holds.
@@ -133,40 +186,11 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
       break;
     }
     const auto [ke, kd] = fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
-    const auto t = Clock::now();
-    RunAttempt a;
-    a.edge_clusters = ke;
-    a.dihedral_clusters = kd;
-    PolyMesh base = r.base_mesh;
-    if (o.optimize_mesh) {
-      const auto t1 = Clock::now();
-      MeshOptimizationOptions mo = o.mesh;
-      mo.edge_clusters = ke;
-      mo.dihedral_clusters = kd;
-      r.optimized = optimize_mesh(r.base_mesh, *surface, mo, progress);
-      base = r.optimized->mesh;
-      const MeshQuality& q = r.optimized->after;
-      a.surface_distance = std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
-      a.close_to_surface = a.surface_distance <= o.max_surface_distance;
-      add_seconds(r.seconds, "optimize mesh", since(t1));
-    }
-    const auto t2 = Clock::now();
-    BuildOptions bo = o.build;
-    bo.thickness = o.thickness;
-    bo.edge_clusters = ke;
-    bo.dihedral_clusters = kd;
-    r.build = build_shell(base, bo);
-    add_seconds(r.seconds, "build", since(t2));
-    const Metrics& m = r.build.metrics;
-    a.polygon_clusters = r.build.polygons.count;
-    a.templates = r.build.classes.size();
-    a.errors = m.errors;
-    a.seconds = since(t);
-    r.attempts.push_back(a);
-    report("run", fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
-                              k + 1, ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors),
-                              a.errors.eq3 ? "holds" : "fails", a.surface_distance,
-                              a.close_to_surface ? "" : " (too far)"));
+    const RunAttempt& a = r.attempts.emplace_back(attempt(o, *surface, ke, kd, r, progress));
+    report(progress, "run",
+           fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}", k + 1,
+                       ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors), a.errors.eq3 ? "holds" : "fails",
+                       a.surface_distance, a.close_to_surface ? "" : " (too far)"));
     if (a.errors.eq3 && a.close_to_surface) break;
   }
 
