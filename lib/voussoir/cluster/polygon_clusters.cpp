@@ -13,13 +13,6 @@ namespace voussoir {
 
 namespace {
 
-std::vector<Vec3> face_points(const PolyMesh& m, int f, int shift) {
-  const auto& face = m.faces[f];
-  const int L = static_cast<int>(face.size());
-  std::vector<Vec3> p;
-  for (int k = 0; k < L; ++k) p.push_back(m.vertices[face[(shift + k) % L]]);
-  return p;
-}
 
 double distance(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
@@ -126,68 +119,83 @@ std::vector<int> split_within(const std::vector<std::vector<double>>& x, double 
   return best;
 }
 
-}  // namespace
+/// The shifts s under which face f's cyclic edge-ID sequence equals face ref's.
+std::vector<int> matching_shifts(const std::vector<std::vector<int>>& ids, int f, int ref) {
+  const int L = static_cast<int>(ids[f].size());
+  std::vector<int> shifts;
+  for (int s = 0; s < L; ++s) {
+    bool same = true;
+    for (int k = 0; k < L && same; ++k) same = ids[f][(s + k) % L] == ids[ref][k];
+    if (same) shifts.push_back(s);
+  }
+  return shifts;
+}
 
-PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clusters,
-                                 const PolygonClusterOptions& options) {
+/// Of `shifts`, the one under which face f aligns best (Eq. 4) with face ref from its vertex 0;
+/// `fallback` when there is none.
+int best_aligned_shift(const PolyMesh& m, int f, int ref, const std::vector<int>& shifts, int fallback) {
+  const std::vector<Vec3> target = face_points(m, m.faces[ref]);
+  double best = std::numeric_limits<double>::infinity();
+  int chosen = fallback;
+  for (int s : shifts) {
+    const std::vector<Vec3> p = face_points(m, m.faces[f], s);
+    const double r = alignment_residual(best_rigid_transform(p, target), p, target);
+    if (r < best) best = r, chosen = s;
+  }
+  return chosen;
+}
+
+/// Faces grouped by cyclic edge-ID sequence, matched under the L rotations (no mirror).
+struct EdgeIdGroups {
+  std::vector<std::vector<int>> ids;  ///< each face's edge-cluster IDs, side by side
+  std::vector<int> group;             ///< each face's group
+  std::vector<int> reference;         ///< each group's first face
+  std::vector<int> shift;             ///< each face's best-aligned shift onto its group's reference
+};
+
+EdgeIdGroups group_by_edge_ids(const BaseMesh& bm, const Partition1D& edge_clusters) {
   const PolyMesh& m = bm.mesh;
   const int nf = static_cast<int>(m.faces.size());
-  if (edge_clusters.label.size() != bm.topology.edges.size())
-    throw std::invalid_argument("cluster_polygons: edge clusters do not match the mesh's edges");
-  const double tol = options.tolerance * bm.mean_edge_length;
-
-  // (1) Groups by cyclic edge-ID sequence, matched under the L rotations (no mirror).
-  std::vector<std::vector<int>> ids(nf);
+  EdgeIdGroups g;
+  g.ids.resize(nf);
   for (int f = 0; f < nf; ++f)
-    for (int e : bm.topology.face_edges[f]) ids[f].push_back(edge_clusters.label[e]);
+    for (int e : bm.topology.face_edges[f]) g.ids[f].push_back(edge_clusters.label[e]);
   std::map<std::vector<int>, int> group_of_canonical;  // minimal rotation -> group
-  std::vector<int> group(nf), group_reference;
-  std::vector<int> shift(nf, 0);
-  std::vector<std::vector<int>> id_shifts(nf);  // shifts matching the group reference's IDs
+  g.group.resize(nf);
+  g.shift.assign(nf, 0);
   for (int f = 0; f < nf; ++f) {
-    const int L = static_cast<int>(ids[f].size());
-    std::vector<int> canon = ids[f];
+    const int L = static_cast<int>(g.ids[f].size());
+    std::vector<int> canon = g.ids[f];
     for (int s = 1; s < L; ++s) {
       std::vector<int> r(L);
-      for (int k = 0; k < L; ++k) r[k] = ids[f][(s + k) % L];
+      for (int k = 0; k < L; ++k) r[k] = g.ids[f][(s + k) % L];
       canon = std::min(canon, r);
     }
-    auto [it, inserted] = group_of_canonical.emplace(canon, static_cast<int>(group_reference.size()));
-    if (inserted) group_reference.push_back(f);
-    group[f] = it->second;
-    const int ref = group_reference[group[f]];
-    for (int s = 0; s < L; ++s) {
-      bool same = true;
-      for (int k = 0; k < L && same; ++k) same = ids[f][(s + k) % L] == ids[ref][k];
-      if (same) id_shifts[f].push_back(s);
-    }
+    auto [it, inserted] = group_of_canonical.emplace(canon, static_cast<int>(g.reference.size()));
+    if (inserted) g.reference.push_back(f);
+    g.group[f] = it->second;
     // Symmetric polygons match under several shifts: take the best rigid alignment (Eq. 4).
-    const std::vector<Vec3> target = face_points(m, ref, 0);
-    double best = std::numeric_limits<double>::infinity();
-    for (int s : id_shifts[f]) {
-      const std::vector<Vec3> p = face_points(m, f, s);
-      const double r = alignment_residual(best_rigid_transform(p, target), p, target);
-      if (r < best) best = r, shift[f] = s;
-    }
+    const int ref = g.reference[g.group[f]];
+    g.shift[f] = best_aligned_shift(m, f, ref, matching_shifts(g.ids, f, ref), 0);
   }
+  return g;
+}
 
-  // (2) Each group split by fan diagonals from the corresponding vertex.
-  PolygonClusters out;
-  out.cluster.assign(nf, -1);
-  out.shift.assign(nf, 0);
-  out.equivalent_shifts.assign(nf, {});
-  std::vector<std::vector<int>> members(group_reference.size());
-  for (int f = 0; f < nf; ++f) members[group[f]].push_back(f);
+/// Each group split by fan diagonals from the corresponding vertex (within `tol`); clusters
+/// numbered by first appearance, the first face of a cluster its reference.
+void split_by_diagonals(const PolyMesh& m, const EdgeIdGroups& g, double tol, PolygonClusters& out) {
+  const int nf = static_cast<int>(m.faces.size());
+  std::vector<std::vector<int>> members(g.reference.size());
+  for (int f = 0; f < nf; ++f) members[g.group[f]].push_back(f);
   std::vector<int> provisional(nf);  // cluster ids before renumbering
   int next = 0;
-  for (const auto& g : members) {
+  for (const auto& group : members) {
     std::vector<std::vector<double>> d;
-    for (int f : g) d.push_back(fan_diagonals(m, f, shift[f]));
+    for (int f : group) d.push_back(fan_diagonals(m, f, g.shift[f]));
     const std::vector<int> label = split_within(d, tol);
-    for (std::size_t i = 0; i < g.size(); ++i) provisional[g[i]] = next + label[i];
+    for (std::size_t i = 0; i < group.size(); ++i) provisional[group[i]] = next + label[i];
     next += *std::max_element(label.begin(), label.end()) + 1;
   }
-  // Number clusters by first appearance; the first face of a cluster is its reference.
   std::vector<int> number(next, -1);
   for (int f = 0; f < nf; ++f) {
     int& n = number[provisional[f]];
@@ -197,28 +205,23 @@ PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clu
     }
     out.cluster[f] = n;
   }
-  // Correspondences against each face's own cluster reference: among the rotations with the
-  // same edge IDs, the best rigid alignment (Eq. 4) is the shift. The equivalent shifts are
-  // the chosen one composed with the face's own rotational symmetries: rotations with the same
-  // IDs under which the face aligns with itself within the tolerance (largest vertex distance).
-  for (int f = 0; f < nf; ++f) {
+}
+
+/// Correspondences against each face's own cluster reference: among the rotations with the
+/// same edge IDs, the best rigid alignment (Eq. 4) is the shift. The equivalent shifts are the
+/// chosen one composed with the face's own rotational symmetries: rotations with the same IDs
+/// under which the face aligns with itself within the tolerance (largest vertex distance).
+void set_correspondences(const BaseMesh& bm, const std::vector<std::vector<int>>& ids, double tol,
+                         PolygonClusters& out) {
+  const PolyMesh& m = bm.mesh;
+  for (int f = 0; f < static_cast<int>(m.faces.size()); ++f) {
     const int ref = out.reference[out.cluster[f]];
     const int L = static_cast<int>(m.faces[f].size());
-    const std::vector<Vec3> target = face_points(m, ref, 0);
-    std::vector<int> same_ids;
-    double best = std::numeric_limits<double>::infinity();
-    for (int s = 0; s < L; ++s) {
-      bool same = true;
-      for (int k = 0; k < L && same; ++k) same = ids[f][(s + k) % L] == ids[ref][k];
-      if (!same) continue;
-      same_ids.push_back(s);
-      const std::vector<Vec3> p = face_points(m, f, s);
-      const double r = alignment_residual(best_rigid_transform(p, target), p, target);
-      if (r < best) best = r, out.shift[f] = s;
-    }
-    const std::vector<Vec3> chosen = face_points(m, f, out.shift[f]);
+    const std::vector<int> same_ids = matching_shifts(ids, f, ref);
+    out.shift[f] = best_aligned_shift(m, f, ref, same_ids, out.shift[f]);
+    const std::vector<Vec3> chosen = face_points(m, m.faces[f], out.shift[f]);
     for (int s : same_ids) {
-      const std::vector<Vec3> p = face_points(m, f, s);
+      const std::vector<Vec3> p = face_points(m, m.faces[f], s);
       const RigidTransform t = best_rigid_transform(p, chosen);
       double worst = 0;
       for (int k = 0; k < L; ++k) worst = std::max(worst, norm(t.apply(p[k]) - chosen[k]));
@@ -227,6 +230,23 @@ PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clu
         out.equivalent_shifts[f].push_back(s);
     }
   }
+}
+
+}  // namespace
+
+PolygonClusters cluster_polygons(const BaseMesh& bm, const Partition1D& edge_clusters,
+                                 const PolygonClusterOptions& options) {
+  if (edge_clusters.label.size() != bm.topology.edges.size())
+    throw std::invalid_argument("cluster_polygons: edge clusters do not match the mesh's edges");
+  const double tol = options.tolerance * bm.mean_edge_length;
+  const int nf = static_cast<int>(bm.mesh.faces.size());
+  const EdgeIdGroups groups = group_by_edge_ids(bm, edge_clusters);
+  PolygonClusters out;
+  out.cluster.assign(nf, -1);
+  out.shift.assign(nf, 0);
+  out.equivalent_shifts.assign(nf, {});
+  split_by_diagonals(bm.mesh, groups, tol, out);
+  set_correspondences(bm, groups.ids, tol, out);
   return out;
 }
 

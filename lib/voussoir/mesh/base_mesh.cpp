@@ -44,14 +44,6 @@ void check_indices(const PolyMesh& mesh) {
   }
 }
 
-/// The positions of face f's vertices, in order.
-std::vector<Vec3> face_points(const PolyMesh& mesh, std::size_t f) {
-  std::vector<Vec3> p;
-  p.reserve(mesh.faces[f].size());
-  for (int v : mesh.faces[f]) p.push_back(mesh.vertices[v]);
-  return p;
-}
-
 /// Twice the vector area of a loop, summed about its vertex centroid for accuracy.
 Vec3 centred_area2(const std::vector<Vec3>& p, Vec3 c) {
   Vec3 n{};
@@ -62,7 +54,7 @@ Vec3 centred_area2(const std::vector<Vec3>& p, Vec3 c) {
 /// Throws for a face of (near) zero area relative to its perimeter.
 void check_area(const PolyMesh& mesh) {
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const std::vector<Vec3> p = face_points(mesh, f);
+    const std::vector<Vec3> p = face_points(mesh, mesh.faces[f]);
     double perimeter = 0;
     for (std::size_t k = 0; k < p.size(); ++k) perimeter += norm(p[(k + 1) % p.size()] - p[k]);
     const double area2 = norm(centred_area2(p, vertex_centroid(p)));
@@ -174,7 +166,7 @@ BaseMesh analyze_base_mesh(const PolyMesh& input) {
   b.planarity.resize(face_count);
   b.convexity.resize(face_count);
   for (std::size_t f = 0; f < face_count; ++f) {
-    const std::vector<Vec3> p = face_points(b.mesh, f);
+    const std::vector<Vec3> p = face_points(b.mesh, b.mesh.faces[f]);
     const FittedPlane fit = best_fit_plane(p);
     const Vec3 c = fit.point, n = fit.normal;
     b.centroid[f] = c;

@@ -1,6 +1,7 @@
 // Polygon meshes with faces kept as polygons.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "voussoir/geometry/vec3.h"
@@ -13,5 +14,14 @@ struct PolyMesh {
   std::vector<Vec3> vertices;
   std::vector<std::vector<int>> faces;
 };
+
+/// The positions of a face's vertices (indices into mesh.vertices), in order, starting at its
+/// vertex `first`.
+inline std::vector<Vec3> face_points(const PolyMesh& mesh, std::span<const int> face, std::size_t first = 0) {
+  std::vector<Vec3> p;
+  p.reserve(face.size());
+  for (std::size_t k = 0; k < face.size(); ++k) p.push_back(mesh.vertices[face[(first + k) % face.size()]]);
+  return p;
+}
 
 }  // namespace voussoir

@@ -123,9 +123,7 @@ std::vector<Eigen::Matrix3d> smoothing_projectors(const Problem& pb) {
   const int n = static_cast<int>(m.vertices.size());
   std::vector<Vec3> normal(n);
   for (const auto& face : m.faces) {
-    std::vector<Vec3> loop;
-    for (int v : face) loop.push_back(m.vertices[v]);
-    const Vec3 area = vector_area2(loop);
+    const Vec3 area = vector_area2(face_points(m, face));
     for (int v : face) normal[v] += area;
   }
   std::vector<Eigen::Matrix3d> out(n, Eigen::Matrix3d::Zero());
@@ -224,8 +222,7 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
     q.terms.dihedral = dpart.energy;
   }
   for (const auto& face : b.mesh.faces) {
-    std::vector<Vec3> loop;
-    for (int v : face) loop.push_back(b.mesh.vertices[v]);
+    const std::vector<Vec3> loop = face_points(b.mesh, face);
     const FittedPlane plane = best_fit_plane(loop);
     for (Vec3 p : loop) {
       const double off_plane = dot(p - plane.point, plane.normal);

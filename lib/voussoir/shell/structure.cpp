@@ -44,12 +44,6 @@ std::vector<std::vector<int>> components(const PolyMesh& m) {
   return out;
 }
 
-std::vector<Vec3> loop_points(const PolyMesh& m, const std::vector<int>& f) {
-  std::vector<Vec3> p;
-  p.reserve(f.size());
-  for (int v : f) p.push_back(m.vertices[v]);
-  return p;
-}
 
 /// What the element builder needs to name things in messages.
 struct Naming {
@@ -77,7 +71,7 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
   bool any = false;
   for (int f = 0; f < n; ++f) {
     // Coplanarity of f with a neighbour: distances of both faces' vertices to f's plane.
-    const std::vector<Vec3> lf = loop_points(m, faces[f]);
+    const std::vector<Vec3> lf = face_points(m, faces[f]);
     const Vec3 nrm = newell_normal(lf), c = vertex_centroid(lf);
     double own = 0;
     for (const Vec3& p : lf) own = std::max(own, std::fabs(dot(p - c, nrm)));
@@ -200,9 +194,9 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
   int worst_vertex = -1, worst_face = -1;
   for (int f : comp_faces) {
     std::vector<int> l = m.faces[f];
-    const std::vector<Vec3> p = loop_points(m, l);
+    const std::vector<Vec3> p = face_points(m, l);
     if (dot(vector_area2(p), vertex_centroid(p) - centre) < 0) std::reverse(l.begin(), l.end());
-    const std::vector<Vec3> q = loop_points(m, l);
+    const std::vector<Vec3> q = face_points(m, l);
     const Vec3 n = newell_normal(q), c = vertex_centroid(q);
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const double out = dot(pts[i] - c, n);
@@ -218,7 +212,7 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
                                  comp + 1, worst_vertex + 1, excursion, 100 * excursion / diameter,
                                  100 * options.max_concavity));
   for (auto& l : merge_coplanar(m, std::move(loops), options.coplanar_tolerance * diameter))
-    e.faces.push_back({loop_points(m, l)});
+    e.faces.push_back({face_points(m, l)});
   return e;
 }
 
@@ -276,7 +270,7 @@ double face_alignment(const ElementFace& f, Vec3 direction) {
 /// side face of every side of f. `sname`, `line` and `comp` name the element in messages.
 void assign_caps_and_sides(Element& e, const PolyMesh& base, int f, const std::string& sname, int line,
                            int comp) {
-  const std::vector<Vec3> poly = loop_points(base, base.faces[f]);
+  const std::vector<Vec3> poly = face_points(base, base.faces[f]);
   const Vec3 nrm = newell_normal(poly), centre = vertex_centroid(poly);
   // Caps: the faces most aligned with +N and -N.
   double best_top = -2, best_bottom = 2;
@@ -376,7 +370,7 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
   }
   std::vector<int> match(n, -1), matched_by(n, -1);
   for (std::size_t f = 0; f < n; ++f) {
-    const Vec3 c = vertex_centroid(loop_points(base, base.faces[f]));
+    const Vec3 c = vertex_centroid(face_points(base, base.faces[f]));
     std::vector<std::pair<BPoint, int>> hit;
     tree.query(bgi::nearest(BPoint(c.x, c.y, c.z), 1), std::back_inserter(hit));
     const int k = hit.at(0).second;
