@@ -10,19 +10,19 @@ target_compile_definitions(voussoir_polytope_bench PRIVATE
   # Release builds define NDEBUG; keep CGAL's own (expensive) checks off explicitly too.
   CGAL_NDEBUG)
 target_link_libraries(voussoir_polytope_bench PRIVATE
-  voussoir benchmark::benchmark CGAL::CGAL TBB::tbb mpfr)
+  voussoir voussoir_support benchmark::benchmark CGAL::CGAL TBB::tbb mpfr)
 
 # Base-mesh optimisation (§5.1) to convergence on the authors' remeshed inputs of growing size.
 add_executable(voussoir_optimize_mesh_bench optimize_mesh_bench.cpp)
 target_compile_definitions(voussoir_optimize_mesh_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(voussoir_optimize_mesh_bench PRIVATE voussoir benchmark::benchmark)
+target_link_libraries(voussoir_optimize_mesh_bench PRIVATE voussoir voussoir_support benchmark::benchmark)
 
 # Cluster merge (§5.2, Table 1's "Optim. Angle") on the authors' optimized base meshes from
 # ../shared/data/upstream-run, against the times their code took there and Table 1's minutes.
 add_executable(voussoir_merge_bench merge_bench.cpp)
 target_compile_definitions(voussoir_merge_bench PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(voussoir_merge_bench PRIVATE
-  voussoir benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)
+  voussoir voussoir_support benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)
 
 # Table 1 reproduction harness (a plain program, not a Google Benchmark): every row of
 # datasets/paper/table1.csv with an input in the authors' data, the authors' result shell, our
@@ -30,7 +30,7 @@ target_link_libraries(voussoir_merge_bench PRIVATE
 add_executable(voussoir_table1 table1.cpp)
 target_compile_definitions(voussoir_table1 PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(voussoir_table1 PRIVATE
-  voussoir CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+  voussoir voussoir_support CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 
 # Regression check of the Table 1 harness on its --quick rows against the reference values in
 # benchmarks/table1_reference.json (K_S and the six rigorous errors; regenerate with

@@ -55,6 +55,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/data_dirs.h"
+#include "support/table1_csv.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/build.h"
@@ -66,18 +68,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-fs::path data_dir() {
-  const char* env = std::getenv("VOUSSOIR_DATA_DIR");
-  return env != nullptr && *env != '\0' ? fs::path(env)
-                                        : fs::path(VOUSSOIR_SOURCE_DIR) / ".." / "shared" / "data" / "upstream";
-}
+fs::path data_dir() { return voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir()); }
 
-fs::path upstream_run_dir() {
-  const char* env = std::getenv("VOUSSOIR_UPSTREAM_RUN_DIR");
-  return env != nullptr && *env != '\0' ? fs::path(env) : data_dir() / ".." / "upstream-run";
-}
-
-fs::path table1_path() { return fs::path(VOUSSOIR_SOURCE_DIR) / "datasets" / "paper" / "table1.csv"; }
+fs::path upstream_run_dir() { return *voussoir::support::upstream_run_dir(data_dir()); }
 
 /// What Table 1 says about one input.
 struct Table1Row {
@@ -85,41 +78,15 @@ struct Table1Row {
   double optim_angle_min = 0;
 };
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 /// Table 1's rows by the stem of their upstream_input (e.g. "Vouga_3^6_F444"); empty when the
-/// file is missing (the counters are then left out).
-std::map<std::string, Table1Row> read_table1(const fs::path& path) {
+/// file cannot be read (the counters are then left out).
+std::map<std::string, Table1Row> read_table1() {
   std::map<std::string, Table1Row> rows;
-  std::ifstream in(path);
-  if (!in) {
-    std::fprintf(stderr, "merge_bench: %s not found: Table 1 columns left out\n", path.string().c_str());
-    return rows;
-  }
-  std::string line;
-  if (!std::getline(in, line)) return rows;
-  const std::vector<std::string> header = split_csv_line(line);
-  auto column = [&](const char* name) -> int {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  };
-  const int c_ks = column("K_S"), c_min = column("optim_angle_min"), c_input = column("upstream_input");
-  if (c_ks < 0 || c_min < 0 || c_input < 0) {
-    std::fprintf(stderr, "merge_bench: %s lacks K_S, optim_angle_min or upstream_input\n", path.string().c_str());
-    return rows;
-  }
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = split_csv_line(line);
-    if (static_cast<int>(f.size()) <= std::max({c_ks, c_min, c_input}) || f[c_input].empty()) continue;
-    rows[fs::path(f[c_input]).stem().string()] = {std::stoi(f[c_ks]), std::stod(f[c_min])};
+  try {
+    for (const voussoir::support::PaperRow& r : voussoir::support::read_table1())
+      if (!r.input.empty()) rows[r.input_stem()] = {r.ks, r.optim_angle_min};
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "merge_bench: %s: Table 1 columns left out\n", e.what());
   }
   return rows;
 }
@@ -363,7 +330,7 @@ void register_benchmarks(bool large) {
   std::sort(dirs.begin(), dirs.end(), [&](const fs::path& a, const fs::path& b) {
     return std::pair(faces(a), a.filename()) < std::pair(faces(b), b.filename());
   });
-  const std::map<std::string, Table1Row> table1 = read_table1(table1_path());
+  const std::map<std::string, Table1Row> table1 = read_table1();
   voussoir::MergeOptions paper, exhaustive;  // paper: m = n = 10
   exhaustive.modify_candidates = 0;
   exhaustive.target_candidates = 0;

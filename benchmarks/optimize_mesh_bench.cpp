@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "support/data_dirs.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/optimize/optimize_mesh.h"
 
@@ -15,11 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path data_dir() {
-  const char* env = std::getenv("VOUSSOIR_DATA_DIR");
-  return env != nullptr && *env != '\0' ? fs::path(env)
-                                        : fs::path(VOUSSOIR_SOURCE_DIR) / ".." / "shared" / "data" / "upstream";
-}
+fs::path data_dir() { return voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir()); }
 
 void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) {
   const fs::path path = data_dir() / "Model_remeshed" / file;

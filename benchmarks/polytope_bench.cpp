@@ -56,6 +56,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/cgal_reference.h"
+#include "support/data_dirs.h"
 #include "voussoir/geometry/convex_polytope.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/shell/structure.h"
@@ -64,32 +66,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using KPoint = K::Point_3;
-using KPlane = K::Plane_3;
-using Polyhedron = CGAL::Polyhedron_3<K>;
-using Nef = CGAL::Nef_polyhedron_3<K>;
-using KMesh = CGAL::Surface_mesh<KPoint>;
-using ExactFT = std::decay_t<decltype(CGAL::exact(std::declval<K::FT>()))>;
+using namespace voussoir::support::cgal;
 
 constexpr int kNefStride = 8;  // (a) uses contacts 0, 8, 16, ...
 
-KPoint kp(voussoir::Vec3 v) { return {v.x, v.y, v.z}; }
-
-/// CGAL's exact field type (mpq_class or Gmpq) as a canonical voussoir::Rational.
-template <class T>
-voussoir::Rational to_rational(const T& x) {
-  voussoir::Rational r;
-  if constexpr (std::is_same_v<T, voussoir::Rational>) {
-    r = x;
-  } else {
-    std::ostringstream s;
-    s << x;  // "n/d" or "n"
-    r = voussoir::Rational(s.str());
-  }
-  r.canonicalize();
-  return r;
-}
+KPoint kp(voussoir::Vec3 v) { return to_point(v); }
 
 [[noreturn]] void fail(const std::string& message) {
   std::fprintf(stderr, "polytope_bench: %s\n", message.c_str());
@@ -102,10 +83,8 @@ voussoir::Rational to_rational(const T& x) {
 /// The authors' data directory: $VOUSSOIR_DATA_DIR, else ../shared/data/upstream beside the
 /// source tree. Sets `error` when it is missing.
 std::optional<fs::path> data_dir(std::string& error) {
-  const char* env = std::getenv("VOUSSOIR_DATA_DIR");
-  const fs::path dir = env != nullptr && *env != '\0'
-                           ? fs::path(env)
-                           : fs::path(VOUSSOIR_SOURCE_DIR) / ".." / "shared" / "data" / "upstream";
+  const fs::path dir =
+      voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir());
   if (!fs::is_directory(dir)) {
     error = "upstream data not found at '" + dir.string() +
             "': set VOUSSOIR_DATA_DIR to ../shared/data/upstream";
@@ -133,31 +112,8 @@ std::optional<ShellFiles> shell_files(const char* name, std::string& error) {
 
 // ---- the timed operations -------------------------------------------------------------------
 
-/// Exact volume of a closed, outward-oriented polygon mesh: fan of tetrahedra per face from
-/// one apex, CGAL::volume on Epeck points, CGAL::exact on the sum.
-ExactFT mesh_volume(const KMesh& m) {
-  if (m.number_of_vertices() == 0) return ExactFT(0);
-  const KPoint& apex = m.point(*m.vertices().begin());
-  K::FT sum = 0;
-  std::vector<KPoint> loop;
-  for (auto f : m.faces()) {
-    loop.clear();
-    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) loop.push_back(m.point(v));
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k)
-      sum += CGAL::volume(apex, loop[0], loop[k], loop[k + 1]);
-  }
-  return CGAL::exact(sum);
-}
-
 /// (a): Nef(A) * Nef(B), to a surface mesh, exact volume (0 unless the result is a solid).
-ExactFT nef_volume(const Polyhedron& a, const Polyhedron& b) {
-  const Nef na(a), nb(b);
-  const Nef n = na * nb;
-  KMesh m;
-  // number_of_volumes() counts the unbounded outer volume: a solid has at least two.
-  if (n.number_of_volumes() > 1) CGAL::convert_nef_polyhedron_to_polygon_mesh(n, m);
-  return mesh_volume(m);
-}
+ExactFT nef_volume(const Polyhedron& a, const Polyhedron& b) { return voussoir::support::cgal::nef_volume(Nef(a) * Nef(b)); }
 
 /// (b): halfspace_intersection_3 of the planes (negative sides) around an interior point.
 ExactFT halfspace_volume(const std::vector<KPlane>& planes, const KPoint& interior) {

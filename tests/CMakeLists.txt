@@ -49,7 +49,7 @@ if(VOUSSOIR_BUILD_BENCHMARKS)
   target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_TABLE1="$<TARGET_FILE:voussoir_table1>")
   add_dependencies(voussoir_tests voussoir_table1)
 endif()
-target_link_libraries(voussoir_tests PRIVATE voussoir GTest::gtest_main CGAL::CGAL mpfr)
+target_link_libraries(voussoir_tests PRIVATE voussoir voussoir_support GTest::gtest_main CGAL::CGAL mpfr)
 gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)
 
 # The folders of lib/voussoir include only downwards, in the order docs/architecture.md gives.

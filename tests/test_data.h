@@ -8,25 +8,23 @@
 
 #include <gtest/gtest.h>
 
+#include "support/data_dirs.h"
+
 namespace voussoir::testing {
 
-/// The directory named by VOUSSOIR_DATA_DIR, if it is set and exists.
+/// The directory named by VOUSSOIR_DATA_DIR, if it is set and exists (tests do not look
+/// elsewhere: without it, the tests on the authors' data skip).
 inline std::optional<std::filesystem::path> upstream_data_dir() {
-  const char* dir = std::getenv("VOUSSOIR_DATA_DIR");
-  if (dir == nullptr || *dir == '\0' || !std::filesystem::is_directory(dir)) return std::nullopt;
-  return std::filesystem::path(dir);
+  const auto dir = support::data_dir_from_environment();
+  if (!dir || !std::filesystem::is_directory(*dir)) return std::nullopt;
+  return dir;
 }
 
-/// The directory of the authors' code runs, `upstream-run/` beside the data directory
-/// (VOUSSOIR_RUN_DIR overrides).
+/// The directory of the authors' code runs (support::upstream_run_dir(): $VOUSSOIR_UPSTREAM_RUN_DIR,
+/// or the older $VOUSSOIR_RUN_DIR, else upstream-run/ beside the data directory), if it exists.
 inline std::optional<std::filesystem::path> upstream_run_dir() {
-  if (const char* dir = std::getenv("VOUSSOIR_RUN_DIR"); dir != nullptr && *dir != '\0')
-    return std::filesystem::is_directory(dir) ? std::optional(std::filesystem::path(dir))
-                                              : std::nullopt;
-  auto data = upstream_data_dir();
-  if (!data) return std::nullopt;
-  auto run = data->parent_path() / "upstream-run";
-  if (!std::filesystem::is_directory(run)) return std::nullopt;
+  const auto run = support::upstream_run_dir(upstream_data_dir());
+  if (!run || !std::filesystem::is_directory(*run)) return std::nullopt;
   return run;
 }
 

@@ -32,40 +32,20 @@
 #include <vector>
 
 #include "fixtures.h"
+#include "support/cgal_reference.h"
 #include "voussoir/geometry/convex_polytope.h"
 #include "voussoir/geometry/dmath.h"
 
 namespace voussoir {
 namespace {
 
-using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using KPoint = K::Point_3;
-using KPlane = K::Plane_3;
-using Polyhedron = CGAL::Polyhedron_3<K>;
-using Nef = CGAL::Nef_polyhedron_3<K>;
-using KMesh = CGAL::Surface_mesh<KPoint>;
+using namespace support::cgal;
 using QPoint = std::array<Rational, 3>;
 using Rng = std::mt19937_64;
 
-KPoint kp(Vec3 v) { return {v.x, v.y, v.z}; }
+KPoint kp(Vec3 v) { return to_point(v); }
 
 // ---- exact numbers ------------------------------------------------------------------
-
-/// CGAL's exact field type (mpq_class or Gmpq, depending on the configuration) as a
-/// canonical mpq_class.
-template <class T>
-Rational to_rational(const T& x) {
-  Rational r;
-  if constexpr (std::is_same_v<T, Rational>) {
-    r = x;
-  } else {
-    std::ostringstream s;
-    s << x;  // "n/d" or "n"
-    r = Rational(s.str());
-  }
-  r.canonicalize();
-  return r;
-}
 
 Rational canonical(Rational q) {
   q.canonicalize();
@@ -219,31 +199,8 @@ struct Facts {
   Rational volume{0};
 };
 
-/// Dimension of a Nef polyhedron. number_of_volumes() counts the unbounded outer volume,
-/// so a solid has at least two; a flat polygon has facets but a single volume; etc.
-/// (The mapping is checked on simple cases in NefAgreement.ReferenceSanity.)
-int nef_dimension(const Nef& n) {
-  if (n.number_of_volumes() > 1) return 3;
-  if (n.number_of_facets() > 0) return 2;
-  if (n.number_of_edges() > 0) return 1;
-  if (n.number_of_vertices() > 0) return 0;
-  return -1;
-}
-
-/// Exact volume of a solid Nef polyhedron: signed tetrahedra of a fan per boundary face.
-Rational nef_volume(const Nef& n) {
-  KMesh m;
-  CGAL::convert_nef_polyhedron_to_polygon_mesh(n, m);
-  if (m.number_of_vertices() == 0) return Rational(0);
-  const KPoint o = m.point(*m.vertices().begin());
-  K::FT sum = 0;
-  for (auto f : m.faces()) {
-    std::vector<KPoint> c;
-    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) c.push_back(m.point(v));
-    for (std::size_t k = 1; k + 1 < c.size(); ++k) sum += CGAL::volume(o, c[0], c[k], c[k + 1]);
-  }
-  return to_rational(CGAL::exact(sum));
-}
+// nef_dimension() (support/cgal_reference.h) is checked on simple cases in
+// NefAgreement.ReferenceSanity.
 
 Facts nef_facts(const Nef& n) {
   Facts f;
@@ -255,7 +212,7 @@ Facts nef_facts(const Nef& n) {
   }
   std::sort(f.vertices.begin(), f.vertices.end(), qless);
   f.faces = f.dim >= 2 ? n.number_of_facets() : 0;
-  if (f.dim == 3) f.volume = nef_volume(n);
+  if (f.dim == 3) f.volume = to_rational(nef_volume(n));
   return f;
 }
 

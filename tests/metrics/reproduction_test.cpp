@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support/table1_csv.h"
 #include "test_data.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/metrics/metrics.h"
@@ -18,30 +19,6 @@
 
 namespace voussoir {
 namespace {
-
-/// One Table 1 row: the printed strings by column name.
-using Row = std::map<std::string, std::string>;
-
-std::vector<Row> read_table1() {
-  std::ifstream in(testing::project_datasets_dir() / "paper" / "table1.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    Row r;
-    std::size_t i = 0;
-    for (std::string v; i < header.size(); ++i) {
-      if (!std::getline(ls, v, ',')) v.clear();
-      r[header[i]] = v;
-    }
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 /// One unit of the last printed digit of a decimal string ("0.0025" -> 0.0001).
 double last_digit_unit(const std::string& printed) {
@@ -62,15 +39,15 @@ class Table1Reproduction : public ::testing::TestWithParam<Case> {};
 TEST_P(Table1Reproduction, UpstreamDefinitionMatchesPrintedDigits) {
   VOUSSOIR_REQUIRE_UPSTREAM_DATA(data);
   const Case c = GetParam();
-  const auto rows = read_table1();
-  const Row* row = nullptr;
+  const auto rows = support::read_table1();
+  const support::PaperRow* row = nullptr;
   for (const auto& r : rows)
-    if (r.at("fig") == "14" && r.at("surface") == c.surface) row = &r;
+    if (r.fig == "14" && r.surface == c.surface) row = &r;
   ASSERT_NE(row, nullptr) << c.surface;
   const auto dir = data / "result" / "fig_14_curvature" / c.folder;
   const Structure s =
       read_structure(dir / "shell_structure_optimized.obj", dir / "base_mesh_optimized.obj");
-  EXPECT_EQ(std::to_string(s.elements.size()), row->at("N"));
+  EXPECT_EQ(std::to_string(s.elements.size()), row->printed.at("N"));
   MetricOptions up;
   up.definition = MetricDefinition::kUpstream;
   const Metrics m = evaluate(s, up);
@@ -81,7 +58,7 @@ TEST_P(Table1Reproduction, UpstreamDefinitionMatchesPrintedDigits) {
   const double rigorous[] = {rig.errors.c_avg, rig.errors.c_max, rig.errors.g_avg, rig.errors.g_max, rig.errors.o_avg, rig.errors.o_max};
   int k = 0;
   for (const auto& [name, value] : ours) {
-    const std::string printed = row->at(name);
+    const std::string printed = row->printed.at(name);
     const double paper = std::stod(printed);
     double tolerance = last_digit_unit(printed);
     // Igloo's O_max is the one published value the authors' files do not reproduce to the
