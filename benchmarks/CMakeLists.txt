@@ -27,7 +27,7 @@ target_link_libraries(voussoir_merge_bench PRIVATE
 # Table 1 reproduction harness (a plain program, not a Google Benchmark): every row of
 # datasets/paper/table1.csv with an input in the authors' data, the authors' result shell, our
 # whole pipeline and build + merge on their optimized mesh; CSV + Markdown (scripts/bench table1).
-add_executable(voussoir_table1 table1.cpp)
+add_executable(voussoir_table1 table1/main.cpp table1/reference.cpp table1/runners.cpp table1/writers.cpp)
 target_compile_definitions(voussoir_table1 PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(voussoir_table1 PRIVATE
   voussoir voussoir_support CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
