@@ -57,3 +57,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME IncludeOrder COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_order_test.py
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(IncludeOrder PROPERTIES LABELS default)
+
+# The installed package: cmake --install, then examples/evaluate built as a separate project
+# against it with find_package(voussoir), and run (scripts/check-install).
+add_test(NAME InstalledPackage COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-install ${CMAKE_BINARY_DIR})
+set_tests_properties(InstalledPackage PROPERTIES LABELS default TIMEOUT 300)

@@ -40,8 +40,32 @@ add_library(voussoir
   solver/local_global.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
-target_include_directories(voussoir PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(voussoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib> $<INSTALL_INTERFACE:include>)
+# Public headers use GMP (Rational) and Eigen (the solver). The other dependencies are
+# private: header-only ones only at build time; the libraries by name, as a static library's
+# users link them too.
 target_link_libraries(voussoir
-  PUBLIC fmt::fmt gmpxx gmp mpfr Eigen3::Eigen
-  PRIVATE CGAL::CGAL Boost::headers TBB::tbb nlohmann_json::nlohmann_json ${SLEEF_LIBRARY})
+  PUBLIC gmpxx gmp Eigen3::Eigen
+  PRIVATE fmt::fmt TBB::tbb mpfr sleef
+          $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:Boost::headers>
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR})
+# certified.h's inline double-double arithmetic needs every operation rounded as written, in
+# the library and wherever its headers are compiled.
+target_compile_options(voussoir PUBLIC -ffp-contract=off)
+
+# `cmake --install` puts the public headers (not detail/), the library and a CMake package
+# (find_package(voussoir) -> voussoir::voussoir) under the prefix.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS voussoir EXPORT voussoirTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/voussoir
+        FILES_MATCHING PATTERN "*.h" PATTERN "detail" EXCLUDE)
+install(EXPORT voussoirTargets NAMESPACE voussoir:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voussoir)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/voussoirConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/voussoirConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voussoir)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/voussoirConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voussoirConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/voussoirConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voussoir)

@@ -42,7 +42,7 @@ std::span<const int> ConvexPolytope::face(std::size_t f) const {
 }
 
 int face_of_halfspace(const ConvexPolytope& p, const Halfspace& h) {
-  const PolytopeData& d = p.data();
+  const PolytopeData& d = detail::PolytopeAccess::data(p);
   if (d.dim < 3) return -1;
   for (std::size_t f = 0; f < d.faces.size(); ++f) {
     const detail::PlaneRec& pl = d.planes[d.faces[f].plane];
@@ -54,7 +54,7 @@ int face_of_halfspace(const ConvexPolytope& p, const Halfspace& h) {
 }
 
 std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f) {
-  const PolytopeData& d = p.data();
+  const PolytopeData& d = detail::PolytopeAccess::data(p);
   const detail::PlaneRec& pl = d.planes.at(d.faces.at(f).plane);
   const detail::ExactPlane& e = detail::exact_plane(pl);
   std::array<Rational, 3> n{Rational(e.a), Rational(e.b), Rational(e.c)};
@@ -65,9 +65,9 @@ std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f
 
 bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b, std::size_t fb) {
   auto on_plane = [](const ConvexPolytope& of, std::size_t f, const ConvexPolytope& pts, std::size_t g) {
-    const PolytopeData& d = of.data();
+    const PolytopeData& d = detail::PolytopeAccess::data(of);
     const detail::PlaneRec& pl = d.planes.at(d.faces.at(f).plane);
-    const PolytopeData& q = pts.data();
+    const PolytopeData& q = detail::PolytopeAccess::data(pts);
     for (int v : q.faces.at(g).cycle)
       if (detail::side_of(pl, q, q.vertices[v]) != 0) return false;
     return true;
@@ -79,8 +79,8 @@ ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (a.is_empty() || b.is_empty()) return ConvexPolytope();
   // Clip the lower-dimensional operand by the halfspaces of the other.
   const bool a_low = a.dimension() <= b.dimension();
-  const PolytopeData& low = a_low ? a.data() : b.data();
-  const PolytopeData& high = a_low ? b.data() : a.data();
+  const PolytopeData& low = a_low ? detail::PolytopeAccess::data(a) : detail::PolytopeAccess::data(b);
+  const PolytopeData& high = a_low ? detail::PolytopeAccess::data(b) : detail::PolytopeAccess::data(a);
   auto r = std::make_shared<PolytopeData>(low);
   auto clip_by = [&](const detail::PlaneRec& plane) {
     detail::clip(*r, plane);
@@ -93,16 +93,16 @@ ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
     for (const auto& plane : detail::halfspace_description(high))
       if (!clip_by(plane)) return ConvexPolytope();
   }
-  return ConvexPolytope(std::move(r));
+  return detail::PolytopeAccess::make(std::move(r));
 }
 
 std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (a.dimension() < 3) return {};
   if (b.dimension() < 3) return {a};
   // Piece k = a ∩ {outside facet k of b} ∩ {inside facets 0..k-1 of b}.
-  const std::vector<detail::PlaneRec> facets = detail::halfspace_description(b.data());
+  const std::vector<detail::PlaneRec> facets = detail::halfspace_description(detail::PolytopeAccess::data(b));
   std::vector<ConvexPolytope> pieces;
-  const PolytopeData& ad = a.data();
+  const PolytopeData& ad = detail::PolytopeAccess::data(a);
   for (std::size_t k = 0; k < facets.size(); ++k) {
     // a ∩ {outside facet k} has no volume unless some vertex of a is strictly outside it.
     if (std::none_of(ad.vertices.begin(), ad.vertices.end(), [&](const detail::VertexRec& v) {
@@ -112,7 +112,7 @@ std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const Con
     auto r = std::make_shared<PolytopeData>(ad);
     detail::clip(*r, detail::negated(facets[k]));
     for (std::size_t j = 0; j < k && r->dim == 3; ++j) detail::clip(*r, facets[j]);
-    if (r->dim == 3) pieces.emplace_back(std::move(r));
+    if (r->dim == 3) pieces.push_back(detail::PolytopeAccess::make(std::move(r)));
   }
   return pieces;
 }
@@ -141,7 +141,7 @@ ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces) {
       for (int i : v.planes)
         if (i >= 0 && i < 6) touches_box = true;
     }
-    if (!touches_box) return ConvexPolytope(std::move(r));
+    if (!touches_box) return detail::PolytopeAccess::make(std::move(r));
   }
   throw std::invalid_argument("the halfspaces do not bound a polytope (unbounded intersection)");
 }
@@ -149,8 +149,8 @@ ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces) {
 bool contains(const ConvexPolytope& p, Vec3 point) {
   if (p.is_empty()) return false;
   const detail::VertexRec v = detail::point_vertex(point);
-  for (const auto& plane : detail::halfspace_description(p.data()))
-    if (detail::side_of(plane, p.data(), v) > 0) return false;
+  for (const auto& plane : detail::halfspace_description(detail::PolytopeAccess::data(p)))
+    if (detail::side_of(plane, detail::PolytopeAccess::data(p), v) > 0) return false;
   return true;
 }
 
@@ -189,9 +189,9 @@ ApproxDD volume_enclosure(const ConvexPolytope& p, EnclosurePrecision precision)
   if (p.dimension() < 3) return ApproxDD(0.0);
   // Dividing by the exact 6 cannot fail.
   if (precision == EnclosurePrecision::kDoubleDouble)
-    return *certified::divide(six_volume<ApproxDD>(p.data()), ApproxDD(6.0));
+    return *certified::divide(six_volume<ApproxDD>(detail::PolytopeAccess::data(p)), ApproxDD(6.0));
   return detail::to_approx_dd(
-      *detail::divide(six_volume<detail::ApproxMP>(p.data()), detail::ApproxMP(6.0)));
+      *detail::divide(six_volume<detail::ApproxMP>(detail::PolytopeAccess::data(p)), detail::ApproxMP(6.0)));
 }
 
 Rational exact_volume(const ConvexPolytope& p) {
@@ -199,7 +199,7 @@ Rational exact_volume(const ConvexPolytope& p) {
   // Homogeneous integer vertices (x/w, y/w, z/w): the fan's tetrahedra are 4x4 integer
   // determinants over products of w's, summed over the common denominator
   // w_o * prod(w_v, v != o) without any gcd until the final fraction.
-  const PolytopeData& d = p.data();
+  const PolytopeData& d = detail::PolytopeAccess::data(p);
   std::vector<const detail::ExactPoint*> xp;
   xp.reserve(d.vertices.size());
   for (const auto& v : d.vertices) xp.push_back(&detail::exact_point(d, v));

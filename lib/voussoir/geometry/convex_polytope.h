@@ -25,6 +25,7 @@ namespace voussoir {
 
 namespace detail {
 struct PolytopeData;
+struct PolytopeAccess;  // the kernel's access to the representation (detail/polytope_data.h)
 }
 
 /// The closed halfspace {x : normal · x + offset <= 0}. Coefficients are taken exactly.
@@ -39,7 +40,6 @@ class ConvexPolytope {
  public:
   /// The empty set.
   ConvexPolytope();
-  explicit ConvexPolytope(std::shared_ptr<const detail::PolytopeData> data);
 
   /// -1 for the empty set, else the dimension of the affine hull.
   int dimension() const;
@@ -59,9 +59,11 @@ class ConvexPolytope {
   /// solid).
   std::span<const int> face(std::size_t f) const;
 
+ private:
+  friend struct detail::PolytopeAccess;
+  explicit ConvexPolytope(std::shared_ptr<const detail::PolytopeData> data);
   const detail::PolytopeData& data() const { return *data_; }
 
- private:
   std::shared_ptr<const detail::PolytopeData> data_;
 };
 

@@ -1,5 +1,7 @@
 #include "voussoir/geometry/exact_vector.h"
 
+#include "voussoir/geometry/detail/mpfr_angle.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -16,6 +18,8 @@ ExactVec3 exact_vector_area2(std::span<const Vec3> loop) {
   }
   return n;
 }
+
+namespace detail {
 
 certified::ApproxDD to_enclosure(mpfr_srcptr x, mpfr_prec_t correct_bits) {
   MpfrFloat rest(mpfr_get_prec(x));
@@ -59,5 +63,9 @@ double angle_degrees(const ExactVec3& u, const ExactVec3& w, mpfr_ptr out) {
     }
   }
 }
+
+}  // namespace detail
+
+double angle_degrees(const ExactVec3& u, const ExactVec3& w) { return detail::angle_degrees(u, w, nullptr); }
 
 }  // namespace voussoir

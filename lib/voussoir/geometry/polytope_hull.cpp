@@ -53,7 +53,7 @@ ConvexPolytope hull_point(Vec3 p) {
   auto d = std::make_shared<PolytopeData>();
   d->dim = 0;
   d->vertices.push_back(detail::point_vertex(p));
-  return ConvexPolytope(std::move(d));
+  return detail::PolytopeAccess::make(std::move(d));
 }
 
 ConvexPolytope hull_segment(const std::vector<P3>& pts) {
@@ -68,7 +68,7 @@ ConvexPolytope hull_segment(const std::vector<P3>& pts) {
   d->planes.push_back(detail::three_point_plane(a, b, along_axis(a, i)));
   d->planes.push_back(detail::three_point_plane(a, b, along_axis(a, j)));
   d->edge_planes = {0, 1};
-  return ConvexPolytope(std::move(d));
+  return detail::PolytopeAccess::make(std::move(d));
 }
 
 template <class Traits>
@@ -99,7 +99,7 @@ ConvexPolytope hull_polygon(const std::vector<P3>& pts, const P3& p0, const P3& 
     d->edge_planes.push_back(static_cast<int>(d->planes.size()) - 1);
   }
   d->faces.push_back(std::move(f));
-  return ConvexPolytope(std::move(d));
+  return detail::PolytopeAccess::make(std::move(d));
 }
 
 ConvexPolytope hull_solid(const std::vector<P3>& pts) {
@@ -175,7 +175,7 @@ ConvexPolytope hull_solid(const std::vector<P3>& pts) {
     for (auto v : c) face.cycle.push_back(vertex_id(v));
     data->faces.push_back(std::move(face));
   }
-  return ConvexPolytope(std::move(data));
+  return detail::PolytopeAccess::make(std::move(data));
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 #include <tuple>
 
 #include "voussoir/geometry/dmath.h"
+#include "voussoir/geometry/detail/mpfr_angle.h"
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/evaluation.h"
@@ -45,6 +46,10 @@ std::optional<MetricDefinition> parse_metric_definition(std::string_view s) {
 namespace {
 
 using certified::ApproxDD;
+using detail::angle_degrees;
+using detail::MpfrFloat;
+using detail::to_enclosure;
+using voussoir::to_enclosure;  // of a Rational (geometry/rational.h)
 
 /// Precision of the per-contact angles kept for the mean (relative error below 2^-124).
 constexpr mpfr_prec_t kAnglePrecision = 128;

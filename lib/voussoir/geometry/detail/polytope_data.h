@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "voussoir/geometry/certified.h"
+#include "voussoir/geometry/convex_polytope.h"
 #include "voussoir/geometry/rational.h"
 #include "voussoir/geometry/vec3.h"
 
@@ -151,5 +152,11 @@ std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
 /// Sign of `plane` evaluated at vertex `v` of `poly`: -1 inside, 0 on, +1 outside, decided
 /// exactly (floating-point filter, CGAL's orientation predicate, or integer arithmetic).
 int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v);
+
+/// The kernel's access to a ConvexPolytope's representation, which users do not see.
+struct PolytopeAccess {
+  static const PolytopeData& data(const ConvexPolytope& p) { return p.data(); }
+  static ConvexPolytope make(std::shared_ptr<const PolytopeData> d) { return ConvexPolytope(std::move(d)); }
+};
 
 }  // namespace voussoir::detail
