@@ -1,9 +1,9 @@
 // The cluster merge of §5.2 ("Optim. Angle" in Table 1) against the paper authors' code.
 //
-// Cases: every directory of $VOUSSOIR_UPSTREAM_RUN_DIR (default: $VOUSSOIR_DATA_DIR/../upstream-run,
-// the authors' code run on this project's machines). Each holds base_mesh_optimized.obj (their
-// optimized base mesh) and reported_metrics.json (what their code reported: params.thickness τ,
-// params.edgeK K_E, params.dihedralK K_D, K_S_blockClusterNum, and
+// Cases: every directory of $VOUSSOIR_UPSTREAM_RUN_DIR (default:
+// $VOUSSOIR_DATA_DIR/../upstream-run, the authors' code run on this project's machines). Each holds
+// base_mesh_optimized.obj (their optimized base mesh) and reported_metrics.json (what their code
+// reported: params.thickness τ, params.edgeK K_E, params.dihedralK K_D, K_S_blockClusterNum, and
 // time_wall_s.opt_cutting_plane, the wall-clock seconds of their merge step).
 //
 // Per case, build_shell(τ, K_E, K_D) runs once, outside the timed region; each iteration merges
@@ -57,9 +57,9 @@
 
 #include "support/data_dirs.h"
 #include "support/table1_csv.h"
-#include "voussoir/io/obj.h"
-#include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/io/obj.h"
 #include "voussoir/progress.h"
 
 namespace fs = std::filesystem;
@@ -68,7 +68,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-fs::path data_dir() { return voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir()); }
+fs::path data_dir() {
+  return voussoir::support::data_dir_from_environment().value_or(
+      voussoir::support::default_data_dir());
+}
 
 fs::path upstream_run_dir() { return *voussoir::support::upstream_run_dir(data_dir()); }
 
@@ -112,7 +115,8 @@ struct Case {
     const fs::path obj = dir / "base_mesh_optimized.obj", json = dir / "reported_metrics.json";
     for (const fs::path& p : {obj, json})
       if (!fs::exists(p)) {
-        error = "missing " + p.string() + " (set VOUSSOIR_UPSTREAM_RUN_DIR to ../shared/data/upstream-run)";
+        error = "missing " + p.string() +
+                " (set VOUSSOIR_UPSTREAM_RUN_DIR to ../shared/data/upstream-run)";
         return;
       }
     try {
@@ -161,8 +165,8 @@ double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-void set_merge_counters(benchmark::State& state, const voussoir::BuildResult& before, bool eq3_after,
-                        const voussoir::MergeResult& r) {
+void set_merge_counters(benchmark::State& state, const voussoir::BuildResult& before,
+                        bool eq3_after, const voussoir::MergeResult& r) {
   state.counters["N"] = static_cast<double>(before.base.mesh.faces.size());
   state.counters["KF"] = before.polygons.count;
   state.counters["KS_before"] = r.templates_before;
@@ -233,7 +237,8 @@ class StderrProgress : public voussoir::Progress {
     const double t = seconds_since(start_);
     if (!final && t - last_ < 10) return;
     last_ = t;
-    std::fprintf(stderr, "  [%7.1f s] %s: %s%s\n", t, e.stage.c_str(), e.message.c_str(), final ? " (done)" : "");
+    std::fprintf(stderr, "  [%7.1f s] %s: %s%s\n", t, e.stage.c_str(), e.message.c_str(),
+                 final ? " (done)" : "");
     std::fflush(stderr);
   }
 
@@ -246,7 +251,9 @@ class StderrProgress : public voussoir::Progress {
 void BM_Blob10k(benchmark::State& state) {
   const fs::path path = data_dir() / "Model_remeshed" / "Blob_6^3_F10011.obj";
   if (!fs::exists(path))
-    return state.SkipWithError(("missing " + path.string() + ": set VOUSSOIR_DATA_DIR to ../shared/data/upstream").c_str());
+    return state.SkipWithError(
+        ("missing " + path.string() + ": set VOUSSOIR_DATA_DIR to ../shared/data/upstream")
+            .c_str());
   voussoir::ObjReadOptions read;
   read.require_manifold = true;
   voussoir::PolyMesh mesh;
@@ -256,7 +263,8 @@ void BM_Blob10k(benchmark::State& state) {
     return state.SkipWithError(e.what());
   }
   voussoir::BuildOptions o;
-  o.thickness = 0.003;  // Table 1, fig. 15: Blob rows have K_E 1, K_D 6; τ 0.003 is the 5 631-face row's
+  o.thickness =
+      0.003;  // Table 1, fig. 15: Blob rows have K_E 1, K_D 6; τ 0.003 is the 5 631-face row's
   o.edge_clusters = 1;
   o.dihedral_clusters = 6;
   o.polygons.tolerance = kInf;
@@ -276,9 +284,11 @@ void BM_Blob10k(benchmark::State& state) {
     const double build_s = seconds_since(t0);
     state.counters["build_cpu_s"] = thread_cpu_seconds() - cpu0;
     std::string stages;
-    for (const auto& [stage, s] : b->seconds) stages += " " + stage + " " + std::to_string(s) + " s;";
-    std::fprintf(stderr, "  [%7.1f s] built: K_F %d, K_S %d, Eq. 3 %s;%s\n", build_s, b->polygons.count,
-                 static_cast<int>(b->classes.size()), b->metrics.pass.all() ? "holds" : "FAILS", stages.c_str());
+    for (const auto& [stage, s] : b->seconds)
+      stages += " " + stage + " " + std::to_string(s) + " s;";
+    std::fprintf(stderr, "  [%7.1f s] built: K_F %d, K_S %d, Eq. 3 %s;%s\n", build_s,
+                 b->polygons.count, static_cast<int>(b->classes.size()),
+                 b->metrics.pass.all() ? "holds" : "FAILS", stages.c_str());
     const bool eq3_before = b->metrics.pass.all();
     const double cpu1 = thread_cpu_seconds();
     const auto t1 = std::chrono::steady_clock::now();
@@ -294,7 +304,7 @@ void BM_Blob10k(benchmark::State& state) {
     state.counters["merge_cpu_s"] = thread_cpu_seconds() - cpu1;
     state.SetIterationTime(build_s + merge_s);
     set_merge_counters(state, *b, b->metrics.pass.all(), r);  // (base mesh and K_F unchanged)
-    state.counters["eq3_before"] = eq3_before ? 1 : 0;          // (b's metrics are M' after merge)
+    state.counters["eq3_before"] = eq3_before ? 1 : 0;        // (b's metrics are M' after merge)
     state.counters["build_s"] = build_s;
     state.counters["merge_s"] = merge_s;
     state.counters["total_s"] = build_s + merge_s;
@@ -314,8 +324,9 @@ void register_benchmarks(bool large) {
     for (const auto& entry : fs::directory_iterator(run_dir, ec))
       if (entry.is_directory()) dirs.push_back(entry.path());
   if (dirs.empty()) {
-    const std::string message = "no case directories in " + run_dir.string() +
-                                ": set VOUSSOIR_UPSTREAM_RUN_DIR (default: $VOUSSOIR_DATA_DIR/../upstream-run)";
+    const std::string message =
+        "no case directories in " + run_dir.string() +
+        ": set VOUSSOIR_UPSTREAM_RUN_DIR (default: $VOUSSOIR_DATA_DIR/../upstream-run)";
     std::fprintf(stderr, "merge_bench: %s\n", message.c_str());
     benchmark::RegisterBenchmark("merge/missing_data", [message](benchmark::State& state) {
       state.SkipWithError(message.c_str());
@@ -340,7 +351,8 @@ void register_benchmarks(bool large) {
     c->dir = dir;
     if (const auto it = table1.find(c->name); it != table1.end()) c->table1 = it->second;
     for (const auto& [tol_name, tol] : {std::pair{"tol_inf", kInf}, std::pair{"tol_0.05", 0.05}})
-      for (const auto& [variant, options] : {std::pair{"mn10", paper}, std::pair{"exhaustive", exhaustive}}) {
+      for (const auto& [variant, options] :
+           {std::pair{"mn10", paper}, std::pair{"exhaustive", exhaustive}}) {
         const std::string name = "merge/" + c->name + "/" + variant + "/" + tol_name;
         benchmark::RegisterBenchmark(name.c_str(), BM_Merge, c.get(), options, tol)
             ->UseManualTime()

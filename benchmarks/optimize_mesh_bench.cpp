@@ -16,12 +16,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path data_dir() { return voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir()); }
+fs::path data_dir() {
+  return voussoir::support::data_dir_from_environment().value_or(
+      voussoir::support::default_data_dir());
+}
 
 void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) {
   const fs::path path = data_dir() / "Model_remeshed" / file;
   if (!fs::exists(path)) {
-    state.SkipWithError(("missing " + path.string() + ": set VOUSSOIR_DATA_DIR to ../shared/data/upstream").c_str());
+    state.SkipWithError(
+        ("missing " + path.string() + ": set VOUSSOIR_DATA_DIR to ../shared/data/upstream")
+            .c_str());
     return;
   }
   const voussoir::ObjData obj = voussoir::read_obj(path);
@@ -42,13 +47,26 @@ void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) 
 }  // namespace
 
 // Table 1's K_E, K_D for the rows that have these inputs (Peanut has no row: 1, 6 like Blob).
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Dome_F45, "Dome_F45.obj", 4, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Dome_F45, "Dome_F45.obj", 4, 6)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_OptimizeMesh, Hyperbolic_F103, "Hyperbolic_3^2-4-3-4_F103.obj", 3, 7)
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Roof_F198, "Roof_3^6_F198.obj", 2, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Vouga_F444, "Vouga_3^6_F444.obj", 2, 12)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Igloo_F458, "Igloo_4^4_F458.obj", 8, 20)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Peanut_F1002, "Peanut_4^4_F1002.obj", 1, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OptimizeMesh, Blob_F10011, "Blob_6^3_F10011.obj", 1, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Roof_F198, "Roof_3^6_F198.obj", 2, 6)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Vouga_F444, "Vouga_3^6_F444.obj", 2, 12)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Igloo_F458, "Igloo_4^4_F458.obj", 8, 20)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Peanut_F1002, "Peanut_4^4_F1002.obj", 1, 6)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeMesh, Blob_F10011, "Blob_6^3_F10011.obj", 1, 6)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -83,8 +83,8 @@ KPoint kp(voussoir::Vec3 v) { return to_point(v); }
 /// The authors' data directory: $VOUSSOIR_DATA_DIR, else ../shared/data/upstream beside the
 /// source tree. Sets `error` when it is missing.
 std::optional<fs::path> data_dir(std::string& error) {
-  const fs::path dir =
-      voussoir::support::data_dir_from_environment().value_or(voussoir::support::default_data_dir());
+  const fs::path dir = voussoir::support::data_dir_from_environment().value_or(
+      voussoir::support::default_data_dir());
   if (!fs::is_directory(dir)) {
     error = "upstream data not found at '" + dir.string() +
             "': set VOUSSOIR_DATA_DIR to ../shared/data/upstream";
@@ -113,7 +113,9 @@ std::optional<ShellFiles> shell_files(const char* name, std::string& error) {
 // ---- the timed operations -------------------------------------------------------------------
 
 /// (a): Nef(A) * Nef(B), to a surface mesh, exact volume (0 unless the result is a solid).
-ExactFT nef_volume(const Polyhedron& a, const Polyhedron& b) { return voussoir::support::cgal::nef_volume(Nef(a) * Nef(b)); }
+ExactFT nef_volume(const Polyhedron& a, const Polyhedron& b) {
+  return voussoir::support::cgal::nef_volume(Nef(a) * Nef(b));
+}
 
 /// (b): halfspace_intersection_3 of the planes (negative sides) around an interior point.
 ExactFT halfspace_volume(const std::vector<KPlane>& planes, const KPoint& interior) {
@@ -140,8 +142,8 @@ enum class Subset { kAll, kNef, kSolid };
 struct Igloo {
   std::string error;  // non-empty: the benchmarks are skipped with this message
   voussoir::Structure structure;
-  std::vector<int> all, nef, solid;  // contact indices: all, every kNefStride-th, 3-d intersection
-  std::array<int, 5> dims{};         // histogram of the intersection dimensions -1..3
+  std::vector<int> all, nef, solid;   // contact indices: all, every kNefStride-th, 3-d intersection
+  std::array<int, 5> dims{};          // histogram of the intersection dimensions -1..3
   std::vector<Polyhedron> polyhedra;  // per element, for (a)
   std::vector<HalfspaceCase> halfspace_cases;  // per solid contact, for (b)
   int interior_from_lp = 0;  // interior points that needed halfspace_intersection_interior_point_3
@@ -192,15 +194,16 @@ void verify(const Igloo& d) {
   int checked_b = 0, checked_a = 0;
   auto check = [&](int c, const ExactFT& got, const char* what) {
     const auto& ct = d.structure.contacts[c];
-    const voussoir::ConvexPolytope x =
-        voussoir::intersect(d.structure.elements[ct.element[0]].body, d.structure.elements[ct.element[1]].body);
+    const voussoir::ConvexPolytope x = voussoir::intersect(
+        d.structure.elements[ct.element[0]].body, d.structure.elements[ct.element[1]].body);
     voussoir::Rational want = voussoir::exact_volume(x);
     want.canonicalize();
     const voussoir::Rational have = to_rational(got);
     if (have != want)
-      fail(std::string(what) + " and voussoir disagree on " + contact_name(d, c) + ": exact volume " +
-           voussoir::to_string(have) + " vs " + voussoir::to_string(want));
-    const double rounded = voussoir_volume(d.structure.elements[ct.element[0]], d.structure.elements[ct.element[1]]);
+      fail(std::string(what) + " and voussoir disagree on " + contact_name(d, c) +
+           ": exact volume " + voussoir::to_string(have) + " vs " + voussoir::to_string(want));
+    const double rounded =
+        voussoir_volume(d.structure.elements[ct.element[0]], d.structure.elements[ct.element[1]]);
     if (rounded != voussoir::round_to_nearest(want))
       fail("voussoir::volume is not the correctly rounded exact volume on " + contact_name(d, c));
   };
@@ -217,12 +220,14 @@ void verify(const Igloo& d) {
                                               d.structure.elements[ct.element[1]].body)
                               .dimension() == 3;
     (is_solid ? solid : other)++;
-    check(c, nef_volume(d.polyhedra[ct.element[0]], d.polyhedra[ct.element[1]]), "Nef_polyhedron_3");
+    check(c, nef_volume(d.polyhedra[ct.element[0]], d.polyhedra[ct.element[1]]),
+          "Nef_polyhedron_3");
     ++checked_a;
   }
-  std::printf("[setup] exact volumes agree: (b) = (c) on all %d contacts of (b); (a) = (c) on all %d "
-              "contacts of (a) (%d with a 3-d intersection, %d without); (c) correctly rounded\n",
-              checked_b, checked_a, solid, other);
+  std::printf(
+      "[setup] exact volumes agree: (b) = (c) on all %d contacts of (b); (a) = (c) on all %d "
+      "contacts of (a) (%d with a 3-d intersection, %d without); (c) correctly rounded\n",
+      checked_b, checked_a, solid, other);
 }
 
 Igloo load_igloo() {
@@ -257,7 +262,8 @@ Igloo load_igloo() {
     for (std::size_t i = 0; i < x.vertex_count(); ++i) g += x.vertex(i);
     h.interior = kp(g / static_cast<double>(x.vertex_count()));
     if (!strictly_inside(h.planes, h.interior)) {
-      const auto lp = CGAL::halfspace_intersection_interior_point_3(h.planes.begin(), h.planes.end());
+      const auto lp =
+          CGAL::halfspace_intersection_interior_point_3(h.planes.begin(), h.planes.end());
       if (!lp || !strictly_inside(h.planes, *lp))
         fail("no interior point found for the 3-d intersection of " + contact_name(d, c));
       h.interior = *lp;
@@ -266,14 +272,17 @@ Igloo load_igloo() {
     d.solid.push_back(c);
     d.halfspace_cases.push_back(std::move(h));
   }
-  std::printf("[setup] Igloo: %zu elements, %zu contacts; intersection dimension -1: %d, 0: %d, "
-              "1: %d, 2: %d, 3: %d\n",
-              s.elements.size(), s.contacts.size(), d.dims[0], d.dims[1], d.dims[2], d.dims[3], d.dims[4]);
-  std::printf("[setup] (a) Nef: every %dth contact, %zu contacts, none skipped\n", kNefStride, d.nef.size());
-  std::printf("[setup] (b) halfspace_intersection_3: %zu contacts with a 3-d intersection; %zu "
-              "skipped (empty or lower-dimensional intersection: not supported by "
-              "halfspace_intersection_3); %d interior points from the LP fallback\n",
-              d.solid.size(), s.contacts.size() - d.solid.size(), d.interior_from_lp);
+  std::printf(
+      "[setup] Igloo: %zu elements, %zu contacts; intersection dimension -1: %d, 0: %d, "
+      "1: %d, 2: %d, 3: %d\n",
+      s.elements.size(), s.contacts.size(), d.dims[0], d.dims[1], d.dims[2], d.dims[3], d.dims[4]);
+  std::printf("[setup] (a) Nef: every %dth contact, %zu contacts, none skipped\n", kNefStride,
+              d.nef.size());
+  std::printf(
+      "[setup] (b) halfspace_intersection_3: %zu contacts with a 3-d intersection; %zu "
+      "skipped (empty or lower-dimensional intersection: not supported by "
+      "halfspace_intersection_3); %d interior points from the LP fallback\n",
+      d.solid.size(), s.contacts.size() - d.solid.size(), d.interior_from_lp);
   std::fflush(stdout);
   verify(d);
   std::fflush(stdout);
@@ -288,8 +297,9 @@ const Igloo& igloo() {
 void set_per_contact(benchmark::State& state, std::size_t n) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(n));
   state.counters["contacts"] = static_cast<double>(n);
-  state.counters["per_contact"] = benchmark::Counter(
-      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_contact"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 
 void BM_a_Nef(benchmark::State& state) {
@@ -321,7 +331,8 @@ void BM_c_Voussoir(benchmark::State& state, Subset subset) {
   for (auto _ : state)
     for (int c : list) {
       const auto& ct = s.contacts[c];
-      benchmark::DoNotOptimize(voussoir_volume(s.elements[ct.element[0]], s.elements[ct.element[1]]));
+      benchmark::DoNotOptimize(
+          voussoir_volume(s.elements[ct.element[0]], s.elements[ct.element[1]]));
     }
   set_per_contact(state, list.size());
 }
@@ -378,15 +389,20 @@ void BM_Cylinder_read(benchmark::State& state) {
 BENCHMARK(BM_a_Nef)->Name("igloo/a_nef/every8th")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_b_Halfspace)->Name("igloo/b_halfspace/solid")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_c_Voussoir, all, Subset::kAll)
-    ->Name("igloo/c_voussoir/all")->Unit(benchmark::kMillisecond);
+    ->Name("igloo/c_voussoir/all")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_c_Voussoir, every8th, Subset::kNef)
-    ->Name("igloo/c_voussoir/every8th")->Unit(benchmark::kMillisecond);
+    ->Name("igloo/c_voussoir/every8th")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_c_Voussoir, solid, Subset::kSolid)
-    ->Name("igloo/c_voussoir/solid")->Unit(benchmark::kMillisecond);
+    ->Name("igloo/c_voussoir/solid")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Cylinder_evaluate, rigorous, voussoir::MetricDefinition::kRigorous)
-    ->Name("cylinder/evaluate/rigorous/1thread")->Unit(benchmark::kMillisecond);
+    ->Name("cylinder/evaluate/rigorous/1thread")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Cylinder_evaluate, upstream, voussoir::MetricDefinition::kUpstream)
-    ->Name("cylinder/evaluate/upstream/1thread")->Unit(benchmark::kMillisecond);
+    ->Name("cylinder/evaluate/upstream/1thread")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cylinder_read)->Name("cylinder/read_structure/1thread")->Unit(benchmark::kMillisecond);
 
 // ---- summary --------------------------------------------------------------------------------
@@ -431,9 +447,10 @@ void print_summary(const SummaryReporter& rep) {
   if (rep.results.empty()) return;
   const bool median = std::all_of(rep.results.begin(), rep.results.end(),
                                   [](const auto& r) { return r.second.median; });
-  std::printf("\nSummary: %s CPU time of the benchmark thread (real time in brackets; they differ\n"
-              "when the machine is loaded). Per-contact time = time per pass / contacts in the pass.\n",
-              median ? "median over repetitions of the" : "single-run");
+  std::printf(
+      "\nSummary: %s CPU time of the benchmark thread (real time in brackets; they differ\n"
+      "when the machine is loaded). Per-contact time = time per pass / contacts in the pass.\n",
+      median ? "median over repetitions of the" : "single-run");
   struct PerContact {
     double cpu, real;
   };
@@ -463,18 +480,21 @@ void print_summary(const SummaryReporter& rep) {
   if (any_igloo) {
     const Igloo& d = igloo();
     if (d.error.empty())
-      std::printf("  Igloo contacts: %zu. (a) uses %zu (every %dth), skips 0. (b) uses %zu, skips %zu\n"
-                  "  (intersection empty: %d, a point: %d, a segment: %d, a polygon: %d; not handled by\n"
-                  "  halfspace_intersection_3). (c) uses all %zu (and each subset, for the ratios).\n",
-                  d.all.size(), d.nef.size(), kNefStride, d.solid.size(), d.all.size() - d.solid.size(),
-                  d.dims[0], d.dims[1], d.dims[2], d.dims[3], d.all.size());
+      std::printf(
+          "  Igloo contacts: %zu. (a) uses %zu (every %dth), skips 0. (b) uses %zu, skips %zu\n"
+          "  (intersection empty: %d, a point: %d, a segment: %d, a polygon: %d; not handled by\n"
+          "  halfspace_intersection_3). (c) uses all %zu (and each subset, for the ratios).\n",
+          d.all.size(), d.nef.size(), kNefStride, d.solid.size(), d.all.size() - d.solid.size(),
+          d.dims[0], d.dims[1], d.dims[2], d.dims[3], d.all.size());
   }
   const auto a = per_contact("igloo/a_nef/every8th"), c8 = per_contact("igloo/c_voussoir/every8th");
   const auto b = per_contact("igloo/b_halfspace/solid"), c3 = per_contact("igloo/c_voussoir/solid");
   if (a && c8)
-    std::printf("  ratio (a)/(c) on the every-8th subset: %6.1f [%6.1f]\n", a->cpu / c8->cpu, a->real / c8->real);
+    std::printf("  ratio (a)/(c) on the every-8th subset: %6.1f [%6.1f]\n", a->cpu / c8->cpu,
+                a->real / c8->real);
   if (b && c3)
-    std::printf("  ratio (b)/(c) on the 3-d subset:       %6.1f [%6.1f]\n", b->cpu / c3->cpu, b->real / c3->real);
+    std::printf("  ratio (b)/(c) on the 3-d subset:       %6.1f [%6.1f]\n", b->cpu / c3->cpu,
+                b->real / c3->real);
   const Line cyl[] = {
       {"cylinder/evaluate/rigorous/1thread", "Cylinder evaluate, rigorous, 1 TBB thread"},
       {"cylinder/evaluate/upstream/1thread", "Cylinder evaluate, upstream, 1 TBB thread"},

@@ -166,7 +166,8 @@ inline PolyMesh rect_grid(int nx, int ny, double w = 1, double h = 1) {
     for (int i = 0; i <= nx; ++i) b.vertices.push_back({i * w, j * h, 0});
   auto v = [nx](int i, int j) { return j * (nx + 1) + i; };
   for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
+    for (int i = 0; i < nx; ++i)
+      b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
   return b;
 }
 
@@ -180,7 +181,8 @@ inline PolyMesh tiling_4_8_8(int n, double a = 1) {
     for (int i = 0; i < n; ++i) b.add_face(regular_polygon({i * s, j * s, 0}, 8, r8, 22.5));
   for (int j = 0; j + 1 < n; ++j)
     for (int i = 0; i + 1 < n; ++i)
-      b.add_face(regular_polygon({(i + 0.5) * s, (j + 0.5) * s, 0}, 4, a / std::numbers::sqrt2, -90));
+      b.add_face(
+          regular_polygon({(i + 0.5) * s, (j + 0.5) * s, 0}, 4, a / std::numbers::sqrt2, -90));
   return b.mesh();
 }
 
@@ -189,7 +191,7 @@ inline PolyMesh tiling_4_8_8(int n, double a = 1) {
 /// mutually adjacent dodecagons.
 inline PolyMesh tiling_3_12_12(int n, double a = 1) {
   const double t = dmath::tan(std::numbers::pi / 12), r = a / (2 * t);  // inradius
-  const double rc = a / (2 * dmath::sin(std::numbers::pi / 12));         // circumradius
+  const double rc = a / (2 * dmath::sin(std::numbers::pi / 12));        // circumradius
   const Vec3 e1{2 * r, 0, 0}, e2{r, std::sqrt(3.0) * r, 0};
   auto centre = [&](int i, int j) { return double(i) * e1 + double(j) * e2; };
   MeshBuilder b;
@@ -218,7 +220,8 @@ inline PolyMesh honeycomb(int n, double a = 1) {
   const Vec3 e1{std::sqrt(3.0) * a, 0, 0}, e2{std::sqrt(3.0) / 2 * a, 1.5 * a, 0};
   MeshBuilder b;
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) b.add_face(regular_polygon(double(i) * e1 + double(j) * e2, 6, a, 30));
+    for (int i = 0; i < n; ++i)
+      b.add_face(regular_polygon(double(i) * e1 + double(j) * e2, 6, a, 30));
   return b.mesh();
 }
 
@@ -268,7 +271,8 @@ inline PolyMesh cylinder_grid(int nu, int nv, double r, double span_deg, double 
     }
   auto v = [nu](int i, int j) { return j * (nu + 1) + i; };
   for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
+    for (int i = 0; i < nu; ++i)
+      b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
   return b;
 }
 
@@ -284,7 +288,8 @@ inline PolyMesh translation_surface(int n, double kx, double ky) {
     }
   auto v = [n](int i, int j) { return j * (n + 1) + i; };
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
+    for (int i = 0; i < n; ++i)
+      b.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
   return b;
 }
 
@@ -298,14 +303,15 @@ inline PolyMesh sphere_cap(int rings, int segments, double r, double cap_deg) {
     const double theta = cap_deg * i / rings * std::numbers::pi / 180;
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * std::numbers::pi * j / segments;
-      b.vertices.push_back({r * dmath::sin(theta) * dmath::cos(phi), r * dmath::sin(theta) * dmath::sin(phi),
-                            r * dmath::cos(theta)});
+      b.vertices.push_back({r * dmath::sin(theta) * dmath::cos(phi),
+                            r * dmath::sin(theta) * dmath::sin(phi), r * dmath::cos(theta)});
     }
   }
   auto v = [segments](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
   for (int j = 0; j < segments; ++j) b.faces.push_back({0, v(1, j), v(1, j + 1)});
   for (int i = 2; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) b.faces.push_back({v(i - 1, j), v(i, j), v(i, j + 1), v(i - 1, j + 1)});
+    for (int j = 0; j < segments; ++j)
+      b.faces.push_back({v(i - 1, j), v(i, j), v(i, j + 1), v(i - 1, j + 1)});
   return b;
 }
 

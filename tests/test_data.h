@@ -20,8 +20,9 @@ inline std::optional<std::filesystem::path> upstream_data_dir() {
   return dir;
 }
 
-/// The directory of the authors' code runs (support::upstream_run_dir(): $VOUSSOIR_UPSTREAM_RUN_DIR,
-/// or the older $VOUSSOIR_RUN_DIR, else upstream-run/ beside the data directory), if it exists.
+/// The directory of the authors' code runs (support::upstream_run_dir():
+/// $VOUSSOIR_UPSTREAM_RUN_DIR, or the older $VOUSSOIR_RUN_DIR, else upstream-run/ beside the data
+/// directory), if it exists.
 inline std::optional<std::filesystem::path> upstream_run_dir() {
   const auto run = support::upstream_run_dir(upstream_data_dir());
   if (!run || !std::filesystem::is_directory(*run)) return std::nullopt;
@@ -34,8 +35,8 @@ inline std::filesystem::path project_datasets_dir() { return VOUSSOIR_SOURCE_DIR
 }  // namespace voussoir::testing
 
 /// Skips the current test with a clear message when the upstream data is absent.
-#define VOUSSOIR_REQUIRE_UPSTREAM_DATA(var)                                                 \
-  auto var##_opt = ::voussoir::testing::upstream_data_dir();                                \
-  if (!var##_opt)                                                                           \
+#define VOUSSOIR_REQUIRE_UPSTREAM_DATA(var)                                                      \
+  auto var##_opt = ::voussoir::testing::upstream_data_dir();                                     \
+  if (!var##_opt)                                                                                \
     GTEST_SKIP() << "upstream data not found: set VOUSSOIR_DATA_DIR to ../shared/data/upstream"; \
   const std::filesystem::path var = *var##_opt

@@ -7,12 +7,12 @@
 #include "commands.h"
 #include "merge_options.h"
 #include "terminal_progress.h"
+#include "voussoir/build/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/merge_report.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/build/merge_report.h"
-#include "voussoir/build/build.h"
 
 namespace voussoir::cli {
 
@@ -43,21 +43,31 @@ Runner add_build_command(CLI::App& app) {
       "clusters (§5.2, as `voussoir optimize-angles`). Writes into --out: base_mesh.obj,\n"
       "structure_M.obj, structure_M_prime.obj, templates/template_NNN.obj, build.json and, with\n"
       "--merge, merge.json.");
-  cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold, orientable polygon mesh)")->required();
-  cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")->required()
+  cmd->add_option("--base-mesh", args->base_mesh,
+                  "base mesh OBJ (manifold, orientable polygon mesh)")
+      ->required();
+  cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")
+      ->required()
       ->check(positive_number());
-  cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")->check(positive_number());
-  cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")->check(positive_number());
-  cmd->add_option("--out", args->out, "output directory (default voussoir-out); existing files are "
-                                      "replaced only when the whole build succeeded");
-  cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")->check(positive_number());
-  add_polygon_tolerance_option(*cmd, args->polygon_tolerance,
-                               "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
-                               "fraction of the mean edge length (default 0.05)");
-  add_definition_option(*cmd, args->definition, "metric definition for M': rigorous (default) or upstream");
-  CLI::Option* merge = cmd->add_flag("--merge", args->merge,
-                                     "then merge element clusters (§5.2; see `voussoir optimize-angles`); "
-                                     "the outputs describe the merged structure");
+  cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")
+      ->check(positive_number());
+  cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")
+      ->check(positive_number());
+  cmd->add_option("--out", args->out,
+                  "output directory (default voussoir-out); existing files are "
+                  "replaced only when the whole build succeeded");
+  cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")
+      ->check(positive_number());
+  add_polygon_tolerance_option(
+      *cmd, args->polygon_tolerance,
+      "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
+      "fraction of the mean edge length (default 0.05)");
+  add_definition_option(*cmd, args->definition,
+                        "metric definition for M': rigorous (default) or upstream");
+  CLI::Option* merge =
+      cmd->add_flag("--merge", args->merge,
+                    "then merge element clusters (§5.2; see `voussoir optimize-angles`); "
+                    "the outputs describe the merged structure");
   add_merge_options(*cmd, args->merge_options, "Merge options (with --merge)", merge);
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
@@ -115,10 +125,12 @@ Runner add_build_command(CLI::App& app) {
         fmt::print("{}", metrics_table(r.metrics));
       }
       std::string times;
-      for (const auto& [stage, s] : r.seconds) times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
+      for (const auto& [stage, s] : r.seconds)
+        times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
       fmt::print("  time: {}\n", times);
       if (merged)
-        fmt::print("  wrote {} and {}\n", (args->out / "build.json").string(), (args->out / "merge.json").string());
+        fmt::print("  wrote {} and {}\n", (args->out / "build.json").string(),
+                   (args->out / "merge.json").string());
       else
         fmt::print("  wrote {}\n", (args->out / "build.json").string());
     }

@@ -3,8 +3,8 @@
 // stderr and an exit status by main().
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -70,22 +70,27 @@ inline CLI::Validator positive_number() {
 
 /// --threads N: worker threads (0 or absent: all cores); see limit_threads().
 inline CLI::Option* add_threads_option(CLI::App& cmd, int& threads) {
-  return cmd.add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  return cmd.add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 /// --quiet, with the command's own words for what it still prints.
-inline CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet, const std::string& help = "print only the summary line") {
+inline CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet,
+                                   const std::string& help = "print only the summary line") {
   return cmd.add_flag("--quiet", quiet, help);
 }
 
 /// --definition rigorous|upstream (the metric definition), with the command's own help.
-inline CLI::Option* add_definition_option(CLI::App& cmd, std::string& definition, const std::string& help) {
-  return cmd.add_option("--definition", definition, help)->check(CLI::IsMember({"rigorous", "upstream"}));
+inline CLI::Option* add_definition_option(CLI::App& cmd, std::string& definition,
+                                          const std::string& help) {
+  return cmd.add_option("--definition", definition, help)
+      ->check(CLI::IsMember({"rigorous", "upstream"}));
 }
 
 /// --polygon-tolerance F >= 0 (polygon clusters' fan-diagonal tolerance, a fraction of the mean
 /// edge length), with the command's own help.
-inline CLI::Option* add_polygon_tolerance_option(CLI::App& cmd, double& tolerance, const std::string& help) {
+inline CLI::Option* add_polygon_tolerance_option(CLI::App& cmd, double& tolerance,
+                                                 const std::string& help) {
   return cmd.add_option("--polygon-tolerance", tolerance, help)->check(CLI::NonNegativeNumber);
 }
 

@@ -31,7 +31,8 @@ double parse_number(std::string_view s, const std::string& what) {
   double v = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v) || v < 0)
-    throw InputError("--thresholds", 0, fmt::format("{}: '{}' is not a non-negative number", what, s));
+    throw InputError("--thresholds", 0,
+                     fmt::format("{}: '{}' is not a non-negative number", what, s));
   return v;
 }
 
@@ -67,8 +68,10 @@ Thresholds parse_thresholds(const std::string& text) {
     for (int i = 0; i < 6; ++i)
       if (name == names[i]) *slots[i] = parse_number(item.substr(eq + 1), names[i]), found = true;
     if (!found)
-      throw InputError("--thresholds", 0,
-                       fmt::format("unknown threshold '{}' (use c_avg, c_max, g_avg, g_max, o_avg, o_max)", name));
+      throw InputError(
+          "--thresholds", 0,
+          fmt::format("unknown threshold '{}' (use c_avg, c_max, g_avg, g_max, o_avg, o_max)",
+                      name));
   }
   return t;
 }
@@ -83,14 +86,16 @@ Runner add_evaluate_command(CLI::App& app) {
       "The structure OBJ holds one closed convex element per connected component (any order);\n"
       "the base mesh OBJ is the polygon mesh it was built on (one element per face).");
   // Files are checked when read, so that errors name the file (and line) in one format.
-  cmd->add_option("--structure", args->structure, "structure OBJ: one element per connected component")
+  cmd->add_option("--structure", args->structure,
+                  "structure OBJ: one element per connected component")
       ->required();
   cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold polygon mesh)")
       ->required();
-  add_definition_option(*cmd, args->definition,
-                        "rigorous (default): facing faces, gap = hull of the facing faces minus both "
-                        "elements, averages over contacts; upstream: the paper authors' rules, "
-                        "which reproduce their Table 1");
+  add_definition_option(
+      *cmd, args->definition,
+      "rigorous (default): facing faces, gap = hull of the facing faces minus both "
+      "elements, averages over contacts; upstream: the paper authors' rules, "
+      "which reproduce their Table 1");
   cmd->add_option("--thresholds", args->thresholds,
                   "Eq. 3 thresholds: C_avg,C_max,G_avg,G_max,O_avg,O_max (degrees; fractions of "
                   "the mean element volume), default 2,10,0.005,0.05,0.005,0.05; or name=value "

@@ -41,14 +41,16 @@ inline CLI::Validator whole_number_at_least(int low, std::string what) {
 inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::string& group,
                               CLI::Option* needs = nullptr) {
   std::vector<CLI::Option*> added;
-  CLI::Option* m = cmd.add_option("--modify-candidates", options.modify_candidates,
-                                  "m: how many clusters to modify are tried per round, the cheapest on the "
-                                  "contact sharing graph (default 10; 0 = all)")
-                       ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
-  CLI::Option* n = cmd.add_option("--target-candidates", options.target_candidates,
-                                  "n: how many target clusters are tried for each cluster to modify, the "
-                                  "closest first (default 10; 0 = all)")
-                       ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
+  CLI::Option* m =
+      cmd.add_option("--modify-candidates", options.modify_candidates,
+                     "m: how many clusters to modify are tried per round, the cheapest on the "
+                     "contact sharing graph (default 10; 0 = all)")
+          ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
+  CLI::Option* n =
+      cmd.add_option("--target-candidates", options.target_candidates,
+                     "n: how many target clusters are tried for each cluster to modify, the "
+                     "closest first (default 10; 0 = all)")
+          ->check(whole_number_at_least(0, ">= 0 (0 = all)"));
   CLI::Option* exhaustive = cmd.add_flag_callback(
       "--exhaustive",
       [&options] {
@@ -58,11 +60,13 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
       "try every cluster to modify and every target (m = n = 0; slow on large meshes)");
   exhaustive->excludes(m)->excludes(n);
   added = {m, n, exhaustive};
-  added.push_back(cmd.add_option("--target-templates", options.target_templates,
-                                 "fixed-count mode (Fig. 15): after the merges that keep Eq. 3, keep merging "
-                                 "past the thresholds, the lowest errors first, until at most K templates remain")
-                      ->type_name("K")
-                      ->check(whole_number_at_least(1, ">= 1")));
+  added.push_back(
+      cmd.add_option(
+             "--target-templates", options.target_templates,
+             "fixed-count mode (Fig. 15): after the merges that keep Eq. 3, keep merging "
+             "past the thresholds, the lowest errors first, until at most K templates remain")
+          ->type_name("K")
+          ->check(whole_number_at_least(1, ">= 1")));
   added.push_back(cmd.add_flag_callback(
       "--fixed-boundary", [&options] { options.change_boundary_sides = false; },
       "keep the boundary side faces at 90° (default: they may take any augmented angle)"));
@@ -70,16 +74,18 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
       "--merge-polygons", [&options] { options.merge_polygon_clusters = true; },
       "beyond the paper: also merge clusters whose polygons have the same edge-cluster IDs but "
       "different fan diagonals (different polygon clusters), when Eq. 3 allows; K_F can drop"));
-  added.push_back(cmd.add_option("--time-budget", options.time_budget_seconds,
-                                 "stop merging after this many seconds (default: no limit); the result is "
-                                 "valid at every stop")
-                      ->type_name("SECONDS")
-                      ->check(positive_number()));
-  added.push_back(cmd.add_option("--trial-budget", options.trial_budget,
-                                 "stop merging after this many merge trials (default: no limit); unlike "
-                                 "--time-budget, the result is the same on every machine")
-                      ->type_name("N")
-                      ->check(whole_number_at_least(1, ">= 1")));
+  added.push_back(
+      cmd.add_option("--time-budget", options.time_budget_seconds,
+                     "stop merging after this many seconds (default: no limit); the result is "
+                     "valid at every stop")
+          ->type_name("SECONDS")
+          ->check(positive_number()));
+  added.push_back(
+      cmd.add_option("--trial-budget", options.trial_budget,
+                     "stop merging after this many merge trials (default: no limit); unlike "
+                     "--time-budget, the result is the same on every machine")
+          ->type_name("N")
+          ->check(whole_number_at_least(1, ">= 1")));
   m->type_name("M");
   n->type_name("N");
   for (CLI::Option* o : added) {

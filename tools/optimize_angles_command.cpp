@@ -15,11 +15,11 @@
 #include "commands.h"
 #include "merge_options.h"
 #include "terminal_progress.h"
-#include "voussoir/io/input_error.h"
-#include "voussoir/io/obj.h"
+#include "voussoir/build/build.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
-#include "voussoir/build/build.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir::cli {
@@ -50,8 +50,10 @@ json parse_json_file(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (status.type() == fs::file_type::not_found)
-    throw InputError(path.string(), 0, "file not found (--build takes an output directory of `voussoir build`)");
-  if (status.type() == fs::file_type::directory) throw InputError(path.string(), 0, "is a directory");
+    throw InputError(path.string(), 0,
+                     "file not found (--build takes an output directory of `voussoir build`)");
+  if (status.type() == fs::file_type::directory)
+    throw InputError(path.string(), 0, "is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, "cannot read file");
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -63,7 +65,8 @@ json parse_json_file(const fs::path& path) {
     const std::size_t end = std::min(text.size(), e.byte > 0 ? e.byte - 1 : 0);
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
     std::string what = e.what();
-    if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
+    if (const auto colon = what.find(": "); colon != std::string::npos)
+      what = what.substr(colon + 2);
     throw InputError(path.string(), line, "not valid JSON (" + what + ")");
   }
 }
@@ -72,7 +75,8 @@ json parse_json_file(const fs::path& path) {
 class BuildJson {
  public:
   BuildJson(json j, fs::path path) : j_(std::move(j)), path_(std::move(path)) {
-    if (!j_.is_object()) fail("is not a JSON object (not a build.json written by `voussoir build`)");
+    if (!j_.is_object())
+      fail("is not a JSON object (not a build.json written by `voussoir build`)");
   }
 
   bool has(const std::string& section, const std::string& key) const {
@@ -81,9 +85,11 @@ class BuildJson {
 
   const json& at(const std::string& section, const std::string& key) const {
     if (!j_.contains(section) || !j_[section].is_object())
-      fail(fmt::format("has no \"{}\" object (not a build.json written by `voussoir build`)", section));
+      fail(fmt::format("has no \"{}\" object (not a build.json written by `voussoir build`)",
+                       section));
     if (!j_[section].contains(key))
-      fail(fmt::format("has no \"{}.{}\" (written by an older version of voussoir?)", section, key));
+      fail(
+          fmt::format("has no \"{}.{}\" (written by an older version of voussoir?)", section, key));
     return j_[section][key];
   }
 
@@ -91,25 +97,29 @@ class BuildJson {
     const json& v = at(section, key);
     const double x = v.is_number() ? v.get<double>() : std::nan("");
     if (!std::isfinite(x) || (positive ? !(x > 0) : x < 0))
-      fail(fmt::format("\"{}.{}\" must be a {} number, got {}", section, key, positive ? "positive" : "non-negative",
-                       v.dump()));
+      fail(fmt::format("\"{}.{}\" must be a {} number, got {}", section, key,
+                       positive ? "positive" : "non-negative", v.dump()));
     return x;
   }
 
   int positive_integer(const std::string& section, const std::string& key) const {
     const json& v = at(section, key);
     if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1'000'000'000)
-      fail(fmt::format("\"{}.{}\" must be a positive whole number, got {}", section, key, v.dump()));
+      fail(
+          fmt::format("\"{}.{}\" must be a positive whole number, got {}", section, key, v.dump()));
     return v.get<int>();
   }
 
   std::string string(const std::string& section, const std::string& key) const {
     const json& v = at(section, key);
-    if (!v.is_string()) fail(fmt::format("\"{}.{}\" must be a string, got {}", section, key, v.dump()));
+    if (!v.is_string())
+      fail(fmt::format("\"{}.{}\" must be a string, got {}", section, key, v.dump()));
     return v.get<std::string>();
   }
 
-  [[noreturn]] void fail(const std::string& problem) const { throw InputError(path_.string(), 0, problem); }
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw InputError(path_.string(), 0, problem);
+  }
 
  private:
   json j_;
@@ -127,12 +137,15 @@ BuildRecord read_build_record(const fs::path& path) {
   o.polygons.tolerance = j.number("parameters", "polygon_tolerance", false);
   const std::string definition = j.string("parameters", "definition");
   const auto d = parse_metric_definition(definition);
-  if (!d) j.fail(fmt::format("\"parameters.definition\" must be \"rigorous\" or \"upstream\", got \"{}\"", definition));
+  if (!d)
+    j.fail(fmt::format("\"parameters.definition\" must be \"rigorous\" or \"upstream\", got \"{}\"",
+                       definition));
   o.metrics.definition = *d;
   // The thresholds the build's Eq. 3 was checked against (recorded with its metrics).
   if (j.has("metrics", "thresholds")) {
     try {
-      o.metrics.thresholds = detail::thresholds_from_json(j.at("metrics", "thresholds"), "metrics.thresholds");
+      o.metrics.thresholds =
+          detail::thresholds_from_json(j.at("metrics", "thresholds"), "metrics.thresholds");
     } catch (const std::invalid_argument& e) {
       j.fail(e.what());
     }
@@ -149,20 +162,24 @@ Runner add_optimize_angles_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "optimize-angles",
       "Optimise the augmented angles of a build (§5.2): merge element clusters on the contact\n"
-      "sharing graph, so that fewer templates (K_S) are needed, while Eq. 1 and 2 hold exactly and\n"
+      "sharing graph, so that fewer templates (K_S) are needed, while Eq. 1 and 2 hold exactly "
+      "and\n"
       "M' keeps Eq. 3 under the exact metrics. Reads --build DIR (an output directory of\n"
       "`voussoir build`: its build.json and base_mesh.obj), rebuilds it with the recorded\n"
       "parameters, merges, and writes the merged structure in the same layout (base_mesh.obj,\n"
       "structure_M.obj, structure_M_prime.obj, templates/, build.json) and merge.json into --out.");
-  cmd->add_option("--build", args->build, "output directory of `voussoir build` (holds build.json and base_mesh.obj)")
+  cmd->add_option("--build", args->build,
+                  "output directory of `voussoir build` (holds build.json and base_mesh.obj)")
       ->required()
       ->type_name("DIR");
-  cmd->add_option("--out", args->out, "output directory (default DIR/merged); never one of the inputs")
+  cmd->add_option("--out", args->out,
+                  "output directory (default DIR/merged); never one of the inputs")
       ->type_name("OUT");
   add_merge_options(*cmd, args->merge, "Merge options");
-  add_definition_option(*cmd, args->definition,
-                        "metric definition of Eq. 3 during the merge and in the outputs: rigorous or upstream "
-                        "(default: the build's)");
+  add_definition_option(
+      *cmd, args->definition,
+      "metric definition of Eq. 3 during the merge and in the outputs: rigorous or upstream "
+      "(default: the build's)");
   add_threads_option(*cmd, args->threads);
   add_quiet_flag(*cmd, args->quiet, "print only the summary line (no progress)");
   return [args]() -> int {
@@ -170,19 +187,23 @@ Runner add_optimize_angles_command(CLI::App& app) {
     const fs::path dir = args->build;
     std::error_code ec;
     const fs::file_status status = fs::status(dir, ec);
-    if (status.type() == fs::file_type::not_found) throw InputError(dir.string(), 0, "no such directory");
+    if (status.type() == fs::file_type::not_found)
+      throw InputError(dir.string(), 0, "no such directory");
     if (status.type() != fs::file_type::directory)
-      throw InputError(dir.string(), 0, "not a directory (--build takes an output directory of `voussoir build`)");
+      throw InputError(dir.string(), 0,
+                       "not a directory (--build takes an output directory of `voussoir build`)");
     const fs::path json_path = dir / "build.json", base_path = dir / "base_mesh.obj";
     BuildRecord record = read_build_record(json_path);
-    if (!args->definition.empty()) record.options.metrics.definition = *parse_metric_definition(args->definition);
+    if (!args->definition.empty())
+      record.options.metrics.definition = *parse_metric_definition(args->definition);
 
     ObjReadOptions read;
     read.require_manifold = true;
     const ObjData base = read_obj(base_path, read);
     if (static_cast<int>(base.mesh.faces.size()) != record.faces)
       throw InputError(json_path.string(), 0,
-                       fmt::format("records N {} but {} has {} faces: the build directory was edited or mixes two builds",
+                       fmt::format("records N {} but {} has {} faces: the build directory was "
+                                   "edited or mixes two builds",
                                    record.faces, base_path.string(), base.mesh.faces.size()));
 
     const fs::path out = args->out.empty() ? dir / "merged" : args->out;
@@ -202,15 +223,18 @@ Runner add_optimize_angles_command(CLI::App& app) {
       const bool merged_before = fs::exists(dir / "merge.json", merged_ec);
       throw InputError(
           json_path.string(), 0,
-          fmt::format("records K_S {} but rebuilding {} with its parameters gives K_S {}: {}", record.templates,
-                      base_path.string(), r.classes.size(),
-                      merged_before ? "the directory holds a merged build (merge.json); optimize-angles starts from "
-                                      "the output of `voussoir build` without --merge"
-                                    : "the build directory does not match this version of voussoir or was edited"));
+          fmt::format(
+              "records K_S {} but rebuilding {} with its parameters gives K_S {}: {}",
+              record.templates, base_path.string(), r.classes.size(),
+              merged_before
+                  ? "the directory holds a merged build (merge.json); optimize-angles starts from "
+                    "the output of `voussoir build` without --merge"
+                  : "the build directory does not match this version of voussoir or was edited"));
     }
     if (!args->quiet)
-      fmt::print("rebuilt {}: N {}  K_E {}  K_D {}  K_F {}  K_S {} (parameters of {})\n", dir.string(), record.faces,
-                 record.options.edge_clusters, record.options.dihedral_clusters, r.polygons.count, r.classes.size(),
+      fmt::print("rebuilt {}: N {}  K_E {}  K_D {}  K_F {}  K_S {} (parameters of {})\n",
+                 dir.string(), record.faces, record.options.edge_clusters,
+                 record.options.dihedral_clusters, r.polygons.count, r.classes.size(),
                  json_path.string());
 
     MergeResult merged;
@@ -227,7 +251,8 @@ Runner add_optimize_angles_command(CLI::App& app) {
     write_merge_report(out, merged, args->merge, r.metrics);
     if (!args->quiet) {
       fmt::print("{}", merge_summary_table(merged, r.metrics));
-      fmt::print("  wrote {} and {}\n", (out / "build.json").string(), (out / "merge.json").string());
+      fmt::print("  wrote {} and {}\n", (out / "build.json").string(),
+                 (out / "merge.json").string());
     }
     fmt::print("{}\n", build_summary_line(r));
     return kOk;

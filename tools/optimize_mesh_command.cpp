@@ -34,31 +34,43 @@ Runner add_optimize_mesh_command(CLI::App& app) {
       "planar and the vertices on the surface (boundary vertices on the boundary). Writes\n"
       "--out/base_mesh_optimized.obj (same faces and vertex order as the input; feed it to\n"
       "`voussoir build`) and --out/optimize_mesh.json.");
-  cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold, orientable polygon mesh)")->required();
-  cmd->add_option("--surface", args->surface, "surface OBJ the vertices stay on (default: the base mesh itself)");
-  cmd->add_option("--ke", o.edge_clusters, "number of edge-length clusters K_E")->required()->check(positive_number());
-  cmd->add_option("--kd", o.dihedral_clusters, "number of dihedral-angle clusters K_D")->required()->check(positive_number());
+  cmd->add_option("--base-mesh", args->base_mesh,
+                  "base mesh OBJ (manifold, orientable polygon mesh)")
+      ->required();
+  cmd->add_option("--surface", args->surface,
+                  "surface OBJ the vertices stay on (default: the base mesh itself)");
+  cmd->add_option("--ke", o.edge_clusters, "number of edge-length clusters K_E")
+      ->required()
+      ->check(positive_number());
+  cmd->add_option("--kd", o.dihedral_clusters, "number of dihedral-angle clusters K_D")
+      ->required()
+      ->check(positive_number());
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
   cmd->add_option("--lambda", args->lambda,
                   "the six weights λ1..λ6: edge, dihedral, planarity, surface, smoothness, polygon "
                   "(default 1 2 1 1 1 1, the paper's)")
       ->expected(6);
-  cmd->add_option("--tolerance", o.relative_tolerance,
-                  "stop a solve when the energy decreases by less than this fraction (default 1e-6)")
+  cmd->add_option(
+         "--tolerance", o.relative_tolerance,
+         "stop a solve when the energy decreases by less than this fraction (default 1e-6)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-iterations", o.max_iterations, "iteration cap of each solve (default 500)")
       ->check(positive_number());
-  cmd->add_option("--max-rounds", o.max_rounds, "re-clustering rounds per stage at most (default 10)")
+  cmd->add_option("--max-rounds", o.max_rounds,
+                  "re-clustering rounds per stage at most (default 10)")
       ->check(positive_number());
   cmd->add_option("--planarize", o.planarize_factor,
                   "planarity weight factor of the final solve (default 1e4; 1 skips it)")
       ->check(CLI::Range(1.0, 1e12));
-  add_polygon_tolerance_option(*cmd, o.polygons.tolerance,
-                               "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "
-                               "the mean edge length (default 0.05, as in `voussoir build`)");
-  cmd->add_option("--e2-polygon-tolerance", o.e2_polygon_tolerance,
-                  "fan-diagonal tolerance of the polygon clusters E2 pulls together, as a fraction of "
-                  "the mean edge length (default inf: group by edge-cluster IDs alone, as the authors' code)")
+  add_polygon_tolerance_option(
+      *cmd, o.polygons.tolerance,
+      "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "
+      "the mean edge length (default 0.05, as in `voussoir build`)");
+  cmd->add_option(
+         "--e2-polygon-tolerance", o.e2_polygon_tolerance,
+         "fan-diagonal tolerance of the polygon clusters E2 pulls together, as a fraction of "
+         "the mean edge length (default inf: group by edge-cluster IDs alone, as the authors' "
+         "code)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-e2", args->no_e2, "stop after E1 (no polygon stage)");
   add_quiet_flag(*cmd, args->quiet);
@@ -69,11 +81,13 @@ Runner add_optimize_mesh_command(CLI::App& app) {
     options.polygon_stage = !args->no_e2;
     if (!args->lambda.empty()) {
       for (double l : args->lambda)
-        if (!(l >= 0) || !std::isfinite(l)) throw InputError("--lambda", 0, "weights must be finite and non-negative");
+        if (!(l >= 0) || !std::isfinite(l))
+          throw InputError("--lambda", 0, "weights must be finite and non-negative");
       MeshEnergyWeights& w = options.weights;
       w.edge = args->lambda[0], w.dihedral = args->lambda[1], w.planarity = args->lambda[2];
       w.surface = args->lambda[3], w.smoothness = args->lambda[4], w.polygon = args->lambda[5];
-      if (!(w.surface > 0)) throw InputError("--lambda", 0, "the surface weight λ4 must be positive");
+      if (!(w.surface > 0))
+        throw InputError("--lambda", 0, "the surface weight λ4 must be positive");
     }
     ObjReadOptions read;
     read.require_manifold = true;
@@ -93,12 +107,15 @@ Runner add_optimize_mesh_command(CLI::App& app) {
       fmt::print("  wrote {} and {}\n", (args->out / "base_mesh_optimized.obj").string(),
                  (args->out / "optimize_mesh.json").string());
     }
-    fmt::print("K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  planarity {:.2g}  surface {:.3g}  "
-               "{} iterations  {:.2f} s\n",
-               options.edge_clusters, options.dihedral_clusters, r.before.polygon_clusters, r.after.polygon_clusters,
-               r.before.edge_id_groups, r.after.edge_id_groups,
-               r.after.terms.edge, r.after.terms.dihedral, r.after.worst_planarity / r.after.mean_edge_length,
-               r.after.worst_surface_distance, r.iterations, r.seconds);
+    fmt::print(
+        "K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  "
+        "planarity {:.2g}  surface {:.3g}  "
+        "{} iterations  {:.2f} s\n",
+        options.edge_clusters, options.dihedral_clusters, r.before.polygon_clusters,
+        r.after.polygon_clusters, r.before.edge_id_groups, r.after.edge_id_groups,
+        r.after.terms.edge, r.after.terms.dihedral,
+        r.after.worst_planarity / r.after.mean_edge_length, r.after.worst_surface_distance,
+        r.iterations, r.seconds);
     return kOk;
   };
 }

@@ -11,10 +11,10 @@
 #include "commands.h"
 #include "merge_options.h"
 #include "terminal_progress.h"
+#include "voussoir/build/merge_report.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/remesh/surfaces.h"
 #include "voussoir/remesh/tilings.h"
@@ -48,8 +48,8 @@ std::array<double, 2> parse_offset(const std::string& text) {
   std::array<double, 2> v{0, 0};
   char comma = 0;
   std::istringstream in(text);
-  if (!(in >> v[0] >> comma >> v[1]) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(v[0]) ||
-      !std::isfinite(v[1]))
+  if (!(in >> v[0] >> comma >> v[1]) || comma != ',' || !(in >> std::ws).eof() ||
+      !std::isfinite(v[0]) || !std::isfinite(v[1]))
     throw InputError("--offset", 0, fmt::format("expected two numbers X,Y, got '{}'", text));
   return v;
 }
@@ -57,52 +57,68 @@ std::array<double, 2> parse_offset(const std::string& text) {
 /// The options of `run` that `demo` does not take (its input is fixed).
 void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
   cmd.add_option("--surface", args.surface, "input surface: a triangle mesh OBJ of disk topology");
-  auto* t = cmd.add_option("--tiling", args.tiling,
-                           "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
-  auto* tf = cmd.add_option("--tiling-file", args.tiling_file, "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
+  auto* t = cmd.add_option(
+      "--tiling", args.tiling,
+      "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
+  auto* tf = cmd.add_option("--tiling-file", args.tiling_file,
+                            "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
   t->excludes(tf);
   cmd.add_option("--base-mesh", args.base_mesh,
-                 "start from this base mesh instead (no remeshing); --surface is then the surface it stays close to")
+                 "start from this base mesh instead (no remeshing); --surface is then the surface "
+                 "it stays close to")
       ->excludes(t)
       ->excludes(tf);
-  cmd.add_option("--scale", args.scale, "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
-                 "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
+  cmd.add_option(
+         "--scale", args.scale,
+         "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
+         "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
       ->check(positive_number());
   cmd.add_option("--rotate", args.rotate, "rotation of the tiling in degrees (counter-clockwise)");
-  cmd.add_option("--offset", args.offset, "shift of the tiling in the parameter domain, X,Y (model units)");
-  cmd.add_option("--thickness", args.thickness, "shell thickness τ (required with an input; default 0.5 for the built-in one)")
+  cmd.add_option("--offset", args.offset,
+                 "shift of the tiling in the parameter domain, X,Y (model units)");
+  cmd.add_option("--thickness", args.thickness,
+                 "shell thickness τ (required with an input; default 0.5 for the built-in one)")
       ->check(positive_number());
-  cmd.add_option("--ke", args.ke, "K_E (give with --kd; default: the outer loop chooses)")->check(positive_number());
+  cmd.add_option("--ke", args.ke, "K_E (give with --kd; default: the outer loop chooses)")
+      ->check(positive_number());
   cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(positive_number());
   cmd.add_option("--max-surface-distance", args.max_surface_distance,
-                 "outer loop: accept an attempt only if the optimized base mesh stays within this many mean "
+                 "outer loop: accept an attempt only if the optimized base mesh stays within this "
+                 "many mean "
                  "edge lengths of the surface (default 0.5)")
       ->check(positive_number());
-  cmd.add_option("--max-attempts", args.max_attempts, "outer loop: at most this many (K_E, K_D) (default 12)")
+  cmd.add_option("--max-attempts", args.max_attempts,
+                 "outer loop: at most this many (K_E, K_D) (default 12)")
       ->check(positive_number());
-  cmd.add_option("--loop-time-budget", args.time_budget, "outer loop: start no new attempt after this many seconds")
+  cmd.add_option("--loop-time-budget", args.time_budget,
+                 "outer loop: start no new attempt after this many seconds")
       ->check(positive_number());
-  add_polygon_tolerance_option(cmd, args.polygon_tolerance,
-                               "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction "
-                               "of the mean edge length (default 0.05)");
+  add_polygon_tolerance_option(
+      cmd, args.polygon_tolerance,
+      "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction "
+      "of the mean edge length (default 0.05)");
   add_definition_option(cmd, args.definition, "metric definition: rigorous (default) or upstream");
-  cmd.add_flag("--no-optimize", args.no_optimize, "build on the remeshed base mesh without optimizing it");
+  cmd.add_flag("--no-optimize", args.no_optimize,
+               "build on the remeshed base mesh without optimizing it");
   cmd.add_flag("--no-merge", args.no_merge, "do not merge element clusters");
   add_merge_options(cmd, args.merge, "Merge options");
 }
 
 /// The input of the run: the built-in dome, or the files named (read and checked here), which
 /// are appended to `inputs`.
-void read_run_input(const RunArgs& args, bool builtin, RunOptions& o, std::vector<std::filesystem::path>& inputs) {
+void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
+                    std::vector<std::filesystem::path>& inputs) {
   if (builtin) {
-    if (!args.tiling.empty() || !args.tiling_file.empty()) throw InputError("--tiling", 0, "a tiling needs a --surface");
+    if (!args.tiling.empty() || !args.tiling_file.empty())
+      throw InputError("--tiling", 0, "a tiling needs a --surface");
     o.surface = dome_surface();
     o.tiling_name = kDefaultTiling;
     o.placement.scale = args.scale > 0 ? args.scale : kDefaultScale;
     o.thickness = args.thickness > 0 ? args.thickness : kDefaultThickness;
     return;
   }
-  if (!(args.thickness > 0)) throw InputError("--thickness", 0, "give the shell thickness τ (model units)");
+  if (!(args.thickness > 0))
+    throw InputError("--thickness", 0, "give the shell thickness τ (model units)");
   o.thickness = args.thickness;
   o.placement.scale = args.scale > 0 ? args.scale : 1;
   if (!args.surface.empty()) {
@@ -125,7 +141,9 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o, std::vecto
     }
     o.tiling_name = args.tiling;
   } else {
-    throw InputError("--surface", 0, "give a tiling (--tiling NAME or --tiling-file P.obj) to remesh the surface with");
+    throw InputError(
+        "--surface", 0,
+        "give a tiling (--tiling NAME or --tiling-file P.obj) to remesh the surface with");
   }
 }
 
@@ -133,7 +151,8 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o, std::vecto
 void set_stage_options(const RunArgs& args, RunOptions& o) {
   o.placement.rotation_deg = args.rotate;
   if (!args.offset.empty()) o.placement.offset = parse_offset(args.offset);
-  if ((args.ke > 0) != (args.kd > 0)) throw InputError("--ke", 0, "give both --ke and --kd, or neither");
+  if ((args.ke > 0) != (args.kd > 0))
+    throw InputError("--ke", 0, "give both --ke and --kd, or neither");
   o.edge_clusters = args.ke;
   o.dihedral_clusters = args.kd;
   o.max_attempts = args.max_attempts;
@@ -149,49 +168,62 @@ void set_stage_options(const RunArgs& args, RunOptions& o) {
 
 /// Every file the run writes, checked against the inputs before anything runs (a re-run from
 /// an earlier run's base_mesh_optimized.obj into the same --out must not overwrite it).
-void check_outputs_are_not_inputs(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs) {
-  for (const char* name : {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
-                           "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
-                           "build.json", "merge.json", "run.json"})
+void check_outputs_are_not_inputs(const std::filesystem::path& out,
+                                  const std::vector<std::filesystem::path>& inputs) {
+  for (const char* name :
+       {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
+        "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
+        "build.json", "merge.json", "run.json"})
     ensure_not_an_input(out / name, inputs);
   for (const auto& in : inputs) {
     std::error_code ec;
     if (in.filename().string().rfind("template_", 0) == 0 &&
-        std::filesystem::equivalent(in.parent_path().empty() ? "." : in.parent_path(), out / "templates", ec))
-      throw InputError(in.string(), 0, "refusing to overwrite an input file (it is in --out's templates/)");
+        std::filesystem::equivalent(in.parent_path().empty() ? "." : in.parent_path(),
+                                    out / "templates", ec))
+      throw InputError(in.string(), 0,
+                       "refusing to overwrite an input file (it is in --out's templates/)");
   }
 }
 
 /// What the run did, stage by stage, on stdout (all but the summary line).
-void print_run_report(const RunOptions& o, const RunResult& r, bool builtin, const std::filesystem::path& out) {
+void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
+                      const std::filesystem::path& out) {
   if (builtin)
-    fmt::print("input: the built-in dome (radius 10, 60° cap) with {} tiles of edge {}, thickness {}\n",
-               kDefaultTiling, o.placement.scale, o.thickness);
+    fmt::print(
+        "input: the built-in dome (radius 10, 60° cap) with {} tiles of edge {}, thickness {}\n",
+        kDefaultTiling, o.placement.scale, o.thickness);
   if (r.remeshed)
-    fmt::print("remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
-               "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
-               r.remeshed->kept, r.remeshed->dropped_outside,
-               r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
-               r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
-               r.parameterization->flipped_triangles.size());
+    fmt::print(
+        "remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
+        "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
+        r.remeshed->kept, r.remeshed->dropped_outside,
+        r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
+        r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+        r.parameterization->flipped_triangles.size());
   for (std::size_t k = 0; k < r.attempts.size(); ++k) {
     const RunAttempt& a = r.attempts[k];
-    fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  ({:.1f} s)\n",
-               k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates, errors_text(a.errors),
-               a.errors.eq3 ? "holds" : "fails", a.surface_distance, a.close_to_surface ? "" : " (too far)",
-               a.seconds);
+    fmt::print(
+        "attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  "
+        "({:.1f} s)\n",
+        k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
+        errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
+        a.close_to_surface ? "" : " (too far)", a.seconds);
   }
   if (r.merge)
     fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
   else
     fmt::print("M' {}", metrics_table(r.build.metrics));
   if (!r.attempts.empty() && !r.attempts.back().close_to_surface)
-    fmt::print("the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): raise "
-               "--max-attempts or --max-surface-distance\n",
-               r.attempts.back().surface_distance, o.max_surface_distance);
+    fmt::print(
+        "the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): "
+        "raise "
+        "--max-attempts or --max-surface-distance\n",
+        r.attempts.back().surface_distance, o.max_surface_distance);
   if (!r.build.metrics.errors.eq3)
-    fmt::print("Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller --thickness\n",
-               r.stopped_by_budget ? " (stopped by the time budget)" : "");
+    fmt::print(
+        "Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller "
+        "--thickness\n",
+        r.stopped_by_budget ? " (stopped by the time budget)" : "");
   fmt::print("  wrote {}\n", (out / "run.json").string());
 }
 
@@ -222,14 +254,21 @@ int run_command(const RunArgs& args) {
 Runner add_run(CLI::App& app, const char* name, bool demo) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
-      name, demo ? "Run the whole pipeline on the built-in default (a dome tiled with squares) into ./voussoir-out;\n"
+      name, demo ? "Run the whole pipeline on the built-in default (a dome tiled with squares) "
+                   "into ./voussoir-out;\n"
                    "the same as `voussoir run` without an input."
-                 : "The whole pipeline from one command: remesh a surface with a tiling (ARAP parameterization,\n"
-                   "§3), optimize the base mesh (§5.1), build the shell, merge element clusters (§5.2) and\n"
-                   "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from 1 until\n"
-                   "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with squares).\n"
-                   "Writes into --out: surface.obj and tiling_placed.obj (when remeshing), base_mesh_remeshed.obj,\n"
-                   "base_mesh_optimized.obj and optimize_mesh.json (unless --no-optimize), the build outputs of\n"
+                 : "The whole pipeline from one command: remesh a surface with a tiling (ARAP "
+                   "parameterization,\n"
+                   "§3), optimize the base mesh (§5.1), build the shell, merge element clusters "
+                   "(§5.2) and\n"
+                   "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from "
+                   "1 until\n"
+                   "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with "
+                   "squares).\n"
+                   "Writes into --out: surface.obj and tiling_placed.obj (when remeshing), "
+                   "base_mesh_remeshed.obj,\n"
+                   "base_mesh_optimized.obj and optimize_mesh.json (unless --no-optimize), the "
+                   "build outputs of\n"
                    "the final structure, merge.json (when merged) and run.json. See docs/run.md.");
   if (!demo) add_input_and_stage_options(*cmd, *args);
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");

@@ -33,7 +33,8 @@ double parse_value(const std::string& option, const std::string& text) {
 
 std::string parameter_list(const SurfaceKind& kind) {
   std::string s;
-  for (const auto& p : kind.parameters) s += fmt::format("{}--{} {}", s.empty() ? "" : " ", p.name, p.default_value);
+  for (const auto& p : kind.parameters)
+    s += fmt::format("{}--{} {}", s.empty() ? "" : " ", p.name, p.default_value);
   return s;
 }
 
@@ -46,7 +47,8 @@ Runner add_surface_command(CLI::App& app) {
       "outward, lengths in model units, angles in degrees), to parameterize and map a tiling on.\n"
       "NAME and its parameters (defaults shown):";
   for (const auto& kind : surface_kinds())
-    help += fmt::format("\n  {:<15} {}\n  {:<15} {}", kind.name, kind.help, "", parameter_list(kind));
+    help +=
+        fmt::format("\n  {:<15} {}\n  {:<15} {}", kind.name, kind.help, "", parameter_list(kind));
   CLI::App* cmd = app.add_subcommand("surface", help);
   cmd->add_option("name", args->name, "the surface (see --list)");
   cmd->add_option("-o,--output", args->out, "the OBJ file to write");
@@ -54,10 +56,12 @@ Runner add_surface_command(CLI::App& app) {
   // One option per parameter name; each says which surfaces take it.
   std::map<std::string, std::string> used_by;
   for (const auto& kind : surface_kinds())
-    for (const auto& p : kind.parameters) used_by[p.name] += (used_by[p.name].empty() ? "" : ", ") + kind.name;
+    for (const auto& p : kind.parameters)
+      used_by[p.name] += (used_by[p.name].empty() ? "" : ", ") + kind.name;
   for (const auto& [name, kinds] : used_by) {
     auto& slot = args->values[name];
-    slot.second = cmd->add_option("--" + name, slot.first, "parameter of: " + kinds)->option_text("VALUE");
+    slot.second =
+        cmd->add_option("--" + name, slot.first, "parameter of: " + kinds)->option_text("VALUE");
   }
   return [args]() -> int {
     if (args->list) {
@@ -68,13 +72,16 @@ Runner add_surface_command(CLI::App& app) {
       }
       return kOk;
     }
-    if (args->name.empty()) throw InputError("surface", 0, "missing NAME (see 'voussoir surface --list')");
+    if (args->name.empty())
+      throw InputError("surface", 0, "missing NAME (see 'voussoir surface --list')");
     const auto& kinds = surface_kinds();
-    const auto kind = std::find_if(kinds.begin(), kinds.end(), [&](const SurfaceKind& k) { return k.name == args->name; });
+    const auto kind = std::find_if(kinds.begin(), kinds.end(),
+                                   [&](const SurfaceKind& k) { return k.name == args->name; });
     if (kind == kinds.end()) {
       std::string known;
       for (const auto& k : kinds) known += (known.empty() ? "" : ", ") + k.name;
-      throw InputError("surface", 0, fmt::format("unknown surface '{}' (known: {})", args->name, known));
+      throw InputError("surface", 0,
+                       fmt::format("unknown surface '{}' (known: {})", args->name, known));
     }
     SurfaceParameters parameters;
     for (const auto& [name, slot] : args->values) {
@@ -84,11 +91,13 @@ Runner add_surface_command(CLI::App& app) {
         std::string own;
         for (const auto& p : kind->parameters) own += (own.empty() ? "--" : ", --") + p.name;
         throw InputError("--" + name, 0,
-                         fmt::format("surface '{}' has no such parameter (its parameters: {})", kind->name, own));
+                         fmt::format("surface '{}' has no such parameter (its parameters: {})",
+                                     kind->name, own));
       }
       parameters[name] = parse_value(name, slot.first);
     }
-    if (args->out.empty()) throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
+    if (args->out.empty())
+      throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
     PolyMesh mesh;
     try {
       mesh = make_surface(kind->name, parameters);
@@ -98,7 +107,8 @@ Runner add_surface_command(CLI::App& app) {
     std::string command = "voussoir surface " + kind->name;
     for (const auto& p : kind->parameters) {
       const auto it = parameters.find(p.name);
-      command += fmt::format(" --{} {}", p.name, it == parameters.end() ? p.default_value : it->second);
+      command +=
+          fmt::format(" --{} {}", p.name, it == parameters.end() ? p.default_value : it->second);
     }
     ObjWriteOptions options;
     options.comments = {command, fmt::format("{}: {}", kind->name, kind->help)};
@@ -113,10 +123,12 @@ Runner add_surface_command(CLI::App& app) {
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
-    fmt::print("{}: {} vertices, {} triangles, area {:.6g}, bounding box [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] x "
-               "[{:.4g}, {:.4g}]; wrote {}\n",
-               kind->name, mesh.vertices.size(), mesh.faces.size(), area, lo.x, hi.x, lo.y, hi.y, lo.z, hi.z,
-               args->out.string());
+    fmt::print(
+        "{}: {} vertices, {} triangles, area {:.6g}, bounding box [{:.4g}, {:.4g}] x [{:.4g}, "
+        "{:.4g}] x "
+        "[{:.4g}, {:.4g}]; wrote {}\n",
+        kind->name, mesh.vertices.size(), mesh.faces.size(), area, lo.x, hi.x, lo.y, hi.y, lo.z,
+        hi.z, args->out.string());
     return kOk;
   };
 }

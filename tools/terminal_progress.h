@@ -21,8 +21,8 @@ class TerminalProgress : public Progress {
   void report(const ProgressEvent& e, bool final) override {
     if (quiet_) return;
     // "step/total " when known; a report without a count (step and total 0) shows none.
-    const std::string count =
-        e.total > 0 ? fmt::format("{}/{} ", e.step, e.total) : (e.step > 0 ? fmt::format("{} ", e.step) : "");
+    const std::string count = e.total > 0 ? fmt::format("{}/{} ", e.step, e.total)
+                                          : (e.step > 0 ? fmt::format("{} ", e.step) : "");
     if (!tty_) {
       if (final) fmt::print(stderr, "[{}] {}{}\n", e.stage, count, e.message);
       return;

@@ -27,18 +27,20 @@ std::pair<double, double> parse_size(const std::string& text) {
     double v = 0;
     const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v) || v <= 0)
-      throw InputError("--size", 0, fmt::format("expected W,H (two positive numbers), got '{}'", text));
+      throw InputError("--size", 0,
+                       fmt::format("expected W,H (two positive numbers), got '{}'", text));
     return v;
   };
   if (comma == std::string::npos)
-    throw InputError("--size", 0, fmt::format("expected W,H (two positive numbers), got '{}'", text));
+    throw InputError("--size", 0,
+                     fmt::format("expected W,H (two positive numbers), got '{}'", text));
   const std::string_view all(text);
   return {number(all.substr(0, comma)), number(all.substr(comma + 1))};
 }
 
 std::string polygon_word(int n, int count) {
-  static const std::map<int, std::string> names = {{3, "triangle"}, {4, "square"},  {6, "hexagon"},
-                                                    {8, "octagon"},  {12, "dodecagon"}};
+  static const std::map<int, std::string> names = {
+      {3, "triangle"}, {4, "square"}, {6, "hexagon"}, {8, "octagon"}, {12, "dodecagon"}};
   const auto it = names.find(n);
   const std::string word = it != names.end() ? it->second : fmt::format("{}-gon", n);
   return fmt::format("{} {}{}", count, word, count == 1 ? "" : "s");
@@ -60,12 +62,16 @@ Runner add_tiling_command(CLI::App& app) {
   cmd->add_flag("--list", args->list, "print the supported tilings and exit");
   return [args]() -> int {
     if (args->list) {
-      for (const ArchimedeanTiling& t : archimedean_tilings()) fmt::print("{:<10} {}\n", t.name, t.common_name);
+      for (const ArchimedeanTiling& t : archimedean_tilings())
+        fmt::print("{:<10} {}\n", t.name, t.common_name);
       return kOk;
     }
-    if (args->name.empty()) throw InputError("tiling", 0, "missing NAME (see 'voussoir tiling --list')");
-    if (args->size.empty()) throw InputError("--size", 0, "missing: give the rectangle to cover as W,H");
-    if (args->out.empty()) throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
+    if (args->name.empty())
+      throw InputError("tiling", 0, "missing NAME (see 'voussoir tiling --list')");
+    if (args->size.empty())
+      throw InputError("--size", 0, "missing: give the rectangle to cover as W,H");
+    if (args->out.empty())
+      throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
     ArchimedeanTiling tiling;
     try {
       tiling = find_archimedean_tiling(args->name);
@@ -80,15 +86,18 @@ Runner add_tiling_command(CLI::App& app) {
       throw InputError("--size", 0, e.what());
     }
     ObjWriteOptions options;
-    options.comments = {fmt::format("voussoir tiling {} ({}), unit edge length, covering [0,{}]x[0,{}]", tiling.name,
-                                    tiling.common_name, w, h)};
+    options.comments = {
+        fmt::format("voussoir tiling {} ({}), unit edge length, covering [0,{}]x[0,{}]",
+                    tiling.name, tiling.common_name, w, h)};
     write_obj(args->out, mesh, options);
     std::map<int, int> sizes;
     for (const auto& f : mesh.faces) ++sizes[static_cast<int>(f.size())];
     std::string by_size;
-    for (const auto& [n, count] : sizes) by_size += (by_size.empty() ? "" : ", ") + polygon_word(n, count);
-    fmt::print("{} ({}): {} tiles ({}), {} vertices, covering [0,{}]x[0,{}]; wrote {}\n", tiling.name, tiling.common_name,
-               mesh.faces.size(), by_size, mesh.vertices.size(), w, h, args->out.string());
+    for (const auto& [n, count] : sizes)
+      by_size += (by_size.empty() ? "" : ", ") + polygon_word(n, count);
+    fmt::print("{} ({}): {} tiles ({}), {} vertices, covering [0,{}]x[0,{}]; wrote {}\n",
+               tiling.name, tiling.common_name, mesh.faces.size(), by_size, mesh.vertices.size(), w,
+               h, args->out.string());
     return kOk;
   };
 }

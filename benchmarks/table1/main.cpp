@@ -24,10 +24,10 @@
 // under "seconds") into --out (default build/table1). --write-reference / --check-reference
 // store and compare K_S and the six rigorous errors of every row and variant
 // (benchmarks/table1_reference.json).
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -46,9 +46,9 @@
 namespace voussoir::table1 {
 namespace {
 
+using support::read_table1;
 using support::split;
 using support::trim;
-using support::read_table1;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -64,32 +64,38 @@ std::string squash(const std::string& s) {  // lower case, no spaces, dashes or 
 /// The rows selected by a comma-separated list of 1-based indices, surface names (any case,
 /// spaces optional: "monkey saddle", "MonkeySaddle") or input basenames ("Dome_F45",
 /// "Dome_F45.obj"). Throws for a selector that matches nothing.
-std::vector<int> select_rows(const std::vector<PaperRow>& rows, const std::vector<std::string>& selectors) {
+std::vector<int> select_rows(const std::vector<PaperRow>& rows,
+                             const std::vector<std::string>& selectors) {
   std::set<int> chosen;
   for (std::string sel : selectors) {
     sel = trim(sel);
     if (sel.empty()) continue;
     bool matched = false;
-    if (std::all_of(sel.begin(), sel.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    if (std::all_of(sel.begin(), sel.end(),
+                    [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
       const int k = std::stoi(sel);
       if (k < 1 || k > static_cast<int>(rows.size()))
-        throw std::invalid_argument(fmt::format("--rows: no row {} (Table 1 has rows 1 to {})", k, rows.size()));
+        throw std::invalid_argument(
+            fmt::format("--rows: no row {} (Table 1 has rows 1 to {})", k, rows.size()));
       chosen.insert(k);
       continue;
     }
-    const std::string stem = fs::path(sel).extension() == ".obj" ? fs::path(sel).stem().string() : sel;
+    const std::string stem =
+        fs::path(sel).extension() == ".obj" ? fs::path(sel).stem().string() : sel;
     for (const PaperRow& r : rows)
-      if (squash(r.surface) == squash(sel) || (!r.input.empty() && lower(r.input_stem()) == lower(stem))) {
+      if (squash(r.surface) == squash(sel) ||
+          (!r.input.empty() && lower(r.input_stem()) == lower(stem))) {
         chosen.insert(r.index);
         matched = true;
       }
     if (!matched)
-      throw std::invalid_argument(fmt::format(
-          "--rows: '{}' matches no row (give 1-based row numbers, surface names or input basenames; see --list)", sel));
+      throw std::invalid_argument(
+          fmt::format("--rows: '{}' matches no row (give 1-based row numbers, surface names or "
+                      "input basenames; see --list)",
+                      sel));
   }
   return {chosen.begin(), chosen.end()};
 }
-
 
 int run(Options& o) {
   const std::vector<PaperRow> table = read_table1(o.table);
@@ -102,14 +108,16 @@ int run(Options& o) {
       if (res) have += " result";
       if (in) have += " ours";
       if (mesh) have += " theirs-mesh";
-      fmt::print("{:>2}  fig {:<2}  {:<15} τ {:<5}  N {:>4}  {:<32} {}\n", r.index, r.fig, r.surface, r.tau, r.n,
-                 r.input.empty() ? "(no input)" : r.input_stem(), have.empty() ? "skipped" : trim(have));
+      fmt::print("{:>2}  fig {:<2}  {:<15} τ {:<5}  N {:>4}  {:<32} {}\n", r.index, r.fig,
+                 r.surface, r.tau, r.n, r.input.empty() ? "(no input)" : r.input_stem(),
+                 have.empty() ? "skipped" : trim(have));
     }
     return kOk;
   }
   if (!fs::is_directory(o.data_dir)) {
     const std::string msg = fmt::format(
-        "table1: data directory '{}' not found: set VOUSSOIR_DATA_DIR to the authors' data (../shared/data/upstream)",
+        "table1: data directory '{}' not found: set VOUSSOIR_DATA_DIR to the authors' data "
+        "(../shared/data/upstream)",
         o.data_dir.string());
     if (o.check_reference) {
       std::printf("%s; reference check skipped\n", msg.c_str());
@@ -132,7 +140,8 @@ int run(Options& o) {
     const std::string t = trim(v);
     if (t.empty()) continue;
     if (std::find(kVariants.begin(), kVariants.end(), t) == kVariants.end())
-      throw std::invalid_argument(fmt::format("--variants: unknown variant '{}' (result, ours, theirs-mesh)", t));
+      throw std::invalid_argument(
+          fmt::format("--variants: unknown variant '{}' (result, ours, theirs-mesh)", t));
     variants.insert(t);
   }
 
@@ -141,16 +150,19 @@ int run(Options& o) {
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(o.threads));
   Log log(o.quiet);
-  log.line(fmt::format("table1: {} rows, --jobs {}, TBB concurrency {}, data {}", chosen.size(), o.jobs,
-                       tbb::info::default_concurrency(), o.data_dir.string()));
+  log.line(fmt::format("table1: {} rows, --jobs {}, TBB concurrency {}, data {}", chosen.size(),
+                       o.jobs, tbb::info::default_concurrency(), o.data_dir.string()));
 
   // Rows are handed to --jobs worker threads, each with its own TBB arena of all cores; when
   // parallel, the rows that took the authors longest (Table 1's minutes) go first, so that the
   // long ones do not come last.
   std::vector<int> order = chosen;
-  auto paper_minutes = [&](int k) { return table[k - 1].optim_mesh_min + table[k - 1].optim_angle_min; };
+  auto paper_minutes = [&](int k) {
+    return table[k - 1].optim_mesh_min + table[k - 1].optim_angle_min;
+  };
   if (o.jobs > 1)
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return paper_minutes(a) > paper_minutes(b); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return paper_minutes(a) > paper_minutes(b); });
   std::vector<std::optional<RowResult>> results(table.size() + 1);
   std::atomic<std::size_t> next{0};
   std::exception_ptr fatal;
@@ -167,7 +179,8 @@ int run(Options& o) {
     voussoir::write_file_atomically(o.out / "table1.csv", make_csv(done, kCsvColumns));
     voussoir::write_file_atomically(o.out / "table1_times.csv", make_csv(done, kTimeCsvColumns));
     std::string md = make_markdown(done, o, wall);
-    md.insert(md.find('\n') + 1, fmt::format("\n*In progress: {} of {} rows done.*\n", done.size(), chosen.size()));
+    md.insert(md.find('\n') + 1,
+              fmt::format("\n*In progress: {} of {} rows done.*\n", done.size(), chosen.size()));
     voussoir::write_file_atomically(o.out / "table1.md", md);
     voussoir::write_file_atomically(o.out / "table1.json", make_json(done, o, wall).dump(1) + "\n");
   };
@@ -215,7 +228,8 @@ int run(Options& o) {
   else
     std::printf("%s\n", summary(rows, wall).c_str());
   std::printf("wrote %s, %s, %s and %s\n", (o.out / "table1.md").string().c_str(),
-              (o.out / "table1.csv").string().c_str(), (o.out / "table1_times.csv").string().c_str(),
+              (o.out / "table1.csv").string().c_str(),
+              (o.out / "table1_times.csv").string().c_str(),
               (o.out / "table1.json").string().c_str());
 
   std::fflush(stdout);  // before the reference messages on stderr
@@ -223,11 +237,13 @@ int run(Options& o) {
   if (o.write_reference) {
     for (const RowResult& r : rows)
       for (const VariantResult& v : r.variants)
-        if (v.stopped_by_budget && o.time_budget > 0)  // (a trial budget stops the same way everywhere)
-          throw std::runtime_error(fmt::format(
-              "#{} {} {}: the merge may have stopped at the time budget, so its values would depend on the "
-              "machine: not writing the reference (give --time-budget 0)",
-              r.paper.index, r.paper.surface, v.variant));
+        if (v.stopped_by_budget &&
+            o.time_budget > 0)  // (a trial budget stops the same way everywhere)
+          throw std::runtime_error(
+              fmt::format("#{} {} {}: the merge may have stopped at the time budget, so its values "
+                          "would depend on the "
+                          "machine: not writing the reference (give --time-budget 0)",
+                          r.paper.index, r.paper.surface, v.variant));
     voussoir::write_file_atomically(o.reference, make_reference(rows, o).dump(1) + "\n");
     std::printf("wrote the reference %s\n", o.reference.string().c_str());
   }
@@ -245,7 +261,6 @@ int run(Options& o) {
   return status;
 }
 
-
 }  // namespace
 }  // namespace voussoir::table1
 
@@ -260,27 +275,37 @@ int main(int argc, char** argv) {
   std::string run_dir;
 
   CLI::App app{
-      "Reproduces Table 1 of Chen et al. 2023 on the authors' data: for each row with an input, evaluates the\n"
-      "authors' result shell (variant result), runs voussoir's whole pipeline from the remeshed input (ours)\n"
-      "and build + merge on the authors' optimized base mesh (theirs-mesh); writes table1.csv, table1_times.csv,\n"
+      "Reproduces Table 1 of Chen et al. 2023 on the authors' data: for each row with an input, "
+      "evaluates the\n"
+      "authors' result shell (variant result), runs voussoir's whole pipeline from the remeshed "
+      "input (ours)\n"
+      "and build + merge on the authors' optimized base mesh (theirs-mesh); writes table1.csv, "
+      "table1_times.csv,\n"
       "table1.json into --out with Table 1's values, times and ratios beside ours.",
       "voussoir_table1"};
   app.get_formatter()->column_width(34);
-  app.add_option("--rows", o.rows,
-                 "comma-separated subset: 1-based row numbers of table1.csv, surface names or input basenames "
-                 "(e.g. 21,Cylinder,Roof_6^3_F133; default: all rows)");
-  app.add_flag("--quick", o.quick, "the quick subset: Dome_F45, Arch_4-8^2_F81, Hyperbolic_3^2-4-3-4_F103, Roof_6^3_F133");
-  app.add_option("--variants", o.variants, "comma-separated: result, ours, theirs-mesh (default: all three)");
+  app.add_option(
+      "--rows", o.rows,
+      "comma-separated subset: 1-based row numbers of table1.csv, surface names or input basenames "
+      "(e.g. 21,Cylinder,Roof_6^3_F133; default: all rows)");
+  app.add_flag(
+      "--quick", o.quick,
+      "the quick subset: Dome_F45, Arch_4-8^2_F81, Hyperbolic_3^2-4-3-4_F103, Roof_6^3_F133");
+  app.add_option("--variants", o.variants,
+                 "comma-separated: result, ours, theirs-mesh (default: all three)");
   app.add_option("--m", o.m, "merge: m, clusters to modify tried per round (default 0 = all)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--n", o.n, "merge: n, targets tried per cluster to modify (default 0 = all)")
       ->check(CLI::NonNegativeNumber);
-  auto* mp = app.add_flag("--merge-polygons", o.merge_polygons,
-                          "merge: also merge across polygon clusters with the same edge IDs (default on)");
-  app.add_flag("--no-merge-polygons", no_merge_polygons, "merge: only within polygon clusters (the paper's rule)")
+  auto* mp =
+      app.add_flag("--merge-polygons", o.merge_polygons,
+                   "merge: also merge across polygon clusters with the same edge IDs (default on)");
+  app.add_flag("--no-merge-polygons", no_merge_polygons,
+               "merge: only within polygon clusters (the paper's rule)")
       ->excludes(mp);
   app.add_option("--polygon-tolerance", o.polygon_tolerance,
-                 "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the mean edge length "
+                 "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
+                 "mean edge length "
                  "(default 0.05; inf = edge-ID groups, like the authors' K_F)")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
@@ -294,38 +319,52 @@ int main(int argc, char** argv) {
           },
           "TOLERANCE"));
   app.add_option("--their-mesh", o.their_mesh,
-                 "theirs-mesh input: run = upstream-run/<case>/ when it exists, else result/ (default); result = the "
+                 "theirs-mesh input: run = upstream-run/<case>/ when it exists, else result/ "
+                 "(default); result = the "
                  "other way round")
       ->check(CLI::IsMember({"run", "result"}));
   app.add_option("--time-budget", o.time_budget,
-                 "seconds per variant given to the merge, which stops (valid) when they run out; where it is "
+                 "seconds per variant given to the merge, which stops (valid) when they run out; "
+                 "where it is "
                  "reached, the result depends on the machine's speed (default 0 = none)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--trial-budget", o.trial_budget,
-                 fmt::format("merge trials per variant, after which the merge stops (valid): the same result on "
-                             "every machine; the mesh optimisation has no budget (default {}; 0 = none)",
-                             kDefaultTrialBudget))
+  app.add_option(
+         "--trial-budget", o.trial_budget,
+         fmt::format(
+             "merge trials per variant, after which the merge stops (valid): the same result on "
+             "every machine; the mesh optimisation has no budget (default {}; 0 = none)",
+             kDefaultTrialBudget))
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--jobs", o.jobs, "rows run in parallel, each on its own thread with a TBB arena (default 1)")
+  app.add_option("--jobs", o.jobs,
+                 "rows run in parallel, each on its own thread with a TBB arena (default 1)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--threads", o.threads, "TBB threads in total (default: all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", o.threads, "TBB threads in total (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--out", o.out, "output directory (default build/table1)");
-  app.add_option("--data-dir", o.data_dir, "the authors' data (default $VOUSSOIR_DATA_DIR, else ../shared/data/upstream)");
+  app.add_option("--data-dir", o.data_dir,
+                 "the authors' data (default $VOUSSOIR_DATA_DIR, else ../shared/data/upstream)");
   app.add_option("--upstream-run-dir", run_dir,
-                 "their code's runs on our machines (default $VOUSSOIR_UPSTREAM_RUN_DIR, else DATA_DIR/../upstream-run)");
+                 "their code's runs on our machines (default $VOUSSOIR_UPSTREAM_RUN_DIR, else "
+                 "DATA_DIR/../upstream-run)");
   app.add_option("--table", o.table, "Table 1 CSV (default datasets/paper/table1.csv)");
-  auto* wr = app.add_flag("--write-reference", o.write_reference,
-                          "write K_S and the six rigorous errors of every row and variant to --reference");
+  auto* wr =
+      app.add_flag("--write-reference", o.write_reference,
+                   "write K_S and the six rigorous errors of every row and variant to --reference");
   app.add_flag("--check-reference", o.check_reference,
-               "compare with --reference: exit 1 if K_S grows, Eq. 3 breaks or (same K_S) an error grows by more "
+               "compare with --reference: exit 1 if K_S grows, Eq. 3 breaks or (same K_S) an error "
+               "grows by more "
                "than --check-tolerance; exit 0 with a message when the data directory is absent")
       ->excludes(wr);
-  app.add_option("--reference", o.reference, "reference file (default benchmarks/table1_reference.json)");
-  app.add_option("--check-tolerance", o.check_rel_tol, "relative tolerance of --check-reference (default 1e-9)")
+  app.add_option("--reference", o.reference,
+                 "reference file (default benchmarks/table1_reference.json)");
+  app.add_option("--check-tolerance", o.check_rel_tol,
+                 "relative tolerance of --check-reference (default 1e-9)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--list", o.list, "list Table 1's rows and which variants have inputs, and exit");
-  app.add_flag("--progress", o.progress, "also the stages' own progress reports (at most one per 10 s per variant)");
-  app.add_flag("--quiet", o.quiet, "no progress lines and no Markdown on stdout (only the summary)");
+  app.add_flag("--progress", o.progress,
+               "also the stages' own progress reports (at most one per 10 s per variant)");
+  app.add_flag("--quiet", o.quiet,
+               "no progress lines and no Markdown on stdout (only the summary)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,9 +10,12 @@ namespace voussoir::table1 {
 ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o) {
   ordered_json j;
   j["about"] =
-      "Reference values of voussoir_table1 (scripts/bench table1): K_S and the six rigorous errors of the final "
-      "structure per row and variant, produced by this project. `scripts/bench table1 --quick --check-reference` "
-      "fails when K_S grows, Eq. 3 breaks, or (at the same K_S) an error grows by more than the relative "
+      "Reference values of voussoir_table1 (scripts/bench table1): K_S and the six rigorous errors "
+      "of the final "
+      "structure per row and variant, produced by this project. `scripts/bench table1 --quick "
+      "--check-reference` "
+      "fails when K_S grows, Eq. 3 breaks, or (at the same K_S) an error grows by more than the "
+      "relative "
       "tolerance; regenerate with `scripts/bench table1 --quick --write-reference`.";
   j["options"] = options_json(o);
   ordered_json list = ordered_json::array();
@@ -27,7 +30,9 @@ ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o
       x.update(errors_json(v.rigorous));
       vs[v.variant] = std::move(x);
     }
-    list.push_back({{"row", r.paper.index}, {"surface", r.paper.surface}, {"input", r.paper.input_stem()},
+    list.push_back({{"row", r.paper.index},
+                    {"surface", r.paper.surface},
+                    {"input", r.paper.input_stem()},
                     {"variants", std::move(vs)}});
   }
   j["rows"] = std::move(list);
@@ -35,10 +40,13 @@ ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o
 }
 
 /// Compares the run with the reference. Returns true when nothing got worse.
-bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref, const Options& o) {
+bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref,
+                     const Options& o) {
   if (ref.contains("options") && ref["options"] != options_json(o)) {
-    std::fprintf(stderr, "table1: the reference was made with options %s, this run uses %s: not comparable\n",
-                 ref["options"].dump().c_str(), options_json(o).dump().c_str());
+    std::fprintf(
+        stderr,
+        "table1: the reference was made with options %s, this run uses %s: not comparable\n",
+        ref["options"].dump().c_str(), options_json(o).dump().c_str());
     return false;
   }
   std::map<std::string, const ordered_json*> by_input;
@@ -46,10 +54,12 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
   int compared = 0, worse = 0, better = 0;
   std::vector<std::string> notes;
   for (const RowResult& r : rows) {
-    const std::string name = fmt::format("#{} {} ({})", r.paper.index, r.paper.surface, r.paper.input_stem());
+    const std::string name =
+        fmt::format("#{} {} ({})", r.paper.index, r.paper.surface, r.paper.input_stem());
     const auto it = by_input.find(r.paper.input_stem());
     if (!r.skipped.empty()) {
-      if (it != by_input.end()) notes.push_back(fmt::format("{}: skipped ({}), not compared", name, r.skipped));
+      if (it != by_input.end())
+        notes.push_back(fmt::format("{}: skipped ({}), not compared", name, r.skipped));
       continue;
     }
     if (it == by_input.end()) {
@@ -65,12 +75,13 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
       }
       const ordered_json& x = rv[v.variant];
       if (x.contains("input") && x["input"].get<std::string>() != v.input) {
-        notes.push_back(fmt::format("{}: input {}, the reference's is {}: not compared", what, v.input,
-                                    x["input"].get<std::string>()));
+        notes.push_back(fmt::format("{}: input {}, the reference's is {}: not compared", what,
+                                    v.input, x["input"].get<std::string>()));
         continue;
       }
       if (!v.ok()) {
-        std::fprintf(stderr, "  WORSE  %s: failed (%s); the reference has values\n", what.c_str(), v.error.c_str());
+        std::fprintf(stderr, "  WORSE  %s: failed (%s); the reference has values\n", what.c_str(),
+                     v.error.c_str());
         ++worse;
         continue;
       }
@@ -100,11 +111,13 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
         const double ref_v = x[k].get<double>(), now = now_json[k].get<double>();
         const double slack = o.check_rel_tol * std::abs(ref_v) + 1e-300;
         if (now > ref_v + slack || std::isnan(now)) {
-          std::fprintf(stderr, "  WORSE  %s: %s %.17g, reference %.17g (+%.3g relative)\n", what.c_str(), k, now,
-                       ref_v, ref_v != 0 ? (now - ref_v) / std::abs(ref_v) : kInf);
+          std::fprintf(stderr, "  WORSE  %s: %s %.17g, reference %.17g (+%.3g relative)\n",
+                       what.c_str(), k, now, ref_v,
+                       ref_v != 0 ? (now - ref_v) / std::abs(ref_v) : kInf);
           ++worse;
         } else if (now < ref_v - slack) {
-          std::fprintf(stderr, "  better %s: %s %.17g, reference %.17g\n", what.c_str(), k, now, ref_v);
+          std::fprintf(stderr, "  better %s: %s %.17g, reference %.17g\n", what.c_str(), k, now,
+                       ref_v);
           ++better;
         }
       }
@@ -113,20 +126,21 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
   for (const auto& n : notes) std::fprintf(stderr, "  note   %s\n", n.c_str());
   if (worse > 0) {
     std::fprintf(stderr,
-                 "table1: reference check FAILED: %d value(s) worse than %s (%d row-variants compared, relative "
+                 "table1: reference check FAILED: %d value(s) worse than %s (%d row-variants "
+                 "compared, relative "
                  "tolerance %g)\n",
                  worse, o.reference.string().c_str(), compared, o.check_rel_tol);
     return false;
   }
-  std::fprintf(stderr, "table1: reference check passed (%d row-variants compared against %s)\n", compared,
-               o.reference.string().c_str());
+  std::fprintf(stderr, "table1: reference check passed (%d row-variants compared against %s)\n",
+               compared, o.reference.string().c_str());
   if (better > 0)
     std::fprintf(stderr,
-                 "table1: %d value(s) improved on the reference: regenerate it with `scripts/bench table1 --quick "
+                 "table1: %d value(s) improved on the reference: regenerate it with `scripts/bench "
+                 "table1 --quick "
                  "--write-reference` and commit benchmarks/table1_reference.json\n",
                  better);
   return true;
 }
-
 
 }  // namespace voussoir::table1

@@ -90,7 +90,8 @@ VariantResult run_result(const PaperRow& row, const Options& o) {
   VariantResult v;
   v.variant = "result";
   const fs::path dir = o.data_dir / row.result;
-  const fs::path shell = dir / "shell_structure_optimized.obj", base = dir / "base_mesh_optimized.obj";
+  const fs::path shell = dir / "shell_structure_optimized.obj",
+                 base = dir / "base_mesh_optimized.obj";
   v.input = relative_to(shell, o.data_dir);
   const auto t0 = Clock::now();
   const voussoir::Structure s = voussoir::read_structure(shell, base);
@@ -161,9 +162,11 @@ VariantResult run_theirs(const PaperRow& row, const Options& o, const fs::path& 
                          voussoir::Progress* progress) {
   VariantResult v;
   v.variant = "theirs-mesh";
-  // Named as in the data: upstream-run/<case>/... or result/... (whatever the folders are called here).
+  // Named as in the data: upstream-run/<case>/... or result/... (whatever the folders are called
+  // here).
   const std::string in_run = relative_to(mesh_path, o.run_dir);
-  v.input = in_run != mesh_path.string() ? "upstream-run/" + in_run : relative_to(mesh_path, o.data_dir);
+  v.input =
+      in_run != mesh_path.string() ? "upstream-run/" + in_run : relative_to(mesh_path, o.data_dir);
   const voussoir::PolyMesh mesh = read_base_mesh(mesh_path);
   voussoir::BuildOptions bo;
   bo.thickness = row.tau;
@@ -183,16 +186,18 @@ VariantResult run_theirs(const PaperRow& row, const Options& o, const fs::path& 
   return v;
 }
 
-
 std::string variant_line(const PaperRow& p, const VariantResult& v) {
   if (!v.ok()) return fmt::format("#{} {} {}: FAILED: {}", p.index, p.surface, v.variant, v.error);
   std::string s = fmt::format("#{} {} {}: N {}", p.index, p.surface, v.variant, v.n);
-  if (v.ks > 0) s += fmt::format("  K_F {} K_S {} -> {} (Table 1: {})", v.kf, v.ks_before, v.ks, p.ks);
+  if (v.ks > 0)
+    s += fmt::format("  K_F {} K_S {} -> {} (Table 1: {})", v.kf, v.ks_before, v.ks, p.ks);
   if (v.rigorous)
-    s += fmt::format("  {} Eq. 3 {}", voussoir::errors_text(*v.rigorous), v.rigorous->eq3 ? "pass" : "FAIL");
+    s += fmt::format("  {} Eq. 3 {}", voussoir::errors_text(*v.rigorous),
+                     v.rigorous->eq3 ? "pass" : "FAIL");
   if (v.variant == "ours")
-    s += fmt::format("  [optimize mesh {} s, build {} s, merge {} s{}]", secs(v.t_optimize), secs(v.t_build),
-                     secs(v.t_merge), v.stopped_by_budget ? ", stopped by the budget" : "");
+    s += fmt::format("  [optimize mesh {} s, build {} s, merge {} s{}]", secs(v.t_optimize),
+                     secs(v.t_build), secs(v.t_merge),
+                     v.stopped_by_budget ? ", stopped by the budget" : "");
   else if (v.variant == "theirs-mesh")
     s += fmt::format("  [build {} s, merge {} s{}]", secs(v.t_build), secs(v.t_merge),
                      v.stopped_by_budget ? ", stopped by the budget" : "");
@@ -201,24 +206,28 @@ std::string variant_line(const PaperRow& p, const VariantResult& v) {
   return s;
 }
 
-RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::string>& variants, Log& log) {
+RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::string>& variants,
+                  Log& log) {
   RowResult rr;
   rr.paper = row;
   const auto t0 = Clock::now();
   const bool has_input = !row.input.empty() && fs::is_regular_file(o.data_dir / row.input);
   const bool has_result =
-      !row.result.empty() && fs::is_regular_file(o.data_dir / row.result / "shell_structure_optimized.obj") &&
+      !row.result.empty() &&
+      fs::is_regular_file(o.data_dir / row.result / "shell_structure_optimized.obj") &&
       fs::is_regular_file(o.data_dir / row.result / "base_mesh_optimized.obj");
   const std::optional<fs::path> mesh = their_mesh(row, o);
   if (!has_input && !has_result && !mesh) {
-    rr.skipped = row.input.empty() ? "no input in the authors' data (Table 1 names none for this row)"
-                                   : fmt::format("input {} not found under {}", row.input, o.data_dir.string());
+    rr.skipped = row.input.empty()
+                     ? "no input in the authors' data (Table 1 names none for this row)"
+                     : fmt::format("input {} not found under {}", row.input, o.data_dir.string());
     return rr;
   }
   auto attempt = [&](const std::string& name, auto&& fn) {
     if (!variants.count(name)) return;
     VariantResult v;
-    VariantProgress progress(o.progress ? &log : nullptr, fmt::format("#{} {} {}", row.index, row.surface, name));
+    VariantProgress progress(o.progress ? &log : nullptr,
+                             fmt::format("#{} {} {}", row.index, row.surface, name));
     try {
       v = fn(&progress);
     } catch (const std::exception& e) {
@@ -232,11 +241,11 @@ RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::str
   };
   if (has_result) attempt("result", [&](voussoir::Progress*) { return run_result(row, o); });
   if (has_input) attempt("ours", [&](voussoir::Progress* p) { return run_ours(row, o, p); });
-  if (mesh) attempt("theirs-mesh", [&](voussoir::Progress* p) { return run_theirs(row, o, *mesh, p); });
+  if (mesh)
+    attempt("theirs-mesh", [&](voussoir::Progress* p) { return run_theirs(row, o, *mesh, p); });
   if (rr.variants.empty()) rr.skipped = "none of the selected variants has its input for this row";
   rr.seconds = since(t0);
   return rr;
 }
-
 
 }  // namespace voussoir::table1

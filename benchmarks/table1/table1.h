@@ -35,12 +35,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kDefaultTrialBudget = 80'000;
 using Clock = std::chrono::steady_clock;
 
-inline double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+inline double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 /// The --quick rows (input basenames): the four fig. 17 rows, 45 to 133 faces, each with the
 /// authors' result shell and their optimized mesh.
-const std::vector<std::string> kQuickRows = {"Dome_F45", "Arch_4-8^2_F81", "Hyperbolic_3^2-4-3-4_F103",
-                                             "Roof_6^3_F133"};
+const std::vector<std::string> kQuickRows = {"Dome_F45", "Arch_4-8^2_F81",
+                                             "Hyperbolic_3^2-4-3-4_F103", "Roof_6^3_F133"};
 const std::vector<std::string> kVariants = {"result", "ours", "theirs-mesh"};
 
 enum Exit : int { kOk = 0, kCheckFailed = 1, kBadInput = 2, kInternal = 3 };
@@ -68,7 +70,8 @@ struct VariantResult {
   std::string error;
   int n = -1, ke = -1, kd = -1, kf = -1, ks = -1, ks_before = -1, kf_before = -1;
   std::optional<ErrorSummary> rigorous, upstream;
-  double t_optimize = kNaN, t_build = kNaN, t_merge = kNaN, t_eval_rigorous = kNaN, t_eval_upstream = kNaN;
+  double t_optimize = kNaN, t_build = kNaN, t_merge = kNaN, t_eval_rigorous = kNaN,
+         t_eval_upstream = kNaN;
   double t_total = kNaN;  ///< optimize mesh + build + merge (result: reading + both evaluations)
   bool stopped_by_budget = false;
   int merge_trials = -1, merge_accepted = -1;
@@ -110,7 +113,8 @@ std::optional<fs::path> their_mesh(const PaperRow& row, const Options& o);
 
 /// Runs the selected variants of one row that have their inputs (a failing variant is
 /// recorded as failed, not thrown), logging a line per variant.
-RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::string>& variants, Log& log);
+RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::string>& variants,
+                  Log& log);
 
 // writers.cpp
 
@@ -118,7 +122,8 @@ RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::str
 extern const std::vector<std::string> kCsvColumns, kTimeCsvColumns;
 /// The CSV of `columns`, one line per row and variant.
 std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::string>& columns);
-/// table1.md: the overview, counts and errors under both definitions, times, skipped rows and a summary.
+/// table1.md: the overview, counts and errors under both definitions, times, skipped rows and a
+/// summary.
 std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, double wall);
 /// The summary paragraph (rows at or below Table 1's K_S, times against the paper's).
 std::string summary(const std::vector<RowResult>& rows, double wall);

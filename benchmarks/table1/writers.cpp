@@ -21,7 +21,9 @@ std::string num(double v) {  // shortest round-trip form, empty for NaN
 }
 std::string num(int v) { return v < 0 ? "" : std::to_string(v); }
 
-std::string fixed(double v, int digits) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, digits); }
+std::string fixed(double v, int digits) {
+  return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, digits);
+}
 
 std::string secs(double s) {
   if (std::isnan(s)) return "–";
@@ -68,28 +70,84 @@ double paper_total_for(const PaperRow& p, const VariantResult& v) {
   if (v.variant == "theirs-mesh") return paper_seconds_angle(p);
   return kNaN;
 }
-double speedup_total(const PaperRow& p, const VariantResult& v) { return div(paper_total_for(p, v), v.t_total); }
-double ks_ratio(const PaperRow& p, const VariantResult& v) { return v.ks > 0 ? div(v.ks, p.ks) : kNaN; }
+double speedup_total(const PaperRow& p, const VariantResult& v) {
+  return div(paper_total_for(p, v), v.t_total);
+}
+double ks_ratio(const PaperRow& p, const VariantResult& v) {
+  return v.ks > 0 ? div(v.ks, p.ks) : kNaN;
+}
 bool beats_paper(const PaperRow& p, const VariantResult& v) {
   return v.ok() && v.ks > 0 && v.ks <= p.ks && v.rigorous && v.rigorous->eq3;
 }
 
 // table1.csv holds the results, table1_times.csv the times (and what is derived from them),
 // so that two runs can be compared file by file (scripts/compare-outputs).
-const std::vector<std::string> kCsvColumns = {
-    "row", "fig", "surface", "tau", "variant", "status", "input", "N", "K_E", "K_D", "K_F", "K_S",
-    "K_F_before_merge", "K_S_before_merge", "N_over_K_S", "C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg",
-    "O_max", "eq3", "upstream_C_avg_deg", "upstream_C_max_deg", "upstream_G_avg", "upstream_G_max",
-    "upstream_O_avg", "upstream_O_max", "upstream_eq3", "surface_distance_h", "worst_planarity_h",
-    "stopped_by_budget", "merge_trials", "merge_accepted", "merge_contacts", "paper_N", "paper_K_E", "paper_K_D", "paper_K_F",
-    "paper_K_S", "paper_N_over_K_S", "paper_C_avg_deg", "paper_C_max_deg", "paper_G_avg", "paper_G_max",
-    "paper_O_avg", "paper_O_max", "K_S_ours_over_paper", "note"};
-const std::vector<std::string> kTimeCsvColumns = {
-    "row", "surface", "variant", "optimize_mesh_s", "build_s", "merge_s", "total_s", "evaluate_rigorous_s",
-    "evaluate_upstream_s", "paper_optim_mesh_min", "paper_optim_angle_min", "speedup_mesh_paper_over_ours",
-    "speedup_angle_paper_over_ours", "speedup_total_paper_over_ours"};
+const std::vector<std::string> kCsvColumns = {"row",
+                                              "fig",
+                                              "surface",
+                                              "tau",
+                                              "variant",
+                                              "status",
+                                              "input",
+                                              "N",
+                                              "K_E",
+                                              "K_D",
+                                              "K_F",
+                                              "K_S",
+                                              "K_F_before_merge",
+                                              "K_S_before_merge",
+                                              "N_over_K_S",
+                                              "C_avg_deg",
+                                              "C_max_deg",
+                                              "G_avg",
+                                              "G_max",
+                                              "O_avg",
+                                              "O_max",
+                                              "eq3",
+                                              "upstream_C_avg_deg",
+                                              "upstream_C_max_deg",
+                                              "upstream_G_avg",
+                                              "upstream_G_max",
+                                              "upstream_O_avg",
+                                              "upstream_O_max",
+                                              "upstream_eq3",
+                                              "surface_distance_h",
+                                              "worst_planarity_h",
+                                              "stopped_by_budget",
+                                              "merge_trials",
+                                              "merge_accepted",
+                                              "merge_contacts",
+                                              "paper_N",
+                                              "paper_K_E",
+                                              "paper_K_D",
+                                              "paper_K_F",
+                                              "paper_K_S",
+                                              "paper_N_over_K_S",
+                                              "paper_C_avg_deg",
+                                              "paper_C_max_deg",
+                                              "paper_G_avg",
+                                              "paper_G_max",
+                                              "paper_O_avg",
+                                              "paper_O_max",
+                                              "K_S_ours_over_paper",
+                                              "note"};
+const std::vector<std::string> kTimeCsvColumns = {"row",
+                                                  "surface",
+                                                  "variant",
+                                                  "optimize_mesh_s",
+                                                  "build_s",
+                                                  "merge_s",
+                                                  "total_s",
+                                                  "evaluate_rigorous_s",
+                                                  "evaluate_upstream_s",
+                                                  "paper_optim_mesh_min",
+                                                  "paper_optim_angle_min",
+                                                  "speedup_mesh_paper_over_ours",
+                                                  "speedup_angle_paper_over_ours",
+                                                  "speedup_total_paper_over_ours"};
 
-std::string csv_line(const std::map<std::string, std::string>& f, const std::vector<std::string>& columns) {
+std::string csv_line(const std::map<std::string, std::string>& f,
+                     const std::vector<std::string>& columns) {
   std::string line;
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i > 0) line += ',';
@@ -106,13 +164,24 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
   out += "\n";
   for (const RowResult& r : rows) {
     const PaperRow& p = r.paper;
-    std::map<std::string, std::string> base = {
-        {"row", num(p.index)}, {"fig", p.fig}, {"surface", p.surface}, {"tau", num(p.tau)},
-        {"paper_N", num(p.n)}, {"paper_K_E", num(p.ke)}, {"paper_K_D", num(p.kd)}, {"paper_K_F", num(p.kf)},
-        {"paper_K_S", num(p.ks)}, {"paper_N_over_K_S", num(p.n_over_ks)}, {"paper_C_avg_deg", num(p.errors.c_avg)},
-        {"paper_C_max_deg", num(p.errors.c_max)}, {"paper_G_avg", num(p.errors.g_avg)}, {"paper_G_max", num(p.errors.g_max)},
-        {"paper_O_avg", num(p.errors.o_avg)}, {"paper_O_max", num(p.errors.o_max)},
-        {"paper_optim_mesh_min", num(p.optim_mesh_min)}, {"paper_optim_angle_min", num(p.optim_angle_min)}};
+    std::map<std::string, std::string> base = {{"row", num(p.index)},
+                                               {"fig", p.fig},
+                                               {"surface", p.surface},
+                                               {"tau", num(p.tau)},
+                                               {"paper_N", num(p.n)},
+                                               {"paper_K_E", num(p.ke)},
+                                               {"paper_K_D", num(p.kd)},
+                                               {"paper_K_F", num(p.kf)},
+                                               {"paper_K_S", num(p.ks)},
+                                               {"paper_N_over_K_S", num(p.n_over_ks)},
+                                               {"paper_C_avg_deg", num(p.errors.c_avg)},
+                                               {"paper_C_max_deg", num(p.errors.c_max)},
+                                               {"paper_G_avg", num(p.errors.g_avg)},
+                                               {"paper_G_max", num(p.errors.g_max)},
+                                               {"paper_O_avg", num(p.errors.o_avg)},
+                                               {"paper_O_max", num(p.errors.o_max)},
+                                               {"paper_optim_mesh_min", num(p.optim_mesh_min)},
+                                               {"paper_optim_angle_min", num(p.optim_angle_min)}};
     if (!r.skipped.empty()) {
       auto f = base;
       f["status"] = "skipped";
@@ -159,7 +228,8 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         if (v.variant != "result") f["stopped_by_budget"] = v.stopped_by_budget ? "1" : "0";
         f["merge_trials"] = num(v.merge_trials);
         f["merge_accepted"] = num(v.merge_accepted);
-        f["merge_contacts"] = v.merge_contacts >= 0 ? std::to_string(v.merge_contacts) : std::string();
+        f["merge_contacts"] =
+            v.merge_contacts >= 0 ? std::to_string(v.merge_contacts) : std::string();
         f["K_S_ours_over_paper"] = num(ks_ratio(p, v));
         f["speedup_mesh_paper_over_ours"] = num(speedup_mesh(p, v));
         f["speedup_angle_paper_over_ours"] = num(speedup_angle(p, v));
@@ -179,8 +249,8 @@ std::string variant_name(const VariantResult& v) {
 struct Summary {
   int ours_rows = 0, ours_beats = 0, theirs_rows = 0, theirs_beats = 0;
   std::vector<std::string> ours_beats_names, ours_worse_names;
-  double ours_total = 0, ours_opt = 0, ours_build = 0, ours_merge = 0, paper_total = 0, paper_mesh = 0,
-         paper_angle = 0;
+  double ours_total = 0, ours_opt = 0, ours_build = 0, ours_merge = 0, paper_total = 0,
+         paper_mesh = 0, paper_angle = 0;
   double theirs_total = 0, theirs_paper = 0;
   int ran = 0, skipped = 0, failed = 0;
 };
@@ -227,7 +297,8 @@ Summary summarize(const std::vector<RowResult>& rows) {
 
 std::string summary_text(const Summary& s, double wall) {
   std::string t;
-  t += fmt::format("ours: K_S ≤ Table 1's with Eq. 3 met on {} of {} rows", s.ours_beats, s.ours_rows);
+  t += fmt::format("ours: K_S ≤ Table 1's with Eq. 3 met on {} of {} rows", s.ours_beats,
+                   s.ours_rows);
   if (!s.ours_worse_names.empty()) {
     std::string names;
     for (const auto& n : s.ours_worse_names) names += (names.empty() ? "" : ", ") + n;
@@ -235,14 +306,17 @@ std::string summary_text(const Summary& s, double wall) {
   }
   t += fmt::format("; theirs-mesh: on {} of {} rows.\n", s.theirs_beats, s.theirs_rows);
   t += fmt::format(
-      "time, ours: {} s (optimize mesh {} s, build {} s, merge {} s) against Table 1's {} s (optim. mesh {} s, "
+      "time, ours: {} s (optimize mesh {} s, build {} s, merge {} s) against Table 1's {} s "
+      "(optim. mesh {} s, "
       "optim. angle {} s) on the same rows: paper / ours = {}",
-      secs(s.ours_total), secs(s.ours_opt), secs(s.ours_build), secs(s.ours_merge), secs(s.paper_total),
-      secs(s.paper_mesh), secs(s.paper_angle), ratio(div(s.paper_total, s.ours_total)));
-  t += fmt::format("; theirs-mesh: build + merge {} s against optim. angle {} s ({}).\n", secs(s.theirs_total),
-                   secs(s.theirs_paper), ratio(div(s.theirs_paper, s.theirs_total)));
-  t += fmt::format("{} rows run, {} skipped, {} variants failed; wall-clock {} s.", s.ran, s.skipped, s.failed,
-                   secs(wall));
+      secs(s.ours_total), secs(s.ours_opt), secs(s.ours_build), secs(s.ours_merge),
+      secs(s.paper_total), secs(s.paper_mesh), secs(s.paper_angle),
+      ratio(div(s.paper_total, s.ours_total)));
+  t += fmt::format("; theirs-mesh: build + merge {} s against optim. angle {} s ({}).\n",
+                   secs(s.theirs_total), secs(s.theirs_paper),
+                   ratio(div(s.theirs_paper, s.theirs_total)));
+  t += fmt::format("{} rows run, {} skipped, {} variants failed; wall-clock {} s.", s.ran,
+                   s.skipped, s.failed, secs(wall));
   return t;
 }
 
@@ -252,10 +326,11 @@ std::string machine_line(const Options& o, double wall) {
   char date[64] = "";
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&now));
-  return fmt::format("{}, {} hardware threads, TBB concurrency {}, --jobs {}; load average at the end {}; "
-                     "wall-clock {} s",
-                     date, std::thread::hardware_concurrency(), tbb::info::default_concurrency(), o.jobs,
-                     nl == 3 ? fmt::format("{:.2f}, {:.2f}, {:.2f}", load[0], load[1], load[2]) : "?", secs(wall));
+  return fmt::format(
+      "{}, {} hardware threads, TBB concurrency {}, --jobs {}; load average at the end {}; "
+      "wall-clock {} s",
+      date, std::thread::hardware_concurrency(), tbb::info::default_concurrency(), o.jobs,
+      nl == 3 ? fmt::format("{:.2f}, {:.2f}, {:.2f}", load[0], load[1], load[2]) : "?", secs(wall));
 }
 
 /// ", trial budget N per variant" and ", time budget S s per variant", as set.
@@ -272,12 +347,14 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   md += fmt::format("Made by `{}` ({}).\n\n", o.command, machine_line(o, wall));
   md += fmt::format(
       "Merge: m = {}, n = {} (0 = all), merges across polygon clusters {}, polygon tolerance {}{}. "
-      "Variants: *authors' result* = their result shell evaluated by voussoir; *ours* = voussoir's whole "
-      "pipeline from the Model_remeshed input (optimize mesh, build, merge); *theirs-mesh* = voussoir's build + "
-      "merge on the authors' optimized base mesh. Table 1's errors are under the authors' (upstream) rules; "
+      "Variants: *authors' result* = their result shell evaluated by voussoir; *ours* = voussoir's "
+      "whole "
+      "pipeline from the Model_remeshed input (optimize mesh, build, merge); *theirs-mesh* = "
+      "voussoir's build + "
+      "merge on the authors' optimized base mesh. Table 1's errors are under the authors' "
+      "(upstream) rules; "
       "Eq. 3 is decided by the rigorous ones.\n\n",
-      o.m, o.n, o.merge_polygons ? "on" : "off", o.polygon_tolerance,
-      budget_text(o));
+      o.m, o.n, o.merge_polygons ? "on" : "off", o.polygon_tolerance, budget_text(o));
 
   auto err = [](const std::optional<ErrorSummary>& e, int which) -> std::string {
     if (!e) return "–";
@@ -290,11 +367,15 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
     if (which == 1) return fixed(p.errors.g_avg, 4) + " / " + fixed(p.errors.g_max, 4);
     return fixed(p.errors.o_avg, 4) + " / " + fixed(p.errors.o_max, 4);
   };
-  auto row_name = [](const PaperRow& p) { return fmt::format("{} {} ({}, τ {})", p.index, p.surface, p.fig, p.tau); };
+  auto row_name = [](const PaperRow& p) {
+    return fmt::format("{} {} ({}, τ {})", p.index, p.surface, p.fig, p.tau);
+  };
 
   md += "## Overview\n\n";
-  md += "| # | row (fig., τ) | N | K_E, K_D | K_S Table 1 | K_S ours | K_S theirs-mesh | Eq. 3: authors' result / ours / "
-        "theirs-mesh | time Table 1 (s) | time ours (s) | paper / ours |\n";
+  md +=
+      "| # | row (fig., τ) | N | K_E, K_D | K_S Table 1 | K_S ours | K_S theirs-mesh | Eq. 3: "
+      "authors' result / ours / "
+      "theirs-mesh | time Table 1 (s) | time ours (s) | paper / ours |\n";
   md += "| ---: | --- | ---: | ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: |\n";
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
@@ -314,45 +395,60 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       return v->rigorous->eq3 ? "pass" : "fail";
     };
     const VariantResult* ours = by[1] != nullptr && by[1]->ok() ? by[1] : nullptr;
-    md += fmt::format("| {} | {} ({}, τ {}) | {} | {}, {} | {} | {} | {} | {} / {} / {} | {} | {}{} | {} |\n", p.index,
-                      p.surface, p.fig, p.tau, p.n, p.ke, p.kd, p.ks, ks(by[1]), ks(by[2]), eq3(by[0]), eq3(by[1]),
-                      eq3(by[2]), secs(paper_seconds_mesh(p) + paper_seconds_angle(p)),
-                      ours ? secs(ours->t_total) : "–", ours && ours->stopped_by_budget ? " (budget)" : "",
-                      ours ? ratio(speedup_total(p, *ours)) : "–");
+    md += fmt::format(
+        "| {} | {} ({}, τ {}) | {} | {}, {} | {} | {} | {} | {} / {} / {} | {} | {}{} | {} |\n",
+        p.index, p.surface, p.fig, p.tau, p.n, p.ke, p.kd, p.ks, ks(by[1]), ks(by[2]), eq3(by[0]),
+        eq3(by[1]), eq3(by[2]), secs(paper_seconds_mesh(p) + paper_seconds_angle(p)),
+        ours ? secs(ours->t_total) : "–", ours && ours->stopped_by_budget ? " (budget)" : "",
+        ours ? ratio(speedup_total(p, *ours)) : "–");
   }
-  md += "\nK_S in bold: at most Table 1's with Eq. 3 (rigorous) met. Time: Table 1's optim. mesh + optim. angle "
-        "minutes × 60; ours: optimize mesh + build + merge. \"(budget)\": the merge stopped at the time budget.\n\n";
+  md +=
+      "\nK_S in bold: at most Table 1's with Eq. 3 (rigorous) met. Time: Table 1's optim. mesh + "
+      "optim. angle "
+      "minutes × 60; ours: optimize mesh + build + merge. \"(budget)\": the merge stopped at the "
+      "time budget.\n\n";
 
   md += "## Counts and errors (rigorous metrics of the final M′)\n\n";
-  md += "| # row | source | N | K_E | K_D | K_F | K_S | K_S / paper | N/K_S | C avg / max (°) | G avg / max | "
-        "O avg / max | Eq. 3 | surface dist. (h) |\n";
-  md += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :---: | ---: |\n";
+  md +=
+      "| # row | source | N | K_E | K_D | K_F | K_S | K_S / paper | N/K_S | C avg / max (°) | G "
+      "avg / max | "
+      "O avg / max | Eq. 3 | surface dist. (h) |\n";
+  md +=
+      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :---: | "
+      "---: |\n";
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
     const PaperRow& p = r.paper;
-    md += fmt::format("| {} | Table 1 | {} | {} | {} | {} | {} | | {:.1f} | {} | {} | {} | (upstream) | |\n",
-                      row_name(p), p.n, p.ke, p.kd, p.kf, p.ks, p.n_over_ks, paper_err(p, 0), paper_err(p, 1),
-                      paper_err(p, 2));
+    md += fmt::format(
+        "| {} | Table 1 | {} | {} | {} | {} | {} | | {:.1f} | {} | {} | {} | (upstream) | |\n",
+        row_name(p), p.n, p.ke, p.kd, p.kf, p.ks, p.n_over_ks, paper_err(p, 0), paper_err(p, 1),
+        paper_err(p, 2));
     for (const VariantResult& v : r.variants) {
       if (!v.ok()) {
-        md += fmt::format("| | {} | failed: {} | | | | | | | | | | | |\n", variant_name(v), md_cell(v.error));
+        md += fmt::format("| | {} | failed: {} | | | | | | | | | | | |\n", variant_name(v),
+                          md_cell(v.error));
         continue;
       }
       const bool counts = v.ks > 0;
-      md += fmt::format("| | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", variant_name(v), v.n,
-                        counts ? num(v.ke) : "–", counts ? num(v.kd) : "–", counts ? num(v.kf) : "–",
-                        counts ? (beats_paper(p, v) ? fmt::format("**{}**", v.ks) : num(v.ks)) : "–",
-                        counts ? fixed(ks_ratio(p, v), 2) : "–",
-                        counts ? fixed(static_cast<double>(v.n) / v.ks, 1) : "–", err(v.rigorous, 0),
-                        err(v.rigorous, 1), err(v.rigorous, 2),
-                        v.rigorous ? (v.rigorous->eq3 ? "pass" : "**fail**") : "–",
-                        std::isnan(v.surface_distance) ? "" : fixed(v.surface_distance, 2));
+      md += fmt::format(
+          "| | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", variant_name(v),
+          v.n, counts ? num(v.ke) : "–", counts ? num(v.kd) : "–", counts ? num(v.kf) : "–",
+          counts ? (beats_paper(p, v) ? fmt::format("**{}**", v.ks) : num(v.ks)) : "–",
+          counts ? fixed(ks_ratio(p, v), 2) : "–",
+          counts ? fixed(static_cast<double>(v.n) / v.ks, 1) : "–", err(v.rigorous, 0),
+          err(v.rigorous, 1), err(v.rigorous, 2),
+          v.rigorous ? (v.rigorous->eq3 ? "pass" : "**fail**") : "–",
+          std::isnan(v.surface_distance) ? "" : fixed(v.surface_distance, 2));
     }
   }
-  md += "\nK_S in bold: at most Table 1's with Eq. 3 met. K_S and K_F are after the merge (K_F drops when "
-        "merges across polygon clusters empty one). Surface dist.: ours, the optimized base mesh's worst vertex "
-        "distance to the input mesh in mean edge lengths h (`voussoir run` accepts up to 0.5 h in its outer loop; "
-        "with the row's K_E, K_D fixed it is reported, not enforced).\n\n";
+  md +=
+      "\nK_S in bold: at most Table 1's with Eq. 3 met. K_S and K_F are after the merge (K_F drops "
+      "when "
+      "merges across polygon clusters empty one). Surface dist.: ours, the optimized base mesh's "
+      "worst vertex "
+      "distance to the input mesh in mean edge lengths h (`voussoir run` accepts up to 0.5 h in "
+      "its outer loop; "
+      "with the row's K_E, K_D fixed it is reported, not enforced).\n\n";
 
   md += "## Errors under the authors' (upstream) rules, as Table 1 computes them\n\n";
   md += "| # row | source | C avg / max (°) | G avg / max | O avg / max | Eq. 3 (upstream) |\n";
@@ -360,18 +456,21 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
     const PaperRow& p = r.paper;
-    md += fmt::format("| {} | Table 1 | {} | {} | {} | |\n", row_name(p), paper_err(p, 0), paper_err(p, 1),
-                      paper_err(p, 2));
+    md += fmt::format("| {} | Table 1 | {} | {} | {} | |\n", row_name(p), paper_err(p, 0),
+                      paper_err(p, 1), paper_err(p, 2));
     for (const VariantResult& v : r.variants) {
       if (!v.ok()) continue;
-      md += fmt::format("| | {} | {} | {} | {} | {} |\n", variant_name(v), err(v.upstream, 0), err(v.upstream, 1),
-                        err(v.upstream, 2), v.upstream ? (v.upstream->eq3 ? "pass" : "fail") : "–");
+      md += fmt::format("| | {} | {} | {} | {} | {} |\n", variant_name(v), err(v.upstream, 0),
+                        err(v.upstream, 1), err(v.upstream, 2),
+                        v.upstream ? (v.upstream->eq3 ? "pass" : "fail") : "–");
     }
   }
 
   md += "\n## Times (seconds; Table 1's minutes × 60)\n\n";
-  md += "| # row | source | optimize mesh | build | merge | total | Table 1 optim. mesh | Table 1 optim. angle | "
-        "paper / ours: mesh | angle | total |\n";
+  md +=
+      "| # row | source | optimize mesh | build | merge | total | Table 1 optim. mesh | Table 1 "
+      "optim. angle | "
+      "paper / ours: mesh | angle | total |\n";
   md += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
@@ -379,16 +478,19 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
     bool first = true;
     for (const VariantResult& v : r.variants) {
       if (!v.ok() || v.variant == "result") continue;
-      md += fmt::format("| {} | {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} |\n", first ? row_name(p) : "",
-                        v.variant, v.variant == "ours" ? secs(v.t_optimize) : "–", secs(v.t_build), secs(v.t_merge),
-                        v.stopped_by_budget ? " (budget)" : "", secs(v.t_total), secs(paper_seconds_mesh(p)),
-                        secs(paper_seconds_angle(p)), ratio(speedup_mesh(p, v)), ratio(speedup_angle(p, v)),
-                        ratio(speedup_total(p, v)));
+      md += fmt::format(
+          "| {} | {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} |\n", first ? row_name(p) : "",
+          v.variant, v.variant == "ours" ? secs(v.t_optimize) : "–", secs(v.t_build),
+          secs(v.t_merge), v.stopped_by_budget ? " (budget)" : "", secs(v.t_total),
+          secs(paper_seconds_mesh(p)), secs(paper_seconds_angle(p)), ratio(speedup_mesh(p, v)),
+          ratio(speedup_angle(p, v)), ratio(speedup_total(p, v)));
       first = false;
     }
   }
-  md += "\nTotal = optimize mesh + build + merge (theirs-mesh: build + merge, against Table 1's optim. angle "
-        "alone). The upstream evaluation of M′ is not included.\n";
+  md +=
+      "\nTotal = optimize mesh + build + merge (theirs-mesh: build + merge, against Table 1's "
+      "optim. angle "
+      "alone). The upstream evaluation of M′ is not included.\n";
 
   std::string skipped;
   for (const RowResult& r : rows)
@@ -421,8 +523,11 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
   j["seconds"] = {{"wall", wall}};
   ordered_json list = ordered_json::array();
   for (const RowResult& r : rows) {
-    ordered_json row = {{"row", r.paper.index}, {"fig", r.paper.fig}, {"surface", r.paper.surface},
-                        {"tau", r.paper.tau},   {"input", r.paper.input}};
+    ordered_json row = {{"row", r.paper.index},
+                        {"fig", r.paper.fig},
+                        {"surface", r.paper.surface},
+                        {"tau", r.paper.tau},
+                        {"input", r.paper.input}};
     if (!r.skipped.empty()) {
       row["skipped"] = r.skipped;
       list.push_back(std::move(row));
@@ -444,14 +549,20 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
         x["rigorous"] = errors_json(v.rigorous);
         x["upstream"] = errors_json(v.upstream);
         auto t = [](double s) { return std::isnan(s) ? ordered_json(nullptr) : ordered_json(s); };
-        x["seconds"] = {{"optimize_mesh", t(v.t_optimize)}, {"build", t(v.t_build)},       {"merge", t(v.t_merge)},
-                        {"total", t(v.t_total)},            {"evaluate_rigorous", t(v.t_eval_rigorous)},
+        x["seconds"] = {{"optimize_mesh", t(v.t_optimize)},
+                        {"build", t(v.t_build)},
+                        {"merge", t(v.t_merge)},
+                        {"total", t(v.t_total)},
+                        {"evaluate_rigorous", t(v.t_eval_rigorous)},
                         {"evaluate_upstream", t(v.t_eval_upstream)}};
         if (!std::isnan(v.surface_distance))
-          x["mesh"] = {{"surface_distance_h", v.surface_distance}, {"worst_planarity_h", v.worst_planarity}};
+          x["mesh"] = {{"surface_distance_h", v.surface_distance},
+                       {"worst_planarity_h", v.worst_planarity}};
         x["stopped_by_budget"] = v.stopped_by_budget;
         if (v.merge_trials >= 0)
-          x["merge"] = {{"trials", v.merge_trials}, {"accepted", v.merge_accepted}, {"contacts", v.merge_contacts}};
+          x["merge"] = {{"trials", v.merge_trials},
+                        {"accepted", v.merge_accepted},
+                        {"contacts", v.merge_contacts}};
       }
       vs[v.variant] = std::move(x);
     }
@@ -463,7 +574,8 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
   return j;
 }
 
-
-std::string summary(const std::vector<RowResult>& rows, double wall) { return summary_text(summarize(rows), wall); }
+std::string summary(const std::vector<RowResult>& rows, double wall) {
+  return summary_text(summarize(rows), wall);
+}
 
 }  // namespace voussoir::table1

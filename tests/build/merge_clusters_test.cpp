@@ -39,7 +39,8 @@ PolyMesh varied_surface() { return testing::translation_surface(8, 0.08, -0.05);
 using testing::expect_same_metrics;
 
 /// θ equal bit for bit (NaN on the missing side of boundary edges equals NaN).
-bool same_angles(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
+bool same_angles(const std::vector<std::array<double, 2>>& a,
+                 const std::vector<std::array<double, 2>>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t e = 0; e < a.size(); ++e)
     for (int s = 0; s < 2; ++s)
@@ -63,8 +64,8 @@ void expect_valid_state(MergeState& state, const BuildResult& original) {
     EXPECT_LT(std::fabs(a.theta_deg[e][1] - alpha / 2), beta) << "Eq. 2, edge " << e;
     const Halfspace& p = planes[edge.face[0]].side[edge.side[0]];
     const Halfspace& q = planes[edge.face[1]].side[edge.side[1]];
-    EXPECT_TRUE(p.normal.x == -q.normal.x && p.normal.y == -q.normal.y && p.normal.z == -q.normal.z &&
-                p.offset == -q.offset)
+    EXPECT_TRUE(p.normal.x == -q.normal.x && p.normal.y == -q.normal.y &&
+                p.normal.z == -q.normal.z && p.offset == -q.offset)
         << "the two elements of edge " << e << " share its partition plane exactly";
     // The labels of the two sides are complements in the edge's dihedral cluster.
     if (a.label[e][0].kind != AngleLabel::Kind::kUnclustered) {
@@ -116,7 +117,8 @@ TEST(MergeGraph, SideCostsAreSubgraphSizesMinusOne) {
     return std::make_pair(state.cluster_of(f), ((j - chosen) % L + L) % L);
   };
   for (int c : state.clusters())
-    for (int k = 0; k < static_cast<int>(r.base.mesh.faces[state.members(c)[0]].size()); ++k) adj[{c, k}];
+    for (int k = 0; k < static_cast<int>(r.base.mesh.faces[state.members(c)[0]].size()); ++k)
+      adj[{c, k}];
   for (const MeshEdge& e : r.base.topology.edges) {
     if (e.is_boundary()) continue;
     const auto p = node(e.face[0], e.side[0]), q = node(e.face[1], e.side[1]);
@@ -162,12 +164,14 @@ TEST(MergeGraph, TargetsAreInTheSamePolygonClusterAndOrdered) {
       const MergeCandidate& c = targets[i];
       EXPECT_EQ(c.modify, md);
       EXPECT_NE(c.target, md);
-      EXPECT_EQ(r.polygons.cluster[state.members(c.target)[0]], r.polygons.cluster[state.members(md)[0]]);
+      EXPECT_EQ(r.polygons.cluster[state.members(c.target)[0]],
+                r.polygons.cluster[state.members(md)[0]]);
       EXPECT_GE(c.changed_sides, 1);
       if (i > 0) {
         const MergeCandidate& p = targets[i - 1];
-        EXPECT_TRUE(p.changed_sides < c.changed_sides ||
-                    (p.changed_sides == c.changed_sides && p.angle_change_deg <= c.angle_change_deg));
+        EXPECT_TRUE(
+            p.changed_sides < c.changed_sides ||
+            (p.changed_sides == c.changed_sides && p.angle_change_deg <= c.angle_change_deg));
       }
       ++seen;
     }
@@ -198,7 +202,8 @@ TEST_P(RandomMergeSequences, KeepEveryInvariant) {
     const int md = cl[std::uniform_int_distribution<int>(0, static_cast<int>(cl.size()) - 1)(rng)];
     auto targets = state.target_candidates(md, 1000);
     if (targets.empty()) continue;
-    MergeCandidate c = targets[std::uniform_int_distribution<int>(0, static_cast<int>(targets.size()) - 1)(rng)];
+    MergeCandidate c =
+        targets[std::uniform_int_distribution<int>(0, static_cast<int>(targets.size()) - 1)(rng)];
     c.propagate = rng() % 2 == 0;
     const bool check = rng() % 3 != 0;
     const int before = state.template_count();
@@ -231,14 +236,18 @@ TEST_P(RandomMergeSequences, KeepEveryInvariant) {
   EXPECT_GE(accepted, 5);
   EXPECT_GE(rejected, 1);
   EXPECT_GE(undone, 1);
-  if (GetParam()) EXPECT_NE(state.polygons().cluster, r.polygons.cluster) << "some polygon clusters merged";
+  if (GetParam())
+    EXPECT_NE(state.polygons().cluster, r.polygons.cluster) << "some polygon clusters merged";
   EXPECT_LT(state.template_count(), start);
   // The evaluator did not evaluate everything every time.
-  EXPECT_LT(state.contacts_evaluated(), static_cast<std::size_t>(accepted + rejected + 1) * r.metrics.contacts.size());
+  EXPECT_LT(state.contacts_evaluated(),
+            static_cast<std::size_t>(accepted + rejected + 1) * r.metrics.contacts.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(MergeState, RandomMergeSequences, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "AcrossPolygonClusters" : "WithinPolygonClusters"; });
+                         [](const auto& info) {
+                           return info.param ? "AcrossPolygonClusters" : "WithinPolygonClusters";
+                         });
 
 TEST(MergeClusters, MergingPolygonClustersLowersKF) {
   BuildResult plain = build(varied_surface(), 0.3, 1, 4, 0.002), across = plain;
@@ -263,7 +272,8 @@ TEST(MergeClusters, MergingPolygonClustersLowersKF) {
     EXPECT_LE(c, next);
     if (c == next) ++next;
   }
-  EXPECT_EQ(cluster_elements(across.base, across.polygons, across.angles).size(), b.templates_after);
+  EXPECT_EQ(cluster_elements(across.base, across.polygons, across.angles).size(),
+            b.templates_after);
 }
 
 TEST(MergeState, RejectsBadCandidates) {
@@ -356,8 +366,9 @@ TEST(MergeClusters, FixedCountModeGoesPastTheThresholdsAndReportsTheErrors) {
   o.target_templates = (m.templates_after + plain.templates_after) / 2;
   const MergeResult mid = merge_clusters(t, o);
   EXPECT_LE(mid.templates_after, o.target_templates);
-  EXPECT_GT(mid.steps.size() >= 2 ? mid.steps[mid.steps.size() - 2].templates : mid.templates_before,
-            o.target_templates);
+  EXPECT_GT(
+      mid.steps.size() >= 2 ? mid.steps[mid.steps.size() - 2].templates : mid.templates_before,
+      o.target_templates);
 }
 
 TEST(MergeClusters, RejectsBadOptions) {
@@ -407,7 +418,8 @@ TEST(MergeClusters, AuthorsBaseMeshesReachTheirTemplateCounts) {
     double tau;
     int ke, kd, theirs;
   };
-  for (const Case& c : {Case{"Dome_F45", 0.18, 4, 6, 8}, Case{"Hyperbolic_3^2-4-3-4_F103", 0.08, 3, 7, 29}}) {
+  for (const Case& c :
+       {Case{"Dome_F45", 0.18, 4, 6, 8}, Case{"Hyperbolic_3^2-4-3-4_F103", 0.08, 3, 7, 29}}) {
     SCOPED_TRACE(c.dir);
     const auto path = *run / c.dir / "base_mesh_optimized.obj";
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing";

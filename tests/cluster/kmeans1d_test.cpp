@@ -183,14 +183,29 @@ std::vector<double> random_values(std::mt19937_64& rng, std::size_t n, int kind)
   std::vector<double> v(n);
   for (auto& x : v) {
     switch (kind) {
-      case 0: x = u(rng); break;                                         // continuous
-      case 1: x = static_cast<double>(rng() % 4); break;                 // integers 0..3
-      case 2: x = 0.05 + 0.001 * static_cast<double>(rng() % 7); break;  // edge lengths, grid
-      case 3: x = 180 + 1e-6 * g(rng); break;                            // angles, tiny spread
-      case 4: x = pool[rng() % pool.size()]; break;                      // 3 values repeated
-      case 5: x = 0.1 * static_cast<double>(static_cast<int>(rng() % 7) - 3); break;  // ±0.1 grid
-      case 6: x = 170 + 10 * u(rng); break;                                   // angles, wide spread
-      default: x = 60 + 30 * static_cast<double>(rng() % 5) + 1e-3 * g(rng);  // far groups
+      case 0:
+        x = u(rng);
+        break;  // continuous
+      case 1:
+        x = static_cast<double>(rng() % 4);
+        break;  // integers 0..3
+      case 2:
+        x = 0.05 + 0.001 * static_cast<double>(rng() % 7);
+        break;  // edge lengths, grid
+      case 3:
+        x = 180 + 1e-6 * g(rng);
+        break;  // angles, tiny spread
+      case 4:
+        x = pool[rng() % pool.size()];
+        break;  // 3 values repeated
+      case 5:
+        x = 0.1 * static_cast<double>(static_cast<int>(rng() % 7) - 3);
+        break;  // ±0.1 grid
+      case 6:
+        x = 170 + 10 * u(rng);
+        break;  // angles, wide spread
+      default:
+        x = 60 + 30 * static_cast<double>(rng() % 5) + 1e-3 * g(rng);  // far groups
     }
   }
   return v;

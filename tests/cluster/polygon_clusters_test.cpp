@@ -17,12 +17,13 @@
 #include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/geometry/dmath.h"
-#include "voussoir/io/obj.h"
 #include "voussoir/geometry/rigid.h"
+#include "voussoir/io/obj.h"
 
 namespace voussoir {
 namespace {
 
+using testing::cylinder_grid;
 using testing::folded_strip;
 using testing::honeycomb;
 using testing::polygon_fan;
@@ -33,7 +34,6 @@ using testing::sphere_cap;
 using testing::tiling_3_12_12;
 using testing::tiling_4_8_8;
 using testing::translation_surface;
-using testing::cylinder_grid;
 
 struct Clustered {
   BaseMesh base;
@@ -41,7 +41,8 @@ struct Clustered {
   PolygonClusters pc;
 };
 
-Clustered cluster(const PolyMesh& mesh, int ke, double tolerance = PolygonClusterOptions{}.tolerance) {
+Clustered cluster(const PolyMesh& mesh, int ke,
+                  double tolerance = PolygonClusterOptions{}.tolerance) {
   Clustered c;
   c.base = analyze_base_mesh(mesh);
   c.edges = kmeans1d(c.base.edge_length, ke);
@@ -82,7 +83,8 @@ double size2(const Clustered& c, int f) {
 std::vector<int> ids(const Clustered& c, int f, int shift) {
   const int L = face_size(c, f);
   std::vector<int> out;
-  for (int k = 0; k < L; ++k) out.push_back(c.edges.label[c.base.topology.face_edges[f][(shift + k) % L]]);
+  for (int k = 0; k < L; ++k)
+    out.push_back(c.edges.label[c.base.topology.face_edges[f][(shift + k) % L]]);
   return out;
 }
 
@@ -113,7 +115,8 @@ void expect_well_formed(const Clustered& c, bool check_residual = true) {
     const auto& eq = pc.equivalent_shifts[f];
     EXPECT_TRUE(std::is_sorted(eq.begin(), eq.end()));
     EXPECT_EQ(std::set<int>(eq.begin(), eq.end()).size(), eq.size());
-    EXPECT_NE(std::find(eq.begin(), eq.end(), pc.shift[f]), eq.end()) << "shift among equivalent_shifts";
+    EXPECT_NE(std::find(eq.begin(), eq.end(), pc.shift[f]), eq.end())
+        << "shift among equivalent_shifts";
     double best = INFINITY;
     for (int s : eq) {
       EXPECT_EQ(ids(c, f, s), ids(c, ref, 0)) << "shift " << s;
@@ -201,7 +204,8 @@ TEST(PolygonClusters, RectanglesTakeTheShiftThatAligns) {
   ASSERT_EQ(two.pc.count, 1);
   for (int f = 0; f < 12; ++f) {
     const int s = two.pc.shift[f];
-    EXPECT_EQ(two.pc.equivalent_shifts[f], (std::vector<int>{std::min(s, (s + 2) % 4), std::max(s, (s + 2) % 4)}))
+    EXPECT_EQ(two.pc.equivalent_shifts[f],
+              (std::vector<int>{std::min(s, (s + 2) % 4), std::max(s, (s + 2) % 4)}))
         << f;
   }
   expect_congruent_correspondence(two);
@@ -406,7 +410,8 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
       // rhombus is within the tolerance of a square — its quarter turn misfits by
       // 2 sin|45° - a/2| at the far corners.
       EXPECT_EQ(c.pc.shift[f] % 2, 0) << f;
-      const double quarter = 2 * std::fabs(dmath::sin((45 - angles[f] / 2) * std::numbers::pi / 180));
+      const double quarter =
+          2 * std::fabs(dmath::sin((45 - angles[f] / 2) * std::numbers::pi / 180));
       const std::vector<int> expected =
           quarter <= k.tolerance ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 2};
       EXPECT_EQ(c.pc.equivalent_shifts[f], expected) << f;
@@ -434,7 +439,8 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
     for (int f = 0; f < 7; ++f) {
       const bool acute = start_offset(c.pc.reference[c.pc.cluster[f]], 4) % 2 == 0;
       const double a = angles[f] / 2 * std::numbers::pi / 180;
-      EXPECT_NEAR(fan_diagonals(c.base.mesh, f, c.pc.shift[f])[0], acute ? 2 * dmath::cos(a) : 2 * dmath::sin(a), 1e-12)
+      EXPECT_NEAR(fan_diagonals(c.base.mesh, f, c.pc.shift[f])[0],
+                  acute ? 2 * dmath::cos(a) : 2 * dmath::sin(a), 1e-12)
           << f;
     }
   }
@@ -445,7 +451,8 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
 /// An isosceles trapezoid with bases `bottom` (at y = 0) and `top` (at y = h), centred on x0,
 /// counter-clockwise from the bottom left, starting at corner `start`.
 std::vector<Vec3> trapezoid(double x0, double bottom, double top, double h, int start) {
-  std::vector<Vec3> p{{x0 - bottom / 2, 0, 0}, {x0 + bottom / 2, 0, 0}, {x0 + top / 2, h, 0}, {x0 - top / 2, h, 0}};
+  std::vector<Vec3> p{
+      {x0 - bottom / 2, 0, 0}, {x0 + bottom / 2, 0, 0}, {x0 + top / 2, h, 0}, {x0 - top / 2, h, 0}};
   std::rotate(p.begin(), p.begin() + start, p.end());
   return p;
 }
@@ -454,10 +461,11 @@ TEST(PolygonClusters, ShiftIsChosenAgainstTheClusterReference) {
   // K_E = 1 puts isosceles trapezoids of two shapes in one ID group: A, then copies of a wider
   // one B, translated and listed from B's corner `start`. The diagonals split {A} from the
   // B's; a copy must correspond to B, its own cluster's reference, by its listing (shift =
-  // -start mod 4, residual 0). Against A, the best alignments of a B are two mirror-related quarter turns
-  // of equal residual, so a shift chosen against A (the ID group's first face) instead of
+  // -start mod 4, residual 0). Against A, the best alignments of a B are two mirror-related quarter
+  // turns of equal residual, so a shift chosen against A (the ID group's first face) instead of
   // against B can pair the copy with B by a half turn — bases swapped.
-  for (const auto& [x0, start] : {std::pair{10.0, 0}, std::pair{20.0, 2}, std::pair{10.0, 1}, std::pair{10.0, 3}}) {
+  for (const auto& [x0, start] :
+       {std::pair{10.0, 0}, std::pair{20.0, 2}, std::pair{10.0, 1}, std::pair{10.0, 3}}) {
     SCOPED_TRACE(::testing::Message() << "copy at x = " << x0 << " from corner " << start);
     testing::MeshBuilder b;
     b.add_face(trapezoid(0, 1.3, 0.67, 1.27, 0));
@@ -482,11 +490,15 @@ TEST(PolygonClusters, ShiftIsChosenAgainstTheClusterReference) {
 
 TEST(PolygonClusters, DatasetsAreWellFormed) {
   std::vector<std::pair<std::string, PolyMesh>> meshes{
-      {"elliptic vault", read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh}};
+      {"elliptic vault",
+       read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh}};
   if (const auto data = testing::upstream_data_dir()) {
     for (const char* name : {"Cylinder", "Hyperbolic", "Igloo"})
-      meshes.emplace_back(name, read_obj(*data / "result/fig_14_curvature" / name / "base_mesh_optimized.obj").mesh);
-    meshes.emplace_back("teaser", read_obj(*data / "result/fig_1_teaser/base_mesh_optimized.obj").mesh);
+      meshes.emplace_back(
+          name,
+          read_obj(*data / "result/fig_14_curvature" / name / "base_mesh_optimized.obj").mesh);
+    meshes.emplace_back("teaser",
+                        read_obj(*data / "result/fig_1_teaser/base_mesh_optimized.obj").mesh);
   }
   for (const auto& [name, mesh] : meshes)
     for (int ke : {1, 2, 4}) {
@@ -504,12 +516,14 @@ TEST(PolygonClusters, DatasetsAreWellFormed) {
         const double chosen = residual(c, f, c.pc.shift[f], ref);
         if (chosen > best * (1 + 1e-9) + 1e-20 * size2(c, f)) {
           ++worse;
-          if ((chosen - best) / size2(c, f) > worst) worst = (chosen - best) / size2(c, f), worst_chosen = chosen, worst_best = best;
+          if ((chosen - best) / size2(c, f) > worst)
+            worst = (chosen - best) / size2(c, f), worst_chosen = chosen, worst_best = best;
         }
       }
-      EXPECT_EQ(worse, 0) << "faces whose shift is not the best alignment to their reference; worst: residual "
-                          << worst_chosen << " instead of " << worst_best << " (excess " << worst
-                          << " of the squared face size)";
+      EXPECT_EQ(worse, 0)
+          << "faces whose shift is not the best alignment to their reference; worst: residual "
+          << worst_chosen << " instead of " << worst_best << " (excess " << worst
+          << " of the squared face size)";
     }
 }
 

@@ -51,7 +51,9 @@ bool finite(const ApproxDD& a) {
   return std::isfinite(a.v.hi) && std::isfinite(a.v.lo) && std::isfinite(a.e);
 }
 std::string show(const ApproxD& a) { return hex(a.v) + " +- " + hex(a.e); }
-std::string show(const ApproxDD& a) { return hex(a.v.hi) + " + " + hex(a.v.lo) + " +- " + hex(a.e); }
+std::string show(const ApproxDD& a) {
+  return hex(a.v.hi) + " + " + hex(a.v.lo) + " +- " + hex(a.e);
+}
 
 /// Spacing of the doubles just above |x|.
 double ulp_above(double x) {
@@ -72,7 +74,9 @@ bool contains_zero(const A& a) {
   return abs(centre(a)) <= q(a.e);
 }
 
-double uniform(Rng& g, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+double uniform(Rng& g, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(g);
+}
 int uniform_int(Rng& g, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
 
 /// A random double: mostly a full 53-bit mantissa with magnitude 2^-66..2^66 (about
@@ -140,10 +144,18 @@ Tracked<A> synthetic(Rng& g, const A& centre_only, int min_bits, int max_bits) {
   }
   t.a.e = e;
   switch (uniform_int(g, 0, 3)) {
-    case 0: t.x = c + q(e); break;
-    case 1: t.x = c - q(e); break;
-    case 2: t.x = c; break;
-    default: t.x = c + q(e) * Rational(uniform_int(g, -1024, 1024), 1024); break;
+    case 0:
+      t.x = c + q(e);
+      break;
+    case 1:
+      t.x = c - q(e);
+      break;
+    case 2:
+      t.x = c;
+      break;
+    default:
+      t.x = c + q(e) * Rational(uniform_int(g, -1024, 1024), 1024);
+      break;
   }
   return t;
 }
@@ -151,19 +163,23 @@ Tracked<A> synthetic(Rng& g, const A& centre_only, int min_bits, int max_bits) {
 enum class Op { kAdd, kSub, kMul, kDiv };
 const char* op_name(Op op) {
   switch (op) {
-    case Op::kAdd: return "+";
-    case Op::kSub: return "-";
-    case Op::kMul: return "*";
-    default: return "/";
+    case Op::kAdd:
+      return "+";
+    case Op::kSub:
+      return "-";
+    case Op::kMul:
+      return "*";
+    default:
+      return "/";
   }
 }
 
 struct Counters {
-  long checked = 0;            // results checked
-  long divisions = 0;          // divide calls
-  long refused = 0;            // divide returned nullopt
-  long zero_divisors = 0;      // divisor enclosure contains zero (must be refused)
-  long rounded = 0;            // round_certified succeeded
+  long checked = 0;        // results checked
+  long divisions = 0;      // divide calls
+  long refused = 0;        // divide returned nullopt
+  long zero_divisors = 0;  // divisor enclosure contains zero (must be refused)
+  long rounded = 0;        // round_certified succeeded
   long round_attempts = 0;
   long sign_known = 0;
   long failures = 0;
@@ -175,7 +191,8 @@ std::string check_value(const A& r, const Rational& x, Counters& c) {
   std::ostringstream out;
   ++c.checked;
   if (!finite(r) || !(r.e >= 0)) out << " non-finite or negative enclosure " << show(r) << ";";
-  if (!encloses(r, x)) out << " enclosure " << show(r) << " misses the exact value " << to_string(x) << ";";
+  if (!encloses(r, x))
+    out << " enclosure " << show(r) << " misses the exact value " << to_string(x) << ";";
   if (auto s = r.sign()) {
     ++c.sign_known;
     if (*s != sgn(x)) out << " sign() " << *s << " but the exact sign is " << sgn(x) << ";";
@@ -187,7 +204,8 @@ std::string check_value(const A& r, const Rational& x, Counters& c) {
     if (auto d = round_certified(r)) {
       ++c.rounded;
       if (*d != round_to_nearest(x))
-        out << " round_certified " << hex(*d) << " but the nearest double is " << hex(round_to_nearest(x)) << ";";
+        out << " round_certified " << hex(*d) << " but the nearest double is "
+            << hex(round_to_nearest(x)) << ";";
     }
   }
   return out.str();
@@ -195,14 +213,23 @@ std::string check_value(const A& r, const Rational& x, Counters& c) {
 
 /// Applies op to a and b, checks the result, and returns it if there is one.
 template <class A>
-std::optional<Tracked<A>> apply_and_check(Op op, const Tracked<A>& a, const Tracked<A>& b, Counters& c,
-                                          std::string& failure) {
+std::optional<Tracked<A>> apply_and_check(Op op, const Tracked<A>& a, const Tracked<A>& b,
+                                          Counters& c, std::string& failure) {
   Tracked<A> r;
   r.depth = std::max(a.depth, b.depth) + 1;
   switch (op) {
-    case Op::kAdd: r.a = a.a + b.a; r.x = a.x + b.x; break;
-    case Op::kSub: r.a = a.a - b.a; r.x = a.x - b.x; break;
-    case Op::kMul: r.a = a.a * b.a; r.x = a.x * b.x; break;
+    case Op::kAdd:
+      r.a = a.a + b.a;
+      r.x = a.x + b.x;
+      break;
+    case Op::kSub:
+      r.a = a.a - b.a;
+      r.x = a.x - b.x;
+      break;
+    case Op::kMul:
+      r.a = a.a * b.a;
+      r.x = a.x * b.x;
+      break;
     case Op::kDiv: {
       ++c.divisions;
       const std::optional<A> d = divide(a.a, b.a);
@@ -253,8 +280,10 @@ Counters random_operations(std::uint64_t seed, int pairs, int min_bits, int max_
     return t;
   };
   auto make_centre = [&](double d) {
-    if constexpr (std::is_same_v<A, ApproxDD>) return ApproxDD(random_dd(g, d), 0);
-    else return ApproxD(d, 0);
+    if constexpr (std::is_same_v<A, ApproxDD>)
+      return ApproxDD(random_dd(g, d), 0);
+    else
+      return ApproxD(d, 0);
   };
   auto fresh = [&]() -> Tracked<A> {
     const int kind = uniform_int(g, 0, 9);
@@ -279,7 +308,8 @@ Counters random_operations(std::uint64_t seed, int pairs, int min_bits, int max_
     } else {
       b = ApproxD(nearly_negated(g, a.a.v), 0);
     }
-    Tracked<A> t = uniform_int(g, 0, 1) == 0 ? Tracked<A>{b, centre(b), 0} : synthetic(g, b, min_bits, max_bits);
+    Tracked<A> t = uniform_int(g, 0, 1) == 0 ? Tracked<A>{b, centre(b), 0}
+                                             : synthetic(g, b, min_bits, max_bits);
     if (uniform_int(g, 0, 1) == 0) {  // b ≈ +a instead
       t.a = -t.a;
       t.x = -t.x;
@@ -304,8 +334,10 @@ Counters random_operations(std::uint64_t seed, int pairs, int min_bits, int max_
       if (r && r->depth < 4 && finite(r->a)) {
         const double h = std::fabs(head(r->a));
         if (h == 0 || (h > 1e-100 && h < 1e100)) {
-          if (pool.size() < kPool) pool.push_back(*r);
-          else pool[next_slot++ % kPool] = *r;
+          if (pool.size() < kPool)
+            pool.push_back(*r);
+          else
+            pool[next_slot++ % kPool] = *r;
         }
       }
     }
@@ -350,8 +382,10 @@ TEST(Certified, ExactZeroResults) {
   int refused_dd = 0, refused_d = 0;
   for (int i = 0; i < 20000; ++i) {
     const double x = random_double(g), y = random_double(g), z = random_double(g);
-    const ApproxDD dd = (ApproxDD(x) * ApproxDD(y)) * ApproxDD(z) - ApproxDD(x) * (ApproxDD(y) * ApproxDD(z));
-    const ApproxD d = (ApproxD(x) * ApproxD(y)) * ApproxD(z) - ApproxD(x) * (ApproxD(y) * ApproxD(z));
+    const ApproxDD dd =
+        (ApproxDD(x) * ApproxDD(y)) * ApproxDD(z) - ApproxDD(x) * (ApproxDD(y) * ApproxDD(z));
+    const ApproxD d =
+        (ApproxD(x) * ApproxD(y)) * ApproxD(z) - ApproxD(x) * (ApproxD(y) * ApproxD(z));
     const DD xd = random_dd(g, x);
     const ApproxDD w = ApproxDD(xd, std::fabs(y)) - ApproxDD(xd, std::fabs(y));
     for (const ApproxDD& v : {dd, w}) {
@@ -381,7 +415,8 @@ TEST(Certified, DivideRefusesDivisorsContainingZero) {
   for (int i = 0; i < 20000; ++i) {
     const double v = random_double(g);
     const double e = std::fabs(v) * (i % 3 == 0 ? 1.0 : uniform(g, 1, 8)) + (v == 0 ? 1.0 : 0.0);
-    EXPECT_FALSE(divide(ApproxDD(random_double(g)), ApproxDD(DD(v), e))) << hex(v) << " +- " << hex(e);
+    EXPECT_FALSE(divide(ApproxDD(random_double(g)), ApproxDD(DD(v), e)))
+        << hex(v) << " +- " << hex(e);
     EXPECT_FALSE(divide(ApproxD(random_double(g)), ApproxD(v, e))) << hex(v) << " +- " << hex(e);
     EXPECT_FALSE(ApproxDD(DD(v), e).sign()) << hex(v) << " +- " << hex(e);
     EXPECT_FALSE(ApproxD(v, e).sign()) << hex(v) << " +- " << hex(e);
@@ -411,7 +446,8 @@ TEST(Certified, ErrorFreeTransformations) {
     ASSERT_EQ(p, a * b);
     ASSERT_EQ(q(p) + q(e), q(a) * q(b)) << hex(a) << " " << hex(b);
     // The double-word building blocks meet their stated bounds.
-    const DD x = random_dd(g, a), y = i % 4 == 0 ? DD(-x.hi, nearly_negated(g, x.lo)) : random_dd(g, b);
+    const DD x = random_dd(g, a),
+             y = i % 4 == 0 ? DD(-x.hi, nearly_negated(g, x.lo)) : random_dd(g, b);
     const Rational xy_sum = q(x.hi) + q(x.lo) + q(y.hi) + q(y.lo);
     const DD sum = dd_add(x, y);
     const double u = kU;
@@ -451,7 +487,8 @@ TEST(Certified, RoundCertifiedEdgeCases) {
     if (h == 0) continue;
     // Half the gap to the next double of larger or of smaller magnitude (they differ at
     // powers of two), slightly perturbed: x is near a rounding boundary.
-    const double up = 0.5 * ulp_above(h), down = 0.5 * (std::fabs(h) - std::nextafter(std::fabs(h), 0.0));
+    const double up = 0.5 * ulp_above(h),
+                 down = 0.5 * (std::fabs(h) - std::nextafter(std::fabs(h), 0.0));
     double off = (g() & 1) ? up : -down;
     off *= 1 + std::ldexp(uniform(g, -1, 1), -uniform_int(g, 1, 50));
     ApproxDD x;
@@ -500,17 +537,29 @@ TEST(Certified, RoundCertifiedIsUsefulOnGenericValues) {
     for (int s = 0; s < steps; ++s) {
       const double d = uniform(g, 0.5, 2);  // positive: no cancellation
       switch (uniform_int(g, 0, 2)) {
-        case 0: v = v + ApproxDD(d); x += q(d); break;
-        case 1: v = v * ApproxDD(d); x *= q(d); break;
-        default: v = *divide(v, ApproxDD(d)); x /= q(d); break;
+        case 0:
+          v = v + ApproxDD(d);
+          x += q(d);
+          break;
+        case 1:
+          v = v * ApproxDD(d);
+          x *= q(d);
+          break;
+        default:
+          v = *divide(v, ApproxDD(d));
+          x /= q(d);
+          break;
       }
     }
     count(v, x);
   }
   int sums_ok = 0;
-  for (int i = 0; i < 10000; ++i) sums_ok += round_certified(ApproxDD(uniform(g, 0.5, 2)) + ApproxDD(uniform(g, 0.5, 2))).has_value();
+  for (int i = 0; i < 10000; ++i)
+    sums_ok +=
+        round_certified(ApproxDD(uniform(g, 0.5, 2)) + ApproxDD(uniform(g, 0.5, 2))).has_value();
   std::cout << "[Certified] round_certified succeeded on " << ok << " of " << total
-            << " generic values (and on " << sums_ok << " of 10000 sums of two doubles)" << std::endl;
+            << " generic values (and on " << sums_ok << " of 10000 sums of two doubles)"
+            << std::endl;
   testing::Test::RecordProperty("round_certified_successes", ok);
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(ok, total * 0.99);
@@ -531,7 +580,8 @@ TEST(Certified, UnderflowKeepsEnclosures) {
     const auto s = dd.sign();
     EXPECT_TRUE(!s || *s == sgn(x)) << hex(c[0]) << " * " << hex(c[1]) << ": sign " << *s;
     const auto r = round_certified(dd);
-    EXPECT_TRUE(!r || *r == round_to_nearest(x)) << hex(c[0]) << " * " << hex(c[1]) << ": " << hex(*r);
+    EXPECT_TRUE(!r || *r == round_to_nearest(x))
+        << hex(c[0]) << " * " << hex(c[1]) << ": " << hex(*r);
     const ApproxD d = ApproxD(c[0]) * ApproxD(c[1]);
     EXPECT_TRUE(encloses(d, x)) << hex(c[0]) << " * " << hex(c[1]) << " = " << show(d);
     const auto sd = d.sign();

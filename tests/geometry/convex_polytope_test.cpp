@@ -42,8 +42,8 @@ TEST(ConvexPolytope, UnitCubeFromPointsAndHalfspaces) {
 
 TEST(ConvexPolytope, CubeAgainstShiftedCubes) {
   const ConvexPolytope a = cube();
-  const double shifts[][3] = {{0.5, 0.25, 0.125}, {0.75, 0, 0}, {-0.5, 0.5, -0.25},
-                              {0.0625, 0.9375, 0.5}};
+  const double shifts[][3] = {
+      {0.5, 0.25, 0.125}, {0.75, 0, 0}, {-0.5, 0.5, -0.25}, {0.0625, 0.9375, 0.5}};
   for (const auto& s : shifts) {
     const ConvexPolytope c = intersect(a, cube({s[0], s[1], s[2]}));
     Rational expected(1);
@@ -78,8 +78,8 @@ TEST(ConvexPolytope, CubeAgainstRotatedCube) {
 
 TEST(ConvexPolytope, WedgesPrismsAndTetrahedra) {
   // Triangular prism x, y >= 0, x + y <= 1, 0 <= z <= 1.
-  const ConvexPolytope wedge =
-      convex_hull(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
+  const ConvexPolytope wedge = convex_hull(
+      std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
   EXPECT_EQ(wedge.face_count(), 5u);
   EXPECT_EQ(exact_volume(wedge), q(1, 2));
   // Its part with x >= 1/2: a prism over a triangle with legs 1/2.
@@ -93,8 +93,8 @@ TEST(ConvexPolytope, WedgesPrismsAndTetrahedra) {
   const ConvexPolytope tet =
       convex_hull(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
   EXPECT_EQ(exact_volume(tet), q(1, 6));
-  const std::vector<Halfspace> rest = {{{1, 0, 0}, -1}, {{-1, 0, 0}, 0}, {{0, 1, 0}, -1},
-                                       {{0, -1, 0}, 0}, {{0, 0, 1}, -1}, {{0, 0, -1}, 0},
+  const std::vector<Halfspace> rest = {{{1, 0, 0}, -1},  {{-1, 0, 0}, 0}, {{0, 1, 0}, -1},
+                                       {{0, -1, 0}, 0},  {{0, 0, 1}, -1}, {{0, 0, -1}, 0},
                                        {{-1, -1, -1}, 1}};
   EXPECT_EQ(exact_volume(polytope_from_halfspaces(rest)), q(5, 6));
   // Regular hexagonal prism of circumradius 1 and height 2: 3*sqrt(3) (rounded vertices).
@@ -124,7 +124,8 @@ TEST(ConvexPolytope, TouchingIntersectionsHaveLowerDimension) {
   EXPECT_EQ(vertex.vertex(0), (Vec3{1, 1, 1}));
   EXPECT_TRUE(intersect(a, cube({1.5, 0, 0})).is_empty());
   // Lower-dimensional operands: a face of one cube against another cube and polygon.
-  const ConvexPolytope square = convex_hull(std::vector<Vec3>{{0.5, 0.5, 1}, {1.5, 0.5, 1}, {1.5, 1.5, 1}, {0.5, 1.5, 1}});
+  const ConvexPolytope square =
+      convex_hull(std::vector<Vec3>{{0.5, 0.5, 1}, {1.5, 0.5, 1}, {1.5, 1.5, 1}, {0.5, 1.5, 1}});
   EXPECT_EQ(square.dimension(), 2);
   const ConvexPolytope top = intersect(a, square);
   EXPECT_EQ(top.dimension(), 2);
@@ -201,7 +202,7 @@ TEST(ConvexPolytope, ContainsIsExact) {
   EXPECT_FALSE(contains(a, {1 + 0x1p-52, 0.5, 0.5}));
   const ConvexPolytope tet =
       convex_hull(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
-  EXPECT_TRUE(contains(tet, {0.25, 0.25, 0.5}));   // on the slanted face exactly
+  EXPECT_TRUE(contains(tet, {0.25, 0.25, 0.5}));  // on the slanted face exactly
   EXPECT_FALSE(contains(tet, {0.25, 0.25, 0.5 + 0x1p-53}));
 }
 
@@ -209,8 +210,8 @@ TEST(ConvexPolytope, VolumeIsCorrectlyRounded) {
   // A thin sliver whose volume is not a double: the rounded value equals the exact one's
   // nearest double.
   const ConvexPolytope a = cube();
-  const ConvexPolytope b = convex_hull(
-      std::vector<Vec3>{{0.1, 0.2, 0.3}, {0.7, 0.1, 0.9}, {0.3, 0.8, 0.2}, {0.9, 0.9, 0.95}, {0.5, 0.5, 1.3}});
+  const ConvexPolytope b = convex_hull(std::vector<Vec3>{
+      {0.1, 0.2, 0.3}, {0.7, 0.1, 0.9}, {0.3, 0.8, 0.2}, {0.9, 0.9, 0.95}, {0.5, 0.5, 1.3}});
   const ConvexPolytope i = intersect(a, b);
   EXPECT_EQ(volume(i), round_to_nearest(exact_volume(i)));
   const certified::ApproxDD e = volume_enclosure(i);

@@ -42,7 +42,8 @@ double correctly_rounded(Mpfr2 f, double x, double y) {
 /// |a - b| in units of the last place of b.
 double ulps(double a, double b) {
   if (a == b) return 0;
-  return std::abs(a - b) / (std::nextafter(std::abs(b), std::numeric_limits<double>::infinity()) - std::abs(b));
+  return std::abs(a - b) /
+         (std::nextafter(std::abs(b), std::numeric_limits<double>::infinity()) - std::abs(b));
 }
 
 /// Inputs from -r to r, irregularly spaced (not multiples of simple fractions).
@@ -59,21 +60,29 @@ TEST(Dmath, WithinOneUlpOfTheCorrectlyRoundedValue) {
     Mpfr1 reference;
     double range;
   };
-  const Case cases[] = {{"sin", dmath::sin, mpfr_sin, 20},      {"cos", dmath::cos, mpfr_cos, 20},
-                        {"tan", dmath::tan, mpfr_tan, 1.5},     {"asin", dmath::asin, mpfr_asin, 1},
-                        {"acos", dmath::acos, mpfr_acos, 1},    {"atan", dmath::atan, mpfr_atan, 50},
-                        {"exp", dmath::exp, mpfr_exp, 50},      {"sinh", dmath::sinh, mpfr_sinh, 20},
-                        {"cosh", dmath::cosh, mpfr_cosh, 20},   {"asinh", dmath::asinh, mpfr_asinh, 1e3}};
+  const Case cases[] = {
+      {"sin", dmath::sin, mpfr_sin, 20},    {"cos", dmath::cos, mpfr_cos, 20},
+      {"tan", dmath::tan, mpfr_tan, 1.5},   {"asin", dmath::asin, mpfr_asin, 1},
+      {"acos", dmath::acos, mpfr_acos, 1},  {"atan", dmath::atan, mpfr_atan, 50},
+      {"exp", dmath::exp, mpfr_exp, 50},    {"sinh", dmath::sinh, mpfr_sinh, 20},
+      {"cosh", dmath::cosh, mpfr_cosh, 20}, {"asinh", dmath::asinh, mpfr_asinh, 1e3}};
   for (const Case& c : cases)
     for (double x : samples(c.range))
-      if (std::abs(x) <= c.range) EXPECT_LE(ulps(c.f(x), correctly_rounded(c.reference, x)), 1.0) << c.name << "(" << x << ")";
+      if (std::abs(x) <= c.range)
+        EXPECT_LE(ulps(c.f(x), correctly_rounded(c.reference, x)), 1.0)
+            << c.name << "(" << x << ")";
   for (double x : samples(1e6))
-    if (x > 0) EXPECT_LE(ulps(dmath::log(x), correctly_rounded(mpfr_log, x)), 1.0) << "log(" << x << ")";
+    if (x > 0)
+      EXPECT_LE(ulps(dmath::log(x), correctly_rounded(mpfr_log, x)), 1.0) << "log(" << x << ")";
   for (double y : samples(3, 60))
     for (double x : samples(3, 60)) {
-      EXPECT_LE(ulps(dmath::atan2(y, x), correctly_rounded(mpfr_atan2, y, x)), 1.0) << "atan2(" << y << ", " << x << ")";
-      EXPECT_LE(ulps(dmath::hypot(x, y), correctly_rounded(mpfr_hypot, x, y)), 1.0) << "hypot(" << x << ", " << y << ")";
-      if (x > 0) EXPECT_LE(ulps(dmath::pow(x, y), correctly_rounded(mpfr_pow, x, y)), 1.0) << "pow(" << x << ", " << y << ")";
+      EXPECT_LE(ulps(dmath::atan2(y, x), correctly_rounded(mpfr_atan2, y, x)), 1.0)
+          << "atan2(" << y << ", " << x << ")";
+      EXPECT_LE(ulps(dmath::hypot(x, y), correctly_rounded(mpfr_hypot, x, y)), 1.0)
+          << "hypot(" << x << ", " << y << ")";
+      if (x > 0)
+        EXPECT_LE(ulps(dmath::pow(x, y), correctly_rounded(mpfr_pow, x, y)), 1.0)
+            << "pow(" << x << ", " << y << ")";
     }
 }
 
@@ -116,7 +125,8 @@ TEST(Dmath, DegreesReduceExactly) {
 }
 
 TEST(Dmath, HypotHasNoOverflowOrUnderflowAndKeepsTheSpecialCases) {
-  constexpr double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double inf = std::numeric_limits<double>::infinity(),
+                   nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(dmath::hypot(3, 4), 5);
   EXPECT_EQ(dmath::hypot(-3, 4), 5);
   EXPECT_EQ(dmath::hypot(0, 0), 0);

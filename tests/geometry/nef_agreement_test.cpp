@@ -115,9 +115,12 @@ int affine_dimension(const std::vector<KPoint>& pts, std::vector<KPoint>* basis 
   if (pts.empty()) return -1;
   std::vector<KPoint> b{pts[0]};
   for (const KPoint& p : pts) {
-    if (b.size() == 1 && p != b[0]) b.push_back(p);
-    else if (b.size() == 2 && !CGAL::collinear(b[0], b[1], p)) b.push_back(p);
-    else if (b.size() == 3 && !CGAL::coplanar(b[0], b[1], b[2], p)) b.push_back(p);
+    if (b.size() == 1 && p != b[0])
+      b.push_back(p);
+    else if (b.size() == 2 && !CGAL::collinear(b[0], b[1], p))
+      b.push_back(p);
+    else if (b.size() == 3 && !CGAL::coplanar(b[0], b[1], b[2], p))
+      b.push_back(p);
   }
   if (basis) *basis = b;
   return static_cast<int>(b.size()) - 1;
@@ -234,7 +237,8 @@ Facts voussoir_facts(const ConvexPolytope& p) {
 std::string compare(const ConvexPolytope& p, const Facts& want, const std::string& what) {
   std::ostringstream out;
   const Facts got = voussoir_facts(p);
-  if (got.dim != want.dim) out << "\n  " << what << ": dimension " << got.dim << ", Nef " << want.dim;
+  if (got.dim != want.dim)
+    out << "\n  " << what << ": dimension " << got.dim << ", Nef " << want.dim;
   if (got.vertices != want.vertices) {
     out << "\n  " << what << ": " << got.vertices.size() << " vertices, Nef "
         << want.vertices.size();
@@ -273,8 +277,8 @@ struct Operand {
   ConvexPolytope poly;
   Nef nef;
   std::string desc;
-  std::vector<Vec3> points;    // hull operands: the input points
-  std::vector<Halfspace> hs;   // halfspace operands: the halfspaces
+  std::vector<Vec3> points;   // hull operands: the input points
+  std::vector<Halfspace> hs;  // halfspace operands: the halfspaces
 };
 
 struct Stats {
@@ -345,7 +349,9 @@ void report(const char* family, const Stats& st) {
 
 // ---- random generation ----------------------------------------------------------------
 
-double uniform(Rng& g, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+double uniform(Rng& g, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(g);
+}
 int uniform_int(Rng& g, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
 double log_uniform(Rng& g, double lo, double hi) {
   return dmath::exp(uniform(g, dmath::log(lo), dmath::log(hi)));
@@ -464,7 +470,9 @@ Operand random_p(Rng& g, int i) {
   return random_hull(g, centre, scale * uniform(g, 0.5, 1.5), uniform_int(g, 6, 20));
 }
 
-std::string label(const char* family, int i) { return std::string(family) + " pair " + std::to_string(i); }
+std::string label(const char* family, int i) {
+  return std::string(family) + " pair " + std::to_string(i);
+}
 
 /// Adds random points beyond `x` as seen from `c` (x + s (x - c), s log-uniform in
 /// [1e-4, 1.5], jittered by up to s |x - c| / 2), keeping those `keep` accepts, until `pts`
@@ -519,14 +527,17 @@ TEST(NefAgreement, ReferenceSanity) {
   EXPECT_EQ(vertex.number_of_edges(), 0u);
   EXPECT_EQ(vertex.number_of_vertices(), 1u);
   EXPECT_EQ(nef_dimension(vertex), 0);
-  EXPECT_EQ(nef_facts(vertex).vertices, (std::vector<QPoint>{{Rational(1), Rational(1), Rational(1)}}));
+  EXPECT_EQ(nef_facts(vertex).vertices,
+            (std::vector<QPoint>{{Rational(1), Rational(1), Rational(1)}}));
   const Nef none = cube * nef_of_points(box_points({1.5, 0, 0}, {2, 1, 1}));
   EXPECT_TRUE(none.is_empty());
   EXPECT_EQ(nef_dimension(none), -1);
   // Tetrahedron: volume 1/6 regardless of the fan's apex.
-  EXPECT_EQ(nef_facts(nef_of_points({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})).volume, Rational(1, 6));
+  EXPECT_EQ(nef_facts(nef_of_points({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})).volume,
+            Rational(1, 6));
   // Lower-dimensional references: polygon, segment, point.
-  const Facts sq = nef_facts(nef_of_points({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}}));
+  const Facts sq =
+      nef_facts(nef_of_points({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}}));
   EXPECT_EQ(sq.dim, 2);
   EXPECT_EQ(sq.vertices.size(), 4u);
   EXPECT_EQ(sq.faces, 1u);
@@ -540,7 +551,8 @@ TEST(NefAgreement, ReferenceSanity) {
   // And voussoir on the same cases.
   Stats st;
   const Operand unit = hull_operand(box_points({0, 0, 0}, {1, 1, 1}));
-  EXPECT_EQ(check_pair(unit, hull_operand(box_points({1, 0.25, 0.5}, {2, 1.25, 1.5})), st, "face"), 2);
+  EXPECT_EQ(check_pair(unit, hull_operand(box_points({1, 0.25, 0.5}, {2, 1.25, 1.5})), st, "face"),
+            2);
   EXPECT_EQ(check_pair(unit, hull_operand(box_points({1, 1, 0.5}, {2, 2, 1.5})), st, "edge"), 1);
   EXPECT_EQ(check_pair(unit, hull_operand(box_points({1, 1, 1}, {2, 2, 2})), st, "vertex"), 0);
   EXPECT_EQ(check_pair(unit, hull_operand(box_points({1.5, 0, 0}, {2, 1, 1})), st, "none"), -1);
@@ -610,7 +622,8 @@ TEST(NefAgreement, TouchingFaces) {
     const FacePlanes planes(p.poly);
     const Vec3 pc = centroid_of(p.poly);
     double size = 0;  // circumradius about the vertex centroid
-    for (std::size_t v = 0; v < p.poly.vertex_count(); ++v) size = std::fmax(size, norm(p.poly.vertex(v) - pc));
+    for (std::size_t v = 0; v < p.poly.vertex_count(); ++v)
+      size = std::fmax(size, norm(p.poly.vertex(v) - pc));
     for (int j = 0; j < 3; ++j) {
       const std::size_t f = uniform_int(g, 0, static_cast<int>(p.poly.face_count()) - 1);
       const auto& cyc = p.poly.face(f);
@@ -731,7 +744,8 @@ TEST(NefAgreement, Nested) {
       const bool near_boundary = j == 2;
       std::vector<Vec3> pts;
       while (pts.size() < p.poly.vertex_count() || !full_dimensional(pts)) {
-        const Vec3 v = p.poly.vertex(uniform_int(g, 0, static_cast<int>(p.poly.vertex_count()) - 1));
+        const Vec3 v =
+            p.poly.vertex(uniform_int(g, 0, static_cast<int>(p.poly.vertex_count()) - 1));
         const double t = near_boundary ? log_uniform(g, 1e-9, 1e-2) : 0.5;
         const Vec3 x = v + t * (c - v) + (0.2 * t * norm(c - v)) * in_unit_ball(g);
         if (planes.strictly_inside(x)) pts.push_back(x);
@@ -757,7 +771,8 @@ TEST(NefAgreement, Nested) {
 std::vector<Vec3> grid_points(Rng& g, int n) {
   std::vector<Vec3> p;
   for (int i = 0; i < n; ++i)
-    p.push_back({double(uniform_int(g, 0, 4)), double(uniform_int(g, 0, 4)), double(uniform_int(g, 0, 4))});
+    p.push_back(
+        {double(uniform_int(g, 0, 4)), double(uniform_int(g, 0, 4)), double(uniform_int(g, 0, 4))});
   return p;
 }
 
@@ -802,10 +817,12 @@ Operand grid_operand(Rng& g) {
                                  {{0, -1, 0}, lo.y}, {{0, 0, 1}, -hi.z}, {{0, 0, -1}, lo.z}};
     const int cuts = uniform_int(g, 1, 5);
     while (static_cast<int>(hs.size()) < 6 + cuts) {
-      const Vec3 n{double(uniform_int(g, -2, 2)), double(uniform_int(g, -2, 2)), double(uniform_int(g, -2, 2))};
+      const Vec3 n{double(uniform_int(g, -2, 2)), double(uniform_int(g, -2, 2)),
+                   double(uniform_int(g, -2, 2))};
       if (n == Vec3{}) continue;
       // Through a grid point of the box, so the result is never empty (it may be flat).
-      const Vec3 through{double(uniform_int(g, int(lo.x), int(hi.x))), double(uniform_int(g, int(lo.y), int(hi.y))),
+      const Vec3 through{double(uniform_int(g, int(lo.x), int(hi.x))),
+                         double(uniform_int(g, int(lo.y), int(hi.y))),
                          double(uniform_int(g, int(lo.z), int(hi.z)))};
       hs.push_back({n, -dot(n, through)});
       if (uniform_int(g, 0, 5) == 0) hs.push_back({2 * n, -2 * dot(n, through)});  // same plane
@@ -871,8 +888,9 @@ TEST(NefAgreement, IntegerGrid) {
   }
   report("g integer grid", st);
   std::cout << "[NefAgreement] g integer grid: " << identical << " identical pairs, "
-            << from_halfspaces << " operands from integer halfspaces; operand dimension -1: "
-            << operand_dims[0] << ", 0: " << operand_dims[1] << ", 1: " << operand_dims[2]
+            << from_halfspaces
+            << " operands from integer halfspaces; operand dimension -1: " << operand_dims[0]
+            << ", 0: " << operand_dims[1] << ", 1: " << operand_dims[2]
             << ", 2: " << operand_dims[3] << ", 3: " << operand_dims[4] << std::endl;
   for (int d = 0; d < 5; ++d) EXPECT_GT(st.dims[d], 20) << "dimension " << d - 1;
 }

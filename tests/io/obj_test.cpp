@@ -117,8 +117,8 @@ TEST(ObjRead, IgnoresCommentsAndOtherKeywords) {
       "\n"
       "   \t \n"
       "v 0 0 0 # trailing comment\n"
-      "v 1 0 0 1.0\n"              // w
-      "v 0 1 0 0.5 0.25 1\n"       // vertex colour
+      "v 1 0 0 1.0\n"         // w
+      "v 0 1 0 0.5 0.25 1\n"  // vertex colour
       "vt 0.5 0.5\n"
       "vn 0 0 1\n"
       "vp 0.1 0.2\n"
@@ -436,7 +436,8 @@ TEST(ObjRead, ParsesTwentyThousandVerticesQuickly) {
   PolyMesh mesh;
   const int n = 142;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) mesh.vertices.push_back({i * 0.0137, j * 0.0291, dmath::sin(i * j * 1e-3)});
+    for (int j = 0; j < n; ++j)
+      mesh.vertices.push_back({i * 0.0137, j * 0.0291, dmath::sin(i * j * 1e-3)});
   for (int i = 0; i + 1 < n; ++i)
     for (int j = 0; j + 1 < n; ++j)
       mesh.faces.push_back({i * n + j, (i + 1) * n + j, (i + 1) * n + j + 1, i * n + j + 1});

@@ -40,7 +40,8 @@ PolyMesh grid(int nx, int ny, Vec3 offset = {}) {
 /// The unit cube [0,1]^3 (vertex index = x + 2y + 4z) with outward counter-clockwise faces.
 PolyMesh cube() {
   PolyMesh mesh;
-  for (int i = 0; i < 8; ++i) mesh.vertices.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
+  for (int i = 0; i < 8; ++i)
+    mesh.vertices.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
   mesh.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   return mesh;
 }
@@ -59,7 +60,8 @@ PolyMesh folded_pair(double phi_deg) {
 /// Index of the edge between vertices a and b.
 int edge_between(const MeshTopology& t, int a, int b) {
   for (std::size_t e = 0; e < t.edges.size(); ++e)
-    if ((t.edges[e].v[0] == a && t.edges[e].v[1] == b) || (t.edges[e].v[0] == b && t.edges[e].v[1] == a))
+    if ((t.edges[e].v[0] == a && t.edges[e].v[1] == b) ||
+        (t.edges[e].v[0] == b && t.edges[e].v[1] == a))
       return int(e);
   return -1;
 }
@@ -160,7 +162,8 @@ TEST(BaseMesh, OctahedronWithMixedOrientation) {
 }
 
 TEST(BaseMesh, FoldedPairGivesExactAngle) {
-  for (double phi : {1.0, 30.0, 45.0, 90.0, 135.0, 170.0, -1.0, -30.0, -90.0, -150.0, -170.0, 1e-7, -1e-7}) {
+  for (double phi :
+       {1.0, 30.0, 45.0, 90.0, 135.0, 170.0, -1.0, -30.0, -90.0, -150.0, -170.0, 1e-7, -1e-7}) {
     SCOPED_TRACE(phi);
     const BaseMesh b = analyze_base_mesh(folded_pair(phi));
     const int e = edge_between(b.topology, 0, 1);
@@ -201,7 +204,8 @@ TEST(BaseMesh, DihedralIsSymmetric) {
     std::swap(b.faces[0], b.faces[1]);
     const BaseMesh ra = analyze_base_mesh(a), rb = analyze_base_mesh(b);
     const int ea = edge_between(ra.topology, 0, 1), eb = edge_between(rb.topology, 0, 1);
-    EXPECT_NE(ra.mesh.faces[ra.topology.edges[ea].face[0]], rb.mesh.faces[rb.topology.edges[eb].face[0]]);
+    EXPECT_NE(ra.mesh.faces[ra.topology.edges[ea].face[0]],
+              rb.mesh.faces[rb.topology.edges[eb].face[0]]);
     EXPECT_EQ(ra.dihedral_deg[ea], rb.dihedral_deg[eb]) << phi;
   }
 
@@ -210,7 +214,8 @@ TEST(BaseMesh, DihedralIsSymmetric) {
   PolyMesh bumpy = grid(5, 4);
   for (std::size_t v = 0; v < bumpy.vertices.size(); ++v) {
     Vec3& p = bumpy.vertices[v];
-    p.z = 0.3 * dmath::sin(1.3 * p.x + 0.4) * dmath::cos(0.9 * p.y) + 0.05 * dmath::sin(7.0 * double(v));
+    p.z = 0.3 * dmath::sin(1.3 * p.x + 0.4) * dmath::cos(0.9 * p.y) +
+          0.05 * dmath::sin(7.0 * double(v));
     p.x += 0.1 * dmath::cos(3.0 * double(v));
   }
   PolyMesh backward = bumpy;
@@ -257,7 +262,8 @@ TEST(BaseMesh, ReorientsReversedFaces) {
     EXPECT_EQ(b.mesh.faces[f], expected) << f;
     // ... which is a rotation of the original cycle.
     std::vector<int> rotated = b.mesh.faces[f];
-    std::rotate(rotated.begin(), std::find(rotated.begin(), rotated.end(), original.faces[f][0]), rotated.end());
+    std::rotate(rotated.begin(), std::find(rotated.begin(), rotated.end(), original.faces[f][0]),
+                rotated.end());
     EXPECT_EQ(rotated, original.faces[f]) << f;
   }
   ASSERT_EQ(b.topology.interior_edge_count, 12);
@@ -282,7 +288,8 @@ TEST(BaseMesh, EachComponentKeepsItsFirstFaceOrientation) {
 
   // Two separate squares of opposite orientation are both kept.
   PolyMesh two;
-  two.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}};
+  two.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                  {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}};
   two.faces = {{0, 1, 2, 3}, {7, 6, 5, 4}};
   const BaseMesh t = analyze_base_mesh(two);
   EXPECT_EQ(t.flipped_faces, 0);
@@ -406,7 +413,7 @@ TEST(BaseMesh, DartIsLeastConvex) {
   // reflex vertex to (1, 0), plus a unit square.
   PolyMesh mesh;
   mesh.vertices = {{1, 0, 0}, {0, 3, 0}, {-1, 0, 0}, {0, 2.5, 0}, {0, 0, 0},
-                   {5, 0, 0}, {6, 0, 0}, {6, 1, 0}, {5, 1, 0}};
+                   {5, 0, 0}, {6, 0, 0}, {6, 1, 0},  {5, 1, 0}};
   mesh.faces = {{5, 6, 7, 8}, {0, 1, 2, 3}, {3, 4, 0}};
   const BaseMesh b = analyze_base_mesh(mesh);
   EXPECT_EQ(b.flipped_faces, 0);
@@ -427,7 +434,8 @@ TEST(BaseMesh, DartIsLeastConvex) {
 
   // Regular hexagon: every turning angle is 60°.
   PolyMesh hex;
-  for (int k = 0; k < 6; ++k) hex.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
+  for (int k = 0; k < 6; ++k)
+    hex.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
   hex.faces = {{0, 1, 2, 3, 4, 5}};
   EXPECT_NEAR(analyze_base_mesh(hex).convexity[0], std::sqrt(3.0) / 2, 1e-15);
 
@@ -440,7 +448,8 @@ TEST(BaseMesh, DartIsLeastConvex) {
 
 TEST(BaseMesh, FanDiagonals) {
   PolyMesh mesh;
-  for (int k = 0; k < 6; ++k) mesh.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
+  for (int k = 0; k < 6; ++k)
+    mesh.vertices.push_back({dmath::cos(k * kPi / 3), dmath::sin(k * kPi / 3), 0});
   mesh.vertices.push_back({3, 0, 0});
   mesh.vertices.push_back({4, 0, 0});
   mesh.vertices.push_back({4, 1, 0});
@@ -473,12 +482,13 @@ TEST(BaseMesh, UpstreamCylinderOptimized) {
   ASSERT_EQ(b.mesh.faces.size(), 475u);
   ASSERT_GE(b.least_planar_face, 0);
   const double worst = b.planarity[b.least_planar_face];
-  std::printf("Cylinder base_mesh_optimized: %d flipped faces, %d interior / %d boundary edges\n"
-              "  worst planarity %.6g (face %d), mean edge length %.6g, ratio %.3g\n"
-              "  least convex face %d (convexity %.4f)\n",
-              b.flipped_faces, b.topology.interior_edge_count, b.topology.boundary_edge_count,
-              worst, b.least_planar_face, b.mean_edge_length, worst / b.mean_edge_length,
-              b.least_convex_face, b.convexity[b.least_convex_face]);
+  std::printf(
+      "Cylinder base_mesh_optimized: %d flipped faces, %d interior / %d boundary edges\n"
+      "  worst planarity %.6g (face %d), mean edge length %.6g, ratio %.3g\n"
+      "  least convex face %d (convexity %.4f)\n",
+      b.flipped_faces, b.topology.interior_edge_count, b.topology.boundary_edge_count, worst,
+      b.least_planar_face, b.mean_edge_length, worst / b.mean_edge_length, b.least_convex_face,
+      b.convexity[b.least_convex_face]);
   EXPECT_GT(b.mean_edge_length, 0);
   EXPECT_LT(worst, 0.01 * b.mean_edge_length);
   double lo = 360, hi = 0;

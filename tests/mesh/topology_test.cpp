@@ -104,7 +104,8 @@ TEST(Topology, NonManifoldFanThrows) {
     build_topology(mesh);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "non-manifold edge between vertices 0 and 1: faces 0, 1 and 2");
+    EXPECT_EQ(std::string(e.what()),
+              "non-manifold edge between vertices 0 and 1: faces 0, 1 and 2");
   }
 }
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "fixtures.h"
-#include "voussoir/mesh/base_mesh.h"
 #include "voussoir/build/build.h"
+#include "voussoir/mesh/base_mesh.h"
 
 namespace voussoir {
 namespace {
@@ -26,9 +26,10 @@ using testing::sphere_cap;
 
 /// Bit-for-bit equality of two doubles (distinguishes -0 and +0).
 ::testing::AssertionResult same_bits(const char* a_expr, const char* b_expr, double a, double b) {
-  if (std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a_expr << " = " << a << " and " << b_expr << " = " << b
-                                       << " differ in their bits";
+  if (std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b))
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << a_expr << " = " << a << " and " << b_expr << " = " << b << " differ in their bits";
 }
 
 /// Every value of the metrics except the diagnostics refined_contacts / exact_contacts.
@@ -159,7 +160,8 @@ void random_walk(const Variants& v, const MetricOptions& options, int steps, uns
     if (action < 3 && !stack.empty()) {
       Outstanding o = std::move(stack.back());
       stack.pop_back();
-      for (auto it = o.previous.rbegin(); it != o.previous.rend(); ++it) mixed.set(it->first, it->second);
+      for (auto it = o.previous.rbegin(); it != o.previous.rend(); ++it)
+        mixed.set(it->first, it->second);
       inc.revert(std::move(o.undo));
       ++reverts;
     } else if (action == 3 && !stack.empty()) {
@@ -171,7 +173,8 @@ void random_walk(const Variants& v, const MetricOptions& options, int steps, uns
       Outstanding o;
       for (int i = 0; i < count; ++i) {
         const int e = std::uniform_int_distribution<int>(0, n - 1)(rng);
-        const int t = (mixed.source(e) + std::uniform_int_distribution<int>(1, variants - 1)(rng)) % variants;
+        const int t =
+            (mixed.source(e) + std::uniform_int_distribution<int>(1, variants - 1)(rng)) % variants;
         o.previous.emplace_back(e, mixed.source(e));
         mixed.set(e, t);
         changed.push_back(e);  // repeats are allowed
@@ -260,9 +263,7 @@ TEST_F(IncrementalEvaluatorTest, UndoMisuseIsRejected) {
   inc.revert(std::move(b));
   EXPECT_TRUE(b.empty());
   EXPECT_THROW(inc.revert(std::move(b)), std::invalid_argument);  // already reverted
-  {
-    IncrementalEvaluator::Undo dropped = inc.update(two);
-  }
+  { IncrementalEvaluator::Undo dropped = inc.update(two); }
   EXPECT_THROW(inc.revert(std::move(a)), std::logic_error);  // past an accepted update
   IncrementalEvaluator other(s);
   IncrementalEvaluator::Undo c = other.update(one);
@@ -289,7 +290,8 @@ TEST_F(IncrementalEvaluatorTest, FailedUpdateLeavesTheCacheUnchanged) {
   s.elements[e] = r.seamless.elements[e];
   for (std::size_t k = 0; k < s.contacts.size(); ++k)
     for (int side = 0; side < 2; ++side)
-      if (s.contacts[k].element[side] == e) s.contacts[k].face[side] = r.seamless.contacts[k].face[side];
+      if (s.contacts[k].element[side] == e)
+        s.contacts[k].face[side] = r.seamless.contacts[k].face[side];
   const std::vector<int> changed{e};
   EXPECT_THROW(evaluate(s), std::logic_error);
   const std::size_t evaluated = inc.contacts_evaluated();

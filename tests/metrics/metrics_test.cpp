@@ -63,14 +63,14 @@ MetricOptions upstream() {
 /// The correctly rounded value of atan(0.25) in degrees (MPFR, 256 bits).
 double atan_quarter_degrees() {
   mpfr_t a, pi;
-  mpfr_inits2(256, a, pi, (mpfr_ptr)nullptr);
+  mpfr_inits2(256, a, pi, (mpfr_ptr) nullptr);
   mpfr_set_d(a, 0.25, MPFR_RNDN);
   mpfr_atan(a, a, MPFR_RNDN);
   mpfr_mul_ui(a, a, 180, MPFR_RNDN);
   mpfr_const_pi(pi, MPFR_RNDN);
   mpfr_div(a, a, pi, MPFR_RNDN);
   const double d = mpfr_get_d(a, MPFR_RNDN);
-  mpfr_clears(a, pi, (mpfr_ptr)nullptr);
+  mpfr_clears(a, pi, (mpfr_ptr) nullptr);
   return d;
 }
 
@@ -237,7 +237,8 @@ std::array<bool, 6> flags(const ThresholdCheck& p) {
   return {p.c_avg, p.c_max, p.g_avg, p.g_max, p.o_avg, p.o_max};
 }
 std::array<double, 6> values(const Metrics& m) {
-  return {m.errors.c_avg, m.errors.c_max, m.errors.g_avg, m.errors.g_max, m.errors.o_avg, m.errors.o_max};
+  return {m.errors.c_avg, m.errors.c_max, m.errors.g_avg,
+          m.errors.g_max, m.errors.o_avg, m.errors.o_max};
 }
 
 TEST(MetricsThresholds, Defaults) {
@@ -442,7 +443,8 @@ TEST(MetricsReport, JsonParsesWithEverySection) {
   EXPECT_EQ(c.at("G").get<double>(), 0.03125);
   EXPECT_EQ(c.at("O").get<double>(), 0.03125);
 
-  const nlohmann::json g = nlohmann::json::parse(metrics_to_json(evaluate(perturbed_grid(3), upstream())));
+  const nlohmann::json g =
+      nlohmann::json::parse(metrics_to_json(evaluate(perturbed_grid(3), upstream())));
   EXPECT_EQ(g.at("definition"), "upstream");
   EXPECT_EQ(g.at("contacts").size(), 12u);
   EXPECT_EQ(g.at("base_edge_count"), 24);

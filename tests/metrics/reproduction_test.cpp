@@ -52,10 +52,11 @@ TEST_P(Table1Reproduction, UpstreamDefinitionMatchesPrintedDigits) {
   up.definition = MetricDefinition::kUpstream;
   const Metrics m = evaluate(s, up);
   const Metrics rig = evaluate(s);
-  const std::pair<const char*, double> ours[] = {{"C_avg_deg", m.errors.c_avg}, {"C_max_deg", m.errors.c_max},
-                                                 {"G_avg", m.errors.g_avg},     {"G_max", m.errors.g_max},
-                                                 {"O_avg", m.errors.o_avg},     {"O_max", m.errors.o_max}};
-  const double rigorous[] = {rig.errors.c_avg, rig.errors.c_max, rig.errors.g_avg, rig.errors.g_max, rig.errors.o_avg, rig.errors.o_max};
+  const std::pair<const char*, double> ours[] = {
+      {"C_avg_deg", m.errors.c_avg}, {"C_max_deg", m.errors.c_max}, {"G_avg", m.errors.g_avg},
+      {"G_max", m.errors.g_max},     {"O_avg", m.errors.o_avg},     {"O_max", m.errors.o_max}};
+  const double rigorous[] = {rig.errors.c_avg, rig.errors.c_max, rig.errors.g_avg,
+                             rig.errors.g_max, rig.errors.o_avg, rig.errors.o_max};
   int k = 0;
   for (const auto& [name, value] : ours) {
     const std::string printed = row->printed.at(name);

@@ -80,7 +80,8 @@ TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
   // Every solve of the schedule has a non-increasing energy.
   std::size_t at = 0;
   for (const MeshSolveRecord& s : r.solves) {
-    for (int k = 1; k <= s.iterations; ++k) ASSERT_LE(r.energy_trace[at + k], r.energy_trace[at + k - 1]);
+    for (int k = 1; k <= s.iterations; ++k)
+      ASSERT_LE(r.energy_trace[at + k], r.energy_trace[at + k - 1]);
     at += s.iterations + 1;
   }
   EXPECT_EQ(at, r.energy_trace.size());

@@ -49,12 +49,15 @@ PolyMesh grid(int n, double x0, double x1, Height height) {
   return mesh;
 }
 
-PolyMesh saddle_grid() { return grid(20, -1, 1, [](double x, double y) { return x * x - y * y; }); }
+PolyMesh saddle_grid() {
+  return grid(20, -1, 1, [](double x, double y) { return x * x - y * y; });
+}
 
 /// The unit cube as 6 quads, oriented outward.
 PolyMesh cube() {
   PolyMesh mesh;
-  for (int i = 0; i < 8; ++i) mesh.vertices.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
+  for (int i = 0; i < 8; ++i)
+    mesh.vertices.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
   mesh.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   return mesh;
 }
@@ -93,10 +96,10 @@ TEST(SurfaceProjector, PointAbovePlanarSquareProjectsStraightDown) {
 
 TEST(SurfaceProjector, PointOutsideSquareProjectsToEdgeOrCorner) {
   const SurfaceProjector projector(split_square());
-  expect_vec_near(projector.closest_point({1.5, 0.25, 1}), {1, 0.25, 0}, 1e-15);   // edge x = 1
-  expect_vec_near(projector.closest_point({0.6, -2, -1}), {0.6, 0, 0}, 1e-15);     // edge y = 0
-  expect_vec_near(projector.closest_point({-1, 2, 0.5}), {0, 1, 0}, 1e-15);        // corner
-  expect_vec_near(projector.closest_point({3, -3, 0}), {1, 0, 0}, 1e-15);          // corner
+  expect_vec_near(projector.closest_point({1.5, 0.25, 1}), {1, 0.25, 0}, 1e-15);  // edge x = 1
+  expect_vec_near(projector.closest_point({0.6, -2, -1}), {0.6, 0, 0}, 1e-15);    // edge y = 0
+  expect_vec_near(projector.closest_point({-1, 2, 0.5}), {0, 1, 0}, 1e-15);       // corner
+  expect_vec_near(projector.closest_point({3, -3, 0}), {1, 0, 0}, 1e-15);         // corner
 }
 
 TEST(SurfaceProjector, NonPlanarQuadMatchesBruteForceOverFanTriangles) {
@@ -130,7 +133,8 @@ TEST(SurfaceProjector, BoundaryProjectionOfInteriorPointGoesToNearestBoundaryEdg
   expect_vec_near(projector.closest_boundary_point({1.05, 0.9, 0}), {1.05, 0, 0}, 1e-15);
   // Hinted: same answer from a poor hint and from an off-boundary hint.
   expect_vec_near(projector.closest_boundary_point({0.5, 0.8, 0.3}, {2, 2, 0}), {0, 0.8, 0}, 1e-15);
-  expect_vec_near(projector.closest_boundary_point({0.5, 0.8, 0.3}, {0.5, 0.8, 0.3}), {0, 0.8, 0}, 1e-15);
+  expect_vec_near(projector.closest_boundary_point({0.5, 0.8, 0.3}, {0.5, 0.8, 0.3}), {0, 0.8, 0},
+                  1e-15);
 }
 
 TEST(SurfaceProjector, ClosedCubeHasNoBoundary) {
@@ -162,7 +166,8 @@ TEST(SurfaceProjector, HintedQueryMatchesUnhintedOnCurvedSurface) {
       ASSERT_LT(dist(q, expected), 1e-9) << "point " << i;
     }
     const Vec3 b = projector.closest_boundary_point(p);
-    const Vec3 bh = projector.closest_boundary_point(p, projector.closest_boundary_point(p + Vec3{small(rng), 0, 0}));
+    const Vec3 bh = projector.closest_boundary_point(
+        p, projector.closest_boundary_point(p + Vec3{small(rng), 0, 0}));
     ASSERT_NEAR(dist(p, bh), dist(p, b), 1e-12) << "point " << i;
   }
   // A non-finite hint is ignored.
@@ -183,7 +188,8 @@ TEST(SurfaceProjector, ConcurrentQueriesMatchSerialOnes) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
-      for (std::size_t i = t; i < points.size(); i += 4) parallel[i] = projector.closest_point(points[i]);
+      for (std::size_t i = t; i < points.size(); i += 4)
+        parallel[i] = projector.closest_point(points[i]);
     });
   for (auto& thread : threads) thread.join();
   for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(parallel[i], serial[i]) << i;
@@ -237,7 +243,8 @@ TEST(SurfaceProjector, BadInputThrows) {
   EXPECT_THROW(SurfaceProjector{flat}, std::invalid_argument);
 
   const SurfaceProjector projector(split_square());
-  EXPECT_THROW(projector.closest_point({std::numeric_limits<double>::quiet_NaN(), 0, 0}), std::invalid_argument);
+  EXPECT_THROW(projector.closest_point({std::numeric_limits<double>::quiet_NaN(), 0, 0}),
+               std::invalid_argument);
   EXPECT_THROW(projector.closest_boundary_point({0, std::numeric_limits<double>::infinity(), 0}),
                std::invalid_argument);
 }

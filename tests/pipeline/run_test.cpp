@@ -52,9 +52,12 @@ double stage_seconds(const RunResult& r, const std::string& stage) {
 using testing::expect_same_metrics;
 
 TEST(OuterLoop, RaisesKdTwiceAsOftenAsKe) {
-  const std::pair<int, int> expected[] = {{1, 1}, {1, 2}, {2, 2}, {2, 3}, {2, 4}, {3, 4}, {3, 5}, {3, 6}, {4, 6}};
-  for (int k = 0; k < static_cast<int>(std::size(expected)); ++k) EXPECT_EQ(outer_loop_clusters(k), expected[k]) << k;
-  // Each attempt raises exactly one of K_E, K_D by one; neither ever decreases; K_E <= K_D <= 2 K_E.
+  const std::pair<int, int> expected[] = {{1, 1}, {1, 2}, {2, 2}, {2, 3}, {2, 4},
+                                          {3, 4}, {3, 5}, {3, 6}, {4, 6}};
+  for (int k = 0; k < static_cast<int>(std::size(expected)); ++k)
+    EXPECT_EQ(outer_loop_clusters(k), expected[k]) << k;
+  // Each attempt raises exactly one of K_E, K_D by one; neither ever decreases; K_E <= K_D <= 2
+  // K_E.
   for (int k = 1; k < 200; ++k) {
     const auto [ke0, kd0] = outer_loop_clusters(k - 1);
     const auto [ke, kd] = outer_loop_clusters(k);
@@ -85,12 +88,16 @@ TEST(RunPipeline, SmallDomeMeetsEq3) {
   for (std::size_t k = 0; k < r.attempts.size(); ++k) {
     SCOPED_TRACE(k);
     const RunAttempt& a = r.attempts[k];
-    EXPECT_EQ(std::make_pair(a.edge_clusters, a.dihedral_clusters), outer_loop_clusters(static_cast<int>(k)));
+    EXPECT_EQ(std::make_pair(a.edge_clusters, a.dihedral_clusters),
+              outer_loop_clusters(static_cast<int>(k)));
     EXPECT_GE(a.polygon_clusters, 1);
     EXPECT_GE(a.templates, a.polygon_clusters);
-    EXPECT_EQ(a.errors.eq3, k + 1 == r.attempts.size()) << "the loop stops at the first attempt that meets Eq. 3";
+    EXPECT_EQ(a.errors.eq3, k + 1 == r.attempts.size())
+        << "the loop stops at the first attempt that meets Eq. 3";
     EXPECT_GT(a.seconds, 0);
-    for (double v : {a.errors.c_avg, a.errors.c_max, a.errors.g_avg, a.errors.g_max, a.errors.o_avg, a.errors.o_max}) EXPECT_TRUE(std::isfinite(v) && v >= 0);
+    for (double v : {a.errors.c_avg, a.errors.c_max, a.errors.g_avg, a.errors.g_max, a.errors.o_avg,
+                     a.errors.o_max})
+      EXPECT_TRUE(std::isfinite(v) && v >= 0);
   }
   EXPECT_FALSE(r.stopped_by_budget);
 
@@ -117,7 +124,8 @@ TEST(RunPipeline, SmallDomeMeetsEq3) {
   EXPECT_FALSE(r.merge->started_invalid);
 
   // Every stage was timed.
-  for (const char* stage : {"remesh", "optimize mesh", "build", "merge"}) EXPECT_GE(stage_seconds(r, stage), 0) << stage;
+  for (const char* stage : {"remesh", "optimize mesh", "build", "merge"})
+    EXPECT_GE(stage_seconds(r, stage), 0) << stage;
   EXPECT_NE(run_summary_line(r).find("Eq. 3 satisfied"), std::string::npos) << run_summary_line(r);
 }
 
@@ -168,7 +176,8 @@ TEST(RunPipeline, GivenClustersMakeOneAttempt) {
 }
 
 TEST(RunPipeline, BaseMeshSkipsRemeshing) {
-  const PolyMesh base = read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh;
+  const PolyMesh base =
+      read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh;
   RunOptions o;
   o.base_mesh = base;
   o.thickness = 0.08;
@@ -209,7 +218,8 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
   const RunResult r = run_pipeline(o);
   ASSERT_EQ(r.attempts.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(std::make_pair(r.attempts[k].edge_clusters, r.attempts[k].dihedral_clusters), outer_loop_clusters(k));
+    EXPECT_EQ(std::make_pair(r.attempts[k].edge_clusters, r.attempts[k].dihedral_clusters),
+              outer_loop_clusters(k));
     EXPECT_FALSE(r.attempts[k].errors.eq3);
   }
   EXPECT_FALSE(r.build.metrics.errors.eq3);
@@ -218,7 +228,8 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
   EXPECT_FALSE(r.stopped_by_budget);
   EXPECT_EQ(r.build.options.edge_clusters, 2);
   EXPECT_EQ(r.build.options.dihedral_clusters, 2);
-  EXPECT_NE(run_summary_line(r).find("Eq. 3 NOT satisfied"), std::string::npos) << run_summary_line(r);
+  EXPECT_NE(run_summary_line(r).find("Eq. 3 NOT satisfied"), std::string::npos)
+      << run_summary_line(r);
 
   // A time budget that is already spent after the first attempt stops the loop there.
   o.time_budget_seconds = 1e-9;
@@ -231,7 +242,8 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
 
 TEST(RunPipeline, BadOptionsThrow) {
   const auto fails = [](RunOptions o) { return error_of([&] { run_pipeline(o); }); };
-  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity(),
+               nan = std::numeric_limits<double>::quiet_NaN();
   for (double t : {0.0, -0.5, nan, inf}) {
     RunOptions o = small_dome();
     o.thickness = t;

@@ -32,7 +32,8 @@ Parameterization flat_uv(const PolyMesh& surface) {
 /// Newell normal of a polygon (not normalized; its length is twice the area).
 Vec3 polygon_normal(const PolyMesh& m, const std::vector<int>& f) {
   Vec3 n{0, 0, 0};
-  for (std::size_t k = 0; k < f.size(); ++k) n += cross(m.vertices[f[k]], m.vertices[f[(k + 1) % f.size()]]);
+  for (std::size_t k = 0; k < f.size(); ++k)
+    n += cross(m.vertices[f[k]], m.vertices[f[(k + 1) % f.size()]]);
   return n;
 }
 
@@ -86,7 +87,8 @@ TEST(MapTiling, PolygonsOutsideTheDomainAreDroppedAndCounted) {
     EXPECT_LE(std::abs(p.x), 2 + 1e-12);
     EXPECT_LE(std::abs(p.y), 2 + 1e-12);
   }
-  for (int f : r.tiling_face) EXPECT_TRUE(f % 6 >= 1 && f % 6 <= 4 && f / 6 >= 1 && f / 6 <= 4) << f;
+  for (int f : r.tiling_face)
+    EXPECT_TRUE(f % 6 >= 1 && f % 6 <= 4 && f / 6 >= 1 && f / 6 <= 4) << f;
 }
 
 TEST(MapTiling, FacesFollowTheSurfaceOrientation) {
@@ -123,7 +125,8 @@ TEST(MapTiling, OntoADomeGivesAnOutwardBaseMeshWithNearUnitEdges) {
   EXPECT_EQ(base.flipped_faces, 0);
   const double c = -10 * dmath::cos(60 * std::numbers::pi / 180);
   for (std::size_t f = 0; f < r.mesh.faces.size(); ++f)
-    EXPECT_GT(dot(base.normal[f], base.centroid[f] - Vec3{0, 0, c}), 0) << "face " << f << " points inward";
+    EXPECT_GT(dot(base.normal[f], base.centroid[f] - Vec3{0, 0, c}), 0)
+        << "face " << f << " points inward";
   // Unit tiling edges stretch by the parameterization's singular values (chords: a bit less).
   for (double len : base.edge_length) {
     EXPECT_GT(len, 0.85);
@@ -162,24 +165,33 @@ TEST(MapTiling, KeepsTheLargestPieceAndUndoesPinches) {
 TEST(MapTiling, NothingInsideAndBadInputAreClearErrors) {
   const PolyMesh surface = hypar_surface(4, 0, 4);
   const Parameterization uv = flat_uv(surface);
-  const std::string msg = error_of([&] { map_tiling(surface, uv, rect_grid(4, 4), {1, 0, {100, 100}}); });
-  EXPECT_NE(msg.find("no tiling polygon lies inside the uv domain (all 16 dropped): the domain spans [-2, 2] x [-2, "
+  const std::string msg = error_of([&] {
+    map_tiling(surface, uv, rect_grid(4, 4), {1, 0, {100, 100}});
+  });
+  EXPECT_NE(msg.find("no tiling polygon lies inside the uv domain (all 16 dropped): the domain "
+                     "spans [-2, 2] x [-2, "
                      "2], the placed tiling [100, 104] x [100, 104]"),
             std::string::npos)
       << msg;
-  EXPECT_NE(error_of([&] { map_tiling(surface, uv, rect_grid(1, 1), {0, 0, {0, 0}}); })
-                .find("scale must be a positive number, got 0"),
+  EXPECT_NE(error_of([&] {
+              map_tiling(surface, uv, rect_grid(1, 1), {0, 0, {0, 0}});
+            }).find("scale must be a positive number, got 0"),
             std::string::npos);
   Parameterization short_uv = uv;
   short_uv.uv.pop_back();
-  EXPECT_NE(error_of([&] { map_tiling(surface, short_uv, rect_grid(1, 1)); }).find("24 uv points for 25 surface vertices"),
+  EXPECT_NE(error_of([&] {
+              map_tiling(surface, short_uv, rect_grid(1, 1));
+            }).find("24 uv points for 25 surface vertices"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { map_tiling(rect_grid(2, 2), flat_uv(rect_grid(2, 2)), rect_grid(1, 1)); })
-                .find("surface face 0 has 4 vertices"),
+  EXPECT_NE(error_of([&] {
+              map_tiling(rect_grid(2, 2), flat_uv(rect_grid(2, 2)), rect_grid(1, 1));
+            }).find("surface face 0 has 4 vertices"),
             std::string::npos);
   PolyMesh bad_tiling = rect_grid(1, 1);
   bad_tiling.faces[0].push_back(9);
-  EXPECT_NE(error_of([&] { map_tiling(surface, uv, bad_tiling); }).find("tiling face 0 has vertex index 9 out of range"),
+  EXPECT_NE(error_of([&] {
+              map_tiling(surface, uv, bad_tiling);
+            }).find("tiling face 0 has vertex index 9 out of range"),
             std::string::npos);
 }
 

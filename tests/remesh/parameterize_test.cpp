@@ -59,7 +59,8 @@ TEST(ParameterizeArap, TiltedFlatDiskIsARigidMotionAndKeepsItsOrientation) {
   PolyMesh m = disk_surface(1, 6);
   const double t = 120 * std::numbers::pi / 180;
   for (Vec3& p : m.vertices)
-    p = Vec3{p.x + 3, dmath::cos(t) * p.y - dmath::sin(t) * p.z - 2, dmath::sin(t) * p.y + dmath::cos(t) * p.z + 7};
+    p = Vec3{p.x + 3, dmath::cos(t) * p.y - dmath::sin(t) * p.z - 2,
+             dmath::sin(t) * p.y + dmath::cos(t) * p.z + 7};
   const Parameterization p = parameterize_arap(m);
   EXPECT_NEAR(p.distortion.sigma_min, 1, 1e-6);
   EXPECT_NEAR(p.distortion.sigma_max, 1, 1e-6);
@@ -161,14 +162,16 @@ TEST(MeasureDistortion, ReportsFlippedTriangles) {
   PolyMesh m;
   m.vertices.push_back({0, 0, 0});
   for (int k = 0; k < 6; ++k)
-    m.vertices.push_back({dmath::cos(k * std::numbers::pi / 3), dmath::sin(k * std::numbers::pi / 3), 0});
+    m.vertices.push_back(
+        {dmath::cos(k * std::numbers::pi / 3), dmath::sin(k * std::numbers::pi / 3), 0});
   for (int k = 0; k < 6; ++k) m.faces.push_back({0, 1 + k, 1 + (k + 1) % 6});
   std::vector<Uv> uv;
   for (const Vec3& p : m.vertices) uv.push_back({p.x, p.y});
   std::vector<int> flipped;
   measure_distortion(m, uv, &flipped);
   EXPECT_TRUE(flipped.empty());
-  uv[0] = {1.2 * dmath::cos(std::numbers::pi / 6), 1.2 * dmath::sin(std::numbers::pi / 6)};  // past edge 1-2
+  uv[0] = {1.2 * dmath::cos(std::numbers::pi / 6),
+           1.2 * dmath::sin(std::numbers::pi / 6)};  // past edge 1-2
   const ParameterizationDistortion d = measure_distortion(m, uv, &flipped);
   EXPECT_EQ(flipped, std::vector<int>{0});
   EXPECT_GT(d.sigma_max, 1);
@@ -177,7 +180,9 @@ TEST(MeasureDistortion, ReportsFlippedTriangles) {
   uv[0] = uv[1];
   measure_distortion(m, uv, &flipped);
   EXPECT_EQ(flipped, (std::vector<int>{0, 5}));
-  EXPECT_NE(error_of([&] { measure_distortion(m, std::vector<Uv>(3)); }).find("3 uv points for 7 vertices"),
+  EXPECT_NE(error_of([&] {
+              measure_distortion(m, std::vector<Uv>(3));
+            }).find("3 uv points for 7 vertices"),
             std::string::npos);
 }
 
@@ -186,7 +191,8 @@ TEST(MeasureDistortion, ReportsFlippedTriangles) {
 PolyMesh octahedron() {
   PolyMesh m;
   m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+             {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
 }
 
@@ -199,7 +205,8 @@ PolyMesh periodic_grid(int n, int m, bool torus) {
     for (int i = 0; i < n; ++i) {
       const double a = 2 * std::numbers::pi * i / n, b = 2 * std::numbers::pi * j / m;
       if (torus)
-        mesh.vertices.push_back({(3 + dmath::cos(b)) * dmath::cos(a), (3 + dmath::cos(b)) * dmath::sin(a), dmath::sin(b)});
+        mesh.vertices.push_back({(3 + dmath::cos(b)) * dmath::cos(a),
+                                 (3 + dmath::cos(b)) * dmath::sin(a), dmath::sin(b)});
       else
         mesh.vertices.push_back({(2 + j) * dmath::cos(a), (2 + j) * dmath::sin(a), 0});
     }
@@ -214,14 +221,17 @@ PolyMesh periodic_grid(int n, int m, bool torus) {
 
 TEST(ParameterizeArap, NonDisksGiveBoundaryLoopsAndGenus) {
   EXPECT_NE(error_of([] { parameterize_arap(octahedron()); })
-                .find("not a topological disk: it has 0 boundary loops and genus 0 (Euler characteristic V - E + F "
+                .find("not a topological disk: it has 0 boundary loops and genus 0 (Euler "
+                      "characteristic V - E + F "
                       "= 6 - 12 + 8 = 2"),
             std::string::npos);
   const PolyMesh annulus = periodic_grid(12, 2, false);
-  EXPECT_NE(error_of([&] { parameterize_arap(annulus); }).find("it has 2 boundary loops and genus 0"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { parameterize_arap(annulus); }).find("it has 2 boundary loops and genus 0"),
+      std::string::npos);
   EXPECT_NE(error_of([] { parameterize_arap(periodic_grid(12, 8, true)); })
-                .find("it has 0 boundary loops and genus 1 (Euler characteristic V - E + F = 96 - 288 + 192 = 0"),
+                .find("it has 0 boundary loops and genus 1 (Euler characteristic V - E + F = 96 - "
+                      "288 + 192 = 0"),
             std::string::npos);
   // Two disks.
   PolyMesh two = disk_surface(1, 2);
@@ -233,7 +243,9 @@ TEST(ParameterizeArap, NonDisksGiveBoundaryLoopsAndGenus) {
     two.faces.push_back(f);
   }
   const std::string msg = error_of([&] { parameterize_arap(two); });
-  EXPECT_NE(msg.find("the surface has 2 connected components (2 boundary loops in all"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("the surface has 2 connected components (2 boundary loops in all"),
+            std::string::npos)
+      << msg;
   const SurfaceTopology t = surface_topology(two);
   EXPECT_EQ(t.components, 2);
   EXPECT_EQ(t.boundary_loops, 2);
@@ -251,34 +263,43 @@ TEST(ParameterizeArap, BadMeshesAreClearErrors) {
   PolyMesh quad;
   quad.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   quad.faces = {{0, 1, 2, 3}};
-  EXPECT_NE(error_of([&] { parameterize_arap(quad); }).find("face 0 has 4 vertices; the surface must be a triangle mesh"),
+  EXPECT_NE(error_of([&] {
+              parameterize_arap(quad);
+            }).find("face 0 has 4 vertices; the surface must be a triangle mesh"),
             std::string::npos);
   EXPECT_NE(error_of([] { parameterize_arap(PolyMesh{}); }).find("no faces"), std::string::npos);
 
   PolyMesh tri;
   tri.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 2, 0}};
   tri.faces = {{0, 1, 2}, {1, 3, 2}};
-  EXPECT_NE(error_of([&] { parameterize_arap(tri); }).find("vertex 4 is not used by any face"), std::string::npos);
+  EXPECT_NE(error_of([&] { parameterize_arap(tri); }).find("vertex 4 is not used by any face"),
+            std::string::npos);
   tri.vertices.pop_back();
   PolyMesh flipped = tri;
   flipped.faces[1] = {1, 2, 3};
-  EXPECT_NE(error_of([&] { parameterize_arap(flipped); }).find("faces 0 and 1 are not consistently oriented"),
+  EXPECT_NE(error_of([&] {
+              parameterize_arap(flipped);
+            }).find("faces 0 and 1 are not consistently oriented"),
             std::string::npos);
   PolyMesh degenerate = tri;
   degenerate.vertices[3] = {2, -1, 0};  // collinear with 1 and 2
-  EXPECT_NE(error_of([&] { parameterize_arap(degenerate); }).find("triangle 1 has zero area"), std::string::npos);
+  EXPECT_NE(error_of([&] { parameterize_arap(degenerate); }).find("triangle 1 has zero area"),
+            std::string::npos);
   PolyMesh out_of_range = tri;
   out_of_range.faces[1] = {1, 7, 2};
-  EXPECT_NE(error_of([&] { parameterize_arap(out_of_range); }).find("vertex index 7 out of range"), std::string::npos);
+  EXPECT_NE(error_of([&] { parameterize_arap(out_of_range); }).find("vertex index 7 out of range"),
+            std::string::npos);
   PolyMesh nan = tri;
   nan.vertices[2].y = NAN;
-  EXPECT_NE(error_of([&] { parameterize_arap(nan); }).find("vertex 2 has a non-finite coordinate"), std::string::npos);
+  EXPECT_NE(error_of([&] { parameterize_arap(nan); }).find("vertex 2 has a non-finite coordinate"),
+            std::string::npos);
 
   // Two triangles meeting at one vertex only (a bowtie).
   PolyMesh bowtie;
   bowtie.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
   bowtie.faces = {{0, 1, 2}, {0, 3, 4}};
-  EXPECT_NE(error_of([&] { parameterize_arap(bowtie); }).find("non-manifold vertex 0"), std::string::npos);
+  EXPECT_NE(error_of([&] { parameterize_arap(bowtie); }).find("non-manifold vertex 0"),
+            std::string::npos);
   // An edge of three faces.
   PolyMesh fin = tri;
   fin.vertices.push_back({0.5, 0.5, 1});

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -136,7 +136,9 @@ Analysis analyse(const PolyMesh& m) {
   for (std::size_t v = 0; v < nv; ++v) {
     if (boundary_next[v].size() != 1 || seen[v]) continue;
     ++a.boundary_loops;
-    for (int u = static_cast<int>(v); !seen[u] && boundary_next[u].size() == 1; u = boundary_next[u][0]) seen[u] = 1;
+    for (int u = static_cast<int>(v); !seen[u] && boundary_next[u].size() == 1;
+         u = boundary_next[u][0])
+      seen[u] = 1;
   }
   // Connected components of faces across edges.
   std::vector<int> comp(m.faces.size(), -1);
@@ -152,7 +154,8 @@ Analysis analyse(const PolyMesh& m) {
           if (g >= 0 && comp[g] < 0) comp[g] = comp[f0], stack.push_back(g);
     }
   }
-  a.euler = static_cast<int>(nv) - static_cast<int>(topo.edges.size()) + static_cast<int>(m.faces.size());
+  a.euler =
+      static_cast<int>(nv) - static_cast<int>(topo.edges.size()) + static_cast<int>(m.faces.size());
   return a;
 }
 
@@ -168,9 +171,11 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
     EXPECT_TRUE(sizes.contains(static_cast<int>(f.size()))) << f.size() << "-gon";
     for (std::size_t k = 0; k < f.size(); ++k) {
       used[f[k]] = 1;
-      worst_edge = std::max(worst_edge, std::abs(norm(m.vertices[f[k]] - m.vertices[f[(k + 1) % f.size()]]) - 1));
+      worst_edge = std::max(
+          worst_edge, std::abs(norm(m.vertices[f[k]] - m.vertices[f[(k + 1) % f.size()]]) - 1));
     }
-    EXPECT_NEAR(signed_area(m, f), regular_area(static_cast<int>(f.size())), 1e-9) << "face CCW and regular";
+    EXPECT_NEAR(signed_area(m, f), regular_area(static_cast<int>(f.size())), 1e-9)
+        << "face CCW and regular";
   }
   EXPECT_LT(worst_edge, 1e-9);
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
@@ -183,12 +188,14 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
   std::sort(xy.begin(), xy.end());
   for (std::size_t i = 0; i + 1 < xy.size(); ++i)
     for (std::size_t j = i + 1; j < xy.size() && xy[j].first - xy[i].first < 0.5; ++j)
-      EXPECT_GT(dmath::hypot(xy[j].first - xy[i].first, xy[j].second - xy[i].second), 0.5) << "unwelded vertices";
+      EXPECT_GT(dmath::hypot(xy[j].first - xy[i].first, xy[j].second - xy[i].second), 0.5)
+          << "unwelded vertices";
   // A manifold, consistently oriented, connected disk.
   std::set<std::pair<int, int>> directed;
   for (const auto& f : m.faces)
     for (std::size_t k = 0; k < f.size(); ++k)
-      EXPECT_TRUE(directed.emplace(f[k], f[(k + 1) % f.size()]).second) << "edge traversed twice the same way";
+      EXPECT_TRUE(directed.emplace(f[k], f[(k + 1) % f.size()]).second)
+          << "edge traversed twice the same way";
   const Analysis a = analyse(m);
   EXPECT_TRUE(a.boundary_vertices_simple);
   EXPECT_EQ(a.boundary_loops, 1);
@@ -202,7 +209,8 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
   for (int i = 0; i <= samples; ++i)
     for (int j = 0; j <= samples; ++j) {
       const double x = w * i / samples, y = h * j / samples;
-      const bool covered = std::any_of(m.faces.begin(), m.faces.end(), [&](const auto& f) { return inside(m, f, x, y); });
+      const bool covered = std::any_of(m.faces.begin(), m.faces.end(),
+                                       [&](const auto& f) { return inside(m, f, x, y); });
       EXPECT_TRUE(covered) << "(" << x << ", " << y << ") not covered";
     }
   for (const auto& f : m.faces) {
@@ -213,8 +221,9 @@ void expect_valid_tiling(const std::string& name, const PolyMesh& m, double w, d
 }
 
 TEST(Tilings, ElevenNamesInOrder) {
-  const std::vector<std::string> expected = {"3^6",       "4^4",     "6^3",     "3^4.6",  "3^3.4^2", "3^2.4.3.4",
-                                             "3.4.6.4",   "3.6.3.6", "3.12^2",  "4.6.12", "4.8^2"};
+  const std::vector<std::string> expected = {"3^6",     "4^4",       "6^3",     "3^4.6",
+                                             "3^3.4^2", "3^2.4.3.4", "3.4.6.4", "3.6.3.6",
+                                             "3.12^2",  "4.6.12",    "4.8^2"};
   EXPECT_EQ(archimedean_tiling_names(), expected);
   const auto all = archimedean_tilings();
   ASSERT_EQ(all.size(), 11u);
@@ -230,12 +239,14 @@ TEST(Tilings, ElevenNamesInOrder) {
 }
 
 TEST(Tilings, EveryTilingIsAValidManifoldDiskWithItsVertexConfiguration) {
-  for (const std::string& name : archimedean_tiling_names()) expect_valid_tiling(name, archimedean_tiling(name, 12, 12), 12, 12);
+  for (const std::string& name : archimedean_tiling_names())
+    expect_valid_tiling(name, archimedean_tiling(name, 12, 12), 12, 12);
 }
 
 TEST(Tilings, ValidForSmallAndOddSizes) {
   for (const std::string& name : archimedean_tiling_names())
-    for (const auto& [w, h] : std::vector<std::pair<double, double>>{{0.3, 0.2}, {1e-3, 7.5}, {5.37, 2.11}, {3.9, 11.3}}) {
+    for (const auto& [w, h] : std::vector<std::pair<double, double>>{
+             {0.3, 0.2}, {1e-3, 7.5}, {5.37, 2.11}, {3.9, 11.3}}) {
       const PolyMesh m = archimedean_tiling(name, w, h);
       SCOPED_TRACE(name);
       const Analysis a = analyse(m);
@@ -274,7 +285,8 @@ double clipped_area(const PolyMesh& m, const std::vector<int>& f, double w, doub
     std::vector<std::pair<double, double>> out;
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const auto p = poly[k], q = poly[(k + 1) % poly.size()];
-      const double dp = pl[0] * p.first + pl[1] * p.second - pl[2], dq = pl[0] * q.first + pl[1] * q.second - pl[2];
+      const double dp = pl[0] * p.first + pl[1] * p.second - pl[2],
+                   dq = pl[0] * q.first + pl[1] * q.second - pl[2];
       if (dp <= 0) out.push_back(p);
       if ((dp < 0) != (dq < 0) && dp != 0 && dq != 0) {
         const double t = dp / (dp - dq);
@@ -314,13 +326,27 @@ TEST(Tilings, PolygonAreaFractionsMatchTheKnownDensities) {
 
 TEST(Tilings, AcceptsTheAuthorsAndOtherNameForms) {
   const std::vector<std::pair<std::string, std::string>> forms = {
-      {"3^2-4-3-4", "3^2.4.3.4"},  {"3^2-4-3-4_5542", "3^2.4.3.4"}, {"3.3.4.3.4", "3^2.4.3.4"},
-      {"4.3.4.3.3", "3^2.4.3.4"},  {"4-8^2", "4.8^2"},              {"4-8^2_15006", "4.8^2"},
-      {"8.4.8", "4.8^2"},          {"3^3-4^2_10086", "3^3.4^2"},    {"4^4_7200", "4^4"},
-      {"3^6_11100", "3^6"},        {"6^3_18644", "6^3"},            {"3^6-6^2_11844", "3.6.3.6"},
-      {"6-4-3", "3.4.6.4"},        {"3.4.4.6", ""},                 {"12^2.3", "3.12^2"},
-      {"6.3.3.3.3", "3^4.6"},      {"Snub-Square", "3^2.4.3.4"},    {"truncated_trihexagonal", "4.6.12"},
-      {"snub trihexagonal", "3^4.6"}, {"(3.6)^2", "3.6.3.6"},       {" 4.6.12 ", "4.6.12"}};
+      {"3^2-4-3-4", "3^2.4.3.4"},
+      {"3^2-4-3-4_5542", "3^2.4.3.4"},
+      {"3.3.4.3.4", "3^2.4.3.4"},
+      {"4.3.4.3.3", "3^2.4.3.4"},
+      {"4-8^2", "4.8^2"},
+      {"4-8^2_15006", "4.8^2"},
+      {"8.4.8", "4.8^2"},
+      {"3^3-4^2_10086", "3^3.4^2"},
+      {"4^4_7200", "4^4"},
+      {"3^6_11100", "3^6"},
+      {"6^3_18644", "6^3"},
+      {"3^6-6^2_11844", "3.6.3.6"},
+      {"6-4-3", "3.4.6.4"},
+      {"3.4.4.6", ""},
+      {"12^2.3", "3.12^2"},
+      {"6.3.3.3.3", "3^4.6"},
+      {"Snub-Square", "3^2.4.3.4"},
+      {"truncated_trihexagonal", "4.6.12"},
+      {"snub trihexagonal", "3^4.6"},
+      {"(3.6)^2", "3.6.3.6"},
+      {" 4.6.12 ", "4.6.12"}};
   for (const auto& [form, name] : forms) {
     SCOPED_TRACE(form);
     if (name.empty())
@@ -331,7 +357,8 @@ TEST(Tilings, AcceptsTheAuthorsAndOtherNameForms) {
 }
 
 TEST(Tilings, UnknownNamesListTheSupportedOnes) {
-  for (const char* bad : {"12-3^3-4", "6-4-3^3", "6-4-3^4-6", "Pattern2D_Rhombus", "", "5^3", "3^", "3..4", "penrose"}) {
+  for (const char* bad : {"12-3^3-4", "6-4-3^3", "6-4-3^4-6", "Pattern2D_Rhombus", "", "5^3", "3^",
+                          "3..4", "penrose"}) {
     SCOPED_TRACE(bad);
     try {
       archimedean_tiling(bad, 10, 10);
@@ -339,14 +366,16 @@ TEST(Tilings, UnknownNamesListTheSupportedOnes) {
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find("unknown tiling '" + std::string(bad) + "'"), std::string::npos) << what;
-      for (const std::string& name : archimedean_tiling_names()) EXPECT_NE(what.find(name), std::string::npos) << what;
+      for (const std::string& name : archimedean_tiling_names())
+        EXPECT_NE(what.find(name), std::string::npos) << what;
     }
   }
 }
 
 TEST(Tilings, BadSizesThrow) {
   const double inf = std::numeric_limits<double>::infinity();
-  for (const auto& [w, h] : std::vector<std::pair<double, double>>{{0, 1}, {1, -1}, {std::nan(""), 1}, {1, inf}, {-inf, 1}})
+  for (const auto& [w, h] : std::vector<std::pair<double, double>>{
+           {0, 1}, {1, -1}, {std::nan(""), 1}, {1, inf}, {-inf, 1}})
     EXPECT_THROW(archimedean_tiling("4^4", w, h), std::invalid_argument) << w << " x " << h;
   try {
     archimedean_tiling("3^6", 2000, 2000);
@@ -379,8 +408,9 @@ TEST(ReadTiling, GeneratedTilingsReadBack) {
 TEST(ReadTiling, OrientsFacesCounterClockwiseAndDropsUnusedVertices) {
   TempDir tmp{"voussoir_tilings_test"};
   // Two unit squares, the second clockwise, an unused vertex, z within tolerance.
-  write_text(tmp / "cw.obj", "v 0 0 0\nv 1 0 0\nv 1 1 1e-9\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 5 5 0\n"
-                             "f 1 2 3 4\nf 2 3 6 5\n");
+  write_text(tmp / "cw.obj",
+             "v 0 0 0\nv 1 0 0\nv 1 1 1e-9\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 5 5 0\n"
+             "f 1 2 3 4\nf 2 3 6 5\n");
   const PolyMesh m = read_tiling(tmp / "cw.obj");
   ASSERT_EQ(m.faces.size(), 2u);
   EXPECT_EQ(m.vertices.size(), 6u);
@@ -390,7 +420,8 @@ TEST(ReadTiling, OrientsFacesCounterClockwiseAndDropsUnusedVertices) {
 }
 
 /// read_tiling throws InputError naming the file and holding `fragment`.
-void expect_rejected(const TempDir& tmp, const std::string& file, const std::string& text, const std::string& fragment) {
+void expect_rejected(const TempDir& tmp, const std::string& file, const std::string& text,
+                     const std::string& fragment) {
   SCOPED_TRACE(file);
   write_text(tmp / file, text);
   try {
@@ -406,24 +437,33 @@ void expect_rejected(const TempDir& tmp, const std::string& file, const std::str
 TEST(ReadTiling, RejectsBadTilings) {
   TempDir tmp{"voussoir_tilings_test"};
   const std::string squares = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n";
-  expect_rejected(tmp, "lifted.obj", "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 2 3 4\n", "not in the xy plane");
-  expect_rejected(tmp, "bent.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0.3\nv 2 1 0.3\nf 1 2 3 4\nf 2 5 6 3\n",
-                  ":5: vertex 5 is not in the xy plane");
-  expect_rejected(tmp, "xz.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nf 1 2 3 4\n", "not in the xy plane");
+  expect_rejected(tmp, "lifted.obj", "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 2 3 4\n",
+                  "not in the xy plane");
+  expect_rejected(
+      tmp, "bent.obj",
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0.3\nv 2 1 0.3\nf 1 2 3 4\nf 2 5 6 3\n",
+      ":5: vertex 5 is not in the xy plane");
+  expect_rejected(tmp, "xz.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nf 1 2 3 4\n",
+                  "not in the xy plane");
   // Three triangles on one edge (non-manifold edge).
-  expect_rejected(tmp, "fin.obj", "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 2 0\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
+  expect_rejected(tmp, "fin.obj",
+                  "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 2 0\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
                   "non-manifold edge");
   // Two triangles meeting at a vertex only.
-  expect_rejected(tmp, "bowtie.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n",
+  expect_rejected(tmp, "bowtie.obj",
+                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n",
                   "non-manifold vertex 1");
   // Two squares on the same side of their shared edge.
-  expect_rejected(tmp, "folded.obj", squares + "v 0.5 0 0\nv 0.5 1 0\nf 1 2 3 4\nf 7 2 3 8\n", "overlap");
+  expect_rejected(tmp, "folded.obj", squares + "v 0.5 0 0\nv 0.5 1 0\nf 1 2 3 4\nf 7 2 3 8\n",
+                  "overlap");
   // Six triangles of 120° each winding twice around vertex 1 (a closed fan of 720°).
   expect_rejected(tmp, "wound.obj",
-                  "v 0 0 0\nv 1 0 0\nv -0.5 0.866 0\nv -0.5 -0.866 0\nv 1.5 0 0\nv -0.75 1.3 0\nv -0.75 -1.3 0\n"
+                  "v 0 0 0\nv 1 0 0\nv -0.5 0.866 0\nv -0.5 -0.866 0\nv 1.5 0 0\nv -0.75 1.3 0\nv "
+                  "-0.75 -1.3 0\n"
                   "f 1 2 3\nf 1 3 4\nf 1 4 5\nf 1 5 6\nf 1 6 7\nf 1 7 2\n",
                   "faces overlap around vertex 1");
-  expect_rejected(tmp, "degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n", "zero area");
+  expect_rejected(tmp, "degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n",
+                  "zero area");
   expect_rejected(tmp, "empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces");
   expect_rejected(tmp, "missing.obj", "", "empty file");
 }

@@ -85,7 +85,8 @@ void expect_valid_angles(const BaseMesh& b, const Partition1D& dihedral, const A
         EXPECT_EQ(a.label[e][0].index, static_cast<int>(e));
         EXPECT_EQ(t0, alpha / 2);
         EXPECT_EQ(t1, alpha / 2);
-        EXPECT_GE(std::fabs(dihedral.centroid[k] / 2 - alpha / 2), beta) << "fallback only when needed";
+        EXPECT_GE(std::fabs(dihedral.centroid[k] / 2 - alpha / 2), beta)
+            << "fallback only when needed";
         break;
       case AngleLabel::Kind::kBoundary:
         ADD_FAILURE() << "an interior edge labelled as boundary";
@@ -220,7 +221,8 @@ TEST(AugmentedAngles, RejectsMismatchedClustersAndBadBeta) {
   const BaseMesh b = analyze_base_mesh(rect_grid(2, 2));
   const std::vector<double> alphas = interior_dihedral_angles(b);
   ASSERT_EQ(alphas.size(), 4u);
-  EXPECT_THROW(initial_angles(b, kmeans1d(std::vector<double>{180, 180}, 1)), std::invalid_argument);
+  EXPECT_THROW(initial_angles(b, kmeans1d(std::vector<double>{180, 180}, 1)),
+               std::invalid_argument);
   const Partition1D p = kmeans1d(alphas, 1);
   EXPECT_THROW(initial_angles(b, p, 0), std::invalid_argument);
   EXPECT_THROW(initial_angles(b, p, -1), std::invalid_argument);

@@ -74,13 +74,17 @@ std::vector<Case> synthetic_cases() {
 std::vector<Case> file_cases() {
   std::vector<Case> out;
   out.push_back({"elliptic vault",
-                 read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh, 0.3, false});
+                 read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh,
+                 0.3, false});
   if (const auto data = testing::upstream_data_dir()) {
     for (const char* name : {"Cylinder", "Hyperbolic", "Igloo"})
-      out.push_back({std::string("fig_14 ") + name,
-                     read_obj(*data / "result/fig_14_curvature" / name / "base_mesh_optimized.obj").mesh, 0.3,
-                     false});
-    out.push_back({"fig_1 teaser", read_obj(*data / "result/fig_1_teaser/base_mesh_optimized.obj").mesh, 0.3, false});
+      out.push_back(
+          {std::string("fig_14 ") + name,
+           read_obj(*data / "result/fig_14_curvature" / name / "base_mesh_optimized.obj").mesh, 0.3,
+           false});
+    out.push_back({"fig_1 teaser",
+                   read_obj(*data / "result/fig_1_teaser/base_mesh_optimized.obj").mesh, 0.3,
+                   false});
   }
   return out;
 }
@@ -128,7 +132,9 @@ void expect_valid_shell(const Shell& s) {
     EXPECT_EQ(face_of_halfspace(e.body, s.planes[f].top), e.faces[e.top].polytope_face);
     EXPECT_EQ(face_of_halfspace(e.body, s.planes[f].bottom), e.faces[e.bottom].polytope_face);
     for (std::size_t k = 0; k < L; ++k)
-      EXPECT_EQ(face_of_halfspace(e.body, s.planes[f].side[k]), e.faces[e.side_of_edge[k]].polytope_face) << k;
+      EXPECT_EQ(face_of_halfspace(e.body, s.planes[f].side[k]),
+                e.faces[e.side_of_edge[k]].polytope_face)
+          << k;
 
     // Corners on their three planes.
     const std::vector<Vec3> corners = element_corners(s.planes[f]);
@@ -140,8 +146,10 @@ void expect_valid_shell(const Shell& s) {
     for (std::size_t k = 0; k < L; ++k) {
       const Halfspace& before = s.planes[f].side[(k + L - 1) % L];
       const Halfspace& side = s.planes[f].side[k];
-      EXPECT_TRUE(on(s.planes[f].top, corners[k]) && on(before, corners[k]) && on(side, corners[k])) << "top " << k;
-      EXPECT_TRUE(on(s.planes[f].bottom, corners[L + k]) && on(before, corners[L + k]) && on(side, corners[L + k]))
+      EXPECT_TRUE(on(s.planes[f].top, corners[k]) && on(before, corners[k]) && on(side, corners[k]))
+          << "top " << k;
+      EXPECT_TRUE(on(s.planes[f].bottom, corners[L + k]) && on(before, corners[L + k]) &&
+                  on(side, corners[L + k]))
           << "bottom " << k;
       // ... and at the base vertex k, above and below it.
       const Vec3 v = mesh.vertices[mesh.faces[f][k]];
@@ -158,8 +166,8 @@ void expect_valid_shell(const Shell& s) {
     EXPECT_TRUE(negated(a, b)) << "edge " << ei;
     const Element& ea = s.m.elements[edge.face[0]];
     const Element& eb = s.m.elements[edge.face[1]];
-    EXPECT_TRUE(faces_coplanar(ea.body, ea.faces[ea.side_of_edge[edge.side[0]]].polytope_face, eb.body,
-                               eb.faces[eb.side_of_edge[edge.side[1]]].polytope_face))
+    EXPECT_TRUE(faces_coplanar(ea.body, ea.faces[ea.side_of_edge[edge.side[0]]].polytope_face,
+                               eb.body, eb.faces[eb.side_of_edge[edge.side[1]]].polytope_face))
         << "edge " << ei;
   }
   for (const Contact& c : s.m.contacts) {

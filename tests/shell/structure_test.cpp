@@ -63,8 +63,8 @@ InputError make_error(const PolyMesh& s, const PolyMesh& b) {
   return InputError("", 0, "");
 }
 
-#define EXPECT_CONTAINS(text, fragment)                                              \
-  EXPECT_NE(std::string(text).find(fragment), std::string::npos)                     \
+#define EXPECT_CONTAINS(text, fragment)                          \
+  EXPECT_NE(std::string(text).find(fragment), std::string::npos) \
       << "'" << (text) << "' lacks '" << (fragment) << "'"
 
 /// Checks caps and side faces of element `e` over base face `f` of `b`, boxes z in [0, 1].
@@ -82,7 +82,8 @@ void expect_caps_and_sides(const Structure& s, int f) {
   const Vec3 c = base_centroid(s.base_mesh, f);
   std::set<int> distinct;
   for (std::size_t k = 0; k < face.size(); ++k) {
-    const Vec3 a = s.base_mesh.vertices[face[k]], b = s.base_mesh.vertices[face[(k + 1) % face.size()]];
+    const Vec3 a = s.base_mesh.vertices[face[k]],
+               b = s.base_mesh.vertices[face[(k + 1) % face.size()]];
     // Outward direction of side k in the base plane.
     Vec3 out = normalized(cross(b - a, {0, 0, 1}));
     if (dot(out, 0.5 * (a + b) - c) < 0) out = -out;
@@ -171,9 +172,10 @@ PolyMesh shuffled_grid_boxes(const std::vector<int>& perm) {
 }
 
 TEST(StructureRead, GridElementsMatchedRegardlessOfFileOrder) {
-  const std::vector<std::vector<int>> orders = {
-      {0, 1, 2, 3, 4, 5, 6, 7, 8}, {8, 7, 6, 5, 4, 3, 2, 1, 0}, {4, 0, 8, 2, 6, 1, 7, 3, 5},
-      {3, 6, 1, 8, 0, 5, 2, 7, 4}};
+  const std::vector<std::vector<int>> orders = {{0, 1, 2, 3, 4, 5, 6, 7, 8},
+                                                {8, 7, 6, 5, 4, 3, 2, 1, 0},
+                                                {4, 0, 8, 2, 6, 1, 7, 3, 5},
+                                                {3, 6, 1, 8, 0, 5, 2, 7, 4}};
   const PolyMesh base = grid(3);
   for (const auto& perm : orders) {
     SCOPED_TRACE(::testing::PrintToString(perm));
@@ -192,8 +194,8 @@ TEST(StructureRead, GridElementsMatchedRegardlessOfFileOrder) {
 
 TEST(StructureRead, GridContactsOnePerInteriorEdge) {
   const PolyMesh base = grid(3);
-  const Structure s = make_structure(shuffled_grid_boxes({2, 5, 8, 1, 4, 7, 0, 3, 6}), base,
-                                     "s.obj", "b.obj");
+  const Structure s =
+      make_structure(shuffled_grid_boxes({2, 5, 8, 1, 4, 7, 0, 3, 6}), base, "s.obj", "b.obj");
   EXPECT_EQ(s.base_edge_count, 24);
   ASSERT_EQ(s.contacts.size(), 12u);
   std::set<int> edges;
@@ -238,12 +240,18 @@ TEST(StructureRead, CoplanarTrianglesMergedIntoOneFace) {
   PolyMesh m;
   const auto p = box_corners({0, 0, 0}, {1, 1, 1});
   for (const Vec3& v : p) m.vertices.push_back(v);
-  m.faces = {{0, 2, 3, 1}, {4, 5, 7}, {6, 7, 4} /* inward */, {0, 1, 5, 4}, {2, 6, 7, 3},
-             {0, 4, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  m.faces = {{0, 2, 3, 1}, {4, 5, 7},    {6, 7, 4} /* inward */,
+             {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2},
+             {1, 3, 7},    {1, 7, 5}};
   const auto q = box_corners({1, 0, 0}, {2, 1, 1});
   for (const Vec3& v : q) m.vertices.push_back(v);
-  for (const std::vector<int>& f : std::vector<std::vector<int>>{
-           {0, 2, 3}, {0, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}) {
+  for (const std::vector<int>& f : std::vector<std::vector<int>>{{0, 2, 3},
+                                                                 {0, 3, 1},
+                                                                 {4, 5, 7, 6},
+                                                                 {0, 1, 5, 4},
+                                                                 {2, 6, 7, 3},
+                                                                 {0, 4, 6, 2},
+                                                                 {1, 3, 7, 5}}) {
     std::vector<int> g;
     for (int v : f) g.push_back(v + 8);
     m.faces.push_back(g);
@@ -377,8 +385,14 @@ TEST(StructureReadErrors, ElementWithoutCaps) {
                         Vec3{1.5, .5, -.2}, Vec3{1.5, .5, 1.2}})
     m.vertices.push_back(v);
   const int X0 = o, X1 = o + 1, Y0 = o + 2, Y1 = o + 3, Z0 = o + 4, Z1 = o + 5;
-  m.faces.insert(m.faces.end(), {{X1, Y1, Z1}, {Y1, X0, Z1}, {X0, Y0, Z1}, {Y0, X1, Z1},
-                                 {Y1, X1, Z0}, {X0, Y1, Z0}, {Y0, X0, Z0}, {X1, Y0, Z0}});
+  m.faces.insert(m.faces.end(), {{X1, Y1, Z1},
+                                 {Y1, X0, Z1},
+                                 {X0, Y0, Z1},
+                                 {Y0, X1, Z1},
+                                 {Y1, X1, Z0},
+                                 {X0, Y1, Z0},
+                                 {Y0, X0, Z0},
+                                 {X1, Y0, Z0}});
   const InputError e = make_error(m, two_squares());
   EXPECT_EQ(e.file(), "s.obj");
   EXPECT_CONTAINS(e.problem(), "element 2 (base face 2) has no top and bottom faces");
@@ -512,7 +526,8 @@ TEST(StructureReadUpstreamRun, NonConvexElementsOfRoof63AreRejected) {
   // overlaps by 0.188 V̄ (the hulls' exact overlap, confirmed by Monte Carlo on the hulls).
   StructureReadOptions lax;
   lax.max_concavity = 1;
-  const Structure s = read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj", lax);
+  const Structure s =
+      read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj", lax);
   MetricOptions up;
   up.definition = MetricDefinition::kUpstream;
   const Metrics m = evaluate(s, up);

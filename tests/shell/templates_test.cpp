@@ -14,8 +14,8 @@
 
 #include "fixtures.h"
 #include "test_data.h"
-#include "voussoir/io/obj.h"
 #include "voussoir/build/build.h"
+#include "voussoir/io/obj.h"
 
 namespace voussoir {
 namespace {
@@ -66,7 +66,8 @@ void expect_rotation(const RigidTransform& t) {
   const auto& r = t.r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      const double d = r[3 * i] * r[3 * j] + r[3 * i + 1] * r[3 * j + 1] + r[3 * i + 2] * r[3 * j + 2];
+      const double d =
+          r[3 * i] * r[3 * j] + r[3 * i + 1] * r[3 * j + 1] + r[3 * i + 2] * r[3 * j + 2];
       EXPECT_NEAR(d, i == j ? 1.0 : 0.0, 1e-12);
     }
   const double det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
@@ -105,7 +106,8 @@ void expect_valid_replacement(const BuildResult& r) {
     for (int k = 0; k < L; ++k) {
       const int kf = (cl.shift[f] + k) % L;
       EXPECT_EQ(side_label(r, f, kf), side_label(r, ref, k)) << "label sequence, side " << k;
-      EXPECT_EQ(r.edges.label[r.base.topology.face_edges[f][kf]], r.edges.label[r.base.topology.face_edges[ref][k]])
+      EXPECT_EQ(r.edges.label[r.base.topology.face_edges[f][kf]],
+                r.edges.label[r.base.topology.face_edges[ref][k]])
           << "edge-cluster IDs, side " << k;
     }
   }
@@ -161,7 +163,8 @@ void expect_valid_replacement(const BuildResult& r) {
   const Structure mp = make_structure(rep.structure, r.base.mesh, "M'", "base mesh");
   EXPECT_EQ(mp.elements.size(), std::size_t(n));
   EXPECT_EQ(mp.contacts.size(), std::size_t(r.base.topology.interior_edge_count));
-  for (int f = 0; f < n; ++f) EXPECT_EQ(mp.source_component[f], f) << "M' components in base-face order";
+  for (int f = 0; f < n; ++f)
+    EXPECT_EQ(mp.source_component[f], f) << "M' components in base-face order";
   EXPECT_EQ(r.replaced.elements.size(), std::size_t(n));
 }
 
@@ -173,7 +176,8 @@ double worst_placement_misfit(const BuildResult& r) {
     const std::vector<Vec3> q = corresponding_corners(r, f);
     const Template& t = r.replacement.templates[r.classes.cls[f]];
     for (std::size_t i = 0; i < q.size(); ++i)
-      worst = std::max(worst, norm(r.replacement.placement[f].apply(t.corners[i]) - q[i]) / diameter(q));
+      worst = std::max(worst,
+                       norm(r.replacement.placement[f].apply(t.corners[i]) - q[i]) / diameter(q));
   }
   return worst;
 }
@@ -188,7 +192,9 @@ int distinct(std::vector<double> v, double tol) {
 
 /// K_D making every dihedral angle its own cluster's centroid (to rounding), so that both
 /// sides of an edge get θ = α/2 and elements with equal labels are congruent.
-int exact_kd(const PolyMesh& mesh) { return distinct(interior_dihedral_angles(analyze_base_mesh(mesh)), 1e-9); }
+int exact_kd(const PolyMesh& mesh) {
+  return distinct(interior_dihedral_angles(analyze_base_mesh(mesh)), 1e-9);
+}
 int exact_ke(const PolyMesh& mesh) { return distinct(analyze_base_mesh(mesh).edge_length, 1e-12); }
 
 void expect_near_zero(const Metrics& m) {
@@ -217,14 +223,14 @@ TEST(Templates, ClassesTemplatesAndPlacementsOnSyntheticMeshes) {
 }
 
 TEST(Templates, ClassesTemplatesAndPlacementsOnTheEllipticVault) {
-  expect_valid_replacement(
-      build(read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh, 0.3, 1, 2));
+  expect_valid_replacement(build(
+      read_obj(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj").mesh, 0.3, 1, 2));
 }
 
 TEST(Templates, ClassesTemplatesAndPlacementsOnTheUpstreamIgloo) {
   VOUSSOIR_REQUIRE_UPSTREAM_DATA(data);
-  expect_valid_replacement(
-      build(read_obj(data / "result/fig_14_curvature/Igloo/base_mesh_optimized.obj").mesh, 0.3, 2, 20));
+  expect_valid_replacement(build(
+      read_obj(data / "result/fig_14_curvature/Igloo/base_mesh_optimized.obj").mesh, 0.3, 2, 20));
 }
 
 TEST(Templates, UniformGridInteriorIsOneClassAndMPrimeIsSeamless) {
@@ -268,8 +274,10 @@ TEST(Templates, CongruentClassesReproduceTheSeamlessShell) {
     std::string name;
     PolyMesh mesh;
   };
-  for (const Case& c : {Case{"sphere cap", cap}, Case{"sphere cap, varied first vertices", rotate_face_starts(cap)},
-                        Case{"cylinder vault", vault}, Case{"cylinder vault, varied first vertices", rotate_face_starts(vault)}}) {
+  for (const Case& c :
+       {Case{"sphere cap", cap}, Case{"sphere cap, varied first vertices", rotate_face_starts(cap)},
+        Case{"cylinder vault", vault},
+        Case{"cylinder vault, varied first vertices", rotate_face_starts(vault)}}) {
     SCOPED_TRACE(c.name);
     const BuildResult r = build(c.mesh, 0.25, exact_ke(c.mesh), exact_kd(c.mesh));
     expect_valid_replacement(r);
@@ -318,7 +326,8 @@ TEST(Templates, ElementCorrespondenceIsACongruence) {
         // The class correspondence agrees with the polygon correspondence up to a symmetry
         // of the rectangle (0 or a half turn).
         const int ref = r.classes.reference[r.classes.cls[f]];
-        const int d = ((r.classes.shift[f] - r.polygons.shift[f] + r.polygons.shift[ref]) % 4 + 4) % 4;
+        const int d =
+            ((r.classes.shift[f] - r.polygons.shift[f] + r.polygons.shift[ref]) % 4 + 4) % 4;
         EXPECT_EQ(d % 2, 0) << "element " << f << ": a quarter turn of a 1 x 1.3 rectangle";
       }
     EXPECT_LT(worst, 1e-9) << "interior template misfit";

@@ -73,8 +73,12 @@ TEST(PlanarityConstraints, ProjectsCentredPointsOntoTheirBestFitPlane) {
 TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   // Target set 0: the plane z = 0; target set 1: the point (7, 7, 7).
   std::vector<ClosenessConstraints::ClosestPoint> sets = {
-      [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) { return Eigen::RowVector3d(q[0], q[1], 0); },
-      [](const Eigen::RowVector3d&, const Eigen::RowVector3d&) { return Eigen::RowVector3d(7, 7, 7); }};
+      [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) {
+        return Eigen::RowVector3d(q[0], q[1], 0);
+      },
+      [](const Eigen::RowVector3d&, const Eigen::RowVector3d&) {
+        return Eigen::RowVector3d(7, 7, 7);
+      }};
   ClosenessConstraints g({0, 1}, {0, 1}, sets);
   const Points x = rows({{1, 2, 3}, {0, 0, 0}});
   Points p(2, 3);
@@ -107,7 +111,12 @@ TEST(LaplacianConstraints, RowIsTheOffsetFromTheNeighbourMeanAndProjectsToZero) 
 PolyMesh folded_pair(double fold_deg) {
   const double a = fold_deg * std::numbers::pi / 180;
   PolyMesh m;
-  m.vertices = {{0, 0, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0}, {dmath::cos(a), 1, -dmath::sin(a)}, {dmath::cos(a), 0, -dmath::sin(a)}};
+  m.vertices = {{0, 0, 0},
+                {0, 1, 0},
+                {-1, 1, 0},
+                {-1, 0, 0},
+                {dmath::cos(a), 1, -dmath::sin(a)},
+                {dmath::cos(a), 0, -dmath::sin(a)}};
   m.faces = {{0, 1, 2, 3}, {1, 0, 5, 4}};
   return m;
 }
@@ -120,11 +129,15 @@ TEST(HingeAngleConstraints, MeasuresTheBaseMeshDihedralWithFaceCentroids) {
     ASSERT_FALSE(e.is_boundary());
     auto centroid = [&](int f) {
       Eigen::RowVector3d c(0, 0, 0);
-      for (int v : b.mesh.faces[f]) c += Eigen::RowVector3d(b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z);
+      for (int v : b.mesh.faces[f])
+        c += Eigen::RowVector3d(b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z);
       return Eigen::RowVector3d(c / b.mesh.faces[f].size());
     };
-    auto at = [&](int v) { return Eigen::RowVector3d(b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z); };
-    const double hinge = hinge_angle_deg(at(e.v[0]), at(e.v[1]), centroid(e.face[0]), centroid(e.face[1]));
+    auto at = [&](int v) {
+      return Eigen::RowVector3d(b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z);
+    };
+    const double hinge =
+        hinge_angle_deg(at(e.v[0]), at(e.v[1]), centroid(e.face[0]), centroid(e.face[1]));
     EXPECT_NEAR(hinge, b.dihedral_deg[b.topology.face_edges[0][0]], 1e-9) << "fold " << fold;
   }
 }
@@ -139,7 +152,8 @@ Eigen::Matrix<double, 4, 3> numeric_gradient(const Points& q) {
       plus(i, k) += h;
       minus(i, k) -= h;
       g(i, k) = (hinge_angle_deg(plus.row(0), plus.row(1), plus.row(2), plus.row(3)) -
-                 hinge_angle_deg(minus.row(0), minus.row(1), minus.row(2), minus.row(3))) / (2 * h);
+                 hinge_angle_deg(minus.row(0), minus.row(1), minus.row(2), minus.row(3))) /
+                (2 * h);
     }
   return g;
 }
@@ -149,12 +163,14 @@ TEST(HingeAngleConstraints, ProjectionIsTheNearestHingeWithTheTargetAngle) {
   const BaseMesh b = analyze_base_mesh(m);
   const MeshEdge& e = b.topology.edges[b.topology.face_edges[0][0]];
   Points x(6, 3);
-  for (int v = 0; v < 6; ++v) x.row(v) << b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z;
+  for (int v = 0; v < 6; ++v)
+    x.row(v) << b.mesh.vertices[v].x, b.mesh.vertices[v].y, b.mesh.vertices[v].z;
   // An asymmetric hinge: wing b stretched away from the axis (same angle).
   const double fold = 30 * std::numbers::pi / 180;
   for (int v : {4, 5}) x.row(v) += 0.7 * Eigen::RowVector3d(dmath::cos(fold), 0, -dmath::sin(fold));
   for (double target : {150.0, 120.0, 179.0, 200.0, 300.0, 10.0}) {
-    HingeAngleConstraints g({{e.v[0], e.v[1], b.mesh.faces[e.face[0]], b.mesh.faces[e.face[1]]}}, {target});
+    HingeAngleConstraints g({{e.v[0], e.v[1], b.mesh.faces[e.face[0]], b.mesh.faces[e.face[1]]}},
+                            {target});
     const Points ax = apply(g, x);
     Points p(4, 3);
     g.project(ax, p);
@@ -177,11 +193,13 @@ TEST(HingeAngleConstraints, ProjectionIsTheNearestHingeWithTheTargetAngle) {
     auto rotate = [&](Eigen::RowVector3d v, double angle) {
       const Eigen::RowVector3d o = ax.row(0), d0 = v - o;
       const Eigen::RowVector3d along = d0.dot(t) * t, perp = d0 - along;
-      return Eigen::RowVector3d(o + along + dmath::cos(angle) * perp + dmath::sin(angle) * t.cross(perp));
+      return Eigen::RowVector3d(o + along + dmath::cos(angle) * perp +
+                                dmath::sin(angle) * t.cross(perp));
     };
     Points turned = ax;
     turned.row(2) = rotate(ax.row(2), turn);  // alpha grows when a turns counter-clockwise
-    ASSERT_NEAR(hinge_angle_deg(turned.row(0), turned.row(1), turned.row(2), turned.row(3)), target, 1e-9);
+    ASSERT_NEAR(hinge_angle_deg(turned.row(0), turned.row(1), turned.row(2), turned.row(3)), target,
+                1e-9);
     EXPECT_LE((p - ax).norm(), (turned - ax).norm() + 1e-15) << target;
   }
 }

@@ -30,7 +30,8 @@ struct RandomProblem {
       pairs.push_back({i, (i + 1) % n});
       lengths.push_back(0.2 + 0.3 * (u(rng) + 1));
       if (i + 3 < n) loops.push_back({i, i + 1, i + 2, i + 3});
-      if (i + 3 < n) hinges.push_back({i, i + 1, {i + 2}, {i + 3}}), angles.push_back(90 + 80 * (u(rng) + 1));
+      if (i + 3 < n)
+        hinges.push_back({i, i + 1, {i + 2}, {i + 3}}), angles.push_back(90 + 80 * (u(rng) + 1));
       points.push_back(i);
       neighbours.push_back({(i + 1) % n, (i + n - 1) % n});
     }
@@ -60,7 +61,8 @@ TEST(LocalGlobalSolver, EnergyNeverIncreasesOnRandomProblems) {
       const SolveReport r = pb.solver.solve(pb.x, o);
       ASSERT_EQ(static_cast<int>(r.energy.size()), r.iterations + 1);
       for (std::size_t k = 1; k < r.energy.size(); ++k)
-        ASSERT_LE(r.energy[k], r.energy[k - 1]) << "seed " << seed << " history " << history << " iteration " << k;
+        ASSERT_LE(r.energy[k], r.energy[k - 1])
+            << "seed " << seed << " history " << history << " iteration " << k;
       EXPECT_LT(r.energy.back(), r.energy.front()) << seed;
       double sum = 0;
       for (double e : r.group_energy) sum += e;
@@ -95,17 +97,21 @@ TEST(LocalGlobalSolver, SolvesAConvexQuadraticProblemExactly) {
   std::vector<ClosenessConstraints::ClosestPoint> sets = {
       [a](const Eigen::RowVector3d&, const Eigen::RowVector3d&) { return a; },
       [b](const Eigen::RowVector3d&, const Eigen::RowVector3d&) { return b; }};
-  solver.add_group(std::make_shared<ClosenessConstraints>(std::vector<int>{0, 1}, std::vector<int>{0, 1}, sets), 1);
-  solver.add_group(std::make_shared<DistanceConstraints>("spring", std::vector<DistanceConstraints::Pair>{{0, 1}},
-                                                         std::vector<double>{0}),
-                   1);
+  solver.add_group(
+      std::make_shared<ClosenessConstraints>(std::vector<int>{0, 1}, std::vector<int>{0, 1}, sets),
+      1);
+  solver.add_group(
+      std::make_shared<DistanceConstraints>(
+          "spring", std::vector<DistanceConstraints::Pair>{{0, 1}}, std::vector<double>{0}),
+      1);
   Points x = Points::Zero(2, 3);
   x(1, 0) = 1e-3;  // any non-degenerate start
   const SolveReport r = solver.solve(x);
   EXPECT_TRUE(r.converged);
   EXPECT_NEAR((x.row(0) - (2 * a + b) / 3).norm(), 0, 1e-12);
   EXPECT_NEAR((x.row(1) - (a + 2 * b) / 3).norm(), 0, 1e-12);
-  EXPECT_NEAR(r.energy.back(), 2.0 * 8 / 9 + 8.0 / 9 * 0 + (x.row(1) - x.row(0)).squaredNorm(), 1e-12);
+  EXPECT_NEAR(r.energy.back(), 2.0 * 8 / 9 + 8.0 / 9 * 0 + (x.row(1) - x.row(0)).squaredNorm(),
+              1e-12);
 }
 
 TEST(LocalGlobalSolver, ReusesTheFactorisationUntilWeightsChange) {
@@ -122,15 +128,18 @@ TEST(LocalGlobalSolver, RejectsBadInput) {
   LocalGlobalSolver solver(3);
   EXPECT_THROW(solver.add_group(nullptr, 1), std::invalid_argument);
   // Only point 0 and 1 are constrained: the system is singular.
-  solver.add_group(std::make_shared<DistanceConstraints>("edge", std::vector<DistanceConstraints::Pair>{{0, 1}},
-                                                         std::vector<double>{1}),
-                   1);
+  solver.add_group(
+      std::make_shared<DistanceConstraints>("edge", std::vector<DistanceConstraints::Pair>{{0, 1}},
+                                            std::vector<double>{1}),
+      1);
   Points x = Points::Random(3, 3);
   EXPECT_THROW(solver.solve(x), std::runtime_error);
   Points wrong = Points::Random(2, 3);
   EXPECT_THROW(solver.solve(wrong), std::invalid_argument);
-  EXPECT_THROW(solver.add_group(std::make_shared<PlanarityConstraints>(std::vector<std::vector<int>>{{0, 1, 2}}), -1),
-               std::invalid_argument);
+  EXPECT_THROW(
+      solver.add_group(
+          std::make_shared<PlanarityConstraints>(std::vector<std::vector<int>>{{0, 1, 2}}), -1),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ ExactFT mesh_volume(const KMesh& m) {
   for (auto f : m.faces()) {
     loop.clear();
     for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) loop.push_back(m.point(v));
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k) sum += CGAL::volume(apex, loop[0], loop[k], loop[k + 1]);
+    for (std::size_t k = 1; k + 1 < loop.size(); ++k)
+      sum += CGAL::volume(apex, loop[0], loop[k], loop[k + 1]);
   }
   return CGAL::exact(sum);
 }

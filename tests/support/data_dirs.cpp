@@ -14,13 +14,16 @@ std::optional<std::filesystem::path> env_path(const char* name) {
 
 }  // namespace
 
-std::optional<std::filesystem::path> data_dir_from_environment() { return env_path("VOUSSOIR_DATA_DIR"); }
+std::optional<std::filesystem::path> data_dir_from_environment() {
+  return env_path("VOUSSOIR_DATA_DIR");
+}
 
 std::filesystem::path default_data_dir() {
   return std::filesystem::path(VOUSSOIR_SOURCE_DIR) / ".." / "shared" / "data" / "upstream";
 }
 
-std::optional<std::filesystem::path> upstream_run_dir(const std::optional<std::filesystem::path>& data_dir) {
+std::optional<std::filesystem::path> upstream_run_dir(
+    const std::optional<std::filesystem::path>& data_dir) {
   if (auto p = env_path("VOUSSOIR_UPSTREAM_RUN_DIR")) return p;
   if (auto p = env_path("VOUSSOIR_RUN_DIR")) return p;  // the tests' older name
   if (!data_dir) return std::nullopt;

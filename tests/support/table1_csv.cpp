@@ -10,11 +10,17 @@
 
 namespace voussoir::support {
 
-std::string PaperRow::input_stem() const { return input.empty() ? "" : std::filesystem::path(input).stem().string(); }
+std::string PaperRow::input_stem() const {
+  return input.empty() ? "" : std::filesystem::path(input).stem().string();
+}
 
-std::string PaperRow::label() const { return fmt::format("#{} {} (fig. {}, τ {})", index, surface, fig, tau); }
+std::string PaperRow::label() const {
+  return fmt::format("#{} {} (fig. {}, τ {})", index, surface, fig, tau);
+}
 
-std::filesystem::path table1_csv() { return std::filesystem::path(VOUSSOIR_SOURCE_DIR) / "datasets" / "paper" / "table1.csv"; }
+std::filesystem::path table1_csv() {
+  return std::filesystem::path(VOUSSOIR_SOURCE_DIR) / "datasets" / "paper" / "table1.csv";
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -62,9 +68,10 @@ std::vector<PaperRow> read_table1(const std::filesystem::path& path) {
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path.string() + ": empty file");
   const std::vector<std::string> header = split(trim(line), ',');
-  for (const char* name : {"fig", "surface", "tau", "N", "K_E", "K_D", "K_F", "K_S", "N_over_K_S", "C_avg_deg",
-                           "C_max_deg", "G_avg", "G_max", "O_avg", "O_max", "optim_mesh_min", "optim_angle_min",
-                           "upstream_input", "upstream_result"})
+  for (const char* name :
+       {"fig", "surface", "tau", "N", "K_E", "K_D", "K_F", "K_S", "N_over_K_S", "C_avg_deg",
+        "C_max_deg", "G_avg", "G_max", "O_avg", "O_max", "optim_mesh_min", "optim_angle_min",
+        "upstream_input", "upstream_result"})
     if (std::find(header.begin(), header.end(), name) == header.end())
       throw std::runtime_error(fmt::format("{}:1: no column '{}'", path.string(), name));
   std::vector<PaperRow> rows;
@@ -75,8 +82,8 @@ std::vector<PaperRow> read_table1(const std::filesystem::path& path) {
     if (line.empty()) continue;
     const std::vector<std::string> f = split(line, ',');
     if (f.size() != header.size())
-      throw std::runtime_error(
-          fmt::format("{}:{}: {} fields, the header has {}", path.string(), line_no, f.size(), header.size()));
+      throw std::runtime_error(fmt::format("{}:{}: {} fields, the header has {}", path.string(),
+                                           line_no, f.size(), header.size()));
     PaperRow r;
     r.index = static_cast<int>(rows.size()) + 1;
     for (std::size_t i = 0; i < header.size(); ++i) r.printed[header[i]] = f[i];
@@ -85,7 +92,8 @@ std::vector<PaperRow> read_table1(const std::filesystem::path& path) {
     try {
       parse_numbers(r);
     } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: a number field does not parse", path.string(), line_no));
+      throw std::runtime_error(
+          fmt::format("{}:{}: a number field does not parse", path.string(), line_no));
     }
     r.input = r.printed["upstream_input"];
     r.result = r.printed["upstream_result"];

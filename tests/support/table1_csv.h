@@ -19,7 +19,7 @@ struct PaperRow {
   double n_over_ks = 0;
   ErrorSummary errors;  ///< Table 1's six errors (eq3 unused: it reports none)
   double optim_mesh_min = 0, optim_angle_min = 0;
-  std::string input, result;  ///< relative to the data directory; may be empty
+  std::string input, result;                   ///< relative to the data directory; may be empty
   std::map<std::string, std::string> printed;  ///< every field as printed, by column name
 
   /// The input's file name without extension ("Dome_F45"), empty without an input.

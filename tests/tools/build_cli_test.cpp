@@ -22,12 +22,12 @@ namespace voussoir {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::read_text;
-using testing::TempDir;
 using testing::expect_bad_input;
 using testing::line_count;
 using testing::quote;
+using testing::read_text;
 using testing::RunResult;
+using testing::TempDir;
 using testing::write_text;
 
 using testing::last_line;
@@ -35,7 +35,8 @@ using testing::last_line;
 fs::path vault() { return testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj"; }
 
 std::string build_args(const fs::path& base, const std::string& thickness, const fs::path& out) {
-  return "build --base-mesh " + quote(base) + " --thickness " + thickness + " --ke 1 --kd 2 --out " + quote(out);
+  return "build --base-mesh " + quote(base) + " --thickness " + thickness +
+         " --ke 1 --kd 2 --out " + quote(out);
 }
 
 TEST(BuildCli, WritesEveryOutput) {
@@ -46,8 +47,8 @@ TEST(BuildCli, WritesEveryOutput) {
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(last_line(r.out).rfind("N 72  K_E 1  K_D 2", 0), 0u) << r.out;
 
-  for (const char* name : {"base_mesh.obj", "structure_M.obj", "structure_M_prime.obj", "build.json",
-                           "templates/template_001.obj"})
+  for (const char* name : {"base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
+                           "build.json", "templates/template_001.obj"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
 
   const nlohmann::json j = nlohmann::json::parse(read_text(out / "build.json"));
@@ -60,7 +61,8 @@ TEST(BuildCli, WritesEveryOutput) {
   EXPECT_GE(ks, kf);
   EXPECT_LE(ks, 72);
   // The summary line repeats the counts.
-  EXPECT_NE(last_line(r.out).find("K_F " + std::to_string(kf) + "  K_S " + std::to_string(ks)), std::string::npos)
+  EXPECT_NE(last_line(r.out).find("K_F " + std::to_string(kf) + "  K_S " + std::to_string(ks)),
+            std::string::npos)
       << r.out;
 
   // One template file per class, no more.
@@ -110,14 +112,16 @@ TEST(BuildCli, WritesEveryOutput) {
     EXPECT_EQ(m[15], 1.0);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        EXPECT_NEAR(m[4 * a] * m[4 * b] + m[4 * a + 1] * m[4 * b + 1] + m[4 * a + 2] * m[4 * b + 2], a == b, 1e-12);
+        EXPECT_NEAR(m[4 * a] * m[4 * b] + m[4 * a + 1] * m[4 * b + 1] + m[4 * a + 2] * m[4 * b + 2],
+                    a == b, 1e-12);
     char name[64];
     std::snprintf(name, sizeof name, "templates/template_%03d.obj", c + 1);
     const PolyMesh t = read_obj(out / name).mesh;
     ASSERT_LE(first + t.vertices.size(), mp.vertices.size());
     for (std::size_t v = 0; v < t.vertices.size(); ++v) {
       const Vec3 p = t.vertices[v];
-      const Vec3 q{m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+      const Vec3 q{m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3],
+                   m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
                    m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
       EXPECT_LT(norm(q - mp.vertices[first + v]), 1e-9) << "vertex " << v;
     }
@@ -139,12 +143,14 @@ TEST(BuildCli, EvaluateReproducesTheBuildMetrics) {
   for (const std::string definition : {"rigorous", "upstream"}) {
     SCOPED_TRACE(definition);
     const fs::path out = tmp / ("out_" + definition), x = tmp / ("x_" + definition + ".json");
-    const RunResult b = testing::run_cli(tmp, build_args(vault(), "0.08", out) + " --quiet --definition " + definition);
+    const RunResult b = testing::run_cli(
+        tmp, build_args(vault(), "0.08", out) + " --quiet --definition " + definition);
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_EQ(line_count(b.out), 1) << "--quiet prints only the summary line";
-    const RunResult e = testing::run_cli(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") + " --base-mesh " +
-                                     quote(out / "base_mesh.obj") + " --quiet --definition " + definition +
-                                     " --json " + quote(x));
+    const RunResult e =
+        testing::run_cli(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") +
+                                  " --base-mesh " + quote(out / "base_mesh.obj") +
+                                  " --quiet --definition " + definition + " --json " + quote(x));
     ASSERT_EQ(e.status, 0) << e.err;
     const nlohmann::json built = nlohmann::json::parse(read_text(out / "build.json")).at("metrics");
     const nlohmann::json evaluated = nlohmann::json::parse(read_text(x));
@@ -155,7 +161,9 @@ TEST(BuildCli, EvaluateReproducesTheBuildMetrics) {
 
 TEST(BuildCli, MissingThicknessIsBadInput) {
   TempDir tmp{"voussoir_build_cli_test"};
-  expect_bad_input(testing::run_cli(tmp, "build --base-mesh " + quote(vault()) + " --out " + quote(tmp / "out")), "thickness");
+  expect_bad_input(
+      testing::run_cli(tmp, "build --base-mesh " + quote(vault()) + " --out " + quote(tmp / "out")),
+      "thickness");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
@@ -165,7 +173,8 @@ TEST(BuildCli, NegativeThicknessIsBadInput) {
     SCOPED_TRACE(t);
     expect_bad_input(testing::run_cli(tmp, build_args(vault(), t, tmp / "out")), "thickness");
   }
-  expect_bad_input(testing::run_cli(tmp, "build --base-mesh " + quote(vault()) + " --thickness=-0.08 --out " + quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "build --base-mesh " + quote(vault()) +
+                                             " --thickness=-0.08 --out " + quote(tmp / "out")),
                    "thickness");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
@@ -211,8 +220,9 @@ TEST(BuildCli, FailureLeavesAnEarlierBuildUnchanged) {
   EXPECT_EQ(read_text(out / "structure_M.obj"), m);
   EXPECT_EQ(read_text(out / "structure_M_prime.obj"), mp);
   const fs::path fin = tmp / "fin.obj";
-  write_text(fin, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 1 0 1\nv 1 1 1\n"
-                  "f 1 2 3 4\nf 2 5 6 3\nf 2 3 8 7\n");
+  write_text(fin,
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 1 0 1\nv 1 1 1\n"
+             "f 1 2 3 4\nf 2 5 6 3\nf 2 3 8 7\n");
   EXPECT_EQ(testing::run_cli(tmp, build_args(fin, "0.08", out)).status, 2);
   EXPECT_EQ(read_text(out / "build.json"), json);
 }

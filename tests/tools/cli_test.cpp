@@ -20,13 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::box_corners;
-using testing::kBoxFaces;
-using testing::read_text;
-using testing::TempDir;
 using testing::expect_bad_input;
+using testing::kBoxFaces;
 using testing::line_count;
 using testing::quote;
+using testing::read_text;
 using testing::RunResult;
+using testing::TempDir;
 using testing::write_text;
 
 /// OBJ text of the box [x0, x1] x [0, 1]^2 (vertex indices start after `offset` earlier
@@ -65,7 +65,8 @@ struct Fixture {
     write_text(gap, box_obj(0, 1, 0) + box_obj(1.25, 2.25, 8));
   }
   std::string inputs(const fs::path& structure) const {
-    return "evaluate --structure " + quote(structure.string()) + " --base-mesh " + quote(base.string());
+    return "evaluate --structure " + quote(structure.string()) + " --base-mesh " +
+           quote(base.string());
   }
 };
 
@@ -98,7 +99,8 @@ TEST(Cli, EvaluatePrintsTable) {
   EXPECT_NE(r.out.find("Eq. 3: satisfied"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 elements, 1 contacts (7 base edges)"), std::string::npos) << r.out;
 
-  const RunResult u = testing::run_cli(f.dir, f.inputs(f.gap) + " --definition upstream --threads 1");
+  const RunResult u =
+      testing::run_cli(f.dir, f.inputs(f.gap) + " --definition upstream --threads 1");
   EXPECT_EQ(u.status, 0) << u.err;
   EXPECT_NE(u.out.find("upstream metrics"), std::string::npos) << u.out;
   EXPECT_NE(u.out.find("Eq. 3: NOT satisfied"), std::string::npos) << u.out;
@@ -115,8 +117,9 @@ TEST(Cli, QuietPrintsNothing) {
 TEST(Cli, WritesJsonAndCsv) {
   Fixture f;
   const fs::path json = f.dir / "m.json", csv = f.dir / "c.csv";
-  const RunResult r = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --json " + quote(json.string()) +
-                                     " --csv " + quote(csv.string()));
+  const RunResult r =
+      testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --json " + quote(json.string()) +
+                                  " --csv " + quote(csv.string()));
   EXPECT_EQ(r.status, 0) << r.err;
   ASSERT_TRUE(fs::exists(json));
   ASSERT_TRUE(fs::exists(csv));
@@ -139,13 +142,15 @@ TEST(Cli, WritesJsonAndCsv) {
 TEST(Cli, ThresholdsAreApplied) {
   Fixture f;
   const fs::path json = f.dir / "m.json";
-  const RunResult r = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --thresholds g_avg=0.5,g_max=0.5 --json " +
-                                     quote(json.string()) + " --check");
+  const RunResult r = testing::run_cli(
+      f.dir, f.inputs(f.gap) + " --quiet --thresholds g_avg=0.5,g_max=0.5 --json " +
+                 quote(json.string()) + " --check");
   EXPECT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_text(json));
   EXPECT_EQ(j.at("thresholds").at("G_avg").get<double>(), 0.5);
   EXPECT_EQ(j.at("thresholds").at("C_max_deg").get<double>(), 10.0);
-  const RunResult all = testing::run_cli(f.dir, f.inputs(f.gap) + " --quiet --thresholds 2,10,0.25,0.5,0.005,0.05 --check");
+  const RunResult all = testing::run_cli(
+      f.dir, f.inputs(f.gap) + " --quiet --thresholds 2,10,0.25,0.5,0.005,0.05 --check");
   EXPECT_EQ(all.status, 1) << "G_avg = 0.25 is not below 0.25";
 }
 
@@ -185,12 +190,17 @@ TEST(Cli, ElementCountMismatch) {
 
 TEST(Cli, BadThresholds) {
   Fixture f;
-  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2"), "--thresholds: ");
-  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2,3,4,5,6,7"), "got 7");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2"),
+                   "--thresholds: ");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 1,2,3,4,5,6,7"),
+                   "got 7");
   expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds c_mean=1"), "c_mean");
   expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds c_max=-1"), "-1");
-  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds=-1,10,0.005,0.05,0.005,0.05"), "-1");
-  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 2,10,x,0.05,0.005,0.05"), "'x'");
+  expect_bad_input(
+      testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds=-1,10,0.005,0.05,0.005,0.05"),
+      "-1");
+  expect_bad_input(
+      testing::run_cli(f.dir, f.inputs(f.good) + " --thresholds 2,10,x,0.05,0.005,0.05"), "'x'");
 }
 
 TEST(Cli, UnknownDefinition) {
@@ -201,7 +211,8 @@ TEST(Cli, UnknownDefinition) {
 TEST(Cli, RefusesToOverwriteInputs) {
   Fixture f;
   const std::string structure = read_text(f.good), base = read_text(f.base);
-  const RunResult j = testing::run_cli(f.dir, f.inputs(f.good) + " --json " + quote(f.good.string()));
+  const RunResult j =
+      testing::run_cli(f.dir, f.inputs(f.good) + " --json " + quote(f.good.string()));
   expect_bad_input(j, f.good.string());
   EXPECT_EQ(read_text(f.good), structure);
   // The same file through another path.

@@ -36,8 +36,10 @@ const std::vector<Variant> kVariants = {
 
 /// Exit status of `program args` run by /bin/sh, with GLIBC_TUNABLES set to the mask or
 /// removed; its output goes to `log`.
-int run_program(const std::string& program, const std::string& args, bool masked, const std::filesystem::path& log) {
-  const std::string env = masked ? std::string("env GLIBC_TUNABLES=") + kMask : "env -u GLIBC_TUNABLES";
+int run_program(const std::string& program, const std::string& args, bool masked,
+                const std::filesystem::path& log) {
+  const std::string env =
+      masked ? std::string("env GLIBC_TUNABLES=") + kMask : "env -u GLIBC_TUNABLES";
   const std::string cmd = env + " " + quote(program) + " " + args + " >" + quote(log) + " 2>&1";
   const int raw = std::system(cmd.c_str());
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -46,8 +48,8 @@ int run_program(const std::string& program, const std::string& args, bool masked
 /// scripts/compare-outputs a b: empty when identical apart from times, else its message.
 std::string compare_outputs(const std::filesystem::path& a, const std::filesystem::path& b,
                             const std::filesystem::path& log) {
-  const std::string cmd = quote(std::string(VOUSSOIR_SOURCE_DIR) + "/scripts/compare-outputs") + " " + quote(a) +
-                          " " + quote(b) + " >" + quote(log) + " 2>&1";
+  const std::string cmd = quote(std::string(VOUSSOIR_SOURCE_DIR) + "/scripts/compare-outputs") +
+                          " " + quote(a) + " " + quote(b) + " >" + quote(log) + " 2>&1";
   const int raw = std::system(cmd.c_str());
   return WIFEXITED(raw) && WEXITSTATUS(raw) == 0 ? std::string() : read_text(log);
 }
@@ -62,7 +64,8 @@ void expect_identical_outputs(const std::string& program, const std::string& arg
     const Variant& v = kVariants[i];
     outs.push_back(dir / ("out" + std::to_string(i)));
     const std::filesystem::path log = dir / ("log" + std::to_string(i) + ".txt");
-    const int status = run_program(program, args + " " + v.extra_args + " --out " + quote(outs.back()), v.masked, log);
+    const int status = run_program(
+        program, args + " " + v.extra_args + " --out " + quote(outs.back()), v.masked, log);
     ASSERT_EQ(status, 0) << v.name << ":\n" << read_text(log);
     if (i == 0) continue;
     const std::string diff = compare_outputs(outs[0], outs.back(), dir / "compare.txt");
@@ -91,25 +94,28 @@ TEST(Determinism, Table1ArchRowIsTheSameOnAnyThreadCountAndCpu) {
 /// run time, or built on those), with their float and long double forms.
 bool is_dispatched_math_function(std::string name) {
   static const std::vector<std::string> kNames = {
-      "sin",  "cos",   "tan",  "sincos", "asin",  "acos",  "atan",  "atan2", "exp",   "exp2",   "exp10",
-      "expm1", "log",  "log2", "log10",  "log1p", "pow",   "sinh",  "cosh",  "tanh",  "asinh",  "acosh",
-      "atanh", "cbrt", "hypot", "erf",   "erfc",  "lgamma", "tgamma"};
+      "sin",   "cos",   "tan",   "sincos", "asin",  "acos",  "atan", "atan2",  "exp",   "exp2",
+      "exp10", "expm1", "log",   "log2",   "log10", "log1p", "pow",  "sinh",   "cosh",  "tanh",
+      "asinh", "acosh", "atanh", "cbrt",   "hypot", "erf",   "erfc", "lgamma", "tgamma"};
   if (const auto at = name.find('@'); at != std::string::npos) name.resize(at);  // sin@GLIBC_2.2.5
   for (const std::string& n : kNames)
-    if (name == n || name == n + "f" || name == n + "l" || name == "__" + n + "_finite") return true;
+    if (name == n || name == n + "f" || name == n + "l" || name == "__" + n + "_finite")
+      return true;
   return false;
 }
 
 /// The undefined symbols of a binary or archive, as `nm` lists them (`dynamic` for -D).
-std::vector<std::string> undefined_symbols(const std::string& file, bool dynamic, const std::filesystem::path& log) {
-  const std::string cmd = std::string("nm ") + (dynamic ? "-D " : "") + "--undefined-only " + quote(file) + " >" +
-                          quote(log) + " 2>&1";
+std::vector<std::string> undefined_symbols(const std::string& file, bool dynamic,
+                                           const std::filesystem::path& log) {
+  const std::string cmd = std::string("nm ") + (dynamic ? "-D " : "") + "--undefined-only " +
+                          quote(file) + " >" + quote(log) + " 2>&1";
   const int raw = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << cmd << ": " << read_text(log);
   std::vector<std::string> names;
   std::istringstream in(read_text(log));
   for (std::string line; std::getline(in, line);)
-    if (const auto u = line.find(" U "); u != std::string::npos) names.push_back(line.substr(u + 3));
+    if (const auto u = line.find(" U "); u != std::string::npos)
+      names.push_back(line.substr(u + 3));
   return names;
 }
 
@@ -121,14 +127,16 @@ TEST(Determinism, NoProgramOrLibraryObjectCallsGlibcTranscendentals) {
     std::string path;
     bool dynamic;
   };
-  std::vector<Binary> binaries = {{VOUSSOIR_CLI, true}, {VOUSSOIR_MAKE_DATASETS, true}, {VOUSSOIR_LIBRARY, false}};
+  std::vector<Binary> binaries = {
+      {VOUSSOIR_CLI, true}, {VOUSSOIR_MAKE_DATASETS, true}, {VOUSSOIR_LIBRARY, false}};
 #ifdef VOUSSOIR_TABLE1
   binaries.push_back({VOUSSOIR_TABLE1, true});
 #endif
   for (const Binary& b : binaries) {
     const std::vector<std::string> names = undefined_symbols(b.path, b.dynamic, dir / "nm.txt");
     EXPECT_FALSE(names.empty()) << b.path << ": nm listed no undefined symbols";
-    for (const std::string& name : names) EXPECT_FALSE(is_dispatched_math_function(name)) << b.path << " uses " << name;
+    for (const std::string& name : names)
+      EXPECT_FALSE(is_dispatched_math_function(name)) << b.path << " uses " << name;
   }
 }
 

@@ -37,7 +37,8 @@ fs::path vault() { return testing::project_datasets_dir() / "elliptic-vault/base
 
 /// K_E 1, K_D 3 on the vault: 10 element classes that the merge brings down to a few.
 std::string build_args(const fs::path& out) {
-  return "build --base-mesh " + quote(vault()) + " --thickness 0.08 --ke 1 --kd 3 --out " + quote(out);
+  return "build --base-mesh " + quote(vault()) + " --thickness 0.08 --ke 1 --kd 3 --out " +
+         quote(out);
 }
 
 /// Runs `voussoir build` into `out` and returns its build.json.
@@ -68,14 +69,15 @@ TEST(OptimizeAnglesCli, WritesTheMergedBuild) {
   TempDir tmp{"voussoir_optimize_angles_cli_test"};
   const fs::path dir = tmp / "build", out = dir / "merged";
   const json input = make_build(tmp, dir);
-  const std::string input_text = read_text(dir / "build.json"), input_mp = read_text(dir / "structure_M_prime.obj");
+  const std::string input_text = read_text(dir / "build.json"),
+                    input_mp = read_text(dir / "structure_M_prime.obj");
   const int ks_before = input.at("counts").at("K_S").get<int>();
   ASSERT_EQ(ks_before, 10);
 
   const RunResult r = testing::run_cli(tmp, optimize_args(dir));  // --out defaults to DIR/merged
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* name : {"base_mesh.obj", "structure_M.obj", "structure_M_prime.obj", "build.json", "merge.json",
-                           "templates/template_001.obj"})
+  for (const char* name : {"base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
+                           "build.json", "merge.json", "templates/template_001.obj"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
 
   const json merge = json::parse(read_text(out / "merge.json"));
@@ -128,11 +130,16 @@ TEST(OptimizeAnglesCli, WritesTheMergedBuild) {
 
   // What it prints: K_S before and after, the errors, and the summary line last.
   EXPECT_NE(r.out.find(fmt_k_s(ks_before, ks_after)), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("accepted of " + std::to_string(stats.at("trials").get<int>()) + " tried"), std::string::npos)
+  EXPECT_NE(r.out.find("accepted of " + std::to_string(stats.at("trials").get<int>()) + " tried"),
+            std::string::npos)
       << r.out;
-  for (const char* row : {"contact (deg)", "gap (/V)", "overlap (/V)", "Eq. 3: satisfied -> satisfied"})
+  for (const char* row :
+       {"contact (deg)", "gap (/V)", "overlap (/V)", "Eq. 3: satisfied -> satisfied"})
     EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
-  EXPECT_EQ(last_line(r.out).rfind("N 72  K_E 1  K_D 3  K_F 1  K_S " + std::to_string(ks_after) + "  ", 0), 0u) << r.out;
+  EXPECT_EQ(last_line(r.out).rfind(
+                "N 72  K_E 1  K_D 3  K_F 1  K_S " + std::to_string(ks_after) + "  ", 0),
+            0u)
+      << r.out;
 
   // The input directory is left as it was.
   EXPECT_EQ(read_text(dir / "build.json"), input_text);
@@ -147,16 +154,23 @@ TEST(OptimizeAnglesCli, EvaluateReproducesTheMergedMetrics) {
     const fs::path dir = tmp / ("build_" + definition), out = tmp / ("merged_" + definition),
                    x = tmp / ("x_" + definition + ".json");
     make_build(tmp, dir);
-    const RunResult m = testing::run_cli(tmp, optimize_args(dir, " --quiet --out " + quote(out) + " --definition " + definition));
+    const RunResult m = testing::run_cli(
+        tmp, optimize_args(dir, " --quiet --out " + quote(out) + " --definition " + definition));
     ASSERT_EQ(m.status, 0) << m.err;
-    const RunResult e = testing::run_cli(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") +
-                                                  " --base-mesh " + quote(out / "base_mesh.obj") + " --quiet --definition " +
-                                                  definition + " --json " + quote(x));
+    const RunResult e =
+        testing::run_cli(tmp, "evaluate --structure " + quote(out / "structure_M_prime.obj") +
+                                  " --base-mesh " + quote(out / "base_mesh.obj") +
+                                  " --quiet --definition " + definition + " --json " + quote(x));
     ASSERT_EQ(e.status, 0) << e.err;
     const json built = json::parse(read_text(out / "build.json")).at("metrics");
     EXPECT_EQ(built.at("definition").get<std::string>(), definition);
-    EXPECT_EQ(json::parse(read_text(x)), built) << "the merged M' is written losslessly: the same metrics, bit for bit";
-    EXPECT_EQ(json::parse(read_text(out / "merge.json")).at("parameters").at("definition").get<std::string>(), definition);
+    EXPECT_EQ(json::parse(read_text(x)), built)
+        << "the merged M' is written losslessly: the same metrics, bit for bit";
+    EXPECT_EQ(json::parse(read_text(out / "merge.json"))
+                  .at("parameters")
+                  .at("definition")
+                  .get<std::string>(),
+              definition);
   }
 }
 
@@ -168,7 +182,8 @@ TEST(OptimizeAnglesCli, BuildMergeGivesTheSameStructure) {
   const RunResult b = testing::run_cli(tmp, build_args(direct) + " --merge");
   ASSERT_EQ(b.status, 0) << b.err;
 
-  json a = json::parse(read_text(out / "build.json")), c = json::parse(read_text(direct / "build.json"));
+  json a = json::parse(read_text(out / "build.json")),
+       c = json::parse(read_text(direct / "build.json"));
   EXPECT_EQ(c.at("counts").at("K_S"), a.at("counts").at("K_S"));
   EXPECT_LT(c.at("counts").at("K_S").get<int>(), 10);
   a.erase("seconds"), c.erase("seconds");
@@ -176,14 +191,17 @@ TEST(OptimizeAnglesCli, BuildMergeGivesTheSameStructure) {
   EXPECT_EQ(read_text(direct / "structure_M_prime.obj"), read_text(out / "structure_M_prime.obj"));
   EXPECT_EQ(read_text(direct / "structure_M.obj"), read_text(out / "structure_M.obj"));
   EXPECT_EQ(template_files(direct), c.at("counts").at("K_S").get<int>());
-  const json merge_a = json::parse(read_text(out / "merge.json")), merge_c = json::parse(read_text(direct / "merge.json"));
+  const json merge_a = json::parse(read_text(out / "merge.json")),
+             merge_c = json::parse(read_text(direct / "merge.json"));
   EXPECT_EQ(without_seconds(merge_c), without_seconds(merge_a));
 
   // build --merge prints the merge summary and ends with the merged summary line.
   const int ks = c.at("counts").at("K_S").get<int>();
   EXPECT_NE(b.out.find(fmt_k_s(10, ks)), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("merge.json"), std::string::npos) << b.out;
-  EXPECT_EQ(last_line(b.out).rfind("N 72  K_E 1  K_D 3  K_F 1  K_S " + std::to_string(ks) + "  ", 0), 0u) << b.out;
+  EXPECT_EQ(
+      last_line(b.out).rfind("N 72  K_E 1  K_D 3  K_F 1  K_S " + std::to_string(ks) + "  ", 0), 0u)
+      << b.out;
 }
 
 TEST(OptimizeAnglesCli, QuietPrintsOnlyTheSummaryLine) {
@@ -207,7 +225,8 @@ TEST(OptimizeAnglesCli, OptionsReachMergeJson) {
   {
     const fs::path out = tmp / "exhaustive";
     const RunResult r = testing::run_cli(
-        tmp, optimize_args(dir, " --quiet --exhaustive --fixed-boundary --time-budget 60 --out " + quote(out)));
+        tmp, optimize_args(dir, " --quiet --exhaustive --fixed-boundary --time-budget 60 --out " +
+                                    quote(out)));
     ASSERT_EQ(r.status, 0) << r.err;
     const json p = json::parse(read_text(out / "merge.json")).at("parameters");
     EXPECT_EQ(p.at("modify_candidates").get<int>(), 0);
@@ -220,7 +239,11 @@ TEST(OptimizeAnglesCli, OptionsReachMergeJson) {
     // Fixed-count mode goes past Eq. 3 when it must.
     const fs::path out = tmp / "fixed";
     const RunResult r = testing::run_cli(
-        tmp, optimize_args(dir, " --quiet --modify-candidates 3 --target-candidates 2 --target-templates 2 --out " + quote(out)));
+        tmp,
+        optimize_args(
+            dir,
+            " --quiet --modify-candidates 3 --target-candidates 2 --target-templates 2 --out " +
+                quote(out)));
     ASSERT_EQ(r.status, 0) << r.err;
     const json merge = json::parse(read_text(out / "merge.json"));
     const json& p = merge.at("parameters");
@@ -237,7 +260,8 @@ TEST(OptimizeAnglesCli, OptionsReachMergeJson) {
 
 TEST(OptimizeAnglesCli, MissingDirectoryIsBadInput) {
   TempDir tmp{"voussoir_optimize_angles_cli_test"};
-  expect_bad_input(testing::run_cli(tmp, optimize_args(tmp / "nowhere")), "nowhere: no such directory");
+  expect_bad_input(testing::run_cli(tmp, optimize_args(tmp / "nowhere")),
+                   "nowhere: no such directory");
   expect_bad_input(testing::run_cli(tmp, "optimize-angles"), "--build");
   write_text(tmp / "file", "x\n");
   expect_bad_input(testing::run_cli(tmp, optimize_args(tmp / "file")), "not a directory");
@@ -246,7 +270,8 @@ TEST(OptimizeAnglesCli, MissingDirectoryIsBadInput) {
 TEST(OptimizeAnglesCli, MissingBuildJsonIsBadInput) {
   TempDir tmp{"voussoir_optimize_angles_cli_test"};
   fs::create_directories(tmp / "empty");
-  expect_bad_input(testing::run_cli(tmp, optimize_args(tmp / "empty")), "build.json: file not found");
+  expect_bad_input(testing::run_cli(tmp, optimize_args(tmp / "empty")),
+                   "build.json: file not found");
   EXPECT_FALSE(fs::exists(tmp / "empty/merged"));
 }
 
@@ -269,11 +294,13 @@ TEST(OptimizeAnglesCli, CorruptBuildJsonIsBadInput) {
   };
   const std::vector<Edit> edits = {
       {"parameters", "thickness", nullptr, "has no \"parameters.thickness\""},
-      {"parameters", "thickness", -0.08, "\"parameters.thickness\" must be a positive number, got -0.08"},
+      {"parameters", "thickness", -0.08,
+       "\"parameters.thickness\" must be a positive number, got -0.08"},
       {"parameters", "K_D", "3", "\"parameters.K_D\" must be a positive whole number, got \"3\""},
       {"parameters", "K_E", 1.5, "\"parameters.K_E\" must be a positive whole number, got 1.5"},
       {"parameters", "polygon_tolerance", nullptr, "has no \"parameters.polygon_tolerance\""},
-      {"parameters", "definition", "exact", "\"parameters.definition\" must be \"rigorous\" or \"upstream\""},
+      {"parameters", "definition", "exact",
+       "\"parameters.definition\" must be \"rigorous\" or \"upstream\""},
       {"counts", "K_S", nullptr, "has no \"counts.K_S\""},
   };
   for (const Edit& e : edits) {
@@ -284,7 +311,8 @@ TEST(OptimizeAnglesCli, CorruptBuildJsonIsBadInput) {
     else
       j[e.section][e.key] = e.value;
     write_text(file, j.dump(1));
-    expect_bad_input(testing::run_cli(tmp, optimize_args(dir)), std::string("build.json: ") + e.fragment);
+    expect_bad_input(testing::run_cli(tmp, optimize_args(dir)),
+                     std::string("build.json: ") + e.fragment);
   }
   EXPECT_FALSE(fs::exists(dir / "merged"));
 }
@@ -307,12 +335,14 @@ TEST(OptimizeAnglesCli, EditedBuildDirectoryIsBadInput) {
   write_text(dir / "build.json", j.dump(1));
   const RunResult r = testing::run_cli(tmp, optimize_args(dir));
   expect_bad_input(r, "build.json: records K_S 9 but rebuilding ");
-  EXPECT_NE(r.err.find("gives K_S 10: the build directory does not match this version of voussoir or was edited"),
+  EXPECT_NE(r.err.find("gives K_S 10: the build directory does not match this version of voussoir "
+                       "or was edited"),
             std::string::npos)
       << r.err;
   // A base mesh of another build.
   write_text(dir / "build.json", good.dump(1));
-  write_text(dir / "base_mesh.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nf 1 2 3 4\nf 2 5 6 3\n");
+  write_text(dir / "base_mesh.obj",
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nf 1 2 3 4\nf 2 5 6 3\n");
   expect_bad_input(testing::run_cli(tmp, optimize_args(dir)), "build.json: records N 72 but ");
   EXPECT_FALSE(fs::exists(dir / "merged"));
 }
@@ -322,11 +352,13 @@ TEST(OptimizeAnglesCli, MergedBuildDirectoryIsBadInput) {
   const fs::path dir = tmp / "direct";
   const RunResult b = testing::run_cli(tmp, build_args(dir) + " --merge --quiet");
   ASSERT_EQ(b.status, 0) << b.err;
-  EXPECT_EQ(line_count(b.out), 1) << "build --merge --quiet prints only the summary line: " << b.out;
+  EXPECT_EQ(line_count(b.out), 1) << "build --merge --quiet prints only the summary line: "
+                                  << b.out;
   EXPECT_EQ(b.err, "") << "no progress with --quiet";
-  expect_bad_input(testing::run_cli(tmp, optimize_args(dir)),
-                   "the directory holds a merged build (merge.json); optimize-angles starts from the output of "
-                   "`voussoir build` without --merge");
+  expect_bad_input(
+      testing::run_cli(tmp, optimize_args(dir)),
+      "the directory holds a merged build (merge.json); optimize-angles starts from the output of "
+      "`voussoir build` without --merge");
 }
 
 TEST(OptimizeAnglesCli, InvalidOptionValuesAreBadInput) {
@@ -334,8 +366,10 @@ TEST(OptimizeAnglesCli, InvalidOptionValuesAreBadInput) {
   const fs::path dir = tmp / "build";
   make_build(tmp, dir);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {" --modify-candidates -1", "--modify-candidates: must be a whole number >= 0 (0 = all), got '-1'"},
-      {" --target-candidates 2.5", "--target-candidates: must be a whole number >= 0 (0 = all), got '2.5'"},
+      {" --modify-candidates -1",
+       "--modify-candidates: must be a whole number >= 0 (0 = all), got '-1'"},
+      {" --target-candidates 2.5",
+       "--target-candidates: must be a whole number >= 0 (0 = all), got '2.5'"},
       {" --target-candidates many", "--target-candidates: must be a whole number"},
       {" --target-templates 0", "--target-templates: must be a whole number >= 1, got '0'"},
       {" --time-budget 0", "--time-budget: must be a positive number, got 0"},
@@ -356,20 +390,24 @@ TEST(OptimizeAnglesCli, OutputOverTheInputIsBadInput) {
   const fs::path dir = tmp / "build";
   make_build(tmp, dir);
   const std::string before = read_text(dir / "build.json");
-  expect_bad_input(testing::run_cli(tmp, optimize_args(dir, " --out " + quote(dir))), "refusing to overwrite an input file");
-  expect_bad_input(testing::run_cli(tmp, optimize_args(dir, " --out " + quote(dir / "."))), "refusing to overwrite");
+  expect_bad_input(testing::run_cli(tmp, optimize_args(dir, " --out " + quote(dir))),
+                   "refusing to overwrite an input file");
+  expect_bad_input(testing::run_cli(tmp, optimize_args(dir, " --out " + quote(dir / "."))),
+                   "refusing to overwrite");
   EXPECT_EQ(read_text(dir / "build.json"), before);
   EXPECT_FALSE(fs::exists(dir / "merge.json"));
 }
 
 TEST(BuildMergeCli, MergeOptionsNeedMerge) {
   TempDir tmp{"voussoir_optimize_angles_cli_test"};
-  for (const std::string option : {"--modify-candidates 3", "--exhaustive", "--fixed-boundary", "--target-templates 2",
-                                   "--time-budget 1"}) {
+  for (const std::string option : {"--modify-candidates 3", "--exhaustive", "--fixed-boundary",
+                                   "--target-templates 2", "--time-budget 1"}) {
     SCOPED_TRACE(option);
-    expect_bad_input(testing::run_cli(tmp, build_args(tmp / "out") + " " + option), "requires --merge");
+    expect_bad_input(testing::run_cli(tmp, build_args(tmp / "out") + " " + option),
+                     "requires --merge");
   }
-  expect_bad_input(testing::run_cli(tmp, build_args(tmp / "out") + " --merge --target-templates 0"), "--target-templates");
+  expect_bad_input(testing::run_cli(tmp, build_args(tmp / "out") + " --merge --target-templates 0"),
+                   "--target-templates");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 

@@ -33,9 +33,16 @@ const char* const kMetricKeys[] = {"C_avg_deg", "C_max_deg", "G_avg", "G_max", "
 
 /// The files every run writes (base_mesh_optimized.obj and optimize_mesh.json unless
 /// --no-optimize, merge.json unless the merge did not run).
-const char* const kRunFiles[] = {"base_mesh_remeshed.obj", "base_mesh_optimized.obj", "optimize_mesh.json",
-                                 "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj", "build.json",
-                                 "merge.json", "run.json", "templates/template_001.obj"};
+const char* const kRunFiles[] = {"base_mesh_remeshed.obj",
+                                 "base_mesh_optimized.obj",
+                                 "optimize_mesh.json",
+                                 "base_mesh.obj",
+                                 "structure_M.obj",
+                                 "structure_M_prime.obj",
+                                 "build.json",
+                                 "merge.json",
+                                 "run.json",
+                                 "templates/template_001.obj"};
 
 int template_files(const fs::path& dir) {
   int n = 0;
@@ -116,8 +123,10 @@ TEST(RunCli, DefaultMeetsEq3AndWritesEveryOutput) {
 
   // It says what the input was and ends with the Table 1-shaped line.
   EXPECT_NE(d.result.out.find("input: the built-in dome"), std::string::npos) << d.result.out;
-  EXPECT_EQ(last_line(d.result.out).rfind("N " + std::to_string(n) + "  K_E ", 0), 0u) << d.result.out;
-  EXPECT_NE(last_line(d.result.out).find("K_S " + std::to_string(ks) + "  "), std::string::npos) << d.result.out;
+  EXPECT_EQ(last_line(d.result.out).rfind("N " + std::to_string(n) + "  K_E ", 0), 0u)
+      << d.result.out;
+  EXPECT_NE(last_line(d.result.out).find("K_S " + std::to_string(ks) + "  "), std::string::npos)
+      << d.result.out;
   EXPECT_NE(last_line(d.result.out).find("Eq. 3 satisfied"), std::string::npos) << d.result.out;
 }
 
@@ -126,13 +135,14 @@ TEST(RunCli, EvaluateReproducesTheMetrics) {
   ASSERT_EQ(d.result.status, 0) << d.result.err;
   TempDir tmp{"voussoir_run_cli_test"};
   const fs::path x = tmp / "evaluation.json";
-  const RunResult e = testing::run_cli(tmp, "evaluate --structure " + quote(d.out / "structure_M_prime.obj") +
-                                                " --base-mesh " + quote(d.out / "base_mesh.obj") + " --quiet --json " +
-                                                quote(x));
+  const RunResult e = testing::run_cli(
+      tmp, "evaluate --structure " + quote(d.out / "structure_M_prime.obj") + " --base-mesh " +
+               quote(d.out / "base_mesh.obj") + " --quiet --json " + quote(x));
   ASSERT_EQ(e.status, 0) << e.err;
   const json evaluated = json::parse(read_text(x));
   const json result = json::parse(read_text(d.out / "run.json")).at("result");
-  for (const char* key : kMetricKeys) EXPECT_EQ(evaluated.at("summary").at(key), result.at(key)) << key;
+  for (const char* key : kMetricKeys)
+    EXPECT_EQ(evaluated.at("summary").at(key), result.at(key)) << key;
   EXPECT_EQ(evaluated.at("pass").at("eq3"), result.at("eq3"));
   EXPECT_EQ(evaluated, json::parse(read_text(d.out / "build.json")).at("metrics"))
       << "M' is written losslessly: the same metrics, bit for bit";
@@ -147,10 +157,13 @@ TEST(RunCli, DemoIsTheDefaultRun) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "") << "no progress with --quiet";
   EXPECT_EQ(testing::line_count(r.out), 1) << r.out;
-  const json a = json::parse(read_text(d.out / "run.json")), b = json::parse(read_text(out / "run.json"));
+  const json a = json::parse(read_text(d.out / "run.json")),
+             b = json::parse(read_text(out / "run.json"));
   EXPECT_EQ(b.at("result").at("K_S"), a.at("result").at("K_S"));
-  for (const char* key : kMetricKeys) EXPECT_EQ(b.at("result").at(key), a.at("result").at(key)) << key;
-  EXPECT_EQ(without_seconds(b), without_seconds(a)) << "deterministic: the same run.json apart from the timings";
+  for (const char* key : kMetricKeys)
+    EXPECT_EQ(b.at("result").at(key), a.at("result").at(key)) << key;
+  EXPECT_EQ(without_seconds(b), without_seconds(a))
+      << "deterministic: the same run.json apart from the timings";
   EXPECT_EQ(read_text(out / "structure_M_prime.obj"), read_text(d.out / "structure_M_prime.obj"));
 }
 
@@ -160,7 +173,8 @@ TEST(RunCli, RunsFromAModelRemeshedBaseMesh) {
   const fs::path base = data / "Model_remeshed/Dome_F45.obj", out = tmp / "out";
   ASSERT_TRUE(fs::is_regular_file(base)) << base;
   const RunResult r =
-      testing::run_cli(tmp, "run --base-mesh " + quote(base) + " --thickness 0.18 --ke 4 --kd 6 --quiet --out " + quote(out));
+      testing::run_cli(tmp, "run --base-mesh " + quote(base) +
+                                " --thickness 0.18 --ke 4 --kd 6 --quiet --out " + quote(out));
   ASSERT_EQ(r.status, 0) << r.err;
   const json run = json::parse(read_text(out / "run.json"));
   EXPECT_FALSE(run.contains("remesh"));
@@ -176,17 +190,20 @@ TEST(RunCli, RunsFromAModelRemeshedBaseMesh) {
   for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   EXPECT_FALSE(fs::exists(out / "surface.obj")) << "not remeshed";
   EXPECT_FALSE(fs::exists(out / "tiling_placed.obj")) << "not remeshed";
-  EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), 45u) << "the input base mesh";
+  EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), 45u)
+      << "the input base mesh";
 }
 
 TEST(RunCli, RunsFromAModelSurfaceAndATilePattern) {
   VOUSSOIR_REQUIRE_UPSTREAM_DATA(data);
   TempDir tmp{"voussoir_run_cli_test"};
-  const fs::path surface = data / "Model/Roof.obj", tiling = data / "TilePattern/3^6_11100.obj", out = tmp / "out";
+  const fs::path surface = data / "Model/Roof.obj", tiling = data / "TilePattern/3^6_11100.obj",
+                 out = tmp / "out";
   ASSERT_TRUE(fs::is_regular_file(surface)) << surface;
   ASSERT_TRUE(fs::is_regular_file(tiling)) << tiling;
-  const RunResult r = testing::run_cli(tmp, "run --surface " + quote(surface) + " --tiling-file " + quote(tiling) +
-                                                " --scale 7.2 --thickness 0.04 --quiet --out " + quote(out));
+  const RunResult r =
+      testing::run_cli(tmp, "run --surface " + quote(surface) + " --tiling-file " + quote(tiling) +
+                                " --scale 7.2 --thickness 0.04 --quiet --out " + quote(out));
   ASSERT_EQ(r.status, 0) << r.err;
   const json run = json::parse(read_text(out / "run.json"));
   EXPECT_TRUE(run.at("outer_loop").get<bool>());
@@ -198,7 +215,8 @@ TEST(RunCli, RunsFromAModelSurfaceAndATilePattern) {
   EXPECT_GT(n, 50);
   EXPECT_TRUE(run.at("result").at("eq3").get<bool>());
   for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
-  for (const char* name : {"surface.obj", "tiling_placed.obj"}) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  for (const char* name : {"surface.obj", "tiling_placed.obj"})
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), std::size_t(n));
   EXPECT_EQ(last_line(r.out).rfind("N " + std::to_string(n) + "  K_E ", 0), 0u) << r.out;
 }
@@ -208,7 +226,8 @@ TEST(RunCli, RunsFromAModelSurfaceAndATilePattern) {
 TEST(RunCli, SurfaceWithoutTilingIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
   const fs::path s = small_surface(tmp);
-  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --thickness 0.5 --out " + quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --thickness 0.5 --out " +
+                                             quote(tmp / "out")),
                    "--surface: give a tiling (--tiling NAME or --tiling-file P.obj)");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
@@ -218,8 +237,8 @@ TEST(RunCli, TilingWithoutSurfaceIsBadInput) {
   expect_bad_input(testing::run_cli(tmp, "run --tiling 4^4 --out " + quote(tmp / "out")),
                    "--tiling: a tiling needs a --surface");
   write_text(tmp / "tiling.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
-  expect_bad_input(testing::run_cli(tmp, "run --tiling-file " + quote(tmp / "tiling.obj") + " --thickness 0.5 --out " +
-                                             quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "run --tiling-file " + quote(tmp / "tiling.obj") +
+                                             " --thickness 0.5 --out " + quote(tmp / "out")),
                    "a tiling needs a --surface");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
@@ -228,19 +247,21 @@ TEST(RunCli, KeWithoutKdIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
   expect_bad_input(testing::run_cli(tmp, "run --ke 2 --out " + quote(tmp / "out")),
                    "--ke: give both --ke and --kd, or neither");
-  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
-                                             " --tiling 4^4 --thickness 0.5 --kd 3 --out " + quote(tmp / "out")),
-                   "give both --ke and --kd");
+  expect_bad_input(
+      testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
+                                " --tiling 4^4 --thickness 0.5 --kd 3 --out " + quote(tmp / "out")),
+      "give both --ke and --kd");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
 TEST(RunCli, InputWithoutThicknessIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
-  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) + " --tiling 4^4 --out " +
-                                             quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
+                                             " --tiling 4^4 --out " + quote(tmp / "out")),
                    "--thickness: give the shell thickness");
   expect_bad_input(testing::run_cli(tmp, "run --base-mesh " +
-                                             quote(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj") +
+                                             quote(testing::project_datasets_dir() /
+                                                   "elliptic-vault/base_mesh.obj") +
                                              " --out " + quote(tmp / "out")),
                    "--thickness: give the shell thickness");
   EXPECT_FALSE(fs::exists(tmp / "out"));
@@ -248,8 +269,9 @@ TEST(RunCli, InputWithoutThicknessIsBadInput) {
 
 TEST(RunCli, UnknownTilingIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
-  const RunResult r = testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
-                                                " --tiling 5^5 --thickness 0.5 --out " + quote(tmp / "out"));
+  const RunResult r =
+      testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
+                                " --tiling 5^5 --thickness 0.5 --out " + quote(tmp / "out"));
   expect_bad_input(r, "--tiling: unknown tiling '5^5'");
   EXPECT_NE(r.err.find("4.8^2"), std::string::npos) << "lists the supported tilings: " << r.err;
   EXPECT_FALSE(fs::exists(tmp / "out"));
@@ -261,7 +283,8 @@ TEST(RunCli, NonDiskSurfaceIsBadInput) {
   const fs::path s = tmp / "tetrahedron.obj";
   write_text(s, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n");
   const RunResult r =
-      testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling 4^4 --thickness 0.5 --out " + quote(tmp / "out"));
+      testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling 4^4 --thickness 0.5 --out " +
+                                quote(tmp / "out"));
   expect_bad_input(r, "tetrahedron.obj: the surface is not a topological disk");
   EXPECT_NE(r.err.find("0 boundary loops and genus 0"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "out"));
@@ -270,12 +293,16 @@ TEST(RunCli, NonDiskSurfaceIsBadInput) {
 TEST(RunCli, MissingFileIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
   const fs::path s = small_surface(tmp);
-  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(tmp / "nowhere.obj") + " --tiling 4^4 --thickness 0.5 --out " + quote(tmp / "out")),
-                   "nowhere.obj: file not found");
-  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling-file " + quote(tmp / "none.obj") +
-                                             " --thickness 0.5 --out " + quote(tmp / "out")),
+  expect_bad_input(
+      testing::run_cli(tmp, "run --surface " + quote(tmp / "nowhere.obj") +
+                                " --tiling 4^4 --thickness 0.5 --out " + quote(tmp / "out")),
+      "nowhere.obj: file not found");
+  expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(s) + " --tiling-file " +
+                                             quote(tmp / "none.obj") + " --thickness 0.5 --out " +
+                                             quote(tmp / "out")),
                    "none.obj: file not found");
-  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " + quote(tmp / "missing.obj") + " --thickness 0.5 --out " + quote(tmp / "out")),
+  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " + quote(tmp / "missing.obj") +
+                                             " --thickness 0.5 --out " + quote(tmp / "out")),
                    "missing.obj: file not found");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
@@ -286,11 +313,13 @@ TEST(RunCli, OutputOverTheInputIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
   const fs::path out = tmp / "out";
   fs::create_directories(out);
-  fs::copy_file(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj", out / "base_mesh_optimized.obj");
+  fs::copy_file(testing::project_datasets_dir() / "elliptic-vault/base_mesh.obj",
+                out / "base_mesh_optimized.obj");
   const std::string before = read_text(out / "base_mesh_optimized.obj");
-  expect_bad_input(testing::run_cli(tmp, "run --base-mesh " + quote(out / "base_mesh_optimized.obj") +
-                                             " --thickness 0.08 --ke 1 --kd 3 --out " + quote(out)),
-                   "base_mesh_optimized.obj: refusing to overwrite an input file");
+  expect_bad_input(
+      testing::run_cli(tmp, "run --base-mesh " + quote(out / "base_mesh_optimized.obj") +
+                                " --thickness 0.08 --ke 1 --kd 3 --out " + quote(out)),
+      "base_mesh_optimized.obj: refusing to overwrite an input file");
   EXPECT_EQ(read_text(out / "base_mesh_optimized.obj"), before);
   EXPECT_FALSE(fs::exists(out / "run.json"));
 }

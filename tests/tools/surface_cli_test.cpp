@@ -17,21 +17,23 @@ using testing::TempDir;
 
 TEST(SurfaceCli, WritesTheSurfaceWithItsParameters) {
   TempDir dir("surface_cli");
-  const auto r =
-      run_cli(dir, "surface dome --radius 3 --cap-angle 45 --resolution 6 -o " + quote(dir / "dome.obj"));
+  const auto r = run_cli(
+      dir, "surface dome --radius 3 --cap-angle 45 --resolution 6 -o " + quote(dir / "dome.obj"));
   ASSERT_EQ(r.status, 0) << r.err;
   const PolyMesh expected = dome_surface(3, 45, 6);
   const ObjData obj = read_obj(dir / "dome.obj");
   EXPECT_EQ(obj.mesh.vertices, expected.vertices);  // OBJ writing is lossless
   EXPECT_EQ(obj.mesh.faces, expected.faces);
-  EXPECT_NE(read_text(dir / "dome.obj").find("# voussoir surface dome --radius 3 --cap-angle 45 --resolution 6"),
+  EXPECT_NE(read_text(dir / "dome.obj")
+                .find("# voussoir surface dome --radius 3 --cap-angle 45 --resolution 6"),
             std::string::npos);
   EXPECT_NE(r.out.find("dome: " + std::to_string(expected.vertices.size()) + " vertices, " +
                        std::to_string(expected.faces.size()) + " triangles"),
             std::string::npos)
       << r.out;
   // Defaults for what is not given.
-  const auto v = run_cli(dir, "surface barrel-vault --resolution 8 --output " + quote(dir / "vault.obj"));
+  const auto v =
+      run_cli(dir, "surface barrel-vault --resolution 8 --output " + quote(dir / "vault.obj"));
   ASSERT_EQ(v.status, 0) << v.err;
   EXPECT_EQ(read_obj(dir / "vault.obj").mesh.vertices, barrel_vault_surface(5, 10, 8).vertices);
 }
@@ -40,7 +42,8 @@ TEST(SurfaceCli, ListsTheSurfaces) {
   TempDir dir("surface_cli_list");
   const auto r = run_cli(dir, "surface --list");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const SurfaceKind& kind : surface_kinds()) EXPECT_NE(r.out.find(kind.name), std::string::npos) << kind.name;
+  for (const SurfaceKind& kind : surface_kinds())
+    EXPECT_NE(r.out.find(kind.name), std::string::npos) << kind.name;
   EXPECT_NE(r.out.find("--cap-angle"), std::string::npos);
   const auto h = run_cli(dir, "surface --help");
   EXPECT_EQ(h.status, 0);
@@ -50,13 +53,18 @@ TEST(SurfaceCli, ListsTheSurfaces) {
 TEST(SurfaceCli, BadNamesAndParametersAreOneErrorLine) {
   TempDir dir("surface_cli_bad");
   const std::string out = " -o " + quote(dir / "s.obj");
-  expect_bad_input(run_cli(dir, "surface cone" + out), "unknown surface 'cone' (known: dome, disk, barrel-vault");
-  expect_bad_input(run_cli(dir, "surface dome --length 3" + out),
-                   "--length: surface 'dome' has no such parameter (its parameters: --radius, --cap-angle, "
-                   "--resolution)");
-  expect_bad_input(run_cli(dir, "surface dome --radius abc" + out), "--radius: 'abc' is not a number");
-  expect_bad_input(run_cli(dir, "surface dome --cap-angle 200" + out), "cap-angle must be in (0, 180) degrees");
-  expect_bad_input(run_cli(dir, "surface dome --resolution 2.5" + out), "resolution must be an integer");
+  expect_bad_input(run_cli(dir, "surface cone" + out),
+                   "unknown surface 'cone' (known: dome, disk, barrel-vault");
+  expect_bad_input(
+      run_cli(dir, "surface dome --length 3" + out),
+      "--length: surface 'dome' has no such parameter (its parameters: --radius, --cap-angle, "
+      "--resolution)");
+  expect_bad_input(run_cli(dir, "surface dome --radius abc" + out),
+                   "--radius: 'abc' is not a number");
+  expect_bad_input(run_cli(dir, "surface dome --cap-angle 200" + out),
+                   "cap-angle must be in (0, 180) degrees");
+  expect_bad_input(run_cli(dir, "surface dome --resolution 2.5" + out),
+                   "resolution must be an integer");
   expect_bad_input(run_cli(dir, "surface hypar --size -1" + out), "size must be a positive number");
   expect_bad_input(run_cli(dir, "surface dome"), "--output");
   expect_bad_input(run_cli(dir, "surface" + out), "missing NAME");

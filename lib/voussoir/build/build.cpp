@@ -95,10 +95,11 @@ BuildResult build_shell(const PolyMesh& base_mesh, const BuildOptions& options) 
 std::string build_summary_line(const BuildResult& r) {
   const Metrics& m = r.metrics;
   const int n = static_cast<int>(r.base.mesh.faces.size());
-  return fmt::format(
-      "N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {})", n, r.edges.centroid.size(),
-      r.dihedrals.centroid.size(), r.polygons.count, r.classes.size(), static_cast<double>(n) / r.classes.size(),
-      errors_text(m.errors, "  "), to_string(m.definition), m.errors.eq3 ? "satisfied" : "NOT satisfied");
+  return fmt::format("N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {})", n,
+                     r.edges.centroid.size(), r.dihedrals.centroid.size(), r.polygons.count,
+                     r.classes.size(), static_cast<double>(n) / r.classes.size(),
+                     errors_text(m.errors, "  "), to_string(m.definition),
+                     m.errors.eq3 ? "satisfied" : "NOT satisfied");
 }
 
 void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir) {
@@ -108,11 +109,14 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
   write_obj(dir / "base_mesh.obj", r.base.mesh, base_options);
 
   ObjWriteOptions m_options;
-  m_options.comments = {fmt::format("voussoir build: structure M (seamless), thickness {}", r.options.thickness),
-                        "vertices rounded to the nearest doubles of the exact elements"};
+  m_options.comments = {
+      fmt::format("voussoir build: structure M (seamless), thickness {}", r.options.thickness),
+      "vertices rounded to the nearest doubles of the exact elements"};
   std::vector<int> m_faces, mp_faces;
-  for (const Element& e : r.seamless.elements) m_faces.push_back(static_cast<int>(e.body.face_count()));
-  for (int c : r.classes.cls) mp_faces.push_back(static_cast<int>(r.replacement.templates[c].body.face_count()));
+  for (const Element& e : r.seamless.elements)
+    m_faces.push_back(static_cast<int>(e.body.face_count()));
+  for (int c : r.classes.cls)
+    mp_faces.push_back(static_cast<int>(r.replacement.templates[c].body.face_count()));
   m_options.objects = element_objects(m_faces);
   write_obj(dir / "structure_M.obj", structure_mesh(r.seamless), m_options);
 
@@ -126,16 +130,20 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
   for (int c = 0; c < r.classes.size(); ++c) {
     const Template& t = r.replacement.templates[c];
     PolyMesh tm;
-    for (std::size_t v = 0; v < t.body.vertex_count(); ++v) tm.vertices.push_back(t.to_canonical.apply(t.body.vertex(v)));
+    for (std::size_t v = 0; v < t.body.vertex_count(); ++v)
+      tm.vertices.push_back(t.to_canonical.apply(t.body.vertex(v)));
     for (std::size_t f = 0; f < t.body.face_count(); ++f) {
       const auto cyc = t.body.face(f);
       tm.faces.emplace_back(cyc.begin(), cyc.end());
     }
     const std::string name = fmt::format("templates/template_{:03}.obj", c + 1);
     ObjWriteOptions to;
-    to.comments = {fmt::format("voussoir build: template {} ({} elements), canonical frame", c + 1, r.classes.count[c])};
+    to.comments = {fmt::format("voussoir build: template {} ({} elements), canonical frame", c + 1,
+                               r.classes.count[c])};
     write_obj(dir / name, tm, to);
-    templates.push_back({{"template", c}, {"file", name}, {"count", r.classes.count[c]},
+    templates.push_back({{"template", c},
+                         {"file", name},
+                         {"count", r.classes.count[c]},
                          {"reference_element", r.classes.reference[c]},
                          {"polygon_cluster", r.polygons.cluster[r.classes.reference[c]]},
                          {"volume", volume(t.body)}});
@@ -153,25 +161,35 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
   for (std::size_t f = 0; f < r.base.mesh.faces.size(); ++f) {
     const int c = r.classes.cls[f];
     // canonical template coordinates -> element: placement ∘ (to_canonical)^-1
-    const RigidTransform t = r.replacement.placement[f].after(r.replacement.templates[c].to_canonical.inverse());
-    elements.push_back({{"element", f}, {"class", c}, {"template", c},
-                        {"polygon_cluster", r.polygons.cluster[f]}, {"shift", r.classes.shift[f]},
+    const RigidTransform t =
+        r.replacement.placement[f].after(r.replacement.templates[c].to_canonical.inverse());
+    elements.push_back({{"element", f},
+                        {"class", c},
+                        {"template", c},
+                        {"polygon_cluster", r.polygons.cluster[f]},
+                        {"shift", r.classes.shift[f]},
                         {"transform", t.matrix()}});
   }
   ordered_json j;
-  j["parameters"] = {{"thickness", r.options.thickness}, {"K_E", r.options.edge_clusters},
-                     {"K_D", r.options.dihedral_clusters}, {"beta_deg", r.options.beta_deg},
+  j["parameters"] = {{"thickness", r.options.thickness},
+                     {"K_E", r.options.edge_clusters},
+                     {"K_D", r.options.dihedral_clusters},
+                     {"beta_deg", r.options.beta_deg},
                      {"polygon_tolerance", r.options.polygons.tolerance},
                      {"definition", std::string(to_string(r.options.metrics.definition))}};
-  j["counts"] = {{"N", r.base.mesh.faces.size()}, {"K_E", r.edges.centroid.size()},
-                 {"K_D", r.dihedrals.centroid.size()}, {"K_F", r.polygons.count},
+  j["counts"] = {{"N", r.base.mesh.faces.size()},
+                 {"K_E", r.edges.centroid.size()},
+                 {"K_D", r.dihedrals.centroid.size()},
+                 {"K_F", r.polygons.count},
                  {"K_S", r.classes.size()},
                  {"N_over_K_S", static_cast<double>(r.base.mesh.faces.size()) / r.classes.size()}};
-  j["clustering"] = {{"E_edge", r.edges.energy}, {"E_dihed", r.dihedrals.energy},
+  j["clustering"] = {{"E_edge", r.edges.energy},
+                     {"E_dihed", r.dihedrals.energy},
                      {"edge_length_centroids", r.edges.centroid},
                      {"dihedral_centroids_deg", r.dihedrals.centroid},
                      {"unclustered_edges", r.angles.unclustered_edges}};
-  j["base_mesh"] = {{"faces", r.base.mesh.faces.size()}, {"edges", r.base.topology.edges.size()},
+  j["base_mesh"] = {{"faces", r.base.mesh.faces.size()},
+                    {"edges", r.base.topology.edges.size()},
                     {"flipped_faces", r.base.flipped_faces},
                     {"mean_edge_length", r.base.mean_edge_length},
                     {"worst_planarity", r.base.planarity[r.base.least_planar_face]},

@@ -18,10 +18,10 @@
 namespace voussoir {
 
 struct BuildOptions {
-  double thickness = 0;  ///< τ, in model units (required)
-  int edge_clusters = 1;       ///< K_E
-  int dihedral_clusters = 1;   ///< K_D
-  double beta_deg = 10;        ///< β of Eq. 2
+  double thickness = 0;       ///< τ, in model units (required)
+  int edge_clusters = 1;      ///< K_E
+  int dihedral_clusters = 1;  ///< K_D
+  double beta_deg = 10;       ///< β of Eq. 2
   PolygonClusterOptions polygons;
   MetricOptions metrics;
   /// Evaluate M' (false leaves BuildResult::metrics empty, for callers that evaluate it

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -22,15 +22,24 @@ namespace voussoir {
 
 std::string_view to_string(MergeRejection r) {
   switch (r) {
-    case MergeRejection::kNone: return "accepted";
-    case MergeRejection::kNotRepresentable: return "not representable";
-    case MergeRejection::kViolatesEq2: return "Eq. 2";
-    case MergeRejection::kBoundaryFixed: return "boundary fixed";
-    case MergeRejection::kConflict: return "conflict";
-    case MergeRejection::kNoDecrease: return "K_S does not decrease";
-    case MergeRejection::kViolatesEq3: return "Eq. 3";
-    case MergeRejection::kInvalidElement: return "invalid element";
-    case MergeRejection::kKnownFailure: return "known failure";
+    case MergeRejection::kNone:
+      return "accepted";
+    case MergeRejection::kNotRepresentable:
+      return "not representable";
+    case MergeRejection::kViolatesEq2:
+      return "Eq. 2";
+    case MergeRejection::kBoundaryFixed:
+      return "boundary fixed";
+    case MergeRejection::kConflict:
+      return "conflict";
+    case MergeRejection::kNoDecrease:
+      return "K_S does not decrease";
+    case MergeRejection::kViolatesEq3:
+      return "Eq. 3";
+    case MergeRejection::kInvalidElement:
+      return "invalid element";
+    case MergeRejection::kKnownFailure:
+      return "known failure";
   }
   return "?";
 }
@@ -47,10 +56,14 @@ struct Cluster {
 
 MergeRejection rejection_of(LabelChange c) {
   switch (c) {
-    case LabelChange::kDone: return MergeRejection::kNone;
-    case LabelChange::kNotRepresentable: return MergeRejection::kNotRepresentable;
-    case LabelChange::kViolatesEq2: return MergeRejection::kViolatesEq2;
-    case LabelChange::kBoundaryFixed: return MergeRejection::kBoundaryFixed;
+    case LabelChange::kDone:
+      return MergeRejection::kNone;
+    case LabelChange::kNotRepresentable:
+      return MergeRejection::kNotRepresentable;
+    case LabelChange::kViolatesEq2:
+      return MergeRejection::kViolatesEq2;
+    case LabelChange::kBoundaryFixed:
+      return MergeRejection::kBoundaryFixed;
   }
   return MergeRejection::kNotRepresentable;
 }
@@ -60,8 +73,8 @@ int mod(int a, int n) { return ((a % n) + n) % n; }
 /// Largest ratio of an error to its Eq. 3 threshold: below 1 when Eq. 3 holds.
 double error_score(const Metrics& m) {
   const Thresholds& t = m.thresholds;
-  return std::max({m.errors.c_avg / t.c_avg, m.errors.c_max / t.c_max, m.errors.g_avg / t.g_avg, m.errors.g_max / t.g_max,
-                   m.errors.o_avg / t.o_avg, m.errors.o_max / t.o_max});
+  return std::max({m.errors.c_avg / t.c_avg, m.errors.c_max / t.c_max, m.errors.g_avg / t.g_avg,
+                   m.errors.g_max / t.g_max, m.errors.o_avg / t.o_avg, m.errors.o_max / t.o_max});
 }
 
 MergeStep step_of(const Metrics& m, int templates, int modified_size, double seconds) {
@@ -93,7 +106,7 @@ PolygonClusters compact_polygon_clusters(const PolygonClusters& p) {
 
 struct MergeState::Impl {
   BaseMesh base;
-  PolygonClusters polygons;  ///< changes when clusters of two polygon clusters merge
+  PolygonClusters polygons;                ///< changes when clusters of two polygon clusters merge
   std::vector<std::vector<int>> side_ids;  ///< edge-cluster ID of each side of each face
   /// Of each polygon cluster as built: its reference's symmetries (shifts under which it
   /// matches itself), which stay valid however the members move.
@@ -103,7 +116,7 @@ struct MergeState::Impl {
   std::vector<ElementPlanes> planes;
   std::vector<std::vector<Vec3>> raw_corners;   ///< element_corners(planes[f])
   std::vector<std::vector<Vec3>> corr_corners;  ///< in the cluster reference's order
-  std::vector<int> chosen;   ///< f's vertex corresponding to its polygon reference's vertex 0
+  std::vector<int> chosen;  ///< f's vertex corresponding to its polygon reference's vertex 0
   std::vector<int> cluster_of;
   std::vector<Cluster> clusters;
   std::map<ElementKey, int> cluster_by_key;
@@ -117,7 +130,7 @@ struct MergeState::Impl {
   std::uint64_t version = 0;
   struct Failure {
     std::uint64_t version;
-    std::vector<int> involved;                 ///< elements whose contacts were evaluated
+    std::vector<int> involved;  ///< elements whose contacts were evaluated
     std::vector<int> modify_members, target_members;
   };
   std::map<std::tuple<ElementKey, ElementKey, int, bool>, Failure> failures;  // by FailureKey
@@ -157,7 +170,11 @@ struct MergeState::Impl {
   std::optional<Undo> last;
 
   Impl(const BuildResult& b, const MergeOptions& o)
-      : base(b.base), polygons(b.polygons), options(o), angles(b.angles), planes(b.planes),
+      : base(b.base),
+        polygons(b.polygons),
+        options(o),
+        angles(b.angles),
+        planes(b.planes),
         structure(b.replaced) {
     const int nf = static_cast<int>(base.mesh.faces.size());
     raw_corners.resize(nf);
@@ -175,7 +192,8 @@ struct MergeState::Impl {
       raw_corners[f] = element_corners(planes[f]);
       auto [key, shift] = element_key(base, polygons, angles, f);
       chosen[f] = shift;
-      auto [it, inserted] = cluster_by_key.emplace(std::move(key), static_cast<int>(clusters.size()));
+      auto [it, inserted] =
+          cluster_by_key.emplace(std::move(key), static_cast<int>(clusters.size()));
       if (inserted) clusters.push_back({it->first, {}, {}, true});
       cluster_of[f] = it->second;
       clusters[it->second].members.push_back(f);
@@ -185,7 +203,8 @@ struct MergeState::Impl {
       throw std::logic_error("merge: the build's element classes do not match its angles");
     for (std::size_t c = 0; c < clusters.size(); ++c) {
       clusters[c].tmpl = b.replacement.templates[b.classes.cls[clusters[c].members[0]]];
-      for (int f : clusters[c].members) corr_corners[f] = corresponding_corners(raw_corners[f], shift_in_cluster(f));
+      for (int f : clusters[c].members)
+        corr_corners[f] = corresponding_corners(raw_corners[f], shift_in_cluster(f));
     }
     evaluator = std::make_unique<IncrementalEvaluator>(structure, b.options.metrics);
   }
@@ -210,9 +229,12 @@ struct MergeState::Impl {
     g.version = state_version;
     g.offset.assign(clusters.size() + 1, 0);
     for (std::size_t c = 0; c < clusters.size(); ++c)
-      g.offset[c + 1] = g.offset[c] + (clusters[c].alive ? static_cast<int>(clusters[c].key.labels.size()) : 0);
+      g.offset[c + 1] =
+          g.offset[c] + (clusters[c].alive ? static_cast<int>(clusters[c].key.labels.size()) : 0);
     g.adjacent.resize(g.offset.back());
-    auto node = [&](int f, int j) { return g.offset[cluster_of[f]] + mod(j - chosen[f], sides(f)); };
+    auto node = [&](int f, int j) {
+      return g.offset[cluster_of[f]] + mod(j - chosen[f], sides(f));
+    };
     for (const Contact& c : structure.contacts) {
       const MeshEdge& edge = base.topology.edges[c.base_edge];
       const int p = node(edge.face[0], edge.side[0]), q = node(edge.face[1], edge.side[1]);
@@ -233,7 +255,8 @@ struct MergeState::Impl {
     std::vector<std::vector<int>> cost(clusters.size());
     for (std::size_t c = 0; c < clusters.size(); ++c) {
       if (!clusters[c].alive) continue;
-      for (int k = g.offset[c]; k < g.offset[c + 1]; ++k) cost[c].push_back(sets.size[sets.find(k)] - 1);
+      for (int k = g.offset[c]; k < g.offset[c + 1]; ++k)
+        cost[c].push_back(sets.size[sets.find(k)] - 1);
     }
     return cost;
   }
@@ -243,7 +266,8 @@ struct MergeState::Impl {
 
   /// Instances only: every instance of `modify` takes the target's labels; Eq. 1 then gives
   /// each neighbour's facing side the complement.
-  Assignments instance_assignments(int modify, const std::vector<std::pair<int, AngleLabel>>& ch) const {
+  Assignments instance_assignments(int modify,
+                                   const std::vector<std::pair<int, AngleLabel>>& ch) const {
     Assignments out;
     for (int f : clusters[modify].members)
       for (const auto& [k, label] : ch) {
@@ -261,7 +285,9 @@ struct MergeState::Impl {
     const Graph& g = graph();
     std::map<int, AngleLabel> next;  // node -> new label
     auto label_of = [&](int node) -> const AngleLabel& {
-      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), node) - g.offset.begin()) - 1;
+      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), node) -
+                                     g.offset.begin()) -
+                    1;
       return clusters[c].key.labels[node - g.offset[c]];
     };
     for (const auto& [k, to] : ch) {
@@ -287,7 +313,9 @@ struct MergeState::Impl {
       }
     }
     for (const auto& [p, label] : next) {
-      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), p) - g.offset.begin()) - 1;
+      const int c = static_cast<int>(std::upper_bound(g.offset.begin(), g.offset.end(), p) -
+                                     g.offset.begin()) -
+                    1;
       const int k = p - g.offset[c];
       for (int f : clusters[c].members) {
         const int j = mod(chosen[f] + k, sides(f));
@@ -316,8 +344,8 @@ struct MergeState::Impl {
       for (const auto& [k, label] : ch) {
         const int j = mod(chosen[f] + k, sides(f));
         const int e = base.topology.face_edges[f][j];
-        if (check_side_label(base, angles, e, edge_side(base, f, j), label, options.change_boundary_sides) !=
-            LabelChange::kDone)
+        if (check_side_label(base, angles, e, edge_side(base, f, j), label,
+                             options.change_boundary_sides) != LabelChange::kDone)
           return false;
       }
     return true;
@@ -356,16 +384,18 @@ struct MergeState::Impl {
         const auto ch = changes(modify, t, rotation);
         MergeCandidate c{modify, t, rotation, static_cast<int>(ch.size()), 0, false};
         for (const auto& [k, label] : ch)
-          c.angle_change_deg +=
-              std::fabs(nominal_angle_deg(base, angles, label) - nominal_angle_deg(base, angles, md.key.labels[k]));
-        if (best && std::tie(best->changed_sides, best->angle_change_deg) <= std::tie(c.changed_sides, c.angle_change_deg))
+          c.angle_change_deg += std::fabs(nominal_angle_deg(base, angles, label) -
+                                          nominal_angle_deg(base, angles, md.key.labels[k]));
+        if (best && std::tie(best->changed_sides, best->angle_change_deg) <=
+                        std::tie(c.changed_sides, c.angle_change_deg))
           continue;
         if (feasible(modify, ch)) best = c;
       }
       if (best) out.push_back(*best);
     }
     std::sort(out.begin(), out.end(), [](const MergeCandidate& a, const MergeCandidate& b) {
-      return std::tie(a.changed_sides, a.angle_change_deg, a.target) < std::tie(b.changed_sides, b.angle_change_deg, b.target);
+      return std::tie(a.changed_sides, a.angle_change_deg, a.target) <
+             std::tie(b.changed_sides, b.angle_change_deg, b.target);
     });
     if (static_cast<int>(out.size()) > n) out.resize(n);
     return out;
@@ -387,7 +417,8 @@ struct MergeState::Impl {
     u.placement.emplace(f, placement[f]);
     u.corr_corners.emplace(f, corr_corners[f]);
     u.stamp.emplace(f, stamp[f]);
-    for (int k : evaluator->contacts_of(f)) u.contact_faces.try_emplace(k, structure.contacts[k].face);
+    for (int k : evaluator->contacts_of(f))
+      u.contact_faces.try_emplace(k, structure.contacts[k].face);
   }
 
   /// Restores everything an Undo recorded (the evaluator's cache only if it was updated).
@@ -439,7 +470,8 @@ struct MergeState::Impl {
       const int f = cl.members[i];
       try {
         placement[f] = best_rigid_transform(cl.tmpl.corners, corr_corners[f]);
-        structure.elements[f] = element_from_mesh(placed_template(cl.tmpl, placement[f]), base.mesh, f);
+        structure.elements[f] =
+            element_from_mesh(placed_template(cl.tmpl, placement[f]), base.mesh, f);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -455,11 +487,13 @@ struct MergeState::Impl {
         cand.target >= static_cast<int>(clusters.size()) || !clusters[cand.modify].alive ||
         !clusters[cand.target].alive || cand.modify == cand.target)
       throw std::invalid_argument("merge: the candidate does not name two clusters");
-    const int pc_from = clusters[cand.modify].key.polygon_cluster, pc_to = clusters[cand.target].key.polygon_cluster;
+    const int pc_from = clusters[cand.modify].key.polygon_cluster,
+              pc_to = clusters[cand.target].key.polygon_cluster;
     const auto r = correspondences(pc_from, pc_to);
     if (std::find(r.begin(), r.end(), cand.rotation) == r.end())
-      throw std::invalid_argument(pc_from == pc_to ? "merge: the rotation is not a symmetry of the polygon"
-                                                   : "merge: the clusters' polygons do not correspond");
+      throw std::invalid_argument(pc_from == pc_to
+                                      ? "merge: the rotation is not a symmetry of the polygon"
+                                      : "merge: the clusters' polygons do not correspond");
   }
 
   using FailureKey = std::tuple<ElementKey, ElementKey, int, bool>;
@@ -480,8 +514,10 @@ struct MergeState::Impl {
   /// Step 1, the labels: every instance of `modify` takes the target's angles, and Eq. 1
   /// moves the facing sides of its neighbours (or, propagating, of their whole templates) with
   /// them; instances of another polygon cluster move to the target's.
-  MergeRejection assign_labels(const MergeCandidate& cand, const std::vector<int>& members, Undo& u) {
-    const int pc_from = clusters[cand.modify].key.polygon_cluster, pc_to = clusters[cand.target].key.polygon_cluster;
+  MergeRejection assign_labels(const MergeCandidate& cand, const std::vector<int>& members,
+                               Undo& u) {
+    const int pc_from = clusters[cand.modify].key.polygon_cluster,
+              pc_to = clusters[cand.target].key.polygon_cluster;
     const auto ch = changes(cand.modify, cand.target, cand.rotation);
     Assignments required;
     if (cand.propagate) {
@@ -495,16 +531,19 @@ struct MergeState::Impl {
       // reference is side k + rotation of the new one.
       const std::vector<int>& symmetries = polygon_symmetries[pc_to];
       for (int f : members) {
-        u.polygon.try_emplace(f, Undo::PolygonState{polygons.cluster[f], polygons.shift[f], polygons.equivalent_shifts[f]});
+        u.polygon.try_emplace(f, Undo::PolygonState{polygons.cluster[f], polygons.shift[f],
+                                                    polygons.equivalent_shifts[f]});
         polygons.cluster[f] = pc_to;
         polygons.shift[f] = mod(chosen[f] - cand.rotation, sides(f));
         polygons.equivalent_shifts[f].clear();
-        for (int sym : symmetries) polygons.equivalent_shifts[f].push_back(mod(chosen[f] - cand.rotation + sym, sides(f)));
+        for (int sym : symmetries)
+          polygons.equivalent_shifts[f].push_back(mod(chosen[f] - cand.rotation + sym, sides(f)));
       }
     }
     for (const auto& [e, s, label] : required) {
       save_edge(u, e);
-      const LabelChange r = set_side_label(base, angles, e, s, label, options.change_boundary_sides);
+      const LabelChange r =
+          set_side_label(base, angles, e, s, label, options.change_boundary_sides);
       if (r != LabelChange::kDone) {
         restore(u);
         return rejection_of(r);
@@ -520,7 +559,8 @@ struct MergeState::Impl {
 
   /// Elements whose side labels may have changed (next to a changed edge, or moved to another
   /// polygon cluster), with their new keys and chosen shifts.
-  std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed_elements(const Undo& u, std::set<int>& touched) const {
+  std::vector<std::pair<int, std::pair<ElementKey, int>>> rekeyed_elements(
+      const Undo& u, std::set<int>& touched) const {
     for (const auto& [e, old] : u.edges) {
       if (angles.label[e] == old.second) continue;
       const MeshEdge& edge = base.topology.edges[e];
@@ -534,7 +574,8 @@ struct MergeState::Impl {
   }
 
   /// Whether the new keys lower K_S: more clusters emptied than keys that no live cluster has.
-  bool lowers_template_count(const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed) const {
+  bool lowers_template_count(
+      const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed) const {
     std::map<int, int> leaving;     // cluster -> members leaving it
     std::set<ElementKey> arriving;  // keys gaining members that no live cluster has
     for (const auto& [f, kv] : rekeyed) {
@@ -557,8 +598,9 @@ struct MergeState::Impl {
   /// Step 2, the clusters: moves the re-keyed elements to the clusters of their new keys
   /// (made as needed) and retires emptied ones. Returns the clusters whose members or shapes
   /// changed.
-  std::set<int> move_to_new_clusters(const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed,
-                                     const std::set<int>& touched, Undo& u) {
+  std::set<int> move_to_new_clusters(
+      const std::vector<std::pair<int, std::pair<ElementKey, int>>>& rekeyed,
+      const std::set<int>& touched, Undo& u) {
     std::set<int> changed_clusters;
     for (auto& [f, kv] : rekeyed) {
       save_face(u, f);
@@ -601,11 +643,13 @@ struct MergeState::Impl {
   /// Step 3, the geometry: partition planes of the changed edges, corners, then the templates
   /// of the changed clusters and the M' elements of all their members, and the facing sides of
   /// their contacts. Returns the changed elements; false when one is not a valid element.
-  bool rebuild_geometry(const std::set<int>& changed_clusters, Undo& u, std::vector<int>& changed_elements) {
+  bool rebuild_geometry(const std::set<int>& changed_clusters, Undo& u,
+                        std::vector<int>& changed_elements) {
     try {
       for (const auto& [e, old] : u.edges) {
         const MeshEdge& edge = base.topology.edges[e];
-        for (int s = 0; s < (edge.is_boundary() ? 1 : 2); ++s) u.planes.try_emplace(edge.face[s], planes[edge.face[s]]);
+        for (int s = 0; s < (edge.is_boundary() ? 1 : 2); ++s)
+          u.planes.try_emplace(edge.face[s], planes[edge.face[s]]);
         update_partition_plane(base, angles, e, planes);
       }
       for (const auto& [f, p] : u.planes) {
@@ -633,8 +677,11 @@ struct MergeState::Impl {
   /// in contact with a changed one.
   Failure failure_record(const MergeCandidate& cand, const std::vector<int>& members, const Undo& u,
                          const std::vector<int>& changed_elements) const {
-    Failure fail{version, {}, members,
-                 u.clusters.count(cand.target) ? u.clusters.at(cand.target).members : clusters[cand.target].members};
+    Failure fail{version,
+                 {},
+                 members,
+                 u.clusters.count(cand.target) ? u.clusters.at(cand.target).members
+                                               : clusters[cand.target].members};
     std::set<int> involved;
     for (int f : changed_elements)
       for (int k : evaluator->contacts_of(f))
@@ -646,7 +693,8 @@ struct MergeState::Impl {
   MergeRejection apply(const MergeCandidate& cand, bool check_eq3) {
     check_candidate(cand);
     last.reset();
-    const FailureKey failure_key{clusters[cand.modify].key, clusters[cand.target].key, cand.rotation, cand.propagate};
+    const FailureKey failure_key{clusters[cand.modify].key, clusters[cand.target].key,
+                                 cand.rotation, cand.propagate};
     if (check_eq3 && known_failure(cand, failure_key)) return MergeRejection::kKnownFailure;
     Undo u;
     u.unclustered = angles.unclustered_edges;
@@ -654,7 +702,8 @@ struct MergeState::Impl {
     u.alive = alive;
     u.metrics = metrics;
     const std::vector<int> members = clusters[cand.modify].members;
-    if (const MergeRejection r = assign_labels(cand, members, u); r != MergeRejection::kNone) return r;
+    if (const MergeRejection r = assign_labels(cand, members, u); r != MergeRejection::kNone)
+      return r;
 
     // K_S must decrease.
     std::set<int> touched;
@@ -705,9 +754,13 @@ std::vector<int> MergeState::clusters() const {
   return out;
 }
 
-const std::vector<int>& MergeState::members(int cluster) const { return impl_->clusters.at(cluster).members; }
+const std::vector<int>& MergeState::members(int cluster) const {
+  return impl_->clusters.at(cluster).members;
+}
 
-std::vector<int> MergeState::side_costs(int cluster) const { return impl_->all_side_costs().at(cluster); }
+std::vector<int> MergeState::side_costs(int cluster) const {
+  return impl_->all_side_costs().at(cluster);
+}
 
 std::vector<int> MergeState::modification_candidates(int m) const {
   const auto costs = impl_->all_side_costs();
@@ -745,19 +798,28 @@ const PolygonClusters& MergeState::polygons() const { return impl_->polygons; }
 const Structure& MergeState::structure() const { return impl_->structure; }
 const AugmentedAngles& MergeState::angles() const { return impl_->angles; }
 const std::vector<ElementPlanes>& MergeState::planes() const { return impl_->planes; }
-const Template& MergeState::cluster_template(int cluster) const { return impl_->clusters.at(cluster).tmpl; }
-const RigidTransform& MergeState::placement(int element) const { return impl_->placement.at(element); }
+const Template& MergeState::cluster_template(int cluster) const {
+  return impl_->clusters.at(cluster).tmpl;
+}
+const RigidTransform& MergeState::placement(int element) const {
+  return impl_->placement.at(element);
+}
 int MergeState::cluster_of(int element) const { return impl_->cluster_of.at(element); }
-std::size_t MergeState::contacts_evaluated() const { return impl_->evaluator->contacts_evaluated(); }
+std::size_t MergeState::contacts_evaluated() const {
+  return impl_->evaluator->contacts_evaluated();
+}
 
 namespace {
 
 void check_merge_options(const MergeOptions& options) {
   if (options.modify_candidates < 0 || options.target_candidates < 0)
     throw std::invalid_argument("merge: m and n must be at least 1 (or 0 for all)");
-  if (options.target_templates < 0) throw std::invalid_argument("merge: the target template count must be positive");
-  if (!(options.time_budget_seconds > 0)) throw std::invalid_argument("merge: the time budget must be positive");
-  if (options.trial_budget < 1) throw std::invalid_argument("merge: the trial budget must be positive");
+  if (options.target_templates < 0)
+    throw std::invalid_argument("merge: the target template count must be positive");
+  if (!(options.time_budget_seconds > 0))
+    throw std::invalid_argument("merge: the time budget must be positive");
+  if (options.trial_budget < 1)
+    throw std::invalid_argument("merge: the trial budget must be positive");
 }
 
 /// The merge loop of merge_clusters(): the state, the counts, the budgets and the two phases
@@ -765,7 +827,10 @@ void check_merge_options(const MergeOptions& options) {
 class MergeLoop {
  public:
   MergeLoop(const BuildResult& build, const MergeOptions& options, Progress* progress)
-      : options_(options), progress_(progress), start_(std::chrono::steady_clock::now()), state_(build, options) {
+      : options_(options),
+        progress_(progress),
+        start_(std::chrono::steady_clock::now()),
+        state_(build, options) {
     result_.templates_before = state_.template_count();
     result_.polygon_clusters_before = build.polygons.count;
     result_.metrics_before = state_.metrics();
@@ -793,20 +858,23 @@ class MergeLoop {
   void report(const char* stage, bool final) {
     if (!progress_) return;
     const MergeStats& stats = result_.stats;
-    progress_->report({stage, stats.trials, 0,
-                       fmt::format("K_S {} -> {}, {} accepted of {} tried; {}", result_.templates_before,
-                                   state_.template_count(), stats.accepted, stats.trials,
-                                   errors_text(state_.metrics().errors))},
-                      final);
+    progress_->report(
+        {stage, stats.trials, 0,
+         fmt::format("K_S {} -> {}, {} accepted of {} tried; {}", result_.templates_before,
+                     state_.template_count(), stats.accepted, stats.trials,
+                     errors_text(state_.metrics().errors))},
+        final);
   }
 
   void record(int modified_size) {
     ++result_.stats.accepted;
-    result_.steps.push_back(step_of(state_.metrics(), state_.template_count(), modified_size, elapsed()));
+    result_.steps.push_back(
+        step_of(state_.metrics(), state_.template_count(), modified_size, elapsed()));
   }
 
   bool out_of_budget() {
-    if (elapsed() < options_.time_budget_seconds && result_.stats.trials < options_.trial_budget) return false;
+    if (elapsed() < options_.time_budget_seconds && result_.stats.trials < options_.trial_budget)
+      return false;
     result_.stopped_by_budget = true;
     return true;
   }
@@ -814,12 +882,21 @@ class MergeLoop {
   void count(MergeRejection r) {
     MergeStats& stats = result_.stats;
     switch (r) {
-      case MergeRejection::kNone: break;
-      case MergeRejection::kNoDecrease: ++stats.rejected_no_decrease; break;
+      case MergeRejection::kNone:
+        break;
+      case MergeRejection::kNoDecrease:
+        ++stats.rejected_no_decrease;
+        break;
       case MergeRejection::kViolatesEq3:
-      case MergeRejection::kInvalidElement: ++stats.rejected_eq3; break;
-      case MergeRejection::kKnownFailure: ++stats.skipped_known_failures; return;
-      default: ++stats.rejected_labels; break;
+      case MergeRejection::kInvalidElement:
+        ++stats.rejected_eq3;
+        break;
+      case MergeRejection::kKnownFailure:
+        ++stats.skipped_known_failures;
+        return;
+      default:
+        ++stats.rejected_labels;
+        break;
     }
     ++stats.trials;
   }
@@ -828,8 +905,10 @@ class MergeLoop {
   /// with its n closest targets.
   std::vector<std::vector<MergeCandidate>> candidates() const {
     std::vector<std::vector<MergeCandidate>> out;
-    const int m = options_.modify_candidates > 0 ? options_.modify_candidates : std::numeric_limits<int>::max();
-    const int n = options_.target_candidates > 0 ? options_.target_candidates : std::numeric_limits<int>::max();
+    const int m = options_.modify_candidates > 0 ? options_.modify_candidates
+                                                 : std::numeric_limits<int>::max();
+    const int n = options_.target_candidates > 0 ? options_.target_candidates
+                                                 : std::numeric_limits<int>::max();
     for (int c : state_.modification_candidates(state_.template_count())) {
       if (static_cast<int>(out.size()) >= m) break;
       auto t = state_.target_candidates(c, n);
@@ -895,7 +974,8 @@ class MergeLoop {
 
   /// Fixed-count mode: past the thresholds, the merge with the lowest errors each step.
   void fixed_count_phase() {
-    while (options_.target_templates > 0 && state_.template_count() > options_.target_templates && !out_of_budget()) {
+    while (options_.target_templates > 0 && state_.template_count() > options_.target_templates &&
+           !out_of_budget()) {
       const std::optional<MergeCandidate> best = best_candidate();
       if (!best) break;
       const int size = static_cast<int>(state_.members(best->modify).size());
@@ -917,10 +997,12 @@ class MergeLoop {
     build.seamless = seamless_structure(build.base, build.planes);
     build.classes = cluster_elements(build.base, build.polygons, build.angles);
     build.replacement = replace_by_templates(build.planes, build.classes);
-    build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
+    build.replaced =
+        make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
     build.metrics = incremental;
     if (build.classes.size() != state_.template_count())
-      throw std::logic_error("merge: the incremental clusters differ from those rebuilt from the angles");
+      throw std::logic_error(
+          "merge: the incremental clusters differ from those rebuilt from the angles");
   }
 
   const MergeOptions& options_;

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "voussoir/metrics/metrics.h"
 #include "voussoir/build/build.h"
+#include "voussoir/metrics/metrics.h"
 #include "voussoir/progress.h"
 
 namespace voussoir {
@@ -61,12 +61,13 @@ std::string_view to_string(MergeRejection r);
 
 /// Counts of what the merge loop did.
 struct MergeStats {
-  int trials = 0;    ///< merges tried (each checked for Eq. 1, 2, K_S and, if those pass, Eq. 3)
+  int trials = 0;  ///< merges tried (each checked for Eq. 1, 2, K_S and, if those pass, Eq. 3)
   int accepted = 0;
   int rejected_labels = 0;  ///< not representable, Eq. 2, boundary fixed or conflicting
   int rejected_no_decrease = 0;
   int rejected_eq3 = 0;
-  int skipped_known_failures = 0;  ///< trials not repeated: they failed Eq. 3 and nothing they touch changed
+  int skipped_known_failures =
+      0;  ///< trials not repeated: they failed Eq. 3 and nothing they touch changed
   std::size_t contacts_evaluated = 0;  ///< contact evaluations by the exact evaluator
   double seconds = 0;
 };
@@ -110,8 +111,8 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options = {},
 struct MergeCandidate {
   int modify = -1, target = -1;  ///< cluster ids of the current state
   int rotation = 0;
-  int changed_sides = 0;          ///< sides whose angle changes
-  double angle_change_deg = 0;    ///< total change of those angles (nominal values)
+  int changed_sides = 0;        ///< sides whose angle changes
+  double angle_change_deg = 0;  ///< total change of those angles (nominal values)
   /// How Eq. 1 is kept: false changes only the facing sides of the instances' neighbours
   /// (a neighbour cluster may split); true propagates each change through its connected
   /// subgraph of the contact sharing graph, changing every template there as a whole.

@@ -33,10 +33,12 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["change_boundary_sides"] = o.change_boundary_sides;
   params["merge_polygon_clusters"] = o.merge_polygon_clusters;
   params["target_templates"] = o.target_templates;
-  params["time_budget_seconds"] =
-      std::isfinite(o.time_budget_seconds) ? ordered_json(o.time_budget_seconds) : ordered_json(nullptr);
-  params["trial_budget"] =
-      o.trial_budget < std::numeric_limits<int>::max() ? ordered_json(o.trial_budget) : ordered_json(nullptr);
+  params["time_budget_seconds"] = std::isfinite(o.time_budget_seconds)
+                                      ? ordered_json(o.time_budget_seconds)
+                                      : ordered_json(nullptr);
+  params["trial_budget"] = o.trial_budget < std::numeric_limits<int>::max()
+                               ? ordered_json(o.trial_budget)
+                               : ordered_json(nullptr);
   params["definition"] = std::string(to_string(after.definition));
   params["thresholds"] = detail::thresholds_json(t);
   ordered_json j;
@@ -46,9 +48,10 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   const MergeStats& s = r.stats;
   j["stats"] = {{"trials", s.trials},
                 {"accepted", s.accepted},
-                {"rejected", {{"labels", s.rejected_labels},
-                              {"no_decrease", s.rejected_no_decrease},
-                              {"eq3", s.rejected_eq3}}},
+                {"rejected",
+                 {{"labels", s.rejected_labels},
+                  {"no_decrease", s.rejected_no_decrease},
+                  {"eq3", s.rejected_eq3}}},
                 {"skipped_known_failures", s.skipped_known_failures},
                 {"contacts_evaluated", s.contacts_evaluated},
                 {"seconds", s.seconds}};
@@ -70,42 +73,49 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
   const MergeStats& s = r.stats;
   const Metrics& before = r.metrics_before;
   const Thresholds& t = after.thresholds;
-  std::string out = fmt::format("merge: K_S {} -> {}, {} merge{} accepted of {} tried, {:.3f} s{}\n", r.templates_before,
-                                r.templates_after, s.accepted, s.accepted == 1 ? "" : "s", s.trials, s.seconds,
-                                r.stopped_by_budget ? " (stopped by the budget)" : "");
+  std::string out =
+      fmt::format("merge: K_S {} -> {}, {} merge{} accepted of {} tried, {:.3f} s{}\n",
+                  r.templates_before, r.templates_after, s.accepted, s.accepted == 1 ? "" : "s",
+                  s.trials, s.seconds, r.stopped_by_budget ? " (stopped by the budget)" : "");
   if (r.polygon_clusters_after != r.polygon_clusters_before)
-    out += fmt::format("  K_F {} -> {} (clusters of different polygon clusters merged)\n", r.polygon_clusters_before,
-                       r.polygon_clusters_after);
+    out += fmt::format("  K_F {} -> {} (clusters of different polygon clusters merged)\n",
+                       r.polygon_clusters_before, r.polygon_clusters_after);
   if (r.started_invalid)
-    out += "  M' broke Eq. 3 before merging, so no merge can keep it: nothing was tried that needs Eq. 3\n"
-           "  (raise K_E / K_D, or use stricter polygon clusters, then merge)\n";
+    out +=
+        "  M' broke Eq. 3 before merging, so no merge can keep it: nothing was tried that needs "
+        "Eq. 3\n"
+        "  (raise K_E / K_D, or use stricter polygon clusters, then merge)\n";
   out += fmt::format(
-      "  rejected: {} by the angle labels (Eq. 1, Eq. 2, boundary sides, conflicts), {} K_S would not decrease, "
+      "  rejected: {} by the angle labels (Eq. 1, Eq. 2, boundary sides, conflicts), {} K_S would "
+      "not decrease, "
       "{} Eq. 3; {} known failure{} not retried; {} contacts evaluated\n",
       s.rejected_labels, s.rejected_no_decrease, s.rejected_eq3, s.skipped_known_failures,
       s.skipped_known_failures == 1 ? "" : "s", s.contacts_evaluated);
   auto verdict = [](bool a, bool b) { return a && b ? "pass" : "FAIL"; };
   out += fmt::format("  {:<16} {:>12} {:>12}   {:>12} {:>12}   {:>16}   {}\n",
-                     fmt::format("{} metrics", to_string(after.definition)), "before avg", "max", "after avg", "max",
-                     "threshold avg/max", "Eq. 3");
-  auto row = [&](const char* name, double ba, double bm, double aa, double am, double ta, double tm, bool bpa,
-                 bool bpm, bool apa, bool apm) {
-    out += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>12.6g} {:>12.6g}   {:>16}   {} -> {}\n", name, ba, bm, aa,
-                       am, fmt::format("{:g} / {:g}", ta, tm), verdict(bpa, bpm), verdict(apa, apm));
+                     fmt::format("{} metrics", to_string(after.definition)), "before avg", "max",
+                     "after avg", "max", "threshold avg/max", "Eq. 3");
+  auto row = [&](const char* name, double ba, double bm, double aa, double am, double ta, double tm,
+                 bool bpa, bool bpm, bool apa, bool apm) {
+    out += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>12.6g} {:>12.6g}   {:>16}   {} -> {}\n",
+                       name, ba, bm, aa, am, fmt::format("{:g} / {:g}", ta, tm), verdict(bpa, bpm),
+                       verdict(apa, apm));
   };
-  row("contact (deg)", before.errors.c_avg, before.errors.c_max, after.errors.c_avg, after.errors.c_max, t.c_avg, t.c_max, before.pass.c_avg,
-      before.pass.c_max, after.pass.c_avg, after.pass.c_max);
-  row("gap (/V)", before.errors.g_avg, before.errors.g_max, after.errors.g_avg, after.errors.g_max, t.g_avg, t.g_max, before.pass.g_avg,
-      before.pass.g_max, after.pass.g_avg, after.pass.g_max);
-  row("overlap (/V)", before.errors.o_avg, before.errors.o_max, after.errors.o_avg, after.errors.o_max, t.o_avg, t.o_max, before.pass.o_avg,
-      before.pass.o_max, after.pass.o_avg, after.pass.o_max);
+  row("contact (deg)", before.errors.c_avg, before.errors.c_max, after.errors.c_avg,
+      after.errors.c_max, t.c_avg, t.c_max, before.pass.c_avg, before.pass.c_max, after.pass.c_avg,
+      after.pass.c_max);
+  row("gap (/V)", before.errors.g_avg, before.errors.g_max, after.errors.g_avg, after.errors.g_max,
+      t.g_avg, t.g_max, before.pass.g_avg, before.pass.g_max, after.pass.g_avg, after.pass.g_max);
+  row("overlap (/V)", before.errors.o_avg, before.errors.o_max, after.errors.o_avg,
+      after.errors.o_max, t.o_avg, t.o_max, before.pass.o_avg, before.pass.o_max, after.pass.o_avg,
+      after.pass.o_max);
   auto eq3 = [](const Metrics& m) { return m.pass.all() ? "satisfied" : "NOT satisfied"; };
   out += fmt::format("  Eq. 3: {} -> {}\n", eq3(before), eq3(after));
   return out;
 }
 
-void write_merge_report(const std::filesystem::path& dir, const MergeResult& result, const MergeOptions& options,
-                        const Metrics& after) {
+void write_merge_report(const std::filesystem::path& dir, const MergeResult& result,
+                        const MergeOptions& options, const Metrics& after) {
   write_file_atomically(dir / "merge.json", merge_to_json(result, options, after));
 }
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <string>
 
-#include "voussoir/metrics/metrics.h"
 #include "voussoir/build/merge_clusters.h"
+#include "voussoir/metrics/metrics.h"
 
 namespace voussoir {
 
@@ -16,7 +16,8 @@ namespace voussoir {
 /// what the merge loop did (trials, accepted, rejected by reason, known failures skipped,
 /// contacts evaluated, seconds), whether the time budget stopped it, and every accepted
 /// merge (K_S, errors, Eq. 3, seconds since the start). Doubles in shortest round-trip form.
-std::string merge_to_json(const MergeResult& result, const MergeOptions& options, const Metrics& after);
+std::string merge_to_json(const MergeResult& result, const MergeOptions& options,
+                          const Metrics& after);
 
 /// A readable summary (several lines, ends with a newline): K_S before -> after, merges
 /// accepted of those tried, rejections by reason, contacts evaluated, time, and a table of
@@ -24,7 +25,7 @@ std::string merge_to_json(const MergeResult& result, const MergeOptions& options
 std::string merge_summary_table(const MergeResult& result, const Metrics& after);
 
 /// Writes `dir`/merge.json (merge_to_json) atomically, creating `dir` if needed.
-void write_merge_report(const std::filesystem::path& dir, const MergeResult& result, const MergeOptions& options,
-                        const Metrics& after);
+void write_merge_report(const std::filesystem::path& dir, const MergeResult& result,
+                        const MergeOptions& options, const Metrics& after);
 
 }  // namespace voussoir

@@ -278,14 +278,16 @@ void centroids_and_energy(std::span<const double> values, const SortedValues& sv
   const std::size_t K = first_distinct.size();
   const int m = static_cast<int>(sv.distinct.size());
   std::vector<long double> base(K), sum(K, 0);
-  for (std::size_t c = 0; c < K; ++c) base[c] = sv.distinct[static_cast<std::size_t>(first_distinct[c])];
+  for (std::size_t c = 0; c < K; ++c)
+    base[c] = sv.distinct[static_cast<std::size_t>(first_distinct[c])];
   for (int ti : sv.order) {  // sorted order: the sums do not depend on the input order
     const auto t = static_cast<std::size_t>(ti);
     const auto c = static_cast<std::size_t>(r.label[t]);
     sum[c] += static_cast<long double>(values[t]) - base[c];
   }
   std::vector<long double> mean(K);
-  for (std::size_t c = 0; c < K; ++c) mean[c] = base[c] + sum[c] / static_cast<long double>(r.size[c]);
+  for (std::size_t c = 0; c < K; ++c)
+    mean[c] = base[c] + sum[c] / static_cast<long double>(r.size[c]);
   std::vector<long double> dev(K, 0), sq(K, 0);
   for (int ti : sv.order) {
     const auto t = static_cast<std::size_t>(ti);
@@ -303,7 +305,8 @@ void centroids_and_energy(std::span<const double> values, const SortedValues& sv
     // The mean lies within the cluster's range; clamping keeps centroids strictly increasing
     // (clusters are disjoint ranges of sorted values) despite rounding.
     const double lo = sv.distinct[static_cast<std::size_t>(first_distinct[c])];
-    const double hi = sv.distinct[static_cast<std::size_t>(c + 1 < K ? first_distinct[c + 1] - 1 : m - 1)];
+    const double hi =
+        sv.distinct[static_cast<std::size_t>(c + 1 < K ? first_distinct[c + 1] - 1 : m - 1)];
     r.centroid[c] = std::clamp(static_cast<double>(mean[c]), lo, hi);
   }
   r.energy = static_cast<double>(energy);

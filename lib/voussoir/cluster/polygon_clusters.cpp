@@ -13,7 +13,6 @@ namespace voussoir {
 
 namespace {
 
-
 double distance(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
   for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
@@ -133,7 +132,8 @@ std::vector<int> matching_shifts(const std::vector<std::vector<int>>& ids, int f
 
 /// Of `shifts`, the one under which face f aligns best (Eq. 4) with face ref from its vertex 0;
 /// `fallback` when there is none.
-int best_aligned_shift(const PolyMesh& m, int f, int ref, const std::vector<int>& shifts, int fallback) {
+int best_aligned_shift(const PolyMesh& m, int f, int ref, const std::vector<int>& shifts,
+                       int fallback) {
   const std::vector<Vec3> target = face_points(m, m.faces[ref]);
   double best = std::numeric_limits<double>::infinity();
   int chosen = fallback;
@@ -183,7 +183,8 @@ EdgeIdGroups group_by_edge_ids(const BaseMesh& bm, const Partition1D& edge_clust
 
 /// Each group split by fan diagonals from the corresponding vertex (within `tol`); clusters
 /// numbered by first appearance, the first face of a cluster its reference.
-void split_by_diagonals(const PolyMesh& m, const EdgeIdGroups& g, double tol, PolygonClusters& out) {
+void split_by_diagonals(const PolyMesh& m, const EdgeIdGroups& g, double tol,
+                        PolygonClusters& out) {
   const int nf = static_cast<int>(m.faces.size());
   std::vector<std::vector<int>> members(g.reference.size());
   for (int f = 0; f < nf; ++f) members[g.group[f]].push_back(f);

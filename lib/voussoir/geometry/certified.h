@@ -165,7 +165,8 @@ inline ApproxDD operator*(const ApproxDD& a, const ApproxDD& b) {
   const DD p = dd_mul(a.v, b.v);
   // two_prod is error-free unless the product's rounding error underflows.
   if (is_exact_double(a) && is_exact_double(b) && std::fabs(p.hi) >= 0x1p-968) return {p, 0};
-  if ((is_exact_double(a) && a.v.hi == 0) || (is_exact_double(b) && b.v.hi == 0)) return {DD(0.0), 0};
+  if ((is_exact_double(a) && a.v.hi == 0) || (is_exact_double(b) && b.v.hi == 0))
+    return {DD(0.0), 0};
   const double ma = a.v.abs_bound(), mb = b.v.abs_bound();
   const double err = ma * b.e + mb * a.e + a.e * b.e + 16 * kU2 * ma * mb;
   return {p, err * kInflate + kTiny};
@@ -176,7 +177,7 @@ inline std::optional<ApproxDD> divide(const ApproxDD& a, const ApproxDD& b) {
   const double bmag = std::fabs(b.v.hi) * (1 - 4 * kU);
   if (!(bmag > b.e * kInflate) || b.v.hi == 0) return std::nullopt;
   if (is_exact_double(a) && a.v.hi == 0) return ApproxDD(0.0);  // exactly zero
-  const double blow = (bmag - b.e * kInflate) * (1 - 4 * kU);  // lower bound on |b|, |b*|
+  const double blow = (bmag - b.e * kInflate) * (1 - 4 * kU);   // lower bound on |b|, |b*|
   // Quotient of the centres: two Newton-like correction steps, then an a-posteriori bound
   // from the certified residual a - q b (a, b taken as exact here).
   const double q0 = a.v.hi / b.v.hi;
@@ -188,8 +189,8 @@ inline std::optional<ApproxDD> divide(const ApproxDD& a, const ApproxDD& b) {
   const ApproxDD qq(q, 0);
   const ApproxDD res = ac - bc * qq;
   const double centre_err = (res.v.abs_bound() + res.e) * kInflate / blow;  // |a/b - q|
-  const double qmag = q.abs_bound() + centre_err;                        // >= |a/b|
-  const double prop_err = (a.e + qmag * b.e) * kInflate / blow;  // |a*/b* - a/b|
+  const double qmag = q.abs_bound() + centre_err;                           // >= |a/b|
+  const double prop_err = (a.e + qmag * b.e) * kInflate / blow;             // |a*/b* - a/b|
   return ApproxDD(q, (centre_err + prop_err) * kInflate + kTiny);
 }
 

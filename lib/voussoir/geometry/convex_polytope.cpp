@@ -33,9 +33,7 @@ std::array<Rational, 3> ConvexPolytope::exact_vertex(std::size_t i) const {
           detail::exact_coordinate(e, 2)};
 }
 
-std::size_t ConvexPolytope::face_count() const {
-  return data_->dim >= 2 ? data_->faces.size() : 0;
-}
+std::size_t ConvexPolytope::face_count() const { return data_->dim >= 2 ? data_->faces.size() : 0; }
 std::span<const int> ConvexPolytope::face(std::size_t f) const {
   const auto& c = data_->faces.at(f).cycle;
   return {c.data(), c.size()};
@@ -63,8 +61,10 @@ std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f
   return n;
 }
 
-bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b, std::size_t fb) {
-  auto on_plane = [](const ConvexPolytope& of, std::size_t f, const ConvexPolytope& pts, std::size_t g) {
+bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b,
+                    std::size_t fb) {
+  auto on_plane = [](const ConvexPolytope& of, std::size_t f, const ConvexPolytope& pts,
+                     std::size_t g) {
     const PolytopeData& d = detail::PolytopeAccess::data(of);
     const detail::PlaneRec& pl = d.planes.at(d.faces.at(f).plane);
     const PolytopeData& q = detail::PolytopeAccess::data(pts);
@@ -79,8 +79,10 @@ ConvexPolytope intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (a.is_empty() || b.is_empty()) return ConvexPolytope();
   // Clip the lower-dimensional operand by the halfspaces of the other.
   const bool a_low = a.dimension() <= b.dimension();
-  const PolytopeData& low = a_low ? detail::PolytopeAccess::data(a) : detail::PolytopeAccess::data(b);
-  const PolytopeData& high = a_low ? detail::PolytopeAccess::data(b) : detail::PolytopeAccess::data(a);
+  const PolytopeData& low =
+      a_low ? detail::PolytopeAccess::data(a) : detail::PolytopeAccess::data(b);
+  const PolytopeData& high =
+      a_low ? detail::PolytopeAccess::data(b) : detail::PolytopeAccess::data(a);
   auto r = std::make_shared<PolytopeData>(low);
   auto clip_by = [&](const detail::PlaneRec& plane) {
     detail::clip(*r, plane);
@@ -100,7 +102,8 @@ std::vector<ConvexPolytope> difference_pieces(const ConvexPolytope& a, const Con
   if (a.dimension() < 3) return {};
   if (b.dimension() < 3) return {a};
   // Piece k = a ∩ {outside facet k of b} ∩ {inside facets 0..k-1 of b}.
-  const std::vector<detail::PlaneRec> facets = detail::halfspace_description(detail::PolytopeAccess::data(b));
+  const std::vector<detail::PlaneRec> facets =
+      detail::halfspace_description(detail::PolytopeAccess::data(b));
   std::vector<ConvexPolytope> pieces;
   const PolytopeData& ad = detail::PolytopeAccess::data(a);
   for (std::size_t k = 0; k < facets.size(); ++k) {
@@ -123,7 +126,8 @@ ConvexPolytope polytope_from_halfspaces(std::span<const Halfspace> halfspaces) {
   double reach = 1;  // a length scale: the distance of the planes from the origin
   for (const auto& h : halfspaces) {
     planes.push_back(detail::coefficient_plane(h.normal, h.offset));
-    const double nmax = std::fmax(std::fabs(h.normal.x), std::fmax(std::fabs(h.normal.y), std::fabs(h.normal.z)));
+    const double nmax =
+        std::fmax(std::fabs(h.normal.x), std::fmax(std::fabs(h.normal.y), std::fabs(h.normal.z)));
     reach = std::fmax(reach, std::fabs(h.offset) / nmax);
   }
   // Clip a large box; if the result still touches it, the box was too small or the
@@ -190,8 +194,8 @@ ApproxDD volume_enclosure(const ConvexPolytope& p, EnclosurePrecision precision)
   // Dividing by the exact 6 cannot fail.
   if (precision == EnclosurePrecision::kDoubleDouble)
     return *certified::divide(six_volume<ApproxDD>(detail::PolytopeAccess::data(p)), ApproxDD(6.0));
-  return detail::to_approx_dd(
-      *detail::divide(six_volume<detail::ApproxMP>(detail::PolytopeAccess::data(p)), detail::ApproxMP(6.0)));
+  return detail::to_approx_dd(*detail::divide(
+      six_volume<detail::ApproxMP>(detail::PolytopeAccess::data(p)), detail::ApproxMP(6.0)));
 }
 
 Rational exact_volume(const ConvexPolytope& p) {
@@ -216,11 +220,15 @@ Rational exact_volume(const ConvexPolytope& p) {
     const auto& B = x(b);
     const auto& C = x(c);
     // (A/wa - P/wp) * wa*wp = A*wp - P*wa, etc.
-    const mpz_class ax = A.x * P.w - P.x * A.w, ay = A.y * P.w - P.y * A.w, az = A.z * P.w - P.z * A.w;
-    const mpz_class bx = B.x * P.w - P.x * B.w, by = B.y * P.w - P.y * B.w, bz = B.z * P.w - P.z * B.w;
-    const mpz_class cx = C.x * P.w - P.x * C.w, cy = C.y * P.w - P.y * C.w, cz = C.z * P.w - P.z * C.w;
+    const mpz_class ax = A.x * P.w - P.x * A.w, ay = A.y * P.w - P.y * A.w,
+                    az = A.z * P.w - P.z * A.w;
+    const mpz_class bx = B.x * P.w - P.x * B.w, by = B.y * P.w - P.y * B.w,
+                    bz = B.z * P.w - P.z * B.w;
+    const mpz_class cx = C.x * P.w - P.x * C.w, cy = C.y * P.w - P.y * C.w,
+                    cz = C.z * P.w - P.z * C.w;
     // det3 of the differences = this / (wa wb wc wp^3)
-    return mpz_class(ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx));
+    return mpz_class(ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) +
+                     az * (bx * cy - by * cx));
   };
   mpz_class sum(0);
   for (const auto& f : d.faces) {

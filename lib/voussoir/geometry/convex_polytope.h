@@ -26,7 +26,7 @@ namespace voussoir {
 namespace detail {
 struct PolytopeData;
 struct PolytopeAccess;  // the kernel's access to the representation (detail/polytope_data.h)
-}
+}  // namespace detail
 
 /// The closed halfspace {x : normal · x + offset <= 0}. Coefficients are taken exactly.
 struct Halfspace {
@@ -76,7 +76,8 @@ std::array<Rational, 3> exact_face_normal(const ConvexPolytope& p, std::size_t f
 
 /// True if every vertex of face fb of b lies exactly on the plane of face fa of a, and
 /// vice versa.
-bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b, std::size_t fb);
+bool faces_coplanar(const ConvexPolytope& a, std::size_t fa, const ConvexPolytope& b,
+                    std::size_t fb);
 
 /// The intersection of the given halfspaces. Throws std::invalid_argument if it is
 /// unbounded (or its coordinates exceed 2^200). Empty and lower-dimensional intersections
@@ -106,8 +107,8 @@ double volume(const ConvexPolytope& p);
 enum class EnclosurePrecision { kDoubleDouble, kHigh };
 
 /// A certified double-double enclosure of the volume (exact 0 below dimension 3).
-certified::ApproxDD volume_enclosure(const ConvexPolytope& p,
-                                     EnclosurePrecision precision = EnclosurePrecision::kDoubleDouble);
+certified::ApproxDD volume_enclosure(
+    const ConvexPolytope& p, EnclosurePrecision precision = EnclosurePrecision::kDoubleDouble);
 
 /// The exact volume as a rational number.
 Rational exact_volume(const ConvexPolytope& p);

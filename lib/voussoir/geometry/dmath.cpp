@@ -16,15 +16,19 @@ SinCos sincos(double x) {
 }
 SinCos sincos_deg(double degrees) {
   if (!std::isfinite(degrees)) return sincos(degrees);  // NaN
-  double r = std::fmod(degrees, 360.0);  // exact
-  const double quadrant = std::nearbyint(r / 90);  // r - 90 q is exact: |r| < 360
+  double r = std::fmod(degrees, 360.0);                 // exact
+  const double quadrant = std::nearbyint(r / 90);       // r - 90 q is exact: |r| < 360
   r -= 90 * quadrant;
   const SinCos a = sincos(r * (std::numbers::pi / 180));
   switch (((static_cast<int>(quadrant) % 4) + 4) % 4) {
-    case 0: return a;
-    case 1: return {a.cos, -a.sin};
-    case 2: return {-a.sin, -a.cos};
-    default: return {-a.cos, a.sin};
+    case 0:
+      return a;
+    case 1:
+      return {a.cos, -a.sin};
+    case 2:
+      return {-a.sin, -a.cos};
+    default:
+      return {-a.cos, a.sin};
   }
 }
 double tan(double x) { return Sleef_cinz_tand1_u10purec(x); }

@@ -28,7 +28,8 @@ certified::ApproxDD to_enclosure(mpfr_srcptr x, mpfr_prec_t correct_bits) {
   const double lo = mpfr_get_d(rest.v, MPFR_RNDN);
   certified::DD d;
   certified::two_sum(hi, lo, d.hi, d.lo);
-  const double err = std::fabs(lo) * 0x1p-52 + std::ldexp(std::fabs(hi), -static_cast<int>(correct_bits) + 1);
+  const double err =
+      std::fabs(lo) * 0x1p-52 + std::ldexp(std::fabs(hi), -static_cast<int>(correct_bits) + 1);
   return certified::ApproxDD(d, err * certified::kInflate + certified::kTiny);
 }
 
@@ -66,6 +67,8 @@ double angle_degrees(const ExactVec3& u, const ExactVec3& w, mpfr_ptr out) {
 
 }  // namespace detail
 
-double angle_degrees(const ExactVec3& u, const ExactVec3& w) { return detail::angle_degrees(u, w, nullptr); }
+double angle_degrees(const ExactVec3& u, const ExactVec3& w) {
+  return detail::angle_degrees(u, w, nullptr);
+}
 
 }  // namespace voussoir

@@ -29,7 +29,8 @@ Vec3 to_vec(const P3& p) { return {p.x(), p.y(), p.z()}; }
 
 /// A power of two that, added to any coordinate of p, changes it (|p_k| <= result).
 double offset_scale(Vec3 p) {
-  const double m = std::fmax(1.0, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
+  const double m =
+      std::fmax(1.0, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
   return std::ldexp(1.0, std::ilogb(m) + 1);
 }
 
@@ -78,15 +79,14 @@ std::vector<P3> hull_2(const std::vector<P3>& pts) {
   return out;
 }
 
-ConvexPolytope hull_polygon(const std::vector<P3>& pts, const P3& p0, const P3& p1,
-                            const P3& p2) {
+ConvexPolytope hull_polygon(const std::vector<P3>& pts, const P3& p0, const P3& p1, const P3& p2) {
   // Project along the dominant axis of the normal; orientation in the projection equals
   // orientation in the plane up to a fixed sign, so the 2-D hull is exact.
   const Vec3 n = cross(to_vec(p1) - to_vec(p0), to_vec(p2) - to_vec(p0));
   const int k = dominant_axis(n);
-  std::vector<P3> h = k == 0 ? hull_2<CGAL::Projection_traits_yz_3<K>>(pts)
-                     : k == 1 ? hull_2<CGAL::Projection_traits_xz_3<K>>(pts)
-                              : hull_2<CGAL::Projection_traits_xy_3<K>>(pts);
+  std::vector<P3> h = k == 0   ? hull_2<CGAL::Projection_traits_yz_3<K>>(pts)
+                      : k == 1 ? hull_2<CGAL::Projection_traits_xz_3<K>>(pts)
+                               : hull_2<CGAL::Projection_traits_xy_3<K>>(pts);
   auto d = std::make_shared<PolytopeData>();
   d->dim = 2;
   d->planes.push_back(detail::three_point_plane(to_vec(h[0]), to_vec(h[1]), to_vec(h[2])));

@@ -69,10 +69,9 @@ ApproxD to_approx(const Rational& q) {
 /// The coefficients of a positive multiple of an integer plane, as rationals scaled by a
 /// power of two into double range (integer coefficients may have thousands of bits).
 std::array<Rational, 4> scaled_into_double_range(const ExactPlane& e) {
-  const long bits = static_cast<long>(std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.b.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.c.get_mpz_t(), 2),
-                                                mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
+  const long bits = static_cast<long>(
+      std::max({mpz_sizeinbase(e.a.get_mpz_t(), 2), mpz_sizeinbase(e.b.get_mpz_t(), 2),
+                mpz_sizeinbase(e.c.get_mpz_t(), 2), mpz_sizeinbase(e.d.get_mpz_t(), 2)}));
   const auto shift = static_cast<mp_bitcnt_t>(std::max(0L, bits - 60));
   std::array<Rational, 4> out{Rational(e.a), Rational(e.b), Rational(e.c), Rational(e.d)};
   for (auto& q : out) mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), shift);
@@ -150,7 +149,8 @@ ExactPlane compute_exact_plane(const PlaneRec& p) {
     const long k = to_common_integers({p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, p2.x, p2.y, p2.z}, z);
     const ZVec P0{z[0], z[1], z[2]}, P1{z[3], z[4], z[5]}, P2{z[6], z[7], z[8]};
     // points = P 2^k: normal N 2^(2k), offset -N.P0 2^(3k); divide by 2^(2k) and clear 2^k.
-    const ZVec n = zcross({P1.x - P0.x, P1.y - P0.y, P1.z - P0.z}, {P2.x - P0.x, P2.y - P0.y, P2.z - P0.z});
+    const ZVec n =
+        zcross({P1.x - P0.x, P1.y - P0.y, P1.z - P0.z}, {P2.x - P0.x, P2.y - P0.y, P2.z - P0.z});
     mpz_class d = -zdot(n, P0);
     if (k >= 0) {
       e = {n.x, n.y, n.z, d * pow2(k)};
@@ -195,8 +195,10 @@ std::array<T, 4> plane_enclosure(const PlaneRec& p) {
       break;
     case PlaneRec::Kind::kThreePoints: {
       const Vec3 &p0 = p.pts[0], &p1 = p.pts[1], &p2 = p.pts[2];
-      const T ux = Num<T>::diff(p1.x, p0.x), uy = Num<T>::diff(p1.y, p0.y), uz = Num<T>::diff(p1.z, p0.z);
-      const T vx = Num<T>::diff(p2.x, p0.x), vy = Num<T>::diff(p2.y, p0.y), vz = Num<T>::diff(p2.z, p0.z);
+      const T ux = Num<T>::diff(p1.x, p0.x), uy = Num<T>::diff(p1.y, p0.y),
+              uz = Num<T>::diff(p1.z, p0.z);
+      const T vx = Num<T>::diff(p2.x, p0.x), vy = Num<T>::diff(p2.y, p0.y),
+              vz = Num<T>::diff(p2.z, p0.z);
       const T nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
       const T d = -(nx * T(p0.x) + ny * T(p0.y) + nz * T(p0.z));
       r = {nx, ny, nz, d};
@@ -345,8 +347,8 @@ const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
       // a = A/W, b = B/W; P(a) = pa/W, P(b) = pb/W with pa = n.A + d W; the point is
       // (pa B - pb A) / (W (pa - pb)).
       std::vector<mpz_class> z;
-      const long k = to_common_integers({v.line[0].x, v.line[0].y, v.line[0].z, v.line[1].x,
-                                         v.line[1].y, v.line[1].z}, z);
+      const long k = to_common_integers(
+          {v.line[0].x, v.line[0].y, v.line[0].z, v.line[1].x, v.line[1].y, v.line[1].z}, z);
       mpz_class w(1);
       if (k >= 0) {
         const mpz_class s = pow2(k);
@@ -357,7 +359,8 @@ const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
       const ExactPlane& e = exact_plane(poly.planes[v.line_plane]);
       const mpz_class pa = e.a * z[0] + e.b * z[1] + e.c * z[2] + e.d * w;
       const mpz_class pb = e.a * z[3] + e.b * z[4] + e.c * z[5] + e.d * w;
-      ExactPoint r{pa * z[3] - pb * z[0], pa * z[4] - pb * z[1], pa * z[5] - pb * z[2], w * (pa - pb)};
+      ExactPoint r{pa * z[3] - pb * z[0], pa * z[4] - pb * z[1], pa * z[5] - pb * z[2],
+                   w * (pa - pb)};
       if (r.w == 0) throw std::logic_error("polytope kernel: line parallel to plane");
       if (r.w < 0) r = {-r.x, -r.y, -r.z, -r.w};
       return r;
@@ -391,7 +394,8 @@ std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
   const auto& P2 = plane(v.planes[1]);
   const auto& P3 = plane(v.planes[2]);
   auto cr = [](const std::array<T, 4>& a, const std::array<T, 4>& b) {
-    return std::array<T, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    return std::array<T, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                            a[0] * b[1] - a[1] * b[0]};
   };
   const auto c23 = cr(P2, P3), c31 = cr(P3, P1), c12 = cr(P1, P2);
   const T det = P1[0] * c23[0] + P1[1] * c23[1] + P1[2] * c23[2];
@@ -400,7 +404,8 @@ std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
     const auto q = divide(-(P1[3] * c23[t] + P2[3] * c31[t] + P3[3] * c12[t]), det);
     if (!q) {
       const ExactPoint& e = exact_point(poly, v);
-      return {Num<T>::of(coordinate(e, 0)), Num<T>::of(coordinate(e, 1)), Num<T>::of(coordinate(e, 2))};
+      return {Num<T>::of(coordinate(e, 0)), Num<T>::of(coordinate(e, 1)),
+              Num<T>::of(coordinate(e, 2))};
     }
     r[t] = *q;
   }
@@ -414,13 +419,12 @@ template std::array<ApproxDD, 3> vertex_enclosure<ApproxDD>(
 template std::array<ApproxMP, 3> vertex_enclosure<ApproxMP>(
     const PolytopeData&, const VertexRec&, std::vector<std::optional<std::array<ApproxMP, 4>>>&);
 
-
 namespace {
 
 std::optional<int> filtered_side(const PlaneRec& pl, const VertexRec& v) {
   const ApproxD a(pl.a, pl.en), b(pl.b, pl.en), c(pl.c, pl.en), d(pl.d, pl.ed);
-  const ApproxD s = a * ApproxD(v.p.x, v.err) + b * ApproxD(v.p.y, v.err) +
-                    c * ApproxD(v.p.z, v.err) + d;
+  const ApproxD s =
+      a * ApproxD(v.p.x, v.err) + b * ApproxD(v.p.y, v.err) + c * ApproxD(v.p.z, v.err) + d;
   return s.sign();
 }
 
@@ -452,7 +456,8 @@ bool same_plane(const PlaneRec& a, const PlaneRec& b) {
   if (a.kind != b.kind) return false;
   if (a.kind == PlaneRec::Kind::kThreePoints)
     return std::all_of(a.pts.begin(), a.pts.end(), [&](Vec3 q) { return contains_point(b, q); });
-  if (a.kind == PlaneRec::Kind::kCoefficients) return a.pts[0] == b.pts[0] && a.pts[1].x == b.pts[1].x;
+  if (a.kind == PlaneRec::Kind::kCoefficients)
+    return a.pts[0] == b.pts[0] && a.pts[1].x == b.pts[1].x;
   return a.exact == b.exact;
 }
 

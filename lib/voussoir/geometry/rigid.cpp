@@ -55,7 +55,8 @@ RigidTransform best_rigid_transform(std::span<const Vec3> from, std::span<const 
   return out;
 }
 
-double alignment_residual(const RigidTransform& t, std::span<const Vec3> from, std::span<const Vec3> to) {
+double alignment_residual(const RigidTransform& t, std::span<const Vec3> from,
+                          std::span<const Vec3> to) {
   double s = 0;
   for (std::size_t i = 0; i < from.size(); ++i) {
     const Vec3 d = t.apply(from[i]) - to[i];

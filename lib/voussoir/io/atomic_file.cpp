@@ -19,7 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 
 /// The text of an errno value (thread-safe, unlike strerror).
-std::string errno_message(int error) { return std::error_code(error, std::generic_category()).message(); }
+std::string errno_message(int error) {
+  return std::error_code(error, std::generic_category()).message();
+}
 
 /// Closes a file descriptor on scope exit unless released.
 class FdGuard {
@@ -65,11 +67,11 @@ class RemoveGuard {
 int create_temp_file(const fs::path& path, fs::path& temp) {
   // The name combines the pid, the thread and the clock; exclusive creation with a retry
   // counter makes it unique even if those collide.
-  const auto seed = std::hash<std::thread::id>{}(std::this_thread::get_id()) ^
-                    static_cast<std::size_t>(
-                        std::chrono::steady_clock::now().time_since_epoch().count());
-  const std::string stem = "." + path.filename().string() + ".tmp-" +
-                           std::to_string(::getpid()) + "-" + std::to_string(seed % 1000000007);
+  const auto seed =
+      std::hash<std::thread::id>{}(std::this_thread::get_id()) ^
+      static_cast<std::size_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  const std::string stem = "." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                           "-" + std::to_string(seed % 1000000007);
   for (int attempt = 0;; ++attempt) {
     temp = path.parent_path() / (stem + "-" + std::to_string(attempt));
     int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -93,9 +95,9 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
     std::error_code ec;
     fs::create_directories(parent, ec);
     if (ec)
-      throw InputError(name, 0,
-                       "cannot write: cannot create directory " + parent.string() + ": " +
-                           ec.message());
+      throw InputError(
+          name, 0,
+          "cannot write: cannot create directory " + parent.string() + ": " + ec.message());
   }
 
   fs::path temp;

@@ -148,8 +148,7 @@ std::uint64_t edge_key(int a, int b) {
 /// The OBJ parser's state: the data built so far and the file name for errors.
 class Parser {
  public:
-  Parser(const std::string& name, const ObjReadOptions& options)
-      : name_(name), options_(options) {}
+  Parser(const std::string& name, const ObjReadOptions& options) : name_(name), options_(options) {}
 
   /// Parses all of `text` and runs the whole-file checks.
   ObjData run(std::string_view text) {
@@ -197,8 +196,8 @@ class Parser {
       ++count;
     }
     if (count < 3)
-      fail(line, fmt::format("vertex has {} coordinate{}, expected 3", count,
-                             count == 1 ? "" : "s"));
+      fail(line,
+           fmt::format("vertex has {} coordinate{}, expected 3", count, count == 1 ? "" : "s"));
     data_.mesh.vertices.push_back({xyz[0], xyz[1], xyz[2]});
     data_.vertex_lines.push_back(line);
   }
@@ -213,9 +212,8 @@ class Parser {
     while (true) {
       std::size_t slash = entry.find('/', start);
       if (part_count == 3) fail(line, fmt::format("malformed face entry '{}'", entry));
-      parts[part_count++] = entry.substr(start, slash == std::string_view::npos
-                                                    ? std::string_view::npos
-                                                    : slash - start);
+      parts[part_count++] = entry.substr(
+          start, slash == std::string_view::npos ? std::string_view::npos : slash - start);
       if (slash == std::string_view::npos) break;
       start = slash + 1;
     }
@@ -277,8 +275,8 @@ class Parser {
     for (std::size_t f = 0; f < mesh.faces.size(); ++f)
       for (int v : mesh.faces[f])
         if (v >= vertex_count)
-          fail(data_.face_lines[f], fmt::format("face index {} out of range (file has {})",
-                                                v + 1, count_vertices(vertex_count)));
+          fail(data_.face_lines[f], fmt::format("face index {} out of range (file has {})", v + 1,
+                                                count_vertices(vertex_count)));
     if (mesh.faces.empty() && options_.require_faces) fail(0, "no faces");
     if (options_.require_manifold) check_manifold();
   }
@@ -301,10 +299,10 @@ class Parser {
         int a = face[k], b = face[(k + 1) % face.size()];
         Uses& uses = edges[edge_key(a, b)];
         if (uses.count == 2)
-          fail(line, fmt::format("non-manifold edge between vertices {} and {} (also in faces on "
-                                 "lines {} and {})",
-                                 std::min(a, b) + 1, std::max(a, b) + 1, uses.lines[0],
-                                 uses.lines[1]));
+          fail(line,
+               fmt::format("non-manifold edge between vertices {} and {} (also in faces on "
+                           "lines {} and {})",
+                           std::min(a, b) + 1, std::max(a, b) + 1, uses.lines[0], uses.lines[1]));
         uses.lines[uses.count++] = line;
       }
     }

@@ -1,6 +1,5 @@
 #include "voussoir/mesh/base_mesh.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -59,8 +58,7 @@ void check_area(const PolyMesh& mesh) {
     for (std::size_t k = 0; k < p.size(); ++k) perimeter += norm(p[(k + 1) % p.size()] - p[k]);
     const double area2 = norm(centred_area2(p, vertex_centroid(p)));
     if (!(area2 > kDegenerateAreaRatio * perimeter * perimeter))
-      throw std::invalid_argument("base mesh: " + face_name(int(f)) +
-                                  " is degenerate (zero area)");
+      throw std::invalid_argument("base mesh: " + face_name(int(f)) + " is degenerate (zero area)");
   }
 }
 
@@ -97,8 +95,8 @@ std::vector<char> orientation_flips(const PolyMesh& mesh, const MeshTopology& to
           throw std::invalid_argument(
               "base mesh is not orientable (Moebius-like component): " + face_name(g) +
               " conflicts with " + face_name(f) + " across the edge between vertices " +
-              std::to_string(e.v[0]) + " and " + std::to_string(e.v[1]) +
-              " (component of " + face_name(int(root)) + ")");
+              std::to_string(e.v[0]) + " and " + std::to_string(e.v[1]) + " (component of " +
+              face_name(int(root)) + ")");
         }
       }
     }
@@ -231,7 +229,8 @@ std::vector<double> fan_diagonals(const PolyMesh& mesh, int f, int start) {
   const int s = ((start % L) + L) % L;
   const Vec3 origin = mesh.vertices.at(face[s]);
   lengths.reserve(L - 3);
-  for (int k = 2; k <= L - 2; ++k) lengths.push_back(norm(mesh.vertices.at(face[(s + k) % L]) - origin));
+  for (int k = 2; k <= L - 2; ++k)
+    lengths.push_back(norm(mesh.vertices.at(face[(s + k) % L]) - origin));
   return lengths;
 }
 

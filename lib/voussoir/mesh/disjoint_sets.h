@@ -11,7 +11,9 @@ namespace voussoir {
 struct DisjointSets {
   std::vector<int> parent;
   std::vector<int> size;  ///< size[r]: number of elements in the set whose root is r
-  explicit DisjointSets(std::size_t n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0); }
+  explicit DisjointSets(std::size_t n) : parent(n), size(n, 1) {
+    std::iota(parent.begin(), parent.end(), 0);
+  }
   /// The root of x's set.
   int find(int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];

@@ -17,10 +17,12 @@ struct PolyMesh {
 
 /// The positions of a face's vertices (indices into mesh.vertices), in order, starting at its
 /// vertex `first`.
-inline std::vector<Vec3> face_points(const PolyMesh& mesh, std::span<const int> face, std::size_t first = 0) {
+inline std::vector<Vec3> face_points(const PolyMesh& mesh, std::span<const int> face,
+                                     std::size_t first = 0) {
   std::vector<Vec3> p;
   p.reserve(face.size());
-  for (std::size_t k = 0; k < face.size(); ++k) p.push_back(mesh.vertices[face[(first + k) % face.size()]]);
+  for (std::size_t k = 0; k < face.size(); ++k)
+    p.push_back(mesh.vertices[face[(first + k) % face.size()]]);
   return p;
 }
 

@@ -39,7 +39,8 @@ FittedPlane best_fit_plane(std::span<const Vec3> loop) {
     cov += d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  if (eig.info() != Eigen::Success) throw std::runtime_error("best_fit_plane: eigen-decomposition failed");
+  if (eig.info() != Eigen::Success)
+    throw std::runtime_error("best_fit_plane: eigen-decomposition failed");
   const Eigen::Vector3d v = eig.eigenvectors().col(0);  // smallest eigenvalue first
   Vec3 n = normalized(Vec3{v.x(), v.y(), v.z()});
   if (dot(n, newell_normal(loop)) < 0) n = -n;

@@ -45,7 +45,8 @@ MeshTopology build_topology(const PolyMesh& mesh) {
     const int n = static_cast<int>(face.size());
     for (int k = 0; k < n; ++k) {
       const int a = face[k], b = face[(k + 1) % n];
-      auto [it, inserted] = edge_of.try_emplace(edge_key(a, b), static_cast<int>(topology.edges.size()));
+      auto [it, inserted] =
+          edge_of.try_emplace(edge_key(a, b), static_cast<int>(topology.edges.size()));
       if (inserted) {
         MeshEdge edge;
         edge.v[0] = a;

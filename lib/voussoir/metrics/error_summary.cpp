@@ -45,9 +45,11 @@ Six six_from_json(const nlohmann::json& j, std::string_view where, bool non_nega
     if (!j.is_object() || !j.contains(kKeys[k]))
       throw std::invalid_argument(fmt::format("\"{}\" has no \"{}\"", where, kKeys[k]));
     const nlohmann::json& v = j[kKeys[k]];
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || (non_negative && !(v.get<double>() >= 0)))
-      throw std::invalid_argument(fmt::format("\"{}.{}\" must be a {}number, got {}", where, kKeys[k],
-                                              non_negative ? "non-negative " : "finite ", v.dump()));
+    if (!v.is_number() || !std::isfinite(v.get<double>()) ||
+        (non_negative && !(v.get<double>() >= 0)))
+      throw std::invalid_argument(fmt::format("\"{}.{}\" must be a {}number, got {}", where,
+                                              kKeys[k], non_negative ? "non-negative " : "finite ",
+                                              v.dump()));
     *values[k] = v.get<double>();
   }
   return s;

@@ -40,7 +40,8 @@ struct IncrementalEvaluator::Impl {
   void check_shape(const char* what) const {
     const Structure& s = *structure;
     bool same = s.elements.size() == volumes.size() && s.contacts.size() == raws.size();
-    for (std::size_t k = 0; same && k < raws.size(); ++k) same = s.contacts[k].element == contact_elements[k];
+    for (std::size_t k = 0; same && k < raws.size(); ++k)
+      same = s.contacts[k].element == contact_elements[k];
     if (!same)
       throw std::logic_error(std::string(what) +
                              ": the structure's elements or contacts changed in number or pairing "
@@ -98,7 +99,8 @@ IncrementalEvaluator::IncrementalEvaluator(const Structure& structure, MetricOpt
   std::vector<std::size_t> contacts(nc);
   for (std::size_t k = 0; k < nc; ++k) contacts[k] = k;
   im.volumes = detail::element_volumes(structure, elements);
-  im.raws = detail::evaluate_contacts(structure, options.definition, detail::total_volume(im.volumes), contacts);
+  im.raws = detail::evaluate_contacts(structure, options.definition,
+                                      detail::total_volume(im.volumes), contacts);
   im.evaluated = nc;
 }
 
@@ -115,8 +117,8 @@ IncrementalEvaluator::Undo IncrementalEvaluator::update(std::span<const int> cha
   std::vector<int> elements(changed_elements.begin(), changed_elements.end());
   for (int e : elements)
     if (e < 0 || e >= n)
-      throw std::out_of_range("IncrementalEvaluator::update: element " + std::to_string(e) + " of " +
-                              std::to_string(n));
+      throw std::out_of_range("IncrementalEvaluator::update: element " + std::to_string(e) +
+                              " of " + std::to_string(n));
   std::sort(elements.begin(), elements.end());
   elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
   std::vector<std::size_t> contacts;
@@ -133,7 +135,8 @@ IncrementalEvaluator::Undo IncrementalEvaluator::update(std::span<const int> cha
     const bool changed = j < static_cast<int>(elements.size()) && elements[j] == i;
     total = total + (changed ? volumes[j++].enclosure : im.volumes[i].enclosure);
   }
-  std::vector<ContactRaw> raws = detail::evaluate_contacts(s, im.options.definition, total, contacts);
+  std::vector<ContactRaw> raws =
+      detail::evaluate_contacts(s, im.options.definition, total, contacts);
 
   for (std::size_t j = 0; j < elements.size(); ++j) std::swap(im.volumes[elements[j]], volumes[j]);
   for (std::size_t j = 0; j < contacts.size(); ++j) std::swap(im.raws[contacts[j]], raws[j]);
@@ -154,15 +157,18 @@ IncrementalEvaluator::Undo IncrementalEvaluator::update(std::span<const int> cha
 
 void IncrementalEvaluator::revert(Undo&& undo) {
   Impl& im = *impl_;
-  if (undo.empty()) throw std::invalid_argument("IncrementalEvaluator::revert: the undo record is empty");
+  if (undo.empty())
+    throw std::invalid_argument("IncrementalEvaluator::revert: the undo record is empty");
   Undo::Data& d = *undo.data_;
   if (d.owner != &im)
-    throw std::logic_error("IncrementalEvaluator::revert: the undo record belongs to another evaluator");
+    throw std::logic_error(
+        "IncrementalEvaluator::revert: the undo record belongs to another evaluator");
   if (d.state_after != im.state)
     throw std::logic_error(
         "IncrementalEvaluator::revert: not the latest update in effect (revert newest first, "
         "and not past an update whose undo was dropped)");
-  for (std::size_t j = 0; j < d.elements.size(); ++j) std::swap(im.volumes[d.elements[j]], d.volumes[j]);
+  for (std::size_t j = 0; j < d.elements.size(); ++j)
+    std::swap(im.volumes[d.elements[j]], d.volumes[j]);
   for (std::size_t j = 0; j < d.contacts.size(); ++j) std::swap(im.raws[d.contacts[j]], d.raws[j]);
   im.state = d.state_before;
   undo.data_.reset();
@@ -177,7 +183,8 @@ Metrics IncrementalEvaluator::metrics() {
 std::span<const int> IncrementalEvaluator::contacts_of(int element) const {
   const Impl& im = *impl_;
   if (element < 0 || element + 1 >= static_cast<int>(im.incident_start.size()))
-    throw std::out_of_range("IncrementalEvaluator::contacts_of: element " + std::to_string(element));
+    throw std::out_of_range("IncrementalEvaluator::contacts_of: element " +
+                            std::to_string(element));
   const int first = im.incident_start[element], last = im.incident_start[element + 1];
   return std::span<const int>(im.incident).subspan(first, last - first);
 }

@@ -25,8 +25,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "voussoir/geometry/dmath.h"
 #include "voussoir/geometry/detail/mpfr_angle.h"
+#include "voussoir/geometry/dmath.h"
 #include "voussoir/geometry/exact_vector.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/evaluation.h"
@@ -101,8 +101,10 @@ GapCorners upstream_gap_corners(const Structure& s, const Contact& c) {
   const Vec3 up = newell_normal(e1.faces[e1.top].loop);
   const bool e2_same = dot(newell_normal(e2.faces[e2.top].loop), up) >=
                        dot(newell_normal(e2.faces[e2.bottom].loop), up);
-  const std::array<std::pair<const Element*, int>, 4> caps{
-      {{&e1, e1.top}, {&e2, e2_same ? e2.top : e2.bottom}, {&e1, e1.bottom}, {&e2, e2_same ? e2.bottom : e2.top}}};
+  const std::array<std::pair<const Element*, int>, 4> caps{{{&e1, e1.top},
+                                                            {&e2, e2_same ? e2.top : e2.bottom},
+                                                            {&e1, e1.bottom},
+                                                            {&e2, e2_same ? e2.bottom : e2.top}}};
   const Vec3 f = c.ends[0], t = c.ends[1];
   // corner k: (cap, end): U1(f), U1(t), U2(t), U2(f), L1(f), L1(t), L2(t), L2(f)
   const std::array<std::pair<int, Vec3>, 8> which{
@@ -125,9 +127,18 @@ GapCorners upstream_gap_corners(const Structure& s, const Contact& c) {
 
 /// Triangles of the hexahedron's six quads (U_k, U_k-1, L_k-1, L_k), (U_0, U_3, L_3, L_0),
 /// the top U and the reversed bottom L, each split from its last corner.
-constexpr std::array<std::array<int, 3>, 12> kGapTriangles{{
-    {5, 1, 0}, {5, 0, 4}, {6, 2, 1}, {6, 1, 5}, {7, 3, 2}, {7, 2, 6},
-    {4, 0, 3}, {4, 3, 7}, {3, 0, 1}, {3, 1, 2}, {4, 7, 6}, {4, 6, 5}}};
+constexpr std::array<std::array<int, 3>, 12> kGapTriangles{{{5, 1, 0},
+                                                            {5, 0, 4},
+                                                            {6, 2, 1},
+                                                            {6, 1, 5},
+                                                            {7, 3, 2},
+                                                            {7, 2, 6},
+                                                            {4, 0, 3},
+                                                            {4, 3, 7},
+                                                            {3, 0, 1},
+                                                            {3, 1, 2},
+                                                            {4, 7, 6},
+                                                            {4, 6, 5}}};
 
 /// 6 × signed volume of the hexahedron, as a certified enclosure of the approximate corners.
 ApproxDD six_gap_volume_dd(const GapCorners& g) {
@@ -179,7 +190,8 @@ ApproxDD abs_volume(const ApproxDD& six, const std::function<Rational()>& exact_
 /// elements built from planes, otherwise its vector area.
 ExactVec3 outward_normal(const Element& e, int face) {
   const ElementFace& f = e.faces[face];
-  return f.polytope_face >= 0 ? exact_face_normal(e.body, f.polytope_face) : exact_vector_area2(f.loop);
+  return f.polytope_face >= 0 ? exact_face_normal(e.body, f.polytope_face)
+                              : exact_vector_area2(f.loop);
 }
 
 /// Convex pieces of H \ (a ∪ b), H = hull of the two facing faces (rigorous gap).
@@ -254,7 +266,8 @@ std::pair<ApproxDD, ApproxDD> contact_volume_enclosures(
       gap = ApproxDD(0.0);
     }
     // vol(H \ (a ∪ b)) as a sum over convex pieces (no cancellation).
-    for (const ConvexPolytope& piece : gap_pieces(a, b, c)) gap = gap + volume_enclosure(piece, precision);
+    for (const ConvexPolytope& piece : gap_pieces(a, b, c))
+      gap = gap + volume_enclosure(piece, precision);
   } else if (ab.dimension() < 3) {
     // Only where the elements do not overlap. Corners of elements built from planes are
     // rational, and a loose double-double enclosure is cheap to replace: exactly then.
@@ -372,8 +385,9 @@ namespace detail {
 
 std::vector<ElementVolume> element_volumes(const Structure& s, std::span<const int> which) {
   std::vector<ElementVolume> out(which.size());
-  tbb::parallel_for(std::size_t(0), which.size(),
-                    [&](std::size_t i) { out[i].enclosure = volume_enclosure(s.elements[which[i]].body); });
+  tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
+    out[i].enclosure = volume_enclosure(s.elements[which[i]].body);
+  });
   return out;
 }
 
@@ -383,7 +397,8 @@ ApproxDD total_volume(std::span<const ElementVolume> volumes) {
   return total;
 }
 
-std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition def, const ApproxDD& total,
+std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition def,
+                                          const ApproxDD& total,
                                           std::span<const std::size_t> which) {
   const double N = static_cast<double>(s.elements.size());
   const auto good_enough = [&](const ApproxDD& v) { return gap_good_enough(v, total, N); };
@@ -408,13 +423,21 @@ namespace {
 /// loose to round (refining the cache in place).
 class Aggregation {
  public:
-  Aggregation(const Structure& s, MetricDefinition def, std::vector<ElementVolume>& vols, std::vector<ContactRaw>& raw)
-      : s_(s), def_(def), vols_(vols), raw_(raw), n_(s.elements.size()), nc_(s.contacts.size()),
-        N_(static_cast<double>(n_)), total_(total_volume(vols)) {}
+  Aggregation(const Structure& s, MetricDefinition def, std::vector<ElementVolume>& vols,
+              std::vector<ContactRaw>& raw)
+      : s_(s),
+        def_(def),
+        vols_(vols),
+        raw_(raw),
+        n_(s.elements.size()),
+        nc_(s.contacts.size()),
+        N_(static_cast<double>(n_)),
+        total_(total_volume(vols)) {}
 
   /// V̄ = (sum of volumes) / N.
   double mean_element_volume() {
-    return round_or(certified::divide(total_, ApproxDD(N_)), [&]() -> Rational { return exact_total() / Rational(N_); });
+    return round_or(certified::divide(total_, ApproxDD(N_)),
+                    [&]() -> Rational { return exact_total() / Rational(N_); });
   }
 
   /// A contact whose ratios its enclosures cannot round gets high-precision enclosures, then,
@@ -429,8 +452,9 @@ class Aggregation {
       for (std::size_t k = 0; k < nc_; ++k)
         if (raw_[k].level < 2 && (!rounds(raw_[k].overlap_volume) || !rounds(raw_[k].gap_volume)))
           loose.push_back(k);
-      tbb::parallel_for(std::size_t(0), loose.size(),
-                        [&](std::size_t i) { refine(raw_[loose[i]], s_, s_.contacts[loose[i]], def_); });
+      tbb::parallel_for(std::size_t(0), loose.size(), [&](std::size_t i) {
+        refine(raw_[loose[i]], s_, s_.contacts[loose[i]], def_);
+      });
     }
   }
 
@@ -442,10 +466,12 @@ class Aggregation {
       cm.base_edge = s_.contacts[k].base_edge;
       cm.element = s_.contacts[k].element;
       cm.contact_deg = raw_[k].contact_deg;
-      cm.gap = round_or(ratio(raw_[k].gap_volume),
-                        [&]() -> Rational { return exact_of(k).first * Rational(N_) / exact_total(); });
-      cm.overlap = round_or(ratio(raw_[k].overlap_volume),
-                            [&]() -> Rational { return exact_of(k).second * Rational(N_) / exact_total(); });
+      cm.gap = round_or(ratio(raw_[k].gap_volume), [&]() -> Rational {
+        return exact_of(k).first * Rational(N_) / exact_total();
+      });
+      cm.overlap = round_or(ratio(raw_[k].overlap_volume), [&]() -> Rational {
+        return exact_of(k).second * Rational(N_) / exact_total();
+      });
       m.errors.c_max = std::max(m.errors.c_max, cm.contact_deg);
       m.errors.g_max = std::max(m.errors.g_max, cm.gap);
       m.errors.o_max = std::max(m.errors.o_max, cm.overlap);
@@ -466,15 +492,18 @@ class Aggregation {
       for (std::size_t k = 0; k < nc_; ++k)
         if (raw_[k].level < 2) order.push_back(k);
       if (order.empty()) break;
-      std::sort(order.begin(), order.end(),
-                [&](std::size_t x, std::size_t y) { return (raw_[x].*field).e > (raw_[y].*field).e; });
+      std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return (raw_[x].*field).e > (raw_[y].*field).e;
+      });
       order.resize(std::min(order.size(), batch));
-      tbb::parallel_for(std::size_t(0), order.size(),
-                        [&](std::size_t i) { refine(raw_[order[i]], s_, s_.contacts[order[i]], def_); });
+      tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
+        refine(raw_[order[i]], s_, s_.contacts[order[i]], def_);
+      });
     }
     Rational sum(0);  // every contact exact
     for (std::size_t k = 0; k < nc_; ++k) sum += gap ? exact_of(k).first : exact_of(k).second;
-    return round_to_nearest(sum * Rational(N_) / (Rational(static_cast<double>(count)) * exact_total()));
+    return round_to_nearest(sum * Rational(N_) /
+                            (Rational(static_cast<double>(count)) * exact_total()));
   }
 
   /// The mean contact angle over `count`, correctly rounded.
@@ -482,14 +511,17 @@ class Aggregation {
     ApproxDD csum(0.0);
     for (const auto& r : raw_) csum = csum + r.contact_dd;
     const auto cmean = certified::divide(csum, ApproxDD(static_cast<double>(count)));
-    if (const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt) return *crounded;
+    if (const auto crounded = cmean ? certified::round_certified(*cmean) : std::nullopt)
+      return *crounded;
     std::vector<const ContactRaw*> ptrs;
     for (const auto& r : raw_) ptrs.push_back(&r);
     return mean_angle(ptrs, count);
   }
 
  private:
-  std::optional<ApproxDD> ratio(const ApproxDD& x) const { return certified::divide(x * ApproxDD(N_), total_); }
+  std::optional<ApproxDD> ratio(const ApproxDD& x) const {
+    return certified::divide(x * ApproxDD(N_), total_);
+  }
 
   /// The exact total volume, computing the missing exact element volumes once.
   const Rational& exact_total() {
@@ -524,8 +556,8 @@ class Aggregation {
 
 }  // namespace
 
-Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<ElementVolume>& vols,
-                  std::vector<ContactRaw>& raw) {
+Metrics aggregate(const Structure& s, const MetricOptions& options,
+                  std::vector<ElementVolume>& vols, std::vector<ContactRaw>& raw) {
   const MetricDefinition def = options.definition;
   if (vols.size() != s.elements.size() || raw.size() != s.contacts.size())
     throw std::logic_error("aggregate: cached volumes or contacts do not match the structure");
@@ -540,7 +572,9 @@ Metrics aggregate(const Structure& s, const MetricOptions& options, std::vector<
   agg.refine_loose_contacts();
   agg.contact_errors(m);
   // Averages: over contacts (rigorous) or over all base edges (upstream).
-  const std::size_t count = def == MetricDefinition::kRigorous ? s.contacts.size() : static_cast<std::size_t>(s.base_edge_count);
+  const std::size_t count = def == MetricDefinition::kRigorous
+                                ? s.contacts.size()
+                                : static_cast<std::size_t>(s.base_edge_count);
   if (count > 0) {
     m.errors.g_avg = agg.mean_volume_ratio(&ContactRaw::gap_volume, true, count);
     m.errors.o_avg = agg.mean_volume_ratio(&ContactRaw::overlap_volume, false, count);

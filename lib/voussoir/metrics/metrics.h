@@ -51,7 +51,7 @@ struct Metrics {
   int contact_count = 0;
   int base_edge_count = 0;
   double mean_element_volume = 0;  ///< V̄, the mean element volume
-  ErrorSummary errors;  ///< errors.eq3 == pass.all()
+  ErrorSummary errors;             ///< errors.eq3 == pass.all()
   ThresholdCheck pass;
   std::vector<ContactMetrics> contacts;
   /// Contacts whose volumes double-double enclosures could not round correctly and that were

@@ -44,16 +44,18 @@ std::string metrics_table(const Metrics& m) {
   const Thresholds& t = m.thresholds;
   auto verdict = [](bool a, bool b) { return a && b ? "pass" : (a || b ? "FAIL (one)" : "FAIL"); };
   std::string s;
-  s += fmt::format("{} metrics: {} elements, {} contacts ({} base edges), mean element volume {:.6g}\n",
-                   to_string(m.definition), m.element_count, m.contact_count, m.base_edge_count,
-                   m.mean_element_volume);
+  s += fmt::format(
+      "{} metrics: {} elements, {} contacts ({} base edges), mean element volume {:.6g}\n",
+      to_string(m.definition), m.element_count, m.contact_count, m.base_edge_count,
+      m.mean_element_volume);
   s += fmt::format("  {:<16} {:>12} {:>12}   {:>16}   {}\n", "metric", "average", "max",
                    "threshold avg/max", "Eq. 3");
   s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "contact (deg)", m.errors.c_avg,
                    m.errors.c_max, fmt::format("{:g} / {:g}", t.c_avg, t.c_max),
                    verdict(m.pass.c_avg, m.pass.c_max));
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "gap (/V)", m.errors.g_avg, m.errors.g_max,
-                   fmt::format("{:g} / {:g}", t.g_avg, t.g_max), verdict(m.pass.g_avg, m.pass.g_max));
+  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "gap (/V)", m.errors.g_avg,
+                   m.errors.g_max, fmt::format("{:g} / {:g}", t.g_avg, t.g_max),
+                   verdict(m.pass.g_avg, m.pass.g_max));
   s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "overlap (/V)", m.errors.o_avg,
                    m.errors.o_max, fmt::format("{:g} / {:g}", t.o_avg, t.o_max),
                    verdict(m.pass.o_avg, m.pass.o_max));
@@ -62,8 +64,8 @@ std::string metrics_table(const Metrics& m) {
 }
 
 std::string errors_text(const ErrorSummary& e, std::string_view separator) {
-  return fmt::format("C {:.3f}/{:.3f}{}G {:.4f}/{:.4f}{}O {:.4f}/{:.4f}", e.c_avg, e.c_max, separator, e.g_avg,
-                     e.g_max, separator, e.o_avg, e.o_max);
+  return fmt::format("C {:.3f}/{:.3f}{}G {:.4f}/{:.4f}{}O {:.4f}/{:.4f}", e.c_avg, e.c_max,
+                     separator, e.g_avg, e.g_max, separator, e.o_avg, e.o_max);
 }
 
 }  // namespace voussoir

@@ -41,19 +41,21 @@ ordered_json partition_json(const Partition1D& p) {
 
 }  // namespace
 
-std::string mesh_optimization_to_json(const MeshOptimizationResult& r, const MeshOptimizationOptions& o) {
+std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
+                                      const MeshOptimizationOptions& o) {
   ordered_json j;
   ordered_json params;
   params["K_E"] = o.edge_clusters;
   params["K_D"] = o.dihedral_clusters;
-  params["lambda"] = {o.weights.edge, o.weights.dihedral, o.weights.planarity,
+  params["lambda"] = {o.weights.edge,    o.weights.dihedral,   o.weights.planarity,
                       o.weights.surface, o.weights.smoothness, o.weights.polygon};
   params["relative_tolerance"] = o.relative_tolerance;
   params["max_iterations"] = o.max_iterations;
   params["max_rounds"] = o.max_rounds;
   params["target_tolerance"] = o.target_tolerance;
-  params["e2_polygon_tolerance"] = std::isfinite(o.e2_polygon_tolerance) ? ordered_json(o.e2_polygon_tolerance)
-                                                                         : ordered_json("inf");
+  params["e2_polygon_tolerance"] = std::isfinite(o.e2_polygon_tolerance)
+                                       ? ordered_json(o.e2_polygon_tolerance)
+                                       : ordered_json("inf");
   params["polygon_tolerance"] = o.polygons.tolerance;
   params["polygon_stage"] = o.polygon_stage;
   params["planarize_factor"] = o.planarize_factor;
@@ -66,9 +68,15 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r, const Mes
   j["dihedral_clusters_deg"] = partition_json(r.dihedrals);
   ordered_json solves = ordered_json::array();
   for (const MeshSolveRecord& s : r.solves)
-    solves.push_back({{"stage", s.stage}, {"round", s.round}, {"iterations", s.iterations},
-                      {"converged", s.converged}, {"energy_start", s.energy_start},
-                      {"energy_end", s.energy_end}, {"cluster_changes", s.label_changes}, {"convexity_added", s.convexity_added}, {"target_shift", s.target_shift}});
+    solves.push_back({{"stage", s.stage},
+                      {"round", s.round},
+                      {"iterations", s.iterations},
+                      {"converged", s.converged},
+                      {"energy_start", s.energy_start},
+                      {"energy_end", s.energy_end},
+                      {"cluster_changes", s.label_changes},
+                      {"convexity_added", s.convexity_added},
+                      {"target_shift", s.target_shift}});
   j["solves"] = solves;
   j["iterations"] = r.iterations;
   j["convexity_constraints"] = r.convexity_constraints;
@@ -80,26 +88,31 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r, const Mes
 std::string mesh_optimization_table(const MeshOptimizationResult& r) {
   const MeshQuality &a = r.before, &b = r.after;
   std::string out = fmt::format("{:<28}{:>14}{:>14}\n", "", "before", "after");
-  auto row = [&](const char* name, double x, double y) { out += fmt::format("{:<28}{:>14.4g}{:>14.4g}\n", name, x, y); };
+  auto row = [&](const char* name, double x, double y) {
+    out += fmt::format("{:<28}{:>14.4g}{:>14.4g}\n", name, x, y);
+  };
   row("E_edge", a.terms.edge, b.terms.edge);
   row("E_dihed (deg^2)", a.terms.dihedral, b.terms.dihedral);
   row("E_planar", a.terms.planarity, b.terms.planarity);
   row("E_surf", a.terms.surface, b.terms.surface);
   row("E_smth", a.terms.smoothness, b.terms.smoothness);
   row("E_polygon", a.terms.polygon, b.terms.polygon);
-  row("worst planarity / mean edge", a.worst_planarity / a.mean_edge_length, b.worst_planarity / b.mean_edge_length);
+  row("worst planarity / mean edge", a.worst_planarity / a.mean_edge_length,
+      b.worst_planarity / b.mean_edge_length);
   row("worst distance to surface", a.worst_surface_distance, b.worst_surface_distance);
   row("worst boundary distance", a.worst_boundary_distance, b.worst_boundary_distance);
   out += fmt::format("{:<28}{:>14}{:>14}\n", "K_F", a.polygon_clusters, b.polygon_clusters);
-  out += fmt::format("{:<28}{:>14}{:>14}\n", "K_F by edge IDs (authors')", a.edge_id_groups, b.edge_id_groups);
+  out += fmt::format("{:<28}{:>14}{:>14}\n", "K_F by edge IDs (authors')", a.edge_id_groups,
+                     b.edge_id_groups);
   int e1 = 0, e2 = 0;
   for (const MeshSolveRecord& s : r.solves) (s.stage == "E1" ? e1 : e2) += s.iterations;
-  out += fmt::format("iterations {} (E1 {}, E2 and planarize {}), {} solves, {:.3f} s\n", r.iterations, e1, e2,
-                     r.solves.size(), r.seconds);
+  out += fmt::format("iterations {} (E1 {}, E2 and planarize {}), {} solves, {:.3f} s\n",
+                     r.iterations, e1, e2, r.solves.size(), r.seconds);
   return out;
 }
 
-void write_mesh_optimization_outputs(const MeshOptimizationResult& r, const MeshOptimizationOptions& o,
+void write_mesh_optimization_outputs(const MeshOptimizationResult& r,
+                                     const MeshOptimizationOptions& o,
                                      const std::filesystem::path& dir) {
   write_file_atomically(dir / "base_mesh_optimized.obj", format_obj(r.mesh));
   write_file_atomically(dir / "optimize_mesh.json", mesh_optimization_to_json(r, o));

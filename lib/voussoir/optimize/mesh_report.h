@@ -10,13 +10,15 @@ namespace voussoir {
 
 /// JSON with the options, the quality before and after (every energy term, worst planarity
 /// and distances, K_F), the clusters' centroids, every solve of the schedule and the time.
-std::string mesh_optimization_to_json(const MeshOptimizationResult& result, const MeshOptimizationOptions& options);
+std::string mesh_optimization_to_json(const MeshOptimizationResult& result,
+                                      const MeshOptimizationOptions& options);
 
 /// A readable before/after table (several lines, ends with a newline).
 std::string mesh_optimization_table(const MeshOptimizationResult& result);
 
 /// Writes `dir`/base_mesh_optimized.obj and `dir`/optimize_mesh.json, each atomically.
-void write_mesh_optimization_outputs(const MeshOptimizationResult& result, const MeshOptimizationOptions& options,
+void write_mesh_optimization_outputs(const MeshOptimizationResult& result,
+                                     const MeshOptimizationOptions& options,
                                      const std::filesystem::path& dir);
 
 }  // namespace voussoir

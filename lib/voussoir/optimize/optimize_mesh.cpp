@@ -202,13 +202,14 @@ std::vector<double> diagonal_targets(const DiagonalTemplates& d, const Points& x
     count[d.group_of_pair[p]] += 1;
   }
   std::vector<double> targets(d.pairs.size());
-  for (std::size_t p = 0; p < d.pairs.size(); ++p) targets[p] = sum[d.group_of_pair[p]] / count[d.group_of_pair[p]];
+  for (std::size_t p = 0; p < d.pairs.size(); ++p)
+    targets[p] = sum[d.group_of_pair[p]] / count[d.group_of_pair[p]];
   return targets;
 }
 
-MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, const PolygonClusterOptions& popt,
-                    Partition1D* edges_out = nullptr, Partition1D* dihedrals_out = nullptr,
-                    PolygonClusters* polygons_out = nullptr) {
+MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd,
+                    const PolygonClusterOptions& popt, Partition1D* edges_out = nullptr,
+                    Partition1D* dihedrals_out = nullptr, PolygonClusters* polygons_out = nullptr) {
   MeshQuality q;
   const BaseMesh b = analyze_base_mesh(mesh);
   q.mean_edge_length = b.mean_edge_length;
@@ -268,7 +269,8 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd, con
 double centroid_shift(const Partition1D& a, const Partition1D& b) {
   if (a.centroid.size() != b.centroid.size()) return std::numeric_limits<double>::infinity();
   double shift = 0;
-  for (std::size_t k = 0; k < a.centroid.size(); ++k) shift = std::max(shift, std::abs(a.centroid[k] - b.centroid[k]));
+  for (std::size_t k = 0; k < a.centroid.size(); ++k)
+    shift = std::max(shift, std::abs(a.centroid[k] - b.centroid[k]));
   return shift;
 }
 
@@ -283,12 +285,17 @@ void check_options(const MeshOptimizationOptions& o) {
     throw std::invalid_argument("K_E and K_D must be at least 1");
   const MeshEnergyWeights& w = o.weights;
   for (double v : {w.edge, w.dihedral, w.planarity, w.surface, w.smoothness, w.polygon})
-    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument("energy weights must be finite and non-negative");
+    if (!(v >= 0) || !std::isfinite(v))
+      throw std::invalid_argument("energy weights must be finite and non-negative");
   if (!(w.surface > 0))
-    throw std::invalid_argument("the surface weight (λ4) must be positive: it is what keeps every vertex determined");
-  if (!(o.relative_tolerance >= 0)) throw std::invalid_argument("the relative tolerance must be non-negative");
-  if (o.max_iterations < 1 || o.max_rounds < 1) throw std::invalid_argument("iteration and round limits must be at least 1");
-  if (!(o.planarize_factor >= 1)) throw std::invalid_argument("the planarize factor must be at least 1");
+    throw std::invalid_argument(
+        "the surface weight (λ4) must be positive: it is what keeps every vertex determined");
+  if (!(o.relative_tolerance >= 0))
+    throw std::invalid_argument("the relative tolerance must be non-negative");
+  if (o.max_iterations < 1 || o.max_rounds < 1)
+    throw std::invalid_argument("iteration and round limits must be at least 1");
+  if (!(o.planarize_factor >= 1))
+    throw std::invalid_argument("the planarize factor must be at least 1");
 }
 
 /// The constraint groups of §5.1's energy on one base mesh, and the solver that minimises it.
@@ -296,17 +303,21 @@ struct EnergyGroups {
   std::shared_ptr<solver::DistanceConstraints> edge;
   std::vector<solver::HingeAngleConstraints::Hinge> hinges;
   std::shared_ptr<solver::HingeAngleConstraints> dihedral;  ///< null without interior edges
-  int planarity_index = -1;                                  ///< -1 without polygons beyond triangles
+  int planarity_index = -1;  ///< -1 without polygons beyond triangles
 };
 
 /// One run of optimize_mesh(): the problem, the solver, the positions and the clusters, with
 /// one member function per phase (groups, E1 / E2 rounds, convexity guard, planarize).
 class MeshOptimizer {
  public:
-  MeshOptimizer(const PolyMesh& base, const PolyMesh& surface, const MeshOptimizationOptions& options,
-                Progress* progress)
-      : options_(options), progress_(progress), pb_(make_problem(base, surface)), b0_(pb_.base),
-        solver_(static_cast<int>(base.vertices.size())), x_(to_points(b0_.mesh.vertices)) {
+  MeshOptimizer(const PolyMesh& base, const PolyMesh& surface,
+                const MeshOptimizationOptions& options, Progress* progress)
+      : options_(options),
+        progress_(progress),
+        pb_(make_problem(base, surface)),
+        b0_(pb_.base),
+        solver_(static_cast<int>(base.vertices.size())),
+        x_(to_points(b0_.mesh.vertices)) {
     const double edge2 = b0_.mean_edge_length * b0_.mean_edge_length;
     planarity_weight_ = options.weights.planarity / edge2;
   }
@@ -322,8 +333,8 @@ class MeshOptimizer {
     if (options_.polygon_stage) polygon_stage();
     if (groups_.planarity_index >= 0 && options_.planarize_factor > 1) planarize();
     result_.mesh = with_positions(base, x_);
-    result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons, &result_.edges,
-                            &result_.dihedrals, &result_.polygons);
+    result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons,
+                            &result_.edges, &result_.dihedrals, &result_.polygons);
     result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::move(result_);
   }
@@ -356,14 +367,16 @@ class MeshOptimizer {
     const int n = static_cast<int>(b0_.mesh.vertices.size());
     std::vector<solver::DistanceConstraints::Pair> edge_pairs;
     for (const MeshEdge& e : edges) edge_pairs.push_back({e.v[0], e.v[1]});
-    groups_.edge = std::make_shared<solver::DistanceConstraints>("edge", edge_pairs, b0_.edge_length);
+    groups_.edge =
+        std::make_shared<solver::DistanceConstraints>("edge", edge_pairs, b0_.edge_length);
     for (int e : pb_.interior_edges) {
       const MeshEdge& edge = edges[e];
-      groups_.hinges.push_back({edge.v[0], edge.v[1], b0_.mesh.faces[edge.face[0]], b0_.mesh.faces[edge.face[1]]});
+      groups_.hinges.push_back(
+          {edge.v[0], edge.v[1], b0_.mesh.faces[edge.face[0]], b0_.mesh.faces[edge.face[1]]});
     }
     if (!groups_.hinges.empty())
-      groups_.dihedral =
-          std::make_shared<solver::HingeAngleConstraints>(groups_.hinges, interior_dihedrals(b0_, pb_.interior_edges));
+      groups_.dihedral = std::make_shared<solver::HingeAngleConstraints>(
+          groups_.hinges, interior_dihedrals(b0_, pb_.interior_edges));
     std::vector<std::vector<int>> planar_loops;
     for (const auto& face : b0_.mesh.faces)
       if (face.size() > 3) planar_loops.push_back(face);
@@ -380,13 +393,15 @@ class MeshOptimizer {
       solver_.add_group(groups_.dihedral, w.dihedral);
     }
     if (!planar_loops.empty())
-      groups_.planarity_index =
-          solver_.add_group(std::make_shared<solver::PlanarityConstraints>(planar_loops), planarity_weight_);
-    solver_.add_group(std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points()),
-                      w.surface / scale2);
+      groups_.planarity_index = solver_.add_group(
+          std::make_shared<solver::PlanarityConstraints>(planar_loops), planarity_weight_);
+    solver_.add_group(
+        std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points()),
+        w.surface / scale2);
     solver_.add_group(std::make_shared<solver::LaplacianConstraints>(
                           all_points, pb_.neighbours,
-                          options_.tangential_smoothing ? smoothing_projectors(pb_) : std::vector<Eigen::Matrix3d>{}),
+                          options_.tangential_smoothing ? smoothing_projectors(pb_)
+                                                        : std::vector<Eigen::Matrix3d>{}),
                       w.smoothness / scale2);
   }
 
@@ -394,25 +409,30 @@ class MeshOptimizer {
   void recluster() {
     const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
     edge_part_ = cluster_edge_lengths(b, options_.edge_clusters);
-    if (groups_.dihedral) dihedral_part_ = kmeans1d(interior_dihedrals(b, pb_.interior_edges), options_.dihedral_clusters);
+    if (groups_.dihedral)
+      dihedral_part_ =
+          kmeans1d(interior_dihedrals(b, pb_.interior_edges), options_.dihedral_clusters);
   }
 
   /// Edge and dihedral targets: the centroids of the current clusters.
   void set_cluster_targets() {
     const auto& edges = b0_.topology.edges;
     std::vector<double> lengths(edges.size());
-    for (std::size_t e = 0; e < edges.size(); ++e) lengths[e] = edge_part_.centroid[edge_part_.label[e]];
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      lengths[e] = edge_part_.centroid[edge_part_.label[e]];
     groups_.edge->set_weights(strain_weights(lengths, b0_.mean_edge_length));
     groups_.edge->set_targets(std::move(lengths));
     if (groups_.dihedral) {
       std::vector<double> angles(pb_.interior_edges.size());
-      for (std::size_t i = 0; i < angles.size(); ++i) angles[i] = dihedral_part_.centroid[dihedral_part_.label[i]];
+      for (std::size_t i = 0; i < angles.size(); ++i)
+        angles[i] = dihedral_part_.centroid[dihedral_part_.label[i]];
       groups_.dihedral->set_targets(std::move(angles));
     }
   }
 
   /// One solve to convergence (or the iteration limit), recorded.
-  MeshSolveRecord solve(const std::string& stage, int round, const std::function<void()>& before_solve) {
+  MeshSolveRecord solve(const std::string& stage, int round,
+                        const std::function<void()>& before_solve) {
     before_solve();
     MeshSolveRecord rec;
     rec.stage = stage;
@@ -460,7 +480,8 @@ class MeshOptimizer {
         if (corner_turn(x_, face, k, b0_.normal[f]) >= 2 * corner_min_turn_[f][k]) continue;
         corner_active_[f][k] = true;
         const Vec3 n = b0_.normal[f];
-        corners_.push_back({face[(k + L - 1) % L], face[k], face[(k + 1) % L], Eigen::RowVector3d(n.x, n.y, n.z)});
+        corners_.push_back(
+            {face[(k + L - 1) % L], face[k], face[(k + 1) % L], Eigen::RowVector3d(n.x, n.y, n.z)});
         ++added;
       }
     }
@@ -489,19 +510,23 @@ class MeshOptimizer {
       });
       const Partition1D old_edges = edge_part_, old_dihedrals = dihedral_part_;
       recluster();
-      rec.label_changes =
-          label_changes(old_edges.label, edge_part_.label) + label_changes(old_dihedrals.label, dihedral_part_.label);
-      // How far the targets moved: edge centroids relative to the mean edge, dihedral ones in degrees.
+      rec.label_changes = label_changes(old_edges.label, edge_part_.label) +
+                          label_changes(old_dihedrals.label, dihedral_part_.label);
+      // How far the targets moved: edge centroids relative to the mean edge, dihedral ones in
+      // degrees.
       rec.target_shift = std::max(centroid_shift(old_edges, edge_part_) / b0_.mean_edge_length,
                                   centroid_shift(old_dihedrals, dihedral_part_));
       rec.convexity_added = guard_convexity();
       result_.solves.push_back(rec);
       if (progress_)
-        progress_->report({fmt::format("optimize-mesh {}", name), round, options_.max_rounds,
-                           fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
-                                       rec.iterations, rec.energy_end, rec.label_changes)},
-                          true);
-      if (rec.label_changes == 0 && rec.convexity_added == 0 && rec.target_shift <= options_.target_tolerance) break;
+        progress_->report(
+            {fmt::format("optimize-mesh {}", name), round, options_.max_rounds,
+             fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
+                         rec.iterations, rec.energy_end, rec.label_changes)},
+            true);
+      if (rec.label_changes == 0 && rec.convexity_added == 0 &&
+          rec.target_shift <= options_.target_tolerance)
+        break;
     }
   }
 
@@ -513,7 +538,8 @@ class MeshOptimizer {
     const PolygonClusters pc = cluster_polygons(b, edge_part_, coarse);
     const DiagonalTemplates d = diagonal_templates(b, pc);
     if (d.pairs.empty()) return;
-    auto polygon_group = std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x_));
+    auto polygon_group =
+        std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x_));
     solver_.add_group(polygon_group, options_.weights.polygon);
     stage("E2", [&] {
       std::vector<double> targets = diagonal_targets(d, x_);
@@ -551,8 +577,9 @@ class MeshOptimizer {
 
 }  // namespace
 
-MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, const PolyMesh& reference,
-                                 int edge_clusters, int dihedral_clusters, const PolygonClusterOptions& polygons) {
+MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface,
+                                 const PolyMesh& reference, int edge_clusters,
+                                 int dihedral_clusters, const PolygonClusterOptions& polygons) {
   const Problem pb = make_problem(reference, surface);
   if (mesh.vertices.size() != reference.vertices.size())
     throw std::invalid_argument("the mesh and its reference have different vertex counts");

@@ -21,10 +21,10 @@ namespace voussoir {
 /// bounding-box diagonal. Closeness is a penalty: vertices drift from the surface where the
 /// clustering asks for it (the report gives the worst distance).
 struct MeshEnergyWeights {
-  double edge = 1;        ///< λ1, E_edge: edge length → its cluster's centroid
-  double dihedral = 2;    ///< λ2, E_dihed: dihedral angle → its cluster's centroid
-  double planarity = 1;   ///< λ3, E_planar: faces planar
-  double surface = 1;     ///< λ4, E_surf: vertices on the surface (boundary vertices on the boundary)
+  double edge = 1;       ///< λ1, E_edge: edge length → its cluster's centroid
+  double dihedral = 2;   ///< λ2, E_dihed: dihedral angle → its cluster's centroid
+  double planarity = 1;  ///< λ3, E_planar: faces planar
+  double surface = 1;  ///< λ4, E_surf: vertices on the surface (boundary vertices on the boundary)
   double smoothness = 1;  ///< λ5, E_smth: uniform Laplacian → 0
   double polygon = 1;     ///< λ6, E_polygon (E2 only): fan diagonals → the polygon template
 };
@@ -76,8 +76,9 @@ struct MeshQuality {
   double mean_edge_length = 0;
   double worst_planarity = 0;         ///< largest vertex distance to its face's best-fit plane
   double worst_surface_distance = 0;  ///< largest vertex distance to the surface
-  double worst_boundary_distance = 0; ///< largest boundary-vertex distance to the original boundary
-  int polygon_clusters = 0;           ///< K_F (edge-cluster IDs, then fan diagonals within tolerance)
+  double worst_boundary_distance =
+      0;                     ///< largest boundary-vertex distance to the original boundary
+  int polygon_clusters = 0;  ///< K_F (edge-cluster IDs, then fan diagonals within tolerance)
   /// Groups of polygons with the same cyclic edge-cluster IDs, without the diagonal split: the
   /// authors' code reports this number as K_F.
   int edge_id_groups = 0;
@@ -90,7 +91,7 @@ struct MeshSolveRecord {
   int iterations = 0;
   bool converged = false;
   double energy_start = 0, energy_end = 0;
-  int label_changes = 0;  ///< edges and dihedrals whose cluster changed after this solve
+  int label_changes = 0;    ///< edges and dihedrals whose cluster changed after this solve
   int convexity_added = 0;  ///< corners given a convexity constraint after this solve
   double target_shift = 0;  ///< largest centroid change after this solve (see target_tolerance)
 };
@@ -104,7 +105,7 @@ struct MeshOptimizationResult {
   std::vector<MeshSolveRecord> solves;
   /// Solver energy after every iteration, all solves concatenated.
   std::vector<double> energy_trace;
-  int iterations = 0;  ///< total local/global iterations
+  int iterations = 0;             ///< total local/global iterations
   int convexity_constraints = 0;  ///< corners that needed a convexity constraint
   double seconds = 0;
 };
@@ -113,11 +114,13 @@ struct MeshOptimizationResult {
 /// fan-triangulated; pass `base` itself to stay near the input). Throws std::invalid_argument
 /// for bad options or a base mesh that cannot be analysed.
 MeshOptimizationResult optimize_mesh(const PolyMesh& base, const PolyMesh& surface,
-                                     const MeshOptimizationOptions& options, Progress* progress = nullptr);
+                                     const MeshOptimizationOptions& options,
+                                     Progress* progress = nullptr);
 
 /// The quality of `mesh` with respect to `surface` and the original boundary of `reference`
 /// (whose boundary vertices are the same vertices as mesh's), clustered with K_E, K_D.
-MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface, const PolyMesh& reference,
-                                 int edge_clusters, int dihedral_clusters, const PolygonClusterOptions& polygons);
+MeshQuality measure_mesh_quality(const PolyMesh& mesh, const PolyMesh& surface,
+                                 const PolyMesh& reference, int edge_clusters,
+                                 int dihedral_clusters, const PolygonClusterOptions& polygons);
 
 }  // namespace voussoir

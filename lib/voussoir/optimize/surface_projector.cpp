@@ -23,10 +23,10 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;  // exact predica
 using P3 = K::Point_3;
 using Triangles = std::vector<K::Triangle_3>;
 using Segments = std::vector<K::Segment_3>;
-using TriangleTree =
-    CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
-using SegmentTree =
-    CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, Segments::const_iterator>>>;
+using TriangleTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
+using SegmentTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, Segments::const_iterator>>>;
 
 P3 to_cgal(Vec3 v) { return {v.x, v.y, v.z}; }
 Vec3 to_vec(const P3& p) { return {p.x(), p.y(), p.z()}; }
@@ -40,7 +40,8 @@ P3 checked_query(Vec3 p) {
 
 /// Validates indices and coordinates of `surface` (throws std::invalid_argument).
 void validate(const PolyMesh& surface) {
-  if (surface.faces.empty()) throw std::invalid_argument("SurfaceProjector: the surface has no faces");
+  if (surface.faces.empty())
+    throw std::invalid_argument("SurfaceProjector: the surface has no faces");
   for (std::size_t i = 0; i < surface.vertices.size(); ++i)
     if (!is_finite(surface.vertices[i]))
       throw std::invalid_argument("SurfaceProjector: vertex " + std::to_string(i) +
@@ -49,8 +50,9 @@ void validate(const PolyMesh& surface) {
   for (std::size_t f = 0; f < surface.faces.size(); ++f)
     for (int v : surface.faces[f])
       if (v < 0 || v >= n)
-        throw std::invalid_argument("SurfaceProjector: face " + std::to_string(f) + " has vertex index " +
-                                    std::to_string(v) + " out of range [0, " + std::to_string(n) + ")");
+        throw std::invalid_argument("SurfaceProjector: face " + std::to_string(f) +
+                                    " has vertex index " + std::to_string(v) +
+                                    " out of range [0, " + std::to_string(n) + ")");
 }
 
 /// Closest point of `tree` to q, starting from `hint`. The AABB traversal only accepts a
@@ -114,7 +116,8 @@ struct SurfaceProjector::Impl {
   }
 };
 
-SurfaceProjector::SurfaceProjector(const PolyMesh& surface) : impl_(std::make_unique<const Impl>(surface)) {}
+SurfaceProjector::SurfaceProjector(const PolyMesh& surface)
+    : impl_(std::make_unique<const Impl>(surface)) {}
 SurfaceProjector::~SurfaceProjector() = default;
 SurfaceProjector::SurfaceProjector(SurfaceProjector&&) noexcept = default;
 SurfaceProjector& SurfaceProjector::operator=(SurfaceProjector&&) noexcept = default;
@@ -124,7 +127,8 @@ Vec3 SurfaceProjector::closest_point(Vec3 p) const {
 }
 
 Vec3 SurfaceProjector::closest_point(Vec3 p, Vec3 hint) const {
-  return to_vec(hinted_closest(impl_->triangle_tree, impl_->triangles.cend(), checked_query(p), hint));
+  return to_vec(
+      hinted_closest(impl_->triangle_tree, impl_->triangles.cend(), checked_query(p), hint));
 }
 
 bool SurfaceProjector::has_boundary() const { return !impl_->segments.empty(); }
@@ -136,11 +140,14 @@ Vec3 SurfaceProjector::closest_boundary_point(Vec3 p) const {
 
 Vec3 SurfaceProjector::closest_boundary_point(Vec3 p, Vec3 hint) const {
   impl_->require_boundary();
-  return to_vec(hinted_closest(impl_->segment_tree, impl_->segments.cend(), checked_query(p), hint));
+  return to_vec(
+      hinted_closest(impl_->segment_tree, impl_->segments.cend(), checked_query(p), hint));
 }
 
 int SurfaceProjector::triangle_count() const { return static_cast<int>(impl_->triangles.size()); }
 
-int SurfaceProjector::boundary_segment_count() const { return static_cast<int>(impl_->segments.size()); }
+int SurfaceProjector::boundary_segment_count() const {
+  return static_cast<int>(impl_->segments.size());
+}
 
 }  // namespace voussoir

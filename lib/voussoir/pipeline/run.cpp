@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "voussoir/build/merge_report.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
@@ -23,9 +23,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
-void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::string& stage, double seconds) {
+void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::string& stage,
+                 double seconds) {
   for (auto& [name, v] : s)
     if (name == stage) {
       v += seconds;
@@ -72,16 +75,21 @@ std::pair<int, int> outer_loop_clusters(int attempt) {
 namespace {
 
 void check_run_options(const RunOptions& o) {
-  if (!(o.thickness > 0) || !std::isfinite(o.thickness)) throw std::invalid_argument("the thickness must be a positive number");
+  if (!(o.thickness > 0) || !std::isfinite(o.thickness))
+    throw std::invalid_argument("the thickness must be a positive number");
   if ((o.edge_clusters == 0) != (o.dihedral_clusters == 0))
-    throw std::invalid_argument("give both K_E and K_D, or neither (the outer loop then chooses them)");
-  if (o.edge_clusters < 0 || o.dihedral_clusters < 0) throw std::invalid_argument("K_E and K_D must be positive");
+    throw std::invalid_argument(
+        "give both K_E and K_D, or neither (the outer loop then chooses them)");
+  if (o.edge_clusters < 0 || o.dihedral_clusters < 0)
+    throw std::invalid_argument("K_E and K_D must be positive");
   if (o.max_attempts < 1) throw std::invalid_argument("the outer loop needs at least one attempt");
   if (!(o.time_budget_seconds > 0)) throw std::invalid_argument("the time budget must be positive");
-  if (!(o.max_surface_distance > 0)) throw std::invalid_argument("the largest surface distance must be positive");
+  if (!(o.max_surface_distance > 0))
+    throw std::invalid_argument("the largest surface distance must be positive");
 }
 
-void report(Progress* progress, const std::string& stage, const std::string& message, bool final = true) {
+void report(Progress* progress, const std::string& stage, const std::string& message,
+            bool final = true) {
   if (progress) progress->report({stage, 0, 0, message}, final);
 }
 
@@ -91,7 +99,8 @@ PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement)
   const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
   for (Vec3& p : placed.vertices) {
     const double x = placement.scale * p.x, y = placement.scale * p.y;
-    p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1], 0};
+    p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1],
+         0};
   }
   return placed;
 }
@@ -100,14 +109,16 @@ PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement)
 void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   const auto t = Clock::now();
   if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
-  if (o.tiling.faces.empty() && o.tiling_name.empty()) throw std::invalid_argument("no tiling given");
+  if (o.tiling.faces.empty() && o.tiling_name.empty())
+    throw std::invalid_argument("no tiling given");
   report(progress, "remesh", "parameterizing the surface (ARAP)", false);
   r.parameterization = parameterize_arap(o.surface);
   TilingPlacement placement = o.placement;
   if (!(placement.scale > 0) || !std::isfinite(placement.scale))
     throw std::invalid_argument("the tiling scale must be a positive number");
   const auto [lo, hi] = domain_box(*r.parameterization);
-  placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]), o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
+  placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]),
+                      o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
   PolyMesh tiling = o.tiling;
   if (!o.tiling_name.empty()) {
     // Large enough for the domain at any rotation and offset shift.
@@ -125,13 +136,15 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
                      "distortion σ {:.3f}..{:.3f}, {} flipped triangles",
                      r.remeshed->kept, r.remeshed->dropped_outside,
                      r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
-                     r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
+                     r.parameterization->distortion.sigma_min,
+                     r.parameterization->distortion.sigma_max,
                      r.parameterization->flipped_triangles.size()));
 }
 
 /// One attempt of the outer loop with (K_E, K_D): optimise the base mesh (unless asked not
 /// to) and build; r.optimized and r.build describe it afterwards.
-RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd, RunResult& r, Progress* progress) {
+RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd, RunResult& r,
+                   Progress* progress) {
   const auto t = Clock::now();
   RunAttempt a;
   a.edge_clusters = ke;
@@ -145,7 +158,8 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd,
     r.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
     base = r.optimized->mesh;
     const MeshQuality& q = r.optimized->after;
-    a.surface_distance = std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
+    a.surface_distance =
+        std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
     a.close_to_surface = a.surface_distance <= o.max_surface_distance;
     add_seconds(r.seconds, "optimize mesh", since(t1));
   }
@@ -185,12 +199,16 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
       r.stopped_by_budget = true;
       break;
     }
-    const auto [ke, kd] = fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
+    const auto [ke, kd] =
+        fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
     const RunAttempt& a = r.attempts.emplace_back(attempt(o, *surface, ke, kd, r, progress));
-    report(progress, "run",
-           fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}", k + 1,
-                       ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors), a.errors.eq3 ? "holds" : "fails",
-                       a.surface_distance, a.close_to_surface ? "" : " (too far)"));
+    report(
+        progress, "run",
+        fmt::format(
+            "attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
+            k + 1, ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors),
+            a.errors.eq3 ? "holds" : "fails", a.surface_distance,
+            a.close_to_surface ? "" : " (too far)"));
     if (a.errors.eq3 && a.close_to_surface) break;
   }
 
@@ -220,10 +238,12 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   if (r.remeshed) {
     w.comments = {"voussoir run: the input surface"};
     write_obj(dir / "surface.obj", o.surface, w);
-    w.comments = {"voussoir run: the tiling as placed in the surface's parameter domain (uv as x, y)"};
+    w.comments = {
+        "voussoir run: the tiling as placed in the surface's parameter domain (uv as x, y)"};
     write_obj(dir / "tiling_placed.obj", r.tiling_placed, w);
   }
-  w.comments = {r.remeshed ? "voussoir run: the tiling mapped onto the surface (ARAP)" : "voussoir run: the input base mesh"};
+  w.comments = {r.remeshed ? "voussoir run: the tiling mapped onto the surface (ARAP)"
+                           : "voussoir run: the input base mesh"};
   write_obj(dir / "base_mesh_remeshed.obj", r.base_mesh, w);
   if (r.optimized) write_mesh_optimization_outputs(*r.optimized, o.mesh, dir);
   write_build_outputs(r.build, dir);
@@ -240,22 +260,26 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   j["max_surface_distance_h"] = o.max_surface_distance;
   if (r.remeshed) {
     const auto& d = r.parameterization->distortion;
-    j["remesh"] = {{"placement", {{"scale", o.placement.scale},
-                                  {"rotation_deg", o.placement.rotation_deg},
-                                  {"offset", {o.placement.offset[0], o.placement.offset[1]}}}},
+    j["remesh"] = {{"placement",
+                    {{"scale", o.placement.scale},
+                     {"rotation_deg", o.placement.rotation_deg},
+                     {"offset", {o.placement.offset[0], o.placement.offset[1]}}}},
                    {"polygons_kept", r.remeshed->kept},
                    {"dropped_outside", r.remeshed->dropped_outside},
                    {"dropped_disconnected", r.remeshed->dropped_disconnected},
                    {"dropped_nonmanifold", r.remeshed->dropped_nonmanifold},
-                   {"distortion", {{"sigma_min", d.sigma_min},
-                                   {"sigma_max", d.sigma_max},
-                                   {"area_ratio_min", d.area_ratio_min},
-                                   {"area_ratio_max", d.area_ratio_max}}},
+                   {"distortion",
+                    {{"sigma_min", d.sigma_min},
+                     {"sigma_max", d.sigma_max},
+                     {"area_ratio_min", d.area_ratio_min},
+                     {"area_ratio_max", d.area_ratio_max}}},
                    {"flipped_triangles", r.parameterization->flipped_triangles.size()}};
   }
   ordered_json attempts = ordered_json::array();
   for (const RunAttempt& a : r.attempts) {
-    ordered_json x = {{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"K_F", a.polygon_clusters},
+    ordered_json x = {{"K_E", a.edge_clusters},
+                      {"K_D", a.dihedral_clusters},
+                      {"K_F", a.polygon_clusters},
                       {"K_S", a.templates}};
     x.update(detail::error_json(a.errors));
     x["surface_distance_h"] = a.surface_distance;

@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "voussoir/mesh/poly_mesh.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/optimize/optimize_mesh.h"
 #include "voussoir/build/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/optimize/optimize_mesh.h"
 #include "voussoir/progress.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
@@ -56,7 +56,7 @@ struct RunOptions {
 struct RunAttempt {
   int edge_clusters = 0, dihedral_clusters = 0;
   int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
-  ErrorSummary errors;  ///< of the build (before merging)
+  ErrorSummary errors;                      ///< of the build (before merging)
   /// Worst distance of the optimised base mesh to the surface, in mean edge lengths (0 when
   /// the mesh was not optimised), and whether it is within RunOptions::max_surface_distance.
   double surface_distance = 0;
@@ -82,7 +82,8 @@ struct RunResult {
 /// Runs the pipeline. With edge_clusters = dihedral_clusters = 0 the outer loop tries (K_E,
 /// K_D) = (1, 1), (1, 2), (2, 2), (2, 3), (2, 4), (3, 4), ... (K_D raised twice as often as
 /// K_E) until the built M' meets Eq. 3 with the optimised mesh close to the surface (see
-/// max_surface_distance), then merges; otherwise one attempt with the given values. Throws std::invalid_argument for bad options or unusable inputs.
+/// max_surface_distance), then merges; otherwise one attempt with the given values. Throws
+/// std::invalid_argument for bad options or unusable inputs.
 RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
 
 /// Writes everything into `dir`: surface.obj (when remeshed), tiling_placed.obj (the tiling in
@@ -90,7 +91,8 @@ RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
 /// (base_mesh_optimized.obj, optimize_mesh.json), the build outputs of the final structure
 /// (see write_build_outputs), merge.json and run.json (options, attempts, the final row in
 /// the shape of Table 1 and the time of each stage).
-void write_run_outputs(const RunOptions& options, const RunResult& result, const std::filesystem::path& dir);
+void write_run_outputs(const RunOptions& options, const RunResult& result,
+                       const std::filesystem::path& dir);
 
 /// The final row in the shape of Table 1: N, K_E, K_D, K_F, K_S, N/K_S, C/G/O avg and max,
 /// Eq. 3, and the time of each stage.

@@ -31,7 +31,9 @@ using TreeValue = std::pair<Box, int>;  // bounding box (slightly enlarged), tri
 /// Relative tolerance of the containment test (barycentric coordinates are scale-free).
 constexpr double kInsideTolerance = 1e-9;
 
-double cross2(Uv o, Uv a, Uv b) { return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]); }
+double cross2(Uv o, Uv a, Uv b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
 
 bool finite2(Uv p) { return std::isfinite(p[0]) && std::isfinite(p[1]); }
 
@@ -40,37 +42,42 @@ void check_inputs(const PolyMesh& surface, const Parameterization& uv, const Pol
   const auto nv = static_cast<long long>(surface.vertices.size());
   if (surface.faces.empty()) throw std::invalid_argument("map_tiling: the surface has no faces");
   if (static_cast<long long>(uv.uv.size()) != nv)
-    throw std::invalid_argument(
-        fmt::format("map_tiling: {} uv points for {} surface vertices", uv.uv.size(), surface.vertices.size()));
+    throw std::invalid_argument(fmt::format("map_tiling: {} uv points for {} surface vertices",
+                                            uv.uv.size(), surface.vertices.size()));
   for (std::size_t t = 0; t < surface.faces.size(); ++t) {
     const auto& f = surface.faces[t];
     if (f.size() != 3)
-      throw std::invalid_argument(fmt::format("map_tiling: surface face {} has {} vertices; the surface must be a "
-                                              "triangle mesh",
-                                              t, f.size()));
+      throw std::invalid_argument(
+          fmt::format("map_tiling: surface face {} has {} vertices; the surface must be a "
+                      "triangle mesh",
+                      t, f.size()));
     for (int v : f)
       if (v < 0 || v >= nv)
-        throw std::invalid_argument(
-            fmt::format("map_tiling: surface face {} has vertex index {} out of range [0, {})", t, v, nv));
+        throw std::invalid_argument(fmt::format(
+            "map_tiling: surface face {} has vertex index {} out of range [0, {})", t, v, nv));
   }
   for (std::size_t i = 0; i < uv.uv.size(); ++i)
-    if (!finite2(uv.uv[i])) throw std::invalid_argument(fmt::format("map_tiling: uv of vertex {} is not finite", i));
+    if (!finite2(uv.uv[i]))
+      throw std::invalid_argument(fmt::format("map_tiling: uv of vertex {} is not finite", i));
   if (!(placement.scale > 0) || !std::isfinite(placement.scale))
-    throw std::invalid_argument(fmt::format("map_tiling: scale must be a positive number, got {}", placement.scale));
+    throw std::invalid_argument(
+        fmt::format("map_tiling: scale must be a positive number, got {}", placement.scale));
   if (!std::isfinite(placement.rotation_deg) || !finite2(placement.offset))
     throw std::invalid_argument("map_tiling: rotation and offset must be finite");
   const auto nt = static_cast<long long>(tiling.vertices.size());
   for (std::size_t i = 0; i < tiling.vertices.size(); ++i)
     if (!std::isfinite(tiling.vertices[i].x) || !std::isfinite(tiling.vertices[i].y))
-      throw std::invalid_argument(fmt::format("map_tiling: tiling vertex {} has a non-finite coordinate", i));
+      throw std::invalid_argument(
+          fmt::format("map_tiling: tiling vertex {} has a non-finite coordinate", i));
   if (tiling.faces.empty()) throw std::invalid_argument("map_tiling: the tiling has no faces");
   for (std::size_t f = 0; f < tiling.faces.size(); ++f) {
     if (tiling.faces[f].size() < 3)
-      throw std::invalid_argument(fmt::format("map_tiling: tiling face {} has fewer than 3 vertices", f));
+      throw std::invalid_argument(
+          fmt::format("map_tiling: tiling face {} has fewer than 3 vertices", f));
     for (int v : tiling.faces[f])
       if (v < 0 || v >= nt)
-        throw std::invalid_argument(
-            fmt::format("map_tiling: tiling face {} has vertex index {} out of range [0, {})", f, v, nt));
+        throw std::invalid_argument(fmt::format(
+            "map_tiling: tiling face {} has vertex index {} out of range [0, {})", f, v, nt));
   }
 }
 
@@ -90,8 +97,9 @@ class UvLocator {
         hi[k] = std::max({a[k], b[k], c[k]});
       }
       const double pad = kInsideTolerance * std::max(hi[0] - lo[0], hi[1] - lo[1]);
-      boxes.emplace_back(Box(BoxPoint(lo[0] - pad, lo[1] - pad), BoxPoint(hi[0] + pad, hi[1] + pad)),
-                         static_cast<int>(t));
+      boxes.emplace_back(
+          Box(BoxPoint(lo[0] - pad, lo[1] - pad), BoxPoint(hi[0] + pad, hi[1] + pad)),
+          static_cast<int>(t));
     }
     tree_ = Tree(boxes.begin(), boxes.end());  // bulk loading (packing): deterministic
   }
@@ -131,14 +139,15 @@ class UvLocator {
 };
 
 std::uint64_t edge_key(int a, int b) {
-  return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) | static_cast<std::uint32_t>(std::max(a, b));
+  return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
 }
 
 /// Among `faces` (oriented tiling faces, given by index into `polygons`), the faces of the
 /// largest piece connected through shared edges (ties: the piece of the lowest face);
 /// `dropped` counts the others. Throws for an edge of more than two faces.
-std::vector<int> largest_piece(const std::vector<std::vector<int>>& polygons, const std::vector<int>& faces,
-                               int& dropped) {
+std::vector<int> largest_piece(const std::vector<std::vector<int>>& polygons,
+                               const std::vector<int>& faces, int& dropped) {
   DisjointSets sets(faces.size());
   std::unordered_map<std::uint64_t, int> first_face;  // edge -> position in `faces`
   std::unordered_map<std::uint64_t, int> uses;
@@ -147,9 +156,10 @@ std::vector<int> largest_piece(const std::vector<std::vector<int>>& polygons, co
     for (std::size_t k = 0; k < p.size(); ++k) {
       const auto key = edge_key(p[k], p[(k + 1) % p.size()]);
       if (++uses[key] > 2)
-        throw std::invalid_argument(fmt::format("map_tiling: the tiling edge between vertices {} and {} belongs to "
-                                                "more than two faces",
-                                                p[k], p[(k + 1) % p.size()]));
+        throw std::invalid_argument(
+            fmt::format("map_tiling: the tiling edge between vertices {} and {} belongs to "
+                        "more than two faces",
+                        p[k], p[(k + 1) % p.size()]));
       const auto [it, inserted] = first_face.try_emplace(key, static_cast<int>(i));
       if (!inserted) sets.unite(it->second, static_cast<int>(i));
     }
@@ -172,14 +182,16 @@ std::vector<int> largest_piece(const std::vector<std::vector<int>>& polygons, co
 int remove_pinches(const std::vector<std::vector<int>>& polygons, std::vector<int>& faces) {
   // Corners (face position i, side k) are joined across every shared edge at both its ends.
   std::vector<int> base(faces.size() + 1, 0);
-  for (std::size_t i = 0; i < faces.size(); ++i) base[i + 1] = base[i] + static_cast<int>(polygons[faces[i]].size());
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    base[i + 1] = base[i] + static_cast<int>(polygons[faces[i]].size());
   DisjointSets corners(base.back());
   std::unordered_map<std::uint64_t, std::pair<int, int>> first;  // edge -> (position, side)
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const auto& p = polygons[faces[i]];
     const int n = static_cast<int>(p.size());
     for (int k = 0; k < n; ++k) {
-      const auto [it, inserted] = first.try_emplace(edge_key(p[k], p[(k + 1) % n]), static_cast<int>(i), k);
+      const auto [it, inserted] =
+          first.try_emplace(edge_key(p[k], p[(k + 1) % n]), static_cast<int>(i), k);
       if (inserted) continue;
       const auto [j, s] = it->second;
       const auto& q = polygons[faces[j]];
@@ -196,9 +208,12 @@ int remove_pinches(const std::vector<std::vector<int>>& polygons, std::vector<in
     for (std::size_t k = 0; k < p.size(); ++k) {
       const int root = corners.find(base[i] + static_cast<int>(k));
       auto& list = fans[p[k]];
-      auto it = std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.first == root; });
-      if (it == list.end()) list.emplace_back(root, 1);
-      else ++it->second;
+      auto it =
+          std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.first == root; });
+      if (it == list.end())
+        list.emplace_back(root, 1);
+      else
+        ++it->second;
     }
   }
   std::vector<char> drop(faces.size(), 0);
@@ -208,7 +223,8 @@ int remove_pinches(const std::vector<std::vector<int>>& polygons, std::vector<in
     any = true;
     auto keep = list.begin();
     for (auto it = list.begin(); it != list.end(); ++it)
-      if (it->second > keep->second || (it->second == keep->second && it->first < keep->first)) keep = it;
+      if (it->second > keep->second || (it->second == keep->second && it->first < keep->first))
+        keep = it;
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const auto& p = polygons[faces[i]];
       for (std::size_t k = 0; k < p.size(); ++k)
@@ -226,13 +242,14 @@ int remove_pinches(const std::vector<std::vector<int>>& polygons, std::vector<in
 
 }  // namespace
 
-MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv, const PolyMesh& tiling,
-                          const TilingPlacement& placement) {
+MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
+                          const PolyMesh& tiling, const TilingPlacement& placement) {
   check_inputs(surface, uv, tiling, placement);
 
   double signed_total = 0;
   for (const auto& f : surface.faces) signed_total += cross2(uv.uv[f[0]], uv.uv[f[1]], uv.uv[f[2]]);
-  if (!(signed_total != 0)) throw std::invalid_argument("map_tiling: the uv map has zero total area");
+  if (!(signed_total != 0))
+    throw std::invalid_argument("map_tiling: the uv map has zero total area");
   const double orientation = signed_total > 0 ? 1 : -1;
 
   // Place and lift the tiling's vertices.
@@ -259,25 +276,31 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv, c
   for (std::size_t f = 0; f < tiling.faces.size(); ++f) {
     std::vector<int> p = tiling.faces[f];
     double area = 0;
-    for (std::size_t k = 0; k < p.size(); ++k) area += cross2({0, 0}, placed[p[k]], placed[p[(k + 1) % p.size()]]);
-    if (area == 0) throw std::invalid_argument(fmt::format("map_tiling: tiling face {} has zero area", f));
+    for (std::size_t k = 0; k < p.size(); ++k)
+      area += cross2({0, 0}, placed[p[k]], placed[p[(k + 1) % p.size()]]);
+    if (area == 0)
+      throw std::invalid_argument(fmt::format("map_tiling: tiling face {} has zero area", f));
     if (area * orientation < 0) std::reverse(p.begin() + 1, p.end());
     polygons[f] = std::move(p);
-    if (std::all_of(polygons[f].begin(), polygons[f].end(), located)) candidates.push_back(static_cast<int>(f));
-    else ++result.dropped_outside;
+    if (std::all_of(polygons[f].begin(), polygons[f].end(), located))
+      candidates.push_back(static_cast<int>(f));
+    else
+      ++result.dropped_outside;
   }
   result.reversed = orientation < 0;
 
   if (candidates.empty()) {
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, tlo[2] = {INFINITY, INFINITY},
-           thi[2] = {-INFINITY, -INFINITY};
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},
+           tlo[2] = {INFINITY, INFINITY}, thi[2] = {-INFINITY, -INFINITY};
     for (const Uv& p : uv.uv)
       for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
     for (const Uv& p : placed)
       for (int k = 0; k < 2; ++k) tlo[k] = std::min(tlo[k], p[k]), thi[k] = std::max(thi[k], p[k]);
     throw std::invalid_argument(fmt::format(
-        "map_tiling: no tiling polygon lies inside the uv domain (all {} dropped): the domain spans [{:.6g}, {:.6g}] "
-        "x [{:.6g}, {:.6g}], the placed tiling [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]; adjust the scale or offset",
+        "map_tiling: no tiling polygon lies inside the uv domain (all {} dropped): the domain "
+        "spans [{:.6g}, {:.6g}] "
+        "x [{:.6g}, {:.6g}], the placed tiling [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]; adjust the "
+        "scale or offset",
         tiling.faces.size(), lo[0], hi[0], lo[1], hi[1], tlo[0], thi[0], tlo[1], thi[1]));
   }
 

@@ -17,8 +17,8 @@ namespace voussoir {
 /// the surface's scale, so with the defaults a unit-edge tiling lands with unit edges on the
 /// surface, where its (x, y) coordinates say.
 struct TilingPlacement {
-  double scale = 1;          ///< > 0: tiling units -> uv (≈ model) units
-  double rotation_deg = 0;   ///< counter-clockwise, degrees
+  double scale = 1;         ///< > 0: tiling units -> uv (≈ model) units
+  double rotation_deg = 0;  ///< counter-clockwise, degrees
   std::array<double, 2> offset{0, 0};
 };
 
@@ -63,7 +63,7 @@ struct MappedBaseMesh {
 /// face has fewer than 3 vertices or an index out of range, the scale is not positive and
 /// finite, or no polygon is left (the message gives the uv domain's and the placed tiling's
 /// bounding boxes).
-MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv, const PolyMesh& tiling,
-                          const TilingPlacement& placement = {});
+MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
+                          const PolyMesh& tiling, const TilingPlacement& placement = {});
 
 }  // namespace voussoir

@@ -39,9 +39,10 @@ void check_faces(const PolyMesh& mesh, bool triangles_only) {
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& face = mesh.faces[f];
     if (triangles_only && face.size() != 3)
-      throw std::invalid_argument(
-          fmt::format("face {} has {} vertices; the surface must be a triangle mesh", f, face.size()));
-    if (face.size() < 3) throw std::invalid_argument(fmt::format("face {} has fewer than 3 vertices", f));
+      throw std::invalid_argument(fmt::format(
+          "face {} has {} vertices; the surface must be a triangle mesh", f, face.size()));
+    if (face.size() < 3)
+      throw std::invalid_argument(fmt::format("face {} has fewer than 3 vertices", f));
     for (std::size_t k = 0; k < face.size(); ++k) {
       if (face[k] < 0 || face[k] >= n)
         throw std::invalid_argument(
@@ -59,7 +60,8 @@ SurfaceTopology count_topology(const PolyMesh& mesh) {
   const int nv = static_cast<int>(mesh.vertices.size()), nf = static_cast<int>(mesh.faces.size());
 
   std::vector<int> corner_base(nf + 1, 0);  // corner (f, k) has index corner_base[f] + k
-  for (int f = 0; f < nf; ++f) corner_base[f + 1] = corner_base[f] + static_cast<int>(mesh.faces[f].size());
+  for (int f = 0; f < nf; ++f)
+    corner_base[f + 1] = corner_base[f] + static_cast<int>(mesh.faces[f].size());
   std::vector<char> used(nv, 0);
   for (const auto& face : mesh.faces)
     for (int v : face) used[v] = 1;
@@ -74,9 +76,10 @@ SurfaceTopology count_topology(const PolyMesh& mesh) {
     const int l1 = static_cast<int>(face1.size());
     // Consistent orientation: face[1] traverses the edge from v[1] to v[0].
     if (face1[s1] != e.v[1])
-      throw std::invalid_argument(fmt::format(
-          "faces {} and {} are not consistently oriented (both traverse the edge from vertex {} to {})", f0, f1,
-          e.v[0], e.v[1]));
+      throw std::invalid_argument(
+          fmt::format("faces {} and {} are not consistently oriented (both traverse the edge from "
+                      "vertex {} to {})",
+                      f0, f1, e.v[0], e.v[1]));
     faces.unite(f0, f1);
     const int l0 = static_cast<int>(mesh.faces[f0].size());
     // Corners at v[0]: (f0, s0) and (f1, s1 + 1); at v[1]: (f0, s0 + 1) and (f1, s1).
@@ -88,10 +91,12 @@ SurfaceTopology count_topology(const PolyMesh& mesh) {
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < static_cast<int>(mesh.faces[f].size()); ++k) {
       const int v = mesh.faces[f][k], root = corners.find(corner_base[f] + k);
-      if (fan[v] < 0) fan[v] = root;
+      if (fan[v] < 0)
+        fan[v] = root;
       else if (fan[v] != root)
         throw std::invalid_argument(fmt::format(
-            "non-manifold vertex {}: its faces form more than one fan (the surface pinches there)", v));
+            "non-manifold vertex {}: its faces form more than one fan (the surface pinches there)",
+            v));
     }
 
   SurfaceTopology t;
@@ -118,12 +123,14 @@ SurfaceTopology count_topology(const PolyMesh& mesh) {
 void require_disk(const SurfaceTopology& t) {
   if (t.components != 1)
     throw std::invalid_argument(fmt::format(
-        "the surface has {} connected components ({} boundary loops in all, Euler characteristic V - E + F = "
+        "the surface has {} connected components ({} boundary loops in all, Euler characteristic V "
+        "- E + F = "
         "{} - {} + {} = {}); it must be one piece of disk topology",
         t.components, t.boundary_loops, t.vertices, t.edges, t.faces, t.euler_characteristic));
   if (!t.is_disk())
     throw std::invalid_argument(fmt::format(
-        "the surface is not a topological disk: it has {} boundary loops and genus {} (Euler characteristic "
+        "the surface is not a topological disk: it has {} boundary loops and genus {} (Euler "
+        "characteristic "
         "V - E + F = {} - {} + {} = {} = 2 - 2g - b); a disk has 1 boundary loop and genus 0",
         t.boundary_loops, t.genus, t.vertices, t.edges, t.faces, t.euler_characteristic));
 }
@@ -181,14 +188,17 @@ std::vector<int> boundary_loop(const PolyMesh& mesh) {
   std::vector<int> next(mesh.vertices.size(), -1);
   for (const MeshEdge& e : build_topology(mesh).edges)
     if (e.is_boundary()) next[e.v[0]] = e.v[1];
-  const int start = static_cast<int>(std::find_if(next.begin(), next.end(), [](int n) { return n >= 0; }) - next.begin());
+  const int start = static_cast<int>(
+      std::find_if(next.begin(), next.end(), [](int n) { return n >= 0; }) - next.begin());
   std::vector<int> loop;
   for (int v = start; loop.empty() || v != start; v = next[v]) loop.push_back(v);
   return loop;
 }
 
 /// tan(theta / 2) of the angle theta between a and b, without an angle: |a x b| / (|a||b| + a.b).
-double tan_half_angle(Vec3 a, Vec3 b) { return norm(cross(a, b)) / (norm(a) * norm(b) + dot(a, b)); }
+double tan_half_angle(Vec3 a, Vec3 b) {
+  return norm(cross(a, b)) / (norm(a) * norm(b) + dot(a, b));
+}
 
 /// uv of the boundary loop on a circle of the same perimeter, at its arc-length positions.
 void place_on_circle(const PolyMesh& mesh, const std::vector<int>& loop, std::vector<Uv>& uv) {
@@ -221,19 +231,24 @@ std::vector<Uv> mean_value_embedding(const PolyMesh& mesh, const std::vector<int
     for (int k = 0; k < 3; ++k) {
       const int i = f[k], row = unknown[i];
       if (row < 0) continue;
-      const Vec3 a = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[i], b = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[i];
+      const Vec3 a = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[i],
+                 b = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[i];
       const double half = tan_half_angle(a, b);
-      for (const auto& [j, length] : {std::pair{f[(k + 1) % 3], norm(a)}, std::pair{f[(k + 2) % 3], norm(b)}}) {
+      for (const auto& [j, length] :
+           {std::pair{f[(k + 1) % 3], norm(a)}, std::pair{f[(k + 2) % 3], norm(b)}}) {
         const double w = half / length;
         entries.emplace_back(row, row, w);
-        if (unknown[j] >= 0) entries.emplace_back(row, unknown[j], -w);
-        else rhs.row(row) += w * Eigen::RowVector2d(uv[j][0], uv[j][1]);
+        if (unknown[j] >= 0)
+          entries.emplace_back(row, unknown[j], -w);
+        else
+          rhs.row(row) += w * Eigen::RowVector2d(uv[j][0], uv[j][1]);
       }
     }
   Eigen::SparseMatrix<double> a(n, n);
   a.setFromTriplets(entries.begin(), entries.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(a);
-  if (lu.info() != Eigen::Success) throw std::runtime_error("ARAP parameterization: the mean-value system is singular");
+  if (lu.info() != Eigen::Success)
+    throw std::runtime_error("ARAP parameterization: the mean-value system is singular");
   const Eigen::MatrixX2d x = lu.solve(rhs);
   for (int v = 0; v < nv; ++v)
     if (unknown[v] >= 0) uv[v] = {x(unknown[v], 0), x(unknown[v], 1)};
@@ -241,7 +256,8 @@ std::vector<Uv> mean_value_embedding(const PolyMesh& mesh, const std::vector<int
 }
 
 /// The rotation (cosine, sine) closest to each triangle's map from x to uv (the local step).
-std::vector<dmath::SinCos> best_rotations(const std::vector<ArapTriangle>& tris, const std::vector<Uv>& uv) {
+std::vector<dmath::SinCos> best_rotations(const std::vector<ArapTriangle>& tris,
+                                          const std::vector<Uv>& uv) {
   std::vector<dmath::SinCos> r(tris.size());
   for (std::size_t t = 0; t < tris.size(); ++t) {
     const ArapTriangle& a = tris[t];
@@ -303,8 +319,9 @@ Eigen::SparseMatrix<double> pinned_laplacian(const std::vector<ArapTriangle>& tr
 /// The right-hand side of the global step for the pinned Laplacian: row i (vertex i + 1) sums
 /// cot_k R_t (x_i - x_j) over the sides at vertex i, plus cot_k u_0 for a side to the pinned
 /// vertex 0 (its column moved to the right).
-Eigen::MatrixX2d global_rhs(const std::vector<ArapTriangle>& tris, const std::vector<dmath::SinCos>& rotations,
-                            const Uv& pinned_uv, int nv) {
+Eigen::MatrixX2d global_rhs(const std::vector<ArapTriangle>& tris,
+                            const std::vector<dmath::SinCos>& rotations, const Uv& pinned_uv,
+                            int nv) {
   const Eigen::RowVector2d pinned(pinned_uv[0], pinned_uv[1]);
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(nv - 1, 2);
   for (std::size_t t = 0; t < tris.size(); ++t)
@@ -313,19 +330,23 @@ Eigen::MatrixX2d global_rhs(const std::vector<ArapTriangle>& tris, const std::ve
       const int i = a.v[k], j = a.v[(k + 1) % 3];
       const Eigen::RowVector2d side = a.cot[k] * rotated_side(a, k, rotations[t]);
       if (i > 0) rhs.row(i - 1) += j == 0 ? Eigen::RowVector2d(side + a.cot[k] * pinned) : side;
-      if (j > 0) rhs.row(j - 1) += i == 0 ? Eigen::RowVector2d(a.cot[k] * pinned - side) : Eigen::RowVector2d(-side);
+      if (j > 0)
+        rhs.row(j - 1) +=
+            i == 0 ? Eigen::RowVector2d(a.cot[k] * pinned - side) : Eigen::RowVector2d(-side);
     }
   return rhs;
 }
 
 /// Local/global ARAP iterations (Liu et al. 2008) from `uv`, vertex 0 pinned; sets the number
 /// of iterations run.
-std::vector<Uv> run_arap(const PolyMesh& mesh, std::vector<Uv> uv, const ArapOptions& options, int& iterations) {
+std::vector<Uv> run_arap(const PolyMesh& mesh, std::vector<Uv> uv, const ArapOptions& options,
+                         int& iterations) {
   const int nv = static_cast<int>(mesh.vertices.size());
   const std::vector<ArapTriangle> tris = arap_triangles(mesh);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> global(pinned_laplacian(tris, nv));
   if (global.info() != Eigen::Success)
-    throw std::runtime_error("ARAP parameterization: the cotangent Laplacian could not be factorized");
+    throw std::runtime_error(
+        "ARAP parameterization: the cotangent Laplacian could not be factorized");
   double previous = std::numeric_limits<double>::infinity();
   for (iterations = 1;; ++iterations) {
     const std::vector<dmath::SinCos> rotations = best_rotations(tris, uv);
@@ -367,7 +388,8 @@ void place(const PolyMesh& surface, std::vector<Uv>& uv) {
     c += px * qx + py * qy;
     s += px * qy - py * qx;
   }
-  const double r = dmath::hypot(c, s), cs = r > 0 ? c / r : 1, sn = r > 0 ? s / r : 0;  // the best rotation
+  const double r = dmath::hypot(c, s), cs = r > 0 ? c / r : 1,
+               sn = r > 0 ? s / r : 0;  // the best rotation
   for (Uv& p : uv) {
     const double px = p[0] - pc[0], py = p[1] - pc[1];
     p = {cs * px - sn * py + qc[0], sn * px + cs * py + qc[1]};
@@ -384,8 +406,8 @@ SurfaceTopology surface_topology(const PolyMesh& mesh) {
 ParameterizationDistortion measure_distortion(const PolyMesh& surface, std::span<const Uv> uv,
                                               std::vector<int>* flipped) {
   if (uv.size() != surface.vertices.size())
-    throw std::invalid_argument(fmt::format("measure_distortion: {} uv points for {} vertices", uv.size(),
-                                            surface.vertices.size()));
+    throw std::invalid_argument(fmt::format("measure_distortion: {} uv points for {} vertices",
+                                            uv.size(), surface.vertices.size()));
   check_faces(surface, true);
   check_triangle_areas(surface);
   const int nf = static_cast<int>(surface.faces.size());
@@ -397,7 +419,8 @@ ParameterizationDistortion measure_distortion(const PolyMesh& surface, std::span
   double area3 = 0, area2 = 0, signed_total = 0;
   for (int t = 0; t < nf; ++t) {
     const auto& f = surface.faces[t];
-    const Vec3 p0 = surface.vertices[f[0]], e1 = surface.vertices[f[1]] - p0, e2 = surface.vertices[f[2]] - p0;
+    const Vec3 p0 = surface.vertices[f[0]], e1 = surface.vertices[f[1]] - p0,
+               e2 = surface.vertices[f[2]] - p0;
     const Vec3 n = cross(e1, e2);
     const double a3 = 0.5 * norm(n);
     // Local frame: x along e1, y in the plane (toward e2). Local coordinates (l1, 0), (x2, y2).
@@ -444,8 +467,8 @@ ParameterizationDistortion measure_distortion(const PolyMesh& surface, std::span
 
 Parameterization parameterize_arap(const PolyMesh& surface, const ArapOptions& options) {
   if (options.max_iterations < 1)
-    throw std::invalid_argument(fmt::format("parameterize_arap: max_iterations must be >= 1, got {}",
-                                            options.max_iterations));
+    throw std::invalid_argument(fmt::format(
+        "parameterize_arap: max_iterations must be >= 1, got {}", options.max_iterations));
   check_faces(surface, true);
   check_triangle_areas(surface);
   require_disk(count_topology(surface));
@@ -456,14 +479,15 @@ Parameterization parameterize_arap(const PolyMesh& surface, const ArapOptions& o
   for (const Vec3& p : surface.vertices) centre += p / static_cast<double>(surface.vertices.size());
   double edge_sum = 0;
   for (const auto& f : surface.faces)
-    for (int k = 0; k < 3; ++k) edge_sum += norm(surface.vertices[f[(k + 1) % 3]] - surface.vertices[f[k]]);
+    for (int k = 0; k < 3; ++k)
+      edge_sum += norm(surface.vertices[f[(k + 1) % 3]] - surface.vertices[f[k]]);
   const double scale = edge_sum / (3.0 * static_cast<double>(surface.faces.size()));
   PolyMesh normalized = surface;
   for (Vec3& p : normalized.vertices) p = (p - centre) / scale;
 
   Parameterization result;
-  result.uv = run_arap(normalized, mean_value_embedding(normalized, boundary_loop(normalized)), options,
-                       result.iterations);
+  result.uv = run_arap(normalized, mean_value_embedding(normalized, boundary_loop(normalized)),
+                       options, result.iterations);
   for (Uv& p : result.uv) p = {p[0] * scale, p[1] * scale};
   place(surface, result.uv);
   result.distortion = measure_distortion(surface, result.uv, &result.flipped_triangles);

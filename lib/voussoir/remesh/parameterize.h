@@ -77,20 +77,22 @@ struct ArapOptions {
 /// faces, more than one connected component, or a single component that is not a topological
 /// disk — the message then gives the number of boundary loops b, the genus g and the Euler
 /// characteristic V - E + F = 2 - 2g - b. Deterministic.
-Parameterization parameterize_arap(const PolyMesh& triangle_surface, const ArapOptions& options = {});
+Parameterization parameterize_arap(const PolyMesh& triangle_surface,
+                                   const ArapOptions& options = {});
 
 /// Distortion and flipped triangles of the uv map `uv` (one point per vertex of the triangle
 /// surface), as reported by parameterize_arap(). Throws std::invalid_argument if the sizes
 /// differ, a face is not a triangle, an index is out of range, a coordinate is not finite or a
 /// triangle has zero 3D area.
-ParameterizationDistortion measure_distortion(const PolyMesh& triangle_surface, std::span<const Uv> uv,
+ParameterizationDistortion measure_distortion(const PolyMesh& triangle_surface,
+                                              std::span<const Uv> uv,
                                               std::vector<int>* flipped_triangles = nullptr);
 
 /// Topological summary of a polygon mesh, as checked by parameterize_arap().
 struct SurfaceTopology {
   int vertices = 0, edges = 0, faces = 0;
-  int components = 0;      ///< connected through shared edges
-  int boundary_loops = 0;  ///< closed chains of boundary edges
+  int components = 0;            ///< connected through shared edges
+  int boundary_loops = 0;        ///< closed chains of boundary edges
   int euler_characteristic = 0;  ///< V - E + F
   /// (2 - chi - b) / 2 for a single component (chi = 2 - 2g - b), -1 otherwise.
   int genus = -1;

@@ -21,18 +21,20 @@ double radians(double deg) { return deg * kPi / 180; }
 
 void require_positive(const char* surface, const char* name, double v) {
   if (!(v > 0) || !std::isfinite(v))
-    throw std::invalid_argument(fmt::format("{}: {} must be a positive number, got {}", surface, name, v));
+    throw std::invalid_argument(
+        fmt::format("{}: {} must be a positive number, got {}", surface, name, v));
 }
 
 void require_non_negative(const char* surface, const char* name, double v) {
   if (!(v >= 0) || !std::isfinite(v))
-    throw std::invalid_argument(fmt::format("{}: {} must be a non-negative number, got {}", surface, name, v));
+    throw std::invalid_argument(
+        fmt::format("{}: {} must be a non-negative number, got {}", surface, name, v));
 }
 
 void require_resolution(const char* surface, int resolution, int minimum) {
   if (resolution < minimum || resolution > kMaxResolution)
-    throw std::invalid_argument(
-        fmt::format("{}: resolution must be an integer in [{}, {}], got {}", surface, minimum, kMaxResolution, resolution));
+    throw std::invalid_argument(fmt::format("{}: resolution must be an integer in [{}, {}], got {}",
+                                            surface, minimum, kMaxResolution, resolution));
 }
 
 /// A map from the unit disk in polar form (rho in [0, 1], phi in [0, 2π)) to 3D that keeps
@@ -74,7 +76,8 @@ PolyMesh ring_disk(int rings, const DiskMap& map) {
     // whose next vertex comes first (exact integer comparison, ties advance the inner ring).
     int i = 0, j = 0;
     while (i < m || j < n) {
-      const bool advance_outer = i == m || (j < n && static_cast<long>(j + 1) * m < static_cast<long>(i + 1) * n);
+      const bool advance_outer =
+          i == m || (j < n && static_cast<long>(j + 1) * m < static_cast<long>(i + 1) * n);
       if (advance_outer) {
         mesh.faces.push_back({inner(i), outer(j), outer(j + 1)});
         ++j;
@@ -134,13 +137,14 @@ double catenary_parameter(double half_span, double rise) {
 PolyMesh dome_surface(double radius, double cap_angle_deg, int resolution) {
   require_positive("dome", "radius", radius);
   if (!(cap_angle_deg > 0 && cap_angle_deg < 180))
-    throw std::invalid_argument(fmt::format("dome: cap-angle must be in (0, 180) degrees, got {}", cap_angle_deg));
+    throw std::invalid_argument(
+        fmt::format("dome: cap-angle must be in (0, 180) degrees, got {}", cap_angle_deg));
   require_resolution("dome", resolution, 1);
   const double cap = radians(cap_angle_deg), zc = -radius * dmath::cos(cap);
   return ring_disk(resolution, [&](double rho, double phi) {
     const double theta = rho * cap;
-    return Vec3{radius * dmath::sin(theta) * dmath::cos(phi), radius * dmath::sin(theta) * dmath::sin(phi),
-                zc + radius * dmath::cos(theta)};
+    return Vec3{radius * dmath::sin(theta) * dmath::cos(phi),
+                radius * dmath::sin(theta) * dmath::sin(phi), zc + radius * dmath::cos(theta)};
   });
 }
 
@@ -240,7 +244,8 @@ const std::vector<SurfaceKind>& surface_kinds() {
 
 PolyMesh make_surface(std::string_view name, const SurfaceParameters& parameters) {
   const auto& kinds = surface_kinds();
-  const auto kind = std::find_if(kinds.begin(), kinds.end(), [&](const SurfaceKind& k) { return k.name == name; });
+  const auto kind = std::find_if(kinds.begin(), kinds.end(),
+                                 [&](const SurfaceKind& k) { return k.name == name; });
   if (kind == kinds.end()) {
     std::string known;
     for (const auto& k : kinds) known += (known.empty() ? "" : ", ") + k.name;
@@ -258,14 +263,17 @@ PolyMesh make_surface(std::string_view name, const SurfaceParameters& parameters
                                 [&](const SurfaceParameter& q) { return q.name == key; });
     const auto it = parameters.find(key);
     const double value = it == parameters.end() ? p->default_value : it->second;
-    if (p->integer && (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 1e9))
-      throw std::invalid_argument(fmt::format("{}: {} must be an integer, got {}", name, key, value));
+    if (p->integer &&
+        (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 1e9))
+      throw std::invalid_argument(
+          fmt::format("{}: {} must be an integer, got {}", name, key, value));
     return value;
   };
   auto integer = [&](const std::string& key) { return static_cast<int>(get(key)); };
   if (name == "dome") return dome_surface(get("radius"), get("cap-angle"), integer("resolution"));
   if (name == "disk") return disk_surface(get("radius"), integer("resolution"));
-  if (name == "barrel-vault") return barrel_vault_surface(get("radius"), get("length"), integer("resolution"));
+  if (name == "barrel-vault")
+    return barrel_vault_surface(get("radius"), get("length"), integer("resolution"));
   if (name == "catenary-vault")
     return catenary_vault_surface(get("span"), get("rise"), get("depth"), integer("resolution"));
   if (name == "hypar") return hypar_surface(get("size"), get("height"), integer("resolution"));

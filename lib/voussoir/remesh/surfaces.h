@@ -42,7 +42,8 @@ PolyMesh barrel_vault_surface(double radius = 5, double length = 10, int resolut
 /// (±span/2, 0, 0) and the crown (0, 0, rise), extruded along y from 0 to `depth`.
 /// `resolution` (>= 2) segments of equal arc length along the arch; the number along y
 /// follows from that spacing.
-PolyMesh catenary_vault_surface(double span = 10, double rise = 5, double depth = 10, int resolution = 48);
+PolyMesh catenary_vault_surface(double span = 10, double rise = 5, double depth = 10,
+                                int resolution = 48);
 
 /// Hyperbolic paraboloid z = k x y over the square [-size/2, size/2]², k = 4 height / size²
 /// (the corners at z = ±height; height >= 0, 0 is a flat square). Its edges are straight.
@@ -56,10 +57,10 @@ PolyMesh monkey_saddle_surface(double radius = 5, double height = 1.5, int resol
 
 /// One parameter of a named surface.
 struct SurfaceParameter {
-  std::string name;        ///< as on the command line, without "--" (e.g. "cap-angle")
+  std::string name;  ///< as on the command line, without "--" (e.g. "cap-angle")
   double default_value = 0;
-  std::string help;        ///< one line, with the unit
-  bool integer = false;    ///< whole numbers only (resolution)
+  std::string help;      ///< one line, with the unit
+  bool integer = false;  ///< whole numbers only (resolution)
 };
 
 /// A procedural surface that make_surface() can build by name.

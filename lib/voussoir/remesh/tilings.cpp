@@ -69,7 +69,9 @@ constexpr double s3 = std::numbers::sqrt3;
 
 /// 3^6: two triangles (up, down) in the rhombus a = (1, 0), b = (1/2, s/2).
 Cell cell_3_6() {
-  return {{1, 0}, {0.5, s3 / 2}, {{{0, 0}, {1, 0}, {0.5, s3 / 2}}, {{1, 0}, {1.5, s3 / 2}, {0.5, s3 / 2}}}};
+  return {{1, 0},
+          {0.5, s3 / 2},
+          {{{0, 0}, {1, 0}, {0.5, s3 / 2}}, {{1, 0}, {1.5, s3 / 2}, {0.5, s3 / 2}}}};
 }
 
 /// 4^4: the unit square.
@@ -99,7 +101,9 @@ Cell cell_3_3_4_2() {
   const double top = 1 + s3 / 2;
   return {{1, 0},
           {0.5, top},
-          {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0, 1}, {1, 1}, {0.5, top}}, {{1, 1}, {1.5, top}, {0.5, top}}}};
+          {{{0, 0}, {1, 0}, {1, 1}, {0, 1}},
+           {{0, 1}, {1, 1}, {0.5, top}},
+           {{1, 1}, {1.5, top}, {0.5, top}}}};
 }
 
 /// 3^2.4.3.4: an axis-aligned unit square A = [0,1]^2, its four edge triangles, and the square
@@ -125,7 +129,8 @@ std::pair<P2, P2> triangular(double l) { return {{l, 0}, {l / 2, l * s3 / 2}}; }
 /// 2(a+b)/3 with corners pointing at the hexagons.
 Cell cell_3_4_6_4() {
   const auto [a, b] = triangular(1 + s3);
-  return {a, b,
+  return {a,
+          b,
           {regular(6, {0, 0}, 30), regular(4, 0.5 * a, 45), regular(4, 0.5 * b, 15),
            regular(4, 0.5 * (a + b), 75), regular(3, (1.0 / 3) * (a + b), 90),
            regular(3, (2.0 / 3) * (a + b), 30)}};
@@ -135,16 +140,21 @@ Cell cell_3_4_6_4() {
 /// corners; the two triangles between them.
 Cell cell_3_6_3_6() {
   const auto [a, b] = triangular(2);
-  return {a, b,
-          {regular(6, {0, 0}, 0), {{1, 0}, {1.5, s3 / 2}, {0.5, s3 / 2}}, {{1.5, s3 / 2}, {2.5, s3 / 2}, {2, s3}}}};
+  return {a,
+          b,
+          {regular(6, {0, 0}, 0),
+           {{1, 0}, {1.5, s3 / 2}, {0.5, s3 / 2}},
+           {{1.5, s3 / 2}, {2.5, s3 / 2}, {2, s3}}}};
 }
 
 /// 3.12^2: dodecagons (corners at 15° + k·30°) sharing edges on the triangular lattice of
 /// spacing 2 + s (twice the dodecagon's inradius); triangles at (a+b)/3 and 2(a+b)/3.
 Cell cell_3_12_2() {
   const auto [a, b] = triangular(2 + s3);
-  return {a, b,
-          {regular(12, {0, 0}, 15), regular(3, (1.0 / 3) * (a + b), 30), regular(3, (2.0 / 3) * (a + b), 90)}};
+  return {a,
+          b,
+          {regular(12, {0, 0}, 15), regular(3, (1.0 / 3) * (a + b), 30),
+           regular(3, (2.0 / 3) * (a + b), 90)}};
 }
 
 /// 4.6.12: dodecagons (corners at 15° + k·30°) on the triangular lattice of spacing 3 + s,
@@ -152,7 +162,8 @@ Cell cell_3_12_2() {
 /// at (a+b)/3 and 2(a+b)/3.
 Cell cell_4_6_12() {
   const auto [a, b] = triangular(3 + s3);
-  return {a, b,
+  return {a,
+          b,
           {regular(12, {0, 0}, 15), regular(4, 0.5 * a, 45), regular(4, 0.5 * b, 15),
            regular(4, 0.5 * (a + b), 75), regular(6, (1.0 / 3) * (a + b), 0),
            regular(6, (2.0 / 3) * (a + b), 0)}};
@@ -213,7 +224,8 @@ std::optional<std::vector<int>> parse_configuration(std::string_view s) {
   auto number = [&](int& out) {
     const std::size_t start = i;
     long v = 0;
-    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])) && i - start < 4) v = 10 * v + (s[i++] - '0');
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])) && i - start < 4)
+      v = 10 * v + (s[i++] - '0');
     out = static_cast<int>(v);
     return i > start && (i == s.size() || !std::isdigit(static_cast<unsigned char>(s[i])));
   };
@@ -234,7 +246,8 @@ std::optional<std::vector<int>> parse_configuration(std::string_view s) {
 
 std::string supported_names() {
   std::string list;
-  for (const Entry& e : entries()) list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.name, e.common_name);
+  for (const Entry& e : entries())
+    list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.name, e.common_name);
   return list;
 }
 
@@ -245,11 +258,14 @@ const Entry& find_entry(std::string_view name) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.erase(s.begin());
   // The authors' file names end in "_<number of tiles>".
   if (const auto us = s.rfind('_'); us != std::string::npos && us + 1 < s.size() &&
-                                      std::all_of(s.begin() + us + 1, s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+                                    std::all_of(s.begin() + us + 1, s.end(), [](char c) {
+                                      return std::isdigit(static_cast<unsigned char>(c));
+                                    }))
     s.resize(us);
   const auto& table = entries();
   auto by_name = [&](const char* canonical) -> const Entry& {
-    return *std::find_if(table.begin(), table.end(), [&](const Entry& e) { return std::string_view(e.name) == canonical; });
+    return *std::find_if(table.begin(), table.end(),
+                         [&](const Entry& e) { return std::string_view(e.name) == canonical; });
   };
   std::string words = s;
   std::replace(words.begin(), words.end(), '_', ' ');
@@ -265,10 +281,10 @@ const Entry& find_entry(std::string_view name) {
     for (const Entry& e : table)
       if (canonical_cycle(e.configuration) == c) return e;
   }
-  throw std::invalid_argument(
-      fmt::format("unknown tiling '{}': supported are the 11 Archimedean tilings {}; write a vertex "
-                  "configuration with '.' or '-' between the polygon sizes (e.g. 3^2-4-3-4)",
-                  name, supported_names()));
+  throw std::invalid_argument(fmt::format(
+      "unknown tiling '{}': supported are the 11 Archimedean tilings {}; write a vertex "
+      "configuration with '.' or '-' between the polygon sizes (e.g. 3^2-4-3-4)",
+      name, supported_names()));
 }
 
 ArchimedeanTiling to_tiling(const Entry& e) { return {e.name, e.common_name, e.configuration}; }
@@ -284,7 +300,8 @@ bool interior_meets_rectangle(const Tile& t, double w, double h) {
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
     y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
-  if (std::min(x1, w) - std::max(x0, 0.0) <= eps || std::min(y1, h) - std::max(y0, 0.0) <= eps) return false;
+  if (std::min(x1, w) - std::max(x0, 0.0) <= eps || std::min(y1, h) - std::max(y0, 0.0) <= eps)
+    return false;
   const P2 corners[4] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
   for (std::size_t k = 0; k < t.size(); ++k) {
     const P2 d = t[(k + 1) % t.size()] - t[k];
@@ -317,7 +334,8 @@ class Welder {
  public:
   int add(P2 p) {
     constexpr double tol = 1e-6, cell = 0.5;
-    const auto bx = static_cast<std::int64_t>(std::floor(p.x / cell)), by = static_cast<std::int64_t>(std::floor(p.y / cell));
+    const auto bx = static_cast<std::int64_t>(std::floor(p.x / cell)),
+               by = static_cast<std::int64_t>(std::floor(p.y / cell));
     auto probe = [&](std::int64_t x, std::int64_t y) -> int {
       const auto it = buckets_.find(key(x, y));
       if (it == buckets_.end()) return -1;
@@ -328,8 +346,8 @@ class Welder {
     const double fx = p.x / cell - bx, fy = p.y / cell - by, near = tol / cell;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
-        if ((dx == 0 && dy == 0) || (dx < 0 && fx > near) || (dx > 0 && fx < 1 - near) || (dy < 0 && fy > near) ||
-            (dy > 0 && fy < 1 - near))
+        if ((dx == 0 && dy == 0) || (dx < 0 && fx > near) || (dx > 0 && fx < 1 - near) ||
+            (dy < 0 && fy > near) || (dy > 0 && fy < 1 - near))
           continue;
         if (const int v = probe(bx + dx, by + dy); v >= 0) return v;
       }
@@ -342,7 +360,8 @@ class Welder {
 
  private:
   static std::uint64_t key(std::int64_t x, std::int64_t y) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) | static_cast<std::uint32_t>(y);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) |
+           static_cast<std::uint32_t>(y);
   }
   std::unordered_map<std::uint64_t, int> buckets_;
   std::vector<P2> points_;
@@ -375,8 +394,10 @@ Patch make_patch(const Cell& cell, double x0, double y0, double x1, double y1) {
   const auto extra = static_cast<long>(std::ceil(reach)) + 1;
   Patch patch;
   Welder welder;
-  for (long j = static_cast<long>(std::floor(v0)) - extra; j <= static_cast<long>(std::ceil(v1)) + extra; ++j)
-    for (long i = static_cast<long>(std::floor(u0)) - extra; i <= static_cast<long>(std::ceil(u1)) + extra; ++i) {
+  for (long j = static_cast<long>(std::floor(v0)) - extra;
+       j <= static_cast<long>(std::ceil(v1)) + extra; ++j)
+    for (long i = static_cast<long>(std::floor(u0)) - extra;
+         i <= static_cast<long>(std::ceil(u1)) + extra; ++i) {
       const P2 offset = static_cast<double>(i) * cell.a + static_cast<double>(j) * cell.b;
       for (const Tile& t : cell.tiles) {
         double bx0 = std::numeric_limits<double>::infinity(), bx1 = -bx0, by0 = bx0, by1 = -bx0;
@@ -403,13 +424,17 @@ Patch make_patch(const Cell& cell, double x0, double y0, double x1, double y1) {
   for (std::size_t v = 0; v < patch.points.size(); ++v) {
     auto& ts = patch.around[v];
     const P2 p = patch.points[v];
-    auto angle_of = [&](int t) { const P2 d = patch.centroids[t] - p; return dmath::atan2(d.y, d.x); };
+    auto angle_of = [&](int t) {
+      const P2 d = patch.centroids[t] - p;
+      return dmath::atan2(d.y, d.x);
+    };
     std::sort(ts.begin(), ts.end(), [&](int a, int b) { return angle_of(a) < angle_of(b); });
     double sum = 0;
     for (int t : ts) {
       const auto& ids = patch.tiles[t];
       const auto n = ids.size();
-      const auto k = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), static_cast<int>(v)) - ids.begin());
+      const auto k = static_cast<std::size_t>(
+          std::find(ids.begin(), ids.end(), static_cast<int>(v)) - ids.begin());
       sum += corner_angle(patch.points[ids[(k + n - 1) % n]], p, patch.points[ids[(k + 1) % n]]);
     }
     patch.complete[v] = std::abs(sum - 2 * std::numbers::pi) < 1e-6;
@@ -430,7 +455,8 @@ bool close_to_disk(const Patch& patch, std::vector<char>& chosen) {
       const int a = ids[k], b = ids[(k + 1) % ids.size()];
       int other = -1;
       for (int u : patch.around[a])
-        if (u != static_cast<int>(t) && std::find(patch.tiles[u].begin(), patch.tiles[u].end(), b) != patch.tiles[u].end())
+        if (u != static_cast<int>(t) &&
+            std::find(patch.tiles[u].begin(), patch.tiles[u].end(), b) != patch.tiles[u].end())
           other = u;
       across[t].push_back(other);
     }
@@ -485,22 +511,27 @@ std::vector<std::string> archimedean_tiling_names() {
   return names;
 }
 
-ArchimedeanTiling find_archimedean_tiling(std::string_view name) { return to_tiling(find_entry(name)); }
+ArchimedeanTiling find_archimedean_tiling(std::string_view name) {
+  return to_tiling(find_entry(name));
+}
 
 PolyMesh archimedean_tiling(std::string_view name, double width, double height) {
   const Entry& entry = find_entry(name);
   if (!(std::isfinite(width) && width > 0))
-    throw std::invalid_argument(fmt::format("tiling width must be a positive number, got {}", width));
+    throw std::invalid_argument(
+        fmt::format("tiling width must be a positive number, got {}", width));
   if (!(std::isfinite(height) && height > 0))
-    throw std::invalid_argument(fmt::format("tiling height must be a positive number, got {}", height));
+    throw std::invalid_argument(
+        fmt::format("tiling height must be a positive number, got {}", height));
   const Cell cell = entry.cell();
   double d = 0;
   for (const Tile& t : cell.tiles) d = std::max(d, diameter(t));
   const double density = static_cast<double>(cell.tiles.size()) / std::abs(cross(cell.a, cell.b));
   const double estimate = density * (width + 2 * d) * (height + 2 * d);
   if (!(estimate <= kMaxTiles))
-    throw std::invalid_argument(fmt::format("a {} x {} {} tiling has about {:.3g} tiles, more than the limit of 2 million",
-                                            width, height, entry.name, estimate));
+    throw std::invalid_argument(
+        fmt::format("a {} x {} {} tiling has about {:.3g} tiles, more than the limit of 2 million",
+                    width, height, entry.name, estimate));
   const double margin = 4 * d;
   const Patch patch = make_patch(cell, -margin, -margin, width + margin, height + margin);
   std::vector<char> chosen(patch.tiles.size());
@@ -511,8 +542,9 @@ PolyMesh archimedean_tiling(std::string_view name, double width, double height) 
     chosen[t] = interior_meets_rectangle(corners, width, height);
   }
   if (!close_to_disk(patch, chosen))
-    throw std::logic_error(fmt::format("{} tiling of {} x {}: the tiles around the rectangle left the patch", entry.name,
-                                       width, height));
+    throw std::logic_error(
+        fmt::format("{} tiling of {} x {}: the tiles around the rectangle left the patch",
+                    entry.name, width, height));
   PolyMesh mesh;
   std::vector<int> index(patch.points.size(), -1);
   for (std::size_t t = 0; t < patch.tiles.size(); ++t) {
@@ -546,17 +578,19 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
   for (std::size_t v = 0; v < nv; ++v)
     if (used[v]) {
       const Vec3 p = mesh.vertices[v];
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
     }
   const double extent = std::max(x1 - x0, y1 - y0);
   if (!(extent > 0)) throw InputError(name, 0, "the tiling has no extent in the xy plane");
   const double z_tolerance = 1e-6 * extent;
   for (std::size_t v = 0; v < nv; ++v)
     if (used[v] && std::abs(mesh.vertices[v].z) > z_tolerance)
-      throw InputError(name, data.vertex_lines[v],
-                       fmt::format("vertex {} is not in the xy plane: z = {} (a tiling lies in the plane z = 0; "
-                                   "|z| may be at most {:.3g}, 1e-6 of its extent)",
-                                   v + 1, mesh.vertices[v].z, z_tolerance));
+      throw InputError(
+          name, data.vertex_lines[v],
+          fmt::format("vertex {} is not in the xy plane: z = {} (a tiling lies in the plane z = 0; "
+                      "|z| may be at most {:.3g}, 1e-6 of its extent)",
+                      v + 1, mesh.vertices[v].z, z_tolerance));
   for (auto& p : mesh.vertices) p.z = 0;
 
   auto xy = [&](int v) { return P2{mesh.vertices[v].x, mesh.vertices[v].y}; };
@@ -571,12 +605,16 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
     }
     const double a2 = area2(t);
     if (!(std::abs(a2) > 1e-9 * perimeter * perimeter))
-      throw InputError(name, data.face_lines[f], fmt::format("face {} has zero area in the xy plane", f + 1));
+      throw InputError(name, data.face_lines[f],
+                       fmt::format("face {} has zero area in the xy plane", f + 1));
     if (a2 < 0) std::reverse(face.begin() + 1, face.end());
   }
 
   // Counter-clockwise faces on both sides of an edge traverse it in opposite directions.
-  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b); };
+  auto key = [](int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
+  };
   std::unordered_map<std::uint64_t, int> directed;
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& face = mesh.faces[f];
@@ -584,10 +622,12 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
       const int a = face[k], b = face[(k + 1) % face.size()];
       const auto [it, inserted] = directed.emplace(key(a, b), static_cast<int>(f));
       if (!inserted)
-        throw InputError(name, data.face_lines[f],
-                         fmt::format("faces on lines {} and {} overlap: both lie on the same side of the edge "
-                                     "between vertices {} and {}",
-                                     data.face_lines[it->second], data.face_lines[f], std::min(a, b) + 1, std::max(a, b) + 1));
+        throw InputError(
+            name, data.face_lines[f],
+            fmt::format("faces on lines {} and {} overlap: both lie on the same side of the edge "
+                        "between vertices {} and {}",
+                        data.face_lines[it->second], data.face_lines[f], std::min(a, b) + 1,
+                        std::max(a, b) + 1));
     }
   }
   // Around each vertex: at most two boundary edges, and angles adding up to at most 360°
@@ -606,19 +646,23 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
   for (std::size_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
     if (boundary[v] > 2)
-      throw InputError(name, data.vertex_lines[v],
-                       fmt::format("non-manifold vertex {}: faces meet there at the vertex only", v + 1));
+      throw InputError(
+          name, data.vertex_lines[v],
+          fmt::format("non-manifold vertex {}: faces meet there at the vertex only", v + 1));
     if (boundary[v] == 0 ? std::abs(angle[v] - two_pi) > 1e-6 : angle[v] > two_pi + 1e-6)
-      throw InputError(name, data.vertex_lines[v],
-                       fmt::format("faces overlap around vertex {}: their angles there add up to {:.6g}°{}", v + 1,
-                                   angle[v] * 180 / std::numbers::pi, boundary[v] == 0 ? ", not 360°" : ""));
+      throw InputError(
+          name, data.vertex_lines[v],
+          fmt::format("faces overlap around vertex {}: their angles there add up to {:.6g}°{}",
+                      v + 1, angle[v] * 180 / std::numbers::pi,
+                      boundary[v] == 0 ? ", not 360°" : ""));
   }
 
   // Drop vertices used by no face.
   std::vector<int> index(nv, -1);
   PolyMesh out;
   for (std::size_t v = 0; v < nv; ++v)
-    if (used[v]) index[v] = static_cast<int>(out.vertices.size()), out.vertices.push_back(mesh.vertices[v]);
+    if (used[v])
+      index[v] = static_cast<int>(out.vertices.size()), out.vertices.push_back(mesh.vertices[v]);
   out.faces = std::move(mesh.faces);
   for (auto& face : out.faces)
     for (int& v : face) v = index[v];

@@ -24,7 +24,8 @@ std::vector<double> interior_dihedral_angles(const BaseMesh& mesh) {
 AugmentedAngles initial_angles(const BaseMesh& mesh, const Partition1D& dihedral, double beta_deg) {
   const std::vector<int> interior = interior_edges(mesh);
   if (dihedral.label.size() != interior.size())
-    throw std::invalid_argument("initial_angles: the dihedral clusters do not match the interior edges");
+    throw std::invalid_argument(
+        "initial_angles: the dihedral clusters do not match the interior edges");
   if (!(beta_deg > 0)) throw std::invalid_argument("initial_angles: beta must be positive");
   AugmentedAngles a;
   a.beta_deg = beta_deg;
@@ -63,7 +64,8 @@ AngleLabel side_label(const BaseMesh& mesh, const AugmentedAngles& angles, int f
   return angles.label[mesh.topology.face_edges[f][k]][edge_side(mesh, f, k)];
 }
 
-double nominal_angle_deg(const BaseMesh& mesh, const AugmentedAngles& angles, const AngleLabel& label) {
+double nominal_angle_deg(const BaseMesh& mesh, const AugmentedAngles& angles,
+                         const AngleLabel& label) {
   switch (label.kind) {
     case AngleLabel::Kind::kBoundary:
       return 90;
@@ -168,7 +170,8 @@ LabelChange side_label_pair(const BaseMesh& mesh, const AugmentedAngles& a, int 
     theta[exact] = nominal_angle_deg(mesh, a, labels[exact]);
     theta[1 - exact] = alpha - theta[exact];
   }
-  if (!(std::fabs(theta[0] - alpha / 2) < a.beta_deg) || !(std::fabs(theta[1] - alpha / 2) < a.beta_deg))
+  if (!(std::fabs(theta[0] - alpha / 2) < a.beta_deg) ||
+      !(std::fabs(theta[1] - alpha / 2) < a.beta_deg))
     return LabelChange::kViolatesEq2;
   return LabelChange::kDone;
 }
@@ -189,7 +192,8 @@ LabelChange set_side_label(const BaseMesh& mesh, AugmentedAngles& a, int e, int 
   const LabelChange r = side_label_pair(mesh, a, e, side, label, allow_boundary, theta, labels);
   if (r != LabelChange::kDone) return r;
   using Kind = AngleLabel::Kind;
-  a.unclustered_edges += (labels[0].kind == Kind::kUnclustered) - (a.label[e][0].kind == Kind::kUnclustered);
+  a.unclustered_edges +=
+      (labels[0].kind == Kind::kUnclustered) - (a.label[e][0].kind == Kind::kUnclustered);
   a.theta_deg[e] = theta;
   a.label[e] = labels;
   return LabelChange::kDone;

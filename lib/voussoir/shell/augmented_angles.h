@@ -72,7 +72,8 @@ AngleLabel side_label(const BaseMesh& mesh, const AugmentedAngles& angles, int f
 int edge_side(const BaseMesh& mesh, int f, int k);
 
 /// The value a label stands for, in degrees: 90, ᾱ_k / 2, Σ c_k ᾱ_k / 2 or α_e / 2.
-double nominal_angle_deg(const BaseMesh& mesh, const AugmentedAngles& angles, const AngleLabel& label);
+double nominal_angle_deg(const BaseMesh& mesh, const AugmentedAngles& angles,
+                         const AngleLabel& label);
 
 /// Why a label cannot be given to a side.
 enum class LabelChange {

@@ -90,12 +90,14 @@ Structure seamless_structure(const BaseMesh& mesh, const std::vector<ElementPlan
       Element& e = s.elements[f];
       e.body = polytope_from_halfspaces(hs);
       if (e.body.dimension() < 3)
-        throw std::invalid_argument(fmt::format("the element of base face {} is empty or flat", f + 1));
+        throw std::invalid_argument(
+            fmt::format("the element of base face {} is empty or flat", f + 1));
       auto face_for = [&](const Halfspace& h, const char* what) {
         const int pf = face_of_halfspace(e.body, h);
         if (pf < 0)
           throw std::invalid_argument(fmt::format(
-              "the element of base face {} has no {} (the thickness is too large for it)", f + 1, what));
+              "the element of base face {} has no {} (the thickness is too large for it)", f + 1,
+              what));
         ElementFace face;
         face.polytope_face = pf;
         for (int v : e.body.face(pf)) face.loop.push_back(e.body.vertex(v));

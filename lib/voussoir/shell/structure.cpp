@@ -1,10 +1,10 @@
 // Reading shell structures written by voussoir or other programs.
 #include "voussoir/shell/structure.h"
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/mesh/topology.h"
 
@@ -43,7 +43,6 @@ std::vector<std::vector<int>> components(const PolyMesh& m) {
   }
   return out;
 }
-
 
 /// What the element builder needs to name things in messages.
 struct Naming {
@@ -179,11 +178,12 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
     }
   }
   if (depth > options.max_concavity * diameter)
-    throw InputError(naming.file, line,
-                     fmt::format("element {} is not convex: vertex {} lies {:.6g} inside its convex "
-                                 "hull ({:.3g}% of the element's size; at most {:.3g}% allowed)",
-                                 comp + 1, deepest + 1, depth, 100 * depth / diameter,
-                                 100 * options.max_concavity));
+    throw InputError(
+        naming.file, line,
+        fmt::format("element {} is not convex: vertex {} lies {:.6g} inside its convex "
+                    "hull ({:.3g}% of the element's size; at most {:.3g}% allowed)",
+                    comp + 1, deepest + 1, depth, 100 * depth / diameter,
+                    100 * options.max_concavity));
   // Faces, oriented outward, coplanar pieces merged.
   const Vec3 centre = vertex_centroid(pts);
   std::vector<std::vector<int>> loops;
@@ -205,12 +205,13 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
     loops.push_back(std::move(l));
   }
   if (excursion > options.max_concavity * diameter)
-    throw InputError(naming.file, naming.line_of_face(worst_face),
-                     fmt::format("element {} is not convex: vertex {} lies {:.6g} outside the plane "
-                                 "of this face ({:.3g}% of the element's size; at most {:.3g}% "
-                                 "allowed)",
-                                 comp + 1, worst_vertex + 1, excursion, 100 * excursion / diameter,
-                                 100 * options.max_concavity));
+    throw InputError(
+        naming.file, naming.line_of_face(worst_face),
+        fmt::format("element {} is not convex: vertex {} lies {:.6g} outside the plane "
+                    "of this face ({:.3g}% of the element's size; at most {:.3g}% "
+                    "allowed)",
+                    comp + 1, worst_vertex + 1, excursion, 100 * excursion / diameter,
+                    100 * options.max_concavity));
   for (auto& l : merge_coplanar(m, std::move(loops), options.coplanar_tolerance * diameter))
     e.faces.push_back({face_points(m, l)});
   return e;
@@ -246,7 +247,8 @@ std::vector<int> min_cost_assignment(const std::vector<std::vector<double>>& cos
     for (std::size_t c = 0; c < cols; ++c) {
       if (mask & (std::size_t(1) << c) || cost[r][c] == inf) continue;
       const std::size_t next = mask | (std::size_t(1) << c);
-      if (best[mask] + cost[r][c] < best[next]) best[next] = best[mask] + cost[r][c], choice[next] = static_cast<int>(c);
+      if (best[mask] + cost[r][c] < best[next])
+        best[next] = best[mask] + cost[r][c], choice[next] = static_cast<int>(c);
     }
   }
   std::size_t end = states;
@@ -268,8 +270,8 @@ double face_alignment(const ElementFace& f, Vec3 direction) {
 
 /// Finds an element's caps (the faces most aligned with +N and -N of base face f) and the
 /// side face of every side of f. `sname`, `line` and `comp` name the element in messages.
-void assign_caps_and_sides(Element& e, const PolyMesh& base, int f, const std::string& sname, int line,
-                           int comp) {
+void assign_caps_and_sides(Element& e, const PolyMesh& base, int f, const std::string& sname,
+                           int line, int comp) {
   const std::vector<Vec3> poly = face_points(base, base.faces[f]);
   const Vec3 nrm = newell_normal(poly), centre = vertex_centroid(poly);
   // Caps: the faces most aligned with +N and -N.
@@ -364,7 +366,8 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
   bgi::rtree<std::pair<BPoint, int>, bgi::quadratic<16>> tree;
   for (std::size_t c = 0; c < n; ++c) {
     std::vector<Vec3> pts;
-    for (std::size_t v = 0; v < built[c].body.vertex_count(); ++v) pts.push_back(built[c].body.vertex(v));
+    for (std::size_t v = 0; v < built[c].body.vertex_count(); ++v)
+      pts.push_back(built[c].body.vertex(v));
     centres[c] = vertex_centroid(pts);
     tree.insert({BPoint(centres[c].x, centres[c].y, centres[c].z), static_cast<int>(c)});
   }
@@ -414,7 +417,8 @@ std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology
     Contact c;
     c.base_edge = ei;
     c.element = {me.face[0], me.face[1]};
-    c.face = {elements[me.face[0]].side_of_edge[me.side[0]], elements[me.face[1]].side_of_edge[me.side[1]]};
+    c.face = {elements[me.face[0]].side_of_edge[me.side[0]],
+              elements[me.face[1]].side_of_edge[me.side[1]]};
     c.ends = {base.vertices[me.v[0]], base.vertices[me.v[1]]};
     out.push_back(c);
   }

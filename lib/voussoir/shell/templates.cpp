@@ -80,7 +80,8 @@ Template make_template(const std::vector<Vec3>& averaged) {
     planes.side.push_back(
         fitted_halfspace({averaged[k], averaged[k1], averaged[L + k1], averaged[L + k]}, centre));
   }
-  std::vector<Vec3> top(averaged.begin(), averaged.begin() + L), bottom(averaged.begin() + L, averaged.end());
+  std::vector<Vec3> top(averaged.begin(), averaged.begin() + L),
+      bottom(averaged.begin() + L, averaged.end());
   planes.top = fitted_halfspace(top, centre);
   planes.bottom = fitted_halfspace(bottom, centre);
   std::vector<Halfspace> hs = planes.side;
@@ -102,7 +103,8 @@ Template make_template(const std::vector<Vec3>& averaged) {
 
 }  // namespace
 
-Template class_template(const std::vector<std::vector<Vec3>>& corners, const std::vector<int>& members) {
+Template class_template(const std::vector<std::vector<Vec3>>& corners,
+                        const std::vector<int>& members) {
   const std::vector<Vec3>& target = corners.at(members.at(0));
   std::vector<Vec3> sum(target.size());
   for (int m : members) {
@@ -116,7 +118,8 @@ Template class_template(const std::vector<std::vector<Vec3>>& corners, const std
 PolyMesh placed_template(const Template& t, const RigidTransform& placement) {
   PolyMesh m;
   m.vertices.reserve(t.body.vertex_count());
-  for (std::size_t v = 0; v < t.body.vertex_count(); ++v) m.vertices.push_back(placement.apply(t.body.vertex(v)));
+  for (std::size_t v = 0; v < t.body.vertex_count(); ++v)
+    m.vertices.push_back(placement.apply(t.body.vertex(v)));
   for (std::size_t k = 0; k < t.body.face_count(); ++k) {
     const auto& face = t.body.face(k);
     m.faces.emplace_back(face.begin(), face.end());
@@ -124,7 +127,8 @@ PolyMesh placed_template(const Template& t, const RigidTransform& placement) {
   return m;
 }
 
-Replacement replace_by_templates(const std::vector<ElementPlanes>& planes, const ElementClasses& classes) {
+Replacement replace_by_templates(const std::vector<ElementPlanes>& planes,
+                                 const ElementClasses& classes) {
   const std::size_t n = planes.size();
   std::vector<std::vector<Vec3>> corners(n);
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
@@ -143,7 +147,8 @@ Replacement replace_by_templates(const std::vector<ElementPlanes>& planes, const
   for (std::size_t f = 0; f < n; ++f) {
     const PolyMesh placed = placed_template(out.templates[classes.cls[f]], out.placement[f]);
     const int first = static_cast<int>(out.structure.vertices.size());
-    out.structure.vertices.insert(out.structure.vertices.end(), placed.vertices.begin(), placed.vertices.end());
+    out.structure.vertices.insert(out.structure.vertices.end(), placed.vertices.begin(),
+                                  placed.vertices.end());
     for (std::vector<int> cyc : placed.faces) {
       for (int& v : cyc) v += first;
       out.structure.faces.push_back(std::move(cyc));

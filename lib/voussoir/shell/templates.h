@@ -80,7 +80,8 @@ std::vector<Vec3> corresponding_corners(const std::vector<Vec3>& corners, int sh
 /// The template of one class: every member's corresponding corners (`corners[m]` for m in
 /// `members`, ascending; the first is the reference) aligned rigidly to the reference's,
 /// averaged, each face refit by its least-squares plane and the planes intersected again.
-Template class_template(const std::vector<std::vector<Vec3>>& corners, const std::vector<int>& members);
+Template class_template(const std::vector<std::vector<Vec3>>& corners,
+                        const std::vector<int>& members);
 
 /// A template placed by `placement`: one connected component, the template's faces with its
 /// vertices moved (rounded to doubles), as written to structure files.

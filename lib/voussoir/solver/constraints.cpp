@@ -24,11 +24,14 @@ std::vector<int> uniform_offsets(int count, int rows_each) {
   return offsets;
 }
 
-void check_targets(const std::string& what, std::size_t expected, const std::vector<double>& targets) {
+void check_targets(const std::string& what, std::size_t expected,
+                   const std::vector<double>& targets) {
   if (targets.size() != expected)
-    throw std::invalid_argument(fmt::format("{}: {} targets for {} constraints", what, targets.size(), expected));
+    throw std::invalid_argument(
+        fmt::format("{}: {} targets for {} constraints", what, targets.size(), expected));
   for (double t : targets)
-    if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("{}: a target is not finite", what));
+    if (!std::isfinite(t))
+      throw std::invalid_argument(fmt::format("{}: a target is not finite", what));
 }
 
 // Runs body(c) for c in [0, count), in parallel when there is enough work.
@@ -44,7 +47,8 @@ void for_each_constraint(int count, const Body& body) {
 }
 
 // Adds the row "mean of `points`" (coefficient `scale` each) to `row`.
-void add_mean(int row, const std::vector<int>& points, double scale, std::vector<Eigen::Triplet<double>>& t) {
+void add_mean(int row, const std::vector<int>& points, double scale,
+              std::vector<Eigen::Triplet<double>>& t) {
   for (int p : points) t.emplace_back(row, p, scale / static_cast<double>(points.size()));
 }
 
@@ -52,8 +56,11 @@ void add_mean(int row, const std::vector<int>& points, double scale, std::vector
 
 // ---- distances ----------------------------------------------------------------------------
 
-DistanceConstraints::DistanceConstraints(std::string name, std::vector<Pair> pairs, std::vector<double> targets)
-    : name_(std::move(name)), pairs_(std::move(pairs)), offsets_(uniform_offsets(static_cast<int>(pairs_.size()), 1)) {
+DistanceConstraints::DistanceConstraints(std::string name, std::vector<Pair> pairs,
+                                         std::vector<double> targets)
+    : name_(std::move(name)),
+      pairs_(std::move(pairs)),
+      offsets_(uniform_offsets(static_cast<int>(pairs_.size()), 1)) {
   set_targets(std::move(targets));
 }
 
@@ -84,7 +91,8 @@ void DistanceConstraints::project(const Points& ax, Points& p) const {
 
 // ---- planarity ----------------------------------------------------------------------------
 
-PlanarityConstraints::PlanarityConstraints(std::vector<std::vector<int>> loops) : loops_(std::move(loops)) {
+PlanarityConstraints::PlanarityConstraints(std::vector<std::vector<int>> loops)
+    : loops_(std::move(loops)) {
   offsets_.assign(1, 0);
   for (const auto& loop : loops_) {
     if (loop.size() < 3) throw std::invalid_argument("planarity: a loop with fewer than 3 points");
@@ -119,7 +127,9 @@ void PlanarityConstraints::project(const Points& ax, Points& p) const {
 
 ClosenessConstraints::ClosenessConstraints(std::vector<int> points, std::vector<int> target_set,
                                            std::vector<ClosestPoint> closest)
-    : points_(std::move(points)), target_set_(std::move(target_set)), closest_(std::move(closest)),
+    : points_(std::move(points)),
+      target_set_(std::move(target_set)),
+      closest_(std::move(closest)),
       offsets_(uniform_offsets(static_cast<int>(points_.size()), 1)) {
   if (target_set_.size() != points_.size())
     throw std::invalid_argument("closeness: one target set per point is required");
@@ -145,15 +155,19 @@ void ClosenessConstraints::project(const Points& ax, Points& p) const {
 
 // ---- Laplacian ----------------------------------------------------------------------------
 
-LaplacianConstraints::LaplacianConstraints(std::vector<int> points, std::vector<std::vector<int>> neighbours,
+LaplacianConstraints::LaplacianConstraints(std::vector<int> points,
+                                           std::vector<std::vector<int>> neighbours,
                                            std::vector<Eigen::Matrix3d> allowed)
-    : points_(std::move(points)), neighbours_(std::move(neighbours)), allowed_(std::move(allowed)),
+    : points_(std::move(points)),
+      neighbours_(std::move(neighbours)),
+      allowed_(std::move(allowed)),
       offsets_(uniform_offsets(static_cast<int>(points_.size()), 1)) {
   if (!allowed_.empty() && allowed_.size() != points_.size())
     throw std::invalid_argument("smoothness: one projector per point is required");
   for (const Eigen::Matrix3d& m : allowed_)
     if (!m.allFinite() || (m * m - m).norm() > 1e-9 || (m - m.transpose()).norm() > 1e-12)
-      throw std::invalid_argument("smoothness: an allowed-direction matrix is not an orthogonal projector");
+      throw std::invalid_argument(
+          "smoothness: an allowed-direction matrix is not an orthogonal projector");
   if (neighbours_.size() != points_.size())
     throw std::invalid_argument("smoothness: one neighbour list per point is required");
   for (const auto& n : neighbours_)
@@ -186,7 +200,8 @@ namespace {
 // The hinge angle alpha as a direction, from the unit axis t and the wings' offsets from it:
 // alpha = -phi, phi the angle from u_a to u_b counter-clockwise about t (0 for a zero offset,
 // as atan2(0, 0)).
-dmath::SinCos hinge_direction(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua, const Eigen::RowVector3d& ub) {
+dmath::SinCos hinge_direction(const Eigen::RowVector3d& t, const Eigen::RowVector3d& ua,
+                              const Eigen::RowVector3d& ub) {
   const double x = ua.dot(ub), y = -t.dot(ua.cross(ub)), r = dmath::hypot(x, y);
   return r > 0 ? dmath::SinCos{y / r, x / r} : dmath::SinCos{0, 1};
 }
@@ -198,8 +213,8 @@ dmath::SinCos difference(const dmath::SinCos& a, const dmath::SinCos& b) {
 
 }  // namespace
 
-double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1, const Eigen::RowVector3d& a,
-                       const Eigen::RowVector3d& b) {
+double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e1,
+                       const Eigen::RowVector3d& a, const Eigen::RowVector3d& b) {
   const Eigen::RowVector3d t = (e1 - e0).normalized();
   const Eigen::RowVector3d da = a - e0, db = b - e0;
   const dmath::SinCos alpha = hinge_direction(t, da - da.dot(t) * t, db - db.dot(t) * t);
@@ -209,23 +224,28 @@ double hinge_angle_deg(const Eigen::RowVector3d& e0, const Eigen::RowVector3d& e
   return deg;
 }
 
-HingeAngleConstraints::HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg)
+HingeAngleConstraints::HingeAngleConstraints(std::vector<Hinge> hinges,
+                                             std::vector<double> target_deg)
     : hinges_(std::move(hinges)), offsets_(uniform_offsets(static_cast<int>(hinges_.size()), 4)) {
   for (const Hinge& h : hinges_)
     if (h.e0 == h.e1 || h.wing_a.empty() || h.wing_b.empty())
-      throw std::invalid_argument("dihedral: a hinge needs two distinct edge ends and two non-empty wings");
+      throw std::invalid_argument(
+          "dihedral: a hinge needs two distinct edge ends and two non-empty wings");
   set_targets(std::move(target_deg));
 }
 
 void HingeAngleConstraints::set_targets(std::vector<double> target_deg) {
   check_targets("dihedral", hinges_.size(), target_deg);
   for (double t : target_deg)
-    if (!(t > 0 && t < 360)) throw std::invalid_argument("dihedral: a target angle outside (0, 360) degrees");
+    if (!(t > 0 && t < 360))
+      throw std::invalid_argument("dihedral: a target angle outside (0, 360) degrees");
   targets_.resize(target_deg.size());
-  for (std::size_t c = 0; c < target_deg.size(); ++c) targets_[c] = dmath::sincos_deg(target_deg[c]);
+  for (std::size_t c = 0; c < target_deg.size(); ++c)
+    targets_[c] = dmath::sincos_deg(target_deg[c]);
 }
 
-int HingeAngleConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+int HingeAngleConstraints::append_rows(int first_row,
+                                       std::vector<Eigen::Triplet<double>>& t) const {
   for (int c = 0; c < size(); ++c) {
     const int row = first_row + 4 * c;
     t.emplace_back(row, hinges_[c].e0, 1.0);
@@ -245,7 +265,8 @@ namespace {
 //   d alpha / d e0 = -(1 - s_a) d/da - (1 - s_b) d/db,   d alpha / d e1 = -s_a d/da - s_b d/db
 // (the gradient is invariant under translations and rotations of the whole hinge).
 // Returns false for a degenerate hinge.
-bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, dmath::SinCos& alpha, Eigen::Matrix<double, 4, 3>& grad) {
+bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, dmath::SinCos& alpha,
+                    Eigen::Matrix<double, 4, 3>& grad) {
   const Eigen::RowVector3d e0 = q.row(0), e1 = q.row(1), a = q.row(2), b = q.row(3);
   const Eigen::RowVector3d axis = e1 - e0;
   const double len2 = axis.squaredNorm();
@@ -266,7 +287,8 @@ bool hinge_gradient(const Eigen::Matrix<double, 4, 3>& q, dmath::SinCos& alpha, 
 }
 
 // v turned about the unit axis t by the angle whose cosine and sine are c and s (Rodrigues).
-Eigen::RowVector3d turned(const Eigen::RowVector3d& v, const Eigen::RowVector3d& t, double c, double s) {
+Eigen::RowVector3d turned(const Eigen::RowVector3d& v, const Eigen::RowVector3d& t, double c,
+                          double s) {
   return c * v + s * t.cross(v) + ((1 - c) * t.dot(v)) * t;
 }
 
@@ -315,7 +337,8 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
       const dmath::SinCos g = difference(alpha, targets_[c]);
       if (!(1 + g.cos > 0)) break;  // half a turn from the target: no useful linearisation
       const double residual = 2 * g.sin / (1 + g.cos);
-      const double lambda = (residual + (grad.array() * (q - x).array()).sum()) / grad.squaredNorm();
+      const double lambda =
+          (residual + (grad.array() * (q - x).array()).sum()) / grad.squaredNorm();
       const Eigen::Matrix<double, 4, 3> next = q - lambda * grad;
       const double moved = (next - x).norm();
       x = next;
@@ -330,14 +353,18 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
 // ---- convex corners ------------------------------------------------------------------------
 
 ConvexCornerConstraints::ConvexCornerConstraints(std::vector<Corner> corners, double min_turn_deg)
-    : corners_(std::move(corners)), tan_min_turn_(dmath::tan(min_turn_deg * kDeg)),
+    : corners_(std::move(corners)),
+      tan_min_turn_(dmath::tan(min_turn_deg * kDeg)),
       offsets_(uniform_offsets(static_cast<int>(corners_.size()), 2)) {
-  if (!(min_turn_deg > 0 && min_turn_deg < 90)) throw std::invalid_argument("convexity: the turn must be in (0, 90) degrees");
+  if (!(min_turn_deg > 0 && min_turn_deg < 90))
+    throw std::invalid_argument("convexity: the turn must be in (0, 90) degrees");
   for (const Corner& c : corners_)
-    if (std::abs(c.normal.norm() - 1) > 1e-9) throw std::invalid_argument("convexity: normals must be unit vectors");
+    if (std::abs(c.normal.norm() - 1) > 1e-9)
+      throw std::invalid_argument("convexity: normals must be unit vectors");
 }
 
-int ConvexCornerConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+int ConvexCornerConstraints::append_rows(int first_row,
+                                         std::vector<Eigen::Triplet<double>>& t) const {
   for (int c = 0; c < size(); ++c) {
     const int row = first_row + 2 * c;
     t.emplace_back(row, corners_[c].p, 1.0);
@@ -358,7 +385,8 @@ void ConvexCornerConstraints::project(const Points& ax, Points& p) const {
     const double len = chord.norm();
     if (!(len > 0)) continue;
     const Eigen::RowVector3d along = chord / len, side = along.cross(n);  // convex: offset > 0
-    const double a = std::clamp(u.dot(along), 0.05 * len, 0.95 * len), b = len - a, h = u.dot(side), z = u.dot(n);
+    const double a = std::clamp(u.dot(along), 0.05 * len, 0.95 * len), b = len - a, h = u.dot(side),
+                 z = u.dot(n);
     // The turn atan(h / a) + atan(h / b) grows with the offset h >= 0 and has
     // tan(turn) = h len / (a b - h^2), so it equals min_turn at the positive root h* of
     // tan(min_turn) h^2 + len h - tan(min_turn) a b = 0 (h* < len, where the turn exceeds 90°).

@@ -57,9 +57,11 @@ class PlanarityConstraints : public ConstraintGroup {
 /// constraint: x_i. E_surf.
 class ClosenessConstraints : public ConstraintGroup {
  public:
-  using ClosestPoint = std::function<Eigen::RowVector3d(const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint)>;
+  using ClosestPoint = std::function<Eigen::RowVector3d(const Eigen::RowVector3d& p,
+                                                        const Eigen::RowVector3d& hint)>;
   /// points[c] is pulled toward closest[target_set[c]] (the functions must be thread-safe).
-  ClosenessConstraints(std::vector<int> points, std::vector<int> target_set, std::vector<ClosestPoint> closest);
+  ClosenessConstraints(std::vector<int> points, std::vector<int> target_set,
+                       std::vector<ClosestPoint> closest);
   std::string name() const override { return "surface"; }
   int size() const override { return static_cast<int>(points_.size()); }
   int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
@@ -111,9 +113,9 @@ class LaplacianConstraints : public ConstraintGroup {
 class HingeAngleConstraints : public ConstraintGroup {
  public:
   struct Hinge {
-    int e0, e1;                  ///< edge ends (point indices)
-    std::vector<int> wing_a;     ///< points averaged into a (e.g. face i's vertices)
-    std::vector<int> wing_b;     ///< points averaged into b
+    int e0, e1;               ///< edge ends (point indices)
+    std::vector<int> wing_a;  ///< points averaged into a (e.g. face i's vertices)
+    std::vector<int> wing_b;  ///< points averaged into b
   };
   /// target_deg[c] in (0, 360).
   HingeAngleConstraints(std::vector<Hinge> hinges, std::vector<double> target_deg);
@@ -135,8 +137,9 @@ class HingeAngleConstraints : public ConstraintGroup {
 /// 180 - min_turn_deg. Rows: the corner's edge vectors u = p - p_prev and v = p_next - p.
 /// Projection: the rows themselves where the corner is convex enough; otherwise, keeping the
 /// chord u + v and p's position along it and off the face's plane, p's offset from the chord
-/// (in the plane, perpendicular to it) is raised to the smallest value with that turn. Meant to be added only at corners that are about to turn reflex
-/// (everywhere else it would only damp the motion).
+/// (in the plane, perpendicular to it) is raised to the smallest value with that turn. Meant to be
+/// added only at corners that are about to turn reflex (everywhere else it would only damp the
+/// motion).
 class ConvexCornerConstraints : public ConstraintGroup {
  public:
   struct Corner {

@@ -19,8 +19,8 @@ struct LocalGlobalSolver::Impl {
   std::vector<Group> groups;
   // Assembled system, valid while !dirty.
   bool dirty = true;
-  Eigen::SparseMatrix<double, Eigen::RowMajor> a;    // all rows, unweighted
-  Eigen::SparseMatrix<double> at_w;                  // A^T W
+  Eigen::SparseMatrix<double, Eigen::RowMajor> a;  // all rows, unweighted
+  Eigen::SparseMatrix<double> at_w;                // A^T W
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky;
   int total_rows = 0;
   Eigen::VectorXd row_weights;  // lambda * w_c of every row, as factorised
@@ -46,7 +46,8 @@ struct LocalGlobalSolver::Impl {
       g.rows = g.group->append_rows(row, triplets);
       if (static_cast<int>(g.group->row_offsets().size()) != g.group->size() + 1 ||
           g.group->row_offsets().back() != g.rows)
-        throw std::logic_error(fmt::format("constraint group '{}': row offsets do not match its rows", g.group->name()));
+        throw std::logic_error(fmt::format(
+            "constraint group '{}': row offsets do not match its rows", g.group->name()));
       row += g.rows;
     }
     total_rows = row;
@@ -61,17 +62,20 @@ struct LocalGlobalSolver::Impl {
     const Eigen::SparseMatrix<double> m = at_w * a;
     cholesky.compute(m);
     if (cholesky.info() != Eigen::Success)
-      throw std::runtime_error("local/global solver: the system is singular (a point is not constrained)");
+      throw std::runtime_error(
+          "local/global solver: the system is singular (a point is not constrained)");
     // An LDL^T of a semi-definite matrix can succeed with a zero pivot: check D.
     const auto d = cholesky.vectorD();
     if (d.size() > 0 && d.minCoeff() <= 1e-14 * d.maxCoeff())
-      throw std::runtime_error("local/global solver: the system is singular (a point is not constrained)");
+      throw std::runtime_error(
+          "local/global solver: the system is singular (a point is not constrained)");
     dirty = false;
   }
 
   // Local step into p; with `previous`, keeps each constraint's previous projection where the
   // new one is farther from A X (so that the energy cannot increase).
-  double local_step(const Points& ax, Points& p, const Points* previous, std::vector<double>& per_group) const {
+  double local_step(const Points& ax, Points& p, const Points* previous,
+                    std::vector<double>& per_group) const {
     double total = 0;
     per_group.assign(groups.size(), 0);
     for (std::size_t gi = 0; gi < groups.size(); ++gi) {
@@ -106,10 +110,12 @@ struct LocalGlobalSolver::Impl {
 
 void ConstraintGroup::set_weights(std::vector<double> weights) {
   if (!weights.empty() && static_cast<int>(weights.size()) != size())
-    throw std::invalid_argument(fmt::format("constraint group '{}': {} weights for {} constraints", name(), weights.size(), size()));
+    throw std::invalid_argument(fmt::format("constraint group '{}': {} weights for {} constraints",
+                                            name(), weights.size(), size()));
   for (double w : weights)
     if (!(w > 0) || !std::isfinite(w))
-      throw std::invalid_argument(fmt::format("constraint group '{}': weights must be positive and finite", name()));
+      throw std::invalid_argument(
+          fmt::format("constraint group '{}': weights must be positive and finite", name()));
   weights_ = std::move(weights);
 }
 
@@ -178,11 +184,13 @@ Eigen::Map<const Eigen::VectorXd> flat(const Points& x) { return {x.data(), x.si
 
 }  // namespace
 
-SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options, const IterationCallback& callback) {
+SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
+                                     const IterationCallback& callback) {
   Impl& s = *impl_;
   if (x.rows() != s.n) throw std::invalid_argument("local/global solver: wrong number of points");
   SolveReport report;
-  if (!s.dirty && s.current_row_weights() != s.row_weights) s.dirty = true;  // a group changed its weights
+  if (!s.dirty && s.current_row_weights() != s.row_weights)
+    s.dirty = true;  // a group changed its weights
   if (s.dirty) {
     s.assemble();
     ++report.factorizations;

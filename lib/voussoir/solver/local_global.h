@@ -82,9 +82,9 @@ struct SolveReport {
   /// The final energy of each group (same order as the groups), weighted by lambda.
   std::vector<double> group_energy;
   int iterations = 0;
-  bool converged = false;  ///< the relative-decrease rule stopped it (not the iteration cap)
-  int factorizations = 0;  ///< sparse Cholesky factorisations performed by this solve
-  int accelerated_steps = 0;       ///< iterations that kept the Anderson-accelerated iterate
+  bool converged = false;     ///< the relative-decrease rule stopped it (not the iteration cap)
+  int factorizations = 0;     ///< sparse Cholesky factorisations performed by this solve
+  int accelerated_steps = 0;  ///< iterations that kept the Anderson-accelerated iterate
   int rejected_accelerations = 0;  ///< accelerated iterates rejected (energy would increase)
 };
 
@@ -118,7 +118,8 @@ class LocalGlobalSolver {
   /// decrease falls below options.relative_tolerance or options.max_iterations is reached.
   /// Throws std::invalid_argument if x has the wrong size and std::runtime_error if the
   /// system is singular (some point is not determined by the constraints).
-  SolveReport solve(Points& x, const SolveOptions& options = {}, const IterationCallback& callback = {});
+  SolveReport solve(Points& x, const SolveOptions& options = {},
+                    const IterationCallback& callback = {});
 
  private:
   struct Impl;

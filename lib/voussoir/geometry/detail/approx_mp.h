@@ -30,7 +30,8 @@ struct ApproxMP {
 
   /// Relative rounding error of one operation (round to nearest at this precision).
   static double unit() {
-    static const double u = std::ldexp(1.0, 1 - static_cast<int>(mpfr_get_prec(MpFloat(0).backend().data())));
+    static const double u =
+        std::ldexp(1.0, 1 - static_cast<int>(mpfr_get_prec(MpFloat(0).backend().data())));
     return u;
   }
   /// A power of two >= |v| (0 for v = 0): cheap, from the exponent.
@@ -51,7 +52,8 @@ struct ApproxMP {
 inline ApproxMP operator+(const ApproxMP& a, const ApproxMP& b) {
   MpFloat s = a.v + b.v;
   const double mag = ApproxMP::magnitude(s);
-  return {std::move(s), (a.e + b.e + ApproxMP::unit() * mag) * certified::kInflate + certified::kTiny};
+  return {std::move(s),
+          (a.e + b.e + ApproxMP::unit() * mag) * certified::kInflate + certified::kTiny};
 }
 inline ApproxMP operator-(const ApproxMP& a) { return {MpFloat(-a.v), a.e}; }
 inline ApproxMP operator-(const ApproxMP& a, const ApproxMP& b) { return a + (-b); }

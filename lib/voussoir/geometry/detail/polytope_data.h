@@ -4,9 +4,9 @@
 #include <boost/container/small_vector.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
-#include <atomic>
 #include <mutex>
 #include <optional>
 #include <vector>
@@ -82,8 +82,8 @@ struct VertexRec {
   /// face meeting a nearly parallel face) loses most of the precision of double-doubles.
   std::array<Vec3, 2> line{};
   int line_plane = -1;
-  Vec3 p;                                ///< exact (kPoint) or approximate coordinates
-  double err = 0;                        ///< bound on |p_i - exact_i| for each coordinate
+  Vec3 p;                                        ///< exact (kPoint) or approximate coordinates
+  double err = 0;                                ///< bound on |p_i - exact_i| for each coordinate
   std::shared_ptr<LazyExact<ExactPoint>> exact;  ///< exact coordinates (lazily computed)
 };
 
@@ -156,7 +156,9 @@ int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v)
 /// The kernel's access to a ConvexPolytope's representation, which users do not see.
 struct PolytopeAccess {
   static const PolytopeData& data(const ConvexPolytope& p) { return p.data(); }
-  static ConvexPolytope make(std::shared_ptr<const PolytopeData> d) { return ConvexPolytope(std::move(d)); }
+  static ConvexPolytope make(std::shared_ptr<const PolytopeData> d) {
+    return ConvexPolytope(std::move(d));
+  }
 };
 
 }  // namespace voussoir::detail
