@@ -62,3 +62,7 @@ set_tests_properties(IncludeOrder PROPERTIES LABELS default)
 # against it with find_package(voussoir), and run (scripts/check-install).
 add_test(NAME InstalledPackage COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-install ${CMAKE_BINARY_DIR})
 set_tests_properties(InstalledPackage PROPERTIES LABELS default TIMEOUT 300)
+
+# Every C++ file follows .clang-format, and no line is over 100 characters (scripts/check-format).
+add_test(NAME Formatting COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+set_tests_properties(Formatting PROPERTIES LABELS default)
