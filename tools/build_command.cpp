@@ -31,6 +31,82 @@ struct BuildArgs {
   MergeOptions merge_options;
 };
 
+// The base mesh read, and built with the options of `args`.
+BuildResult build_from_args(const BuildArgs& args) {
+  ObjReadOptions read;
+  read.require_manifold = true;
+  const ObjData base = read_obj(args.base_mesh, read);
+  BuildOptions options;
+  options.thickness = args.thickness;
+  options.edge_clusters = args.ke;
+  options.dihedral_clusters = args.kd;
+  options.beta_deg = args.beta;
+  options.polygons.tolerance = args.polygon_tolerance;
+  options.metrics.definition = *parse_metric_definition(args.definition);
+  options.evaluate = !args.merge;  // the merge evaluates M' before and after
+  try {
+    return build_shell(base.mesh, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.base_mesh.string(), 0, e.what());
+  }
+}
+
+// What `build` prints without --quiet: the base mesh, the clusters, M' (or the merge), times.
+void print_build_report(const BuildArgs& args, const BuildResult& r,
+                        const std::optional<MergeResult>& merged) {
+  const BaseMesh& b = r.base;
+  fmt::print(
+      "base mesh: {} faces, {} edges ({} flipped faces); worst planarity {:.3g} ({:.3g} of the "
+      "mean edge length, face {}); worst convexity {:.3g} (face {})\n",
+      b.mesh.faces.size(), b.topology.edges.size(), b.flipped_faces,
+      b.planarity[b.least_planar_face], b.planarity[b.least_planar_face] / b.mean_edge_length,
+      b.least_planar_face + 1, b.convexity[b.least_convex_face], b.least_convex_face + 1);
+  fmt::print("clusters: E_edge {:.3g}, E_dihed {:.3g}, {} unclustered edges (Eq. 2)\n",
+             r.edges.energy, r.dihedrals.energy, r.angles.unclustered_edges);
+  if (merged) {
+    fmt::print("{}", merge_summary_table(*merged, r.metrics));
+  } else {
+    fmt::print("M' ");
+    fmt::print("{}", metrics_table(r.metrics));
+  }
+  std::string times;
+  for (const auto& [stage, s] : r.seconds)
+    times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
+  fmt::print("  time: {}\n", times);
+  if (merged)
+    fmt::print("  wrote {} and {}\n", (args.out / "build.json").string(),
+               (args.out / "merge.json").string());
+  else
+    fmt::print("  wrote {}\n", (args.out / "build.json").string());
+}
+
+// `voussoir build`: build, merge with --merge, write the outputs, report.
+int run_build(const BuildArgs& args) {
+  const auto limit = limit_threads(args.threads);
+  BuildResult r = build_from_args(args);
+  ensure_not_an_input(args.out / "base_mesh.obj", {args.base_mesh});
+  std::optional<MergeResult> merged;
+  if (args.merge) {
+    TerminalProgress progress(args.quiet);
+    try {
+      merged = merge_clusters(r, args.merge_options, &progress);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--merge", 0, e.what());
+    }
+    r.seconds.emplace_back("merge", merged->stats.seconds);
+  }
+  write_build_outputs(r, args.out);
+  if (merged) {
+    write_merge_report(args.out, *merged, args.merge_options, r.metrics);
+  } else {
+    std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
+    std::filesystem::remove(args.out / "merge.json", ec);
+  }
+  if (!args.quiet) print_build_report(args, r, merged);
+  fmt::print("{}\n", build_summary_line(r));
+  return kOk;
+}
+
 }  // namespace
 
 Runner add_build_command(CLI::App& app) {
@@ -71,72 +147,7 @@ Runner add_build_command(CLI::App& app) {
   add_merge_options(*cmd, args->merge_options, "Merge options (with --merge)", merge);
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
-  return [args]() -> int {
-    const auto limit = limit_threads(args->threads);
-    ObjReadOptions read;
-    read.require_manifold = true;
-    const ObjData base = read_obj(args->base_mesh, read);
-    BuildOptions options;
-    options.thickness = args->thickness;
-    options.edge_clusters = args->ke;
-    options.dihedral_clusters = args->kd;
-    options.beta_deg = args->beta;
-    options.polygons.tolerance = args->polygon_tolerance;
-    options.metrics.definition = *parse_metric_definition(args->definition);
-    options.evaluate = !args->merge;  // the merge evaluates M' before and after
-    BuildResult r;
-    try {
-      r = build_shell(base.mesh, options);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args->base_mesh.string(), 0, e.what());
-    }
-    ensure_not_an_input(args->out / "base_mesh.obj", {args->base_mesh});
-    std::optional<MergeResult> merged;
-    if (args->merge) {
-      TerminalProgress progress(args->quiet);
-      try {
-        merged = merge_clusters(r, args->merge_options, &progress);
-      } catch (const std::invalid_argument& e) {
-        throw InputError("--merge", 0, e.what());
-      }
-      r.seconds.emplace_back("merge", merged->stats.seconds);
-    }
-    write_build_outputs(r, args->out);
-    if (merged) {
-      write_merge_report(args->out, *merged, args->merge_options, r.metrics);
-    } else {
-      std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
-      std::filesystem::remove(args->out / "merge.json", ec);
-    }
-    if (!args->quiet) {
-      const BaseMesh& b = r.base;
-      fmt::print(
-          "base mesh: {} faces, {} edges ({} flipped faces); worst planarity {:.3g} ({:.3g} of the "
-          "mean edge length, face {}); worst convexity {:.3g} (face {})\n",
-          b.mesh.faces.size(), b.topology.edges.size(), b.flipped_faces,
-          b.planarity[b.least_planar_face], b.planarity[b.least_planar_face] / b.mean_edge_length,
-          b.least_planar_face + 1, b.convexity[b.least_convex_face], b.least_convex_face + 1);
-      fmt::print("clusters: E_edge {:.3g}, E_dihed {:.3g}, {} unclustered edges (Eq. 2)\n",
-                 r.edges.energy, r.dihedrals.energy, r.angles.unclustered_edges);
-      if (merged) {
-        fmt::print("{}", merge_summary_table(*merged, r.metrics));
-      } else {
-        fmt::print("M' ");
-        fmt::print("{}", metrics_table(r.metrics));
-      }
-      std::string times;
-      for (const auto& [stage, s] : r.seconds)
-        times += fmt::format("{}{} {:.3f} s", times.empty() ? "" : ", ", stage, s);
-      fmt::print("  time: {}\n", times);
-      if (merged)
-        fmt::print("  wrote {} and {}\n", (args->out / "build.json").string(),
-                   (args->out / "merge.json").string());
-      else
-        fmt::print("  wrote {}\n", (args->out / "build.json").string());
-    }
-    fmt::print("{}\n", build_summary_line(r));
-    return kOk;
-  };
+  return [args]() -> int { return run_build(*args); };
 }
 
 }  // namespace voussoir::cli

@@ -155,6 +155,92 @@ BuildRecord read_build_record(const fs::path& path) {
   return r;
 }
 
+// --build names an existing directory.
+void check_build_directory(const fs::path& dir) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (status.type() == fs::file_type::not_found)
+    throw InputError(dir.string(), 0, "no such directory");
+  if (status.type() != fs::file_type::directory)
+    throw InputError(dir.string(), 0,
+                     "not a directory (--build takes an output directory of `voussoir build`)");
+}
+
+// The build of `dir` again, from its base_mesh.obj with the parameters of its build.json,
+// checked against the recorded N and K_S.
+BuildResult rebuild_recorded(const fs::path& dir, const BuildRecord& record) {
+  const fs::path json_path = dir / "build.json", base_path = dir / "base_mesh.obj";
+  ObjReadOptions read;
+  read.require_manifold = true;
+  const ObjData base = read_obj(base_path, read);
+  if (static_cast<int>(base.mesh.faces.size()) != record.faces)
+    throw InputError(json_path.string(), 0,
+                     fmt::format("records N {} but {} has {} faces: the build directory was "
+                                 "edited or mixes two builds",
+                                 record.faces, base_path.string(), base.mesh.faces.size()));
+  BuildResult r;
+  try {
+    BuildOptions options = record.options;
+    options.evaluate = false;  // the merge evaluates M' before and after
+    r = build_shell(base.mesh, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(base_path.string(), 0, e.what());
+  }
+  if (r.classes.size() != record.templates) {
+    std::error_code merged_ec;
+    const bool merged_before = fs::exists(dir / "merge.json", merged_ec);
+    throw InputError(
+        json_path.string(), 0,
+        fmt::format(
+            "records K_S {} but rebuilding {} with its parameters gives K_S {}: {}",
+            record.templates, base_path.string(), r.classes.size(),
+            merged_before
+                ? "the directory holds a merged build (merge.json); optimize-angles starts from "
+                  "the output of `voussoir build` without --merge"
+                : "the build directory does not match this version of voussoir or was edited"));
+  }
+  return r;
+}
+
+// `voussoir optimize-angles`: rebuild, merge, write the merged build and merge.json.
+int run_optimize_angles(const OptimizeAnglesArgs& args) {
+  const auto limit = limit_threads(args.threads);
+  const fs::path dir = args.build;
+  check_build_directory(dir);
+  const fs::path json_path = dir / "build.json", base_path = dir / "base_mesh.obj";
+  BuildRecord record = read_build_record(json_path);
+  if (!args.definition.empty())
+    record.options.metrics.definition = *parse_metric_definition(args.definition);
+  const fs::path out = args.out.empty() ? dir / "merged" : args.out;
+  ensure_not_an_input(out / "build.json", {json_path});
+  ensure_not_an_input(out / "base_mesh.obj", {base_path});
+
+  BuildResult r = rebuild_recorded(dir, record);
+  if (!args.quiet)
+    fmt::print("rebuilt {}: N {}  K_E {}  K_D {}  K_F {}  K_S {} (parameters of {})\n",
+               dir.string(), record.faces, record.options.edge_clusters,
+               record.options.dihedral_clusters, r.polygons.count, r.classes.size(),
+               json_path.string());
+  MergeResult merged;
+  {
+    TerminalProgress progress(args.quiet);
+    try {
+      merged = merge_clusters(r, args.merge, &progress);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("optimize-angles", 0, e.what());
+    }
+  }
+  r.seconds.emplace_back("merge", merged.stats.seconds);
+  write_build_outputs(r, out);
+  write_merge_report(out, merged, args.merge, r.metrics);
+  if (!args.quiet) {
+    fmt::print("{}", merge_summary_table(merged, r.metrics));
+    fmt::print("  wrote {} and {}\n", (out / "build.json").string(), (out / "merge.json").string());
+  }
+  fmt::print("{}\n", build_summary_line(r));
+  return kOk;
+}
+
 }  // namespace
 
 Runner add_optimize_angles_command(CLI::App& app) {
@@ -182,81 +268,7 @@ Runner add_optimize_angles_command(CLI::App& app) {
       "(default: the build's)");
   add_threads_option(*cmd, args->threads);
   add_quiet_flag(*cmd, args->quiet, "print only the summary line (no progress)");
-  return [args]() -> int {
-    const auto limit = limit_threads(args->threads);
-    const fs::path dir = args->build;
-    std::error_code ec;
-    const fs::file_status status = fs::status(dir, ec);
-    if (status.type() == fs::file_type::not_found)
-      throw InputError(dir.string(), 0, "no such directory");
-    if (status.type() != fs::file_type::directory)
-      throw InputError(dir.string(), 0,
-                       "not a directory (--build takes an output directory of `voussoir build`)");
-    const fs::path json_path = dir / "build.json", base_path = dir / "base_mesh.obj";
-    BuildRecord record = read_build_record(json_path);
-    if (!args->definition.empty())
-      record.options.metrics.definition = *parse_metric_definition(args->definition);
-
-    ObjReadOptions read;
-    read.require_manifold = true;
-    const ObjData base = read_obj(base_path, read);
-    if (static_cast<int>(base.mesh.faces.size()) != record.faces)
-      throw InputError(json_path.string(), 0,
-                       fmt::format("records N {} but {} has {} faces: the build directory was "
-                                   "edited or mixes two builds",
-                                   record.faces, base_path.string(), base.mesh.faces.size()));
-
-    const fs::path out = args->out.empty() ? dir / "merged" : args->out;
-    ensure_not_an_input(out / "build.json", {json_path});
-    ensure_not_an_input(out / "base_mesh.obj", {base_path});
-
-    BuildResult r;
-    try {
-      BuildOptions options = record.options;
-      options.evaluate = false;  // the merge evaluates M' before and after
-      r = build_shell(base.mesh, options);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(base_path.string(), 0, e.what());
-    }
-    if (r.classes.size() != record.templates) {
-      std::error_code merged_ec;
-      const bool merged_before = fs::exists(dir / "merge.json", merged_ec);
-      throw InputError(
-          json_path.string(), 0,
-          fmt::format(
-              "records K_S {} but rebuilding {} with its parameters gives K_S {}: {}",
-              record.templates, base_path.string(), r.classes.size(),
-              merged_before
-                  ? "the directory holds a merged build (merge.json); optimize-angles starts from "
-                    "the output of `voussoir build` without --merge"
-                  : "the build directory does not match this version of voussoir or was edited"));
-    }
-    if (!args->quiet)
-      fmt::print("rebuilt {}: N {}  K_E {}  K_D {}  K_F {}  K_S {} (parameters of {})\n",
-                 dir.string(), record.faces, record.options.edge_clusters,
-                 record.options.dihedral_clusters, r.polygons.count, r.classes.size(),
-                 json_path.string());
-
-    MergeResult merged;
-    {
-      TerminalProgress progress(args->quiet);
-      try {
-        merged = merge_clusters(r, args->merge, &progress);
-      } catch (const std::invalid_argument& e) {
-        throw InputError("optimize-angles", 0, e.what());
-      }
-    }
-    r.seconds.emplace_back("merge", merged.stats.seconds);
-    write_build_outputs(r, out);
-    write_merge_report(out, merged, args->merge, r.metrics);
-    if (!args->quiet) {
-      fmt::print("{}", merge_summary_table(merged, r.metrics));
-      fmt::print("  wrote {} and {}\n", (out / "build.json").string(),
-                 (out / "merge.json").string());
-    }
-    fmt::print("{}\n", build_summary_line(r));
-    return kOk;
-  };
+  return [args]() -> int { return run_optimize_angles(*args); };
 }
 
 }  // namespace voussoir::cli

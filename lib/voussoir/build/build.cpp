@@ -102,8 +102,12 @@ std::string build_summary_line(const BuildResult& r) {
                      m.errors.eq3 ? "satisfied" : "NOT satisfied");
 }
 
-void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir) {
-  using nlohmann::ordered_json;
+namespace {
+
+using nlohmann::ordered_json;
+
+// base_mesh.obj, structure_M.obj and structure_M_prime.obj (one object per element).
+void write_build_meshes(const BuildResult& r, const std::filesystem::path& dir) {
   ObjWriteOptions base_options;
   base_options.comments = {"voussoir build: the base mesh (faces oriented consistently)"};
   write_obj(dir / "base_mesh.obj", r.base.mesh, base_options);
@@ -125,7 +129,11 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
                                      r.classes.size(), r.base.mesh.faces.size())};
   mp_options.objects = element_objects(mp_faces);
   write_obj(dir / "structure_M_prime.obj", r.replacement.structure, mp_options);
+}
 
+// templates/template_NNN.obj in the canonical frame, stale ones of an earlier build removed;
+// returns their JSON entries.
+ordered_json write_templates(const BuildResult& r, const std::filesystem::path& dir) {
   ordered_json templates = ordered_json::array();
   for (int c = 0; c < r.classes.size(); ++c) {
     const Template& t = r.replacement.templates[c];
@@ -156,7 +164,11 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
     std::error_code ec;
     if (!std::filesystem::remove(stale, ec)) break;
   }
+  return templates;
+}
 
+// One entry per element: its template and the transform from template to element.
+ordered_json elements_json(const BuildResult& r) {
   ordered_json elements = ordered_json::array();
   for (std::size_t f = 0; f < r.base.mesh.faces.size(); ++f) {
     const int c = r.classes.cls[f];
@@ -170,7 +182,11 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
                         {"shift", r.classes.shift[f]},
                         {"transform", t.matrix()}});
   }
-  ordered_json j;
+  return elements;
+}
+
+// build.json's parameters, counts, clustering and base-mesh sections.
+void add_build_summary(const BuildResult& r, ordered_json& j) {
   j["parameters"] = {{"thickness", r.options.thickness},
                      {"K_E", r.options.edge_clusters},
                      {"K_D", r.options.dihedral_clusters},
@@ -196,8 +212,17 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
                     {"worst_planarity_face", r.base.least_planar_face},
                     {"worst_convexity", r.base.convexity[r.base.least_convex_face]},
                     {"worst_convexity_face", r.base.least_convex_face}};
+}
+
+}  // namespace
+
+void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir) {
+  write_build_meshes(r, dir);
+  ordered_json templates = write_templates(r, dir);
+  ordered_json j;
+  add_build_summary(r, j);
   j["templates"] = std::move(templates);
-  j["elements"] = std::move(elements);
+  j["elements"] = elements_json(r);
   j["metrics"] = nlohmann::ordered_json::parse(metrics_to_json(r.metrics));
   ordered_json times = ordered_json::object();
   for (const auto& [stage, s] : r.seconds) times[stage] = s;

@@ -564,109 +564,147 @@ PolyMesh archimedean_tiling(std::string_view name, double width, double height) 
 
 // --- reading -----------------------------------------------------------------------------------
 
-PolyMesh read_tiling(const std::filesystem::path& obj) {
-  const std::string name = obj.string();
-  ObjReadOptions options;
-  options.require_manifold = true;
-  ObjData data = read_obj(obj, options);
-  PolyMesh& mesh = data.mesh;
+namespace {
+
+// The edge a -> b as one key.
+std::uint64_t edge_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+// A tiling OBJ being checked: its data, which vertices faces use, and its file name.
+struct TilingFile {
+  std::string name;
+  ObjData data;
+  std::vector<char> used;
+
+  PolyMesh& mesh() { return data.mesh; }
+  P2 xy(int v) const { return P2{data.mesh.vertices[v].x, data.mesh.vertices[v].y}; }
+};
+
+// Every used vertex in the plane z = 0 (to 1e-6 of the extent); z is then set to 0.
+void check_in_xy_plane(TilingFile& t) {
+  PolyMesh& mesh = t.mesh();
   const auto nv = mesh.vertices.size();
-  std::vector<char> used(nv, 0);
-  for (const auto& f : mesh.faces)
-    for (int v : f) used[v] = 1;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (std::size_t v = 0; v < nv; ++v)
-    if (used[v]) {
+    if (t.used[v]) {
       const Vec3 p = mesh.vertices[v];
       x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
       y1 = std::max(y1, p.y);
     }
   const double extent = std::max(x1 - x0, y1 - y0);
-  if (!(extent > 0)) throw InputError(name, 0, "the tiling has no extent in the xy plane");
+  if (!(extent > 0)) throw InputError(t.name, 0, "the tiling has no extent in the xy plane");
   const double z_tolerance = 1e-6 * extent;
   for (std::size_t v = 0; v < nv; ++v)
-    if (used[v] && std::abs(mesh.vertices[v].z) > z_tolerance)
+    if (t.used[v] && std::abs(mesh.vertices[v].z) > z_tolerance)
       throw InputError(
-          name, data.vertex_lines[v],
+          t.name, t.data.vertex_lines[v],
           fmt::format("vertex {} is not in the xy plane: z = {} (a tiling lies in the plane z = 0; "
                       "|z| may be at most {:.3g}, 1e-6 of its extent)",
                       v + 1, mesh.vertices[v].z, z_tolerance));
   for (auto& p : mesh.vertices) p.z = 0;
+}
 
-  auto xy = [&](int v) { return P2{mesh.vertices[v].x, mesh.vertices[v].y}; };
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    auto& face = mesh.faces[f];
-    Tile t;
+// Faces of nonzero area, turned counter-clockwise.
+void orient_faces(TilingFile& t) {
+  for (std::size_t f = 0; f < t.mesh().faces.size(); ++f) {
+    auto& face = t.mesh().faces[f];
+    Tile tile;
     double perimeter = 0;
     for (std::size_t k = 0; k < face.size(); ++k) {
-      t.push_back(xy(face[k]));
-      const P2 e = xy(face[(k + 1) % face.size()]) - xy(face[k]);
+      tile.push_back(t.xy(face[k]));
+      const P2 e = t.xy(face[(k + 1) % face.size()]) - t.xy(face[k]);
       perimeter += dmath::hypot(e.x, e.y);
     }
-    const double a2 = area2(t);
+    const double a2 = area2(tile);
     if (!(std::abs(a2) > 1e-9 * perimeter * perimeter))
-      throw InputError(name, data.face_lines[f],
+      throw InputError(t.name, t.data.face_lines[f],
                        fmt::format("face {} has zero area in the xy plane", f + 1));
     if (a2 < 0) std::reverse(face.begin() + 1, face.end());
   }
+}
 
-  // Counter-clockwise faces on both sides of an edge traverse it in opposite directions.
-  auto key = [](int a, int b) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-           static_cast<std::uint32_t>(b);
-  };
+// The directed edges of the faces, each face's index by edge key. Counter-clockwise faces on
+// both sides of an edge traverse it in opposite directions, so a repeated one is an overlap.
+std::unordered_map<std::uint64_t, int> directed_edges(const TilingFile& t) {
   std::unordered_map<std::uint64_t, int> directed;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& face = mesh.faces[f];
+  const auto& faces = t.data.mesh.faces;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& face = faces[f];
     for (std::size_t k = 0; k < face.size(); ++k) {
       const int a = face[k], b = face[(k + 1) % face.size()];
-      const auto [it, inserted] = directed.emplace(key(a, b), static_cast<int>(f));
+      const auto [it, inserted] = directed.emplace(edge_key(a, b), static_cast<int>(f));
       if (!inserted)
         throw InputError(
-            name, data.face_lines[f],
+            t.name, t.data.face_lines[f],
             fmt::format("faces on lines {} and {} overlap: both lie on the same side of the edge "
                         "between vertices {} and {}",
-                        data.face_lines[it->second], data.face_lines[f], std::min(a, b) + 1,
+                        t.data.face_lines[it->second], t.data.face_lines[f], std::min(a, b) + 1,
                         std::max(a, b) + 1));
     }
   }
-  // Around each vertex: at most two boundary edges, and angles adding up to at most 360°
-  // (exactly 360° inside).
+  return directed;
+}
+
+// Around each vertex: at most two boundary edges, and angles adding up to at most 360°
+// (exactly 360° inside).
+void check_vertex_fans(const TilingFile& t,
+                       const std::unordered_map<std::uint64_t, int>& directed) {
+  const auto nv = t.data.mesh.vertices.size();
   std::vector<int> boundary(nv, 0);
   std::vector<double> angle(nv, 0);
-  for (const auto& face : mesh.faces) {
+  for (const auto& face : t.data.mesh.faces) {
     const auto n = face.size();
     for (std::size_t k = 0; k < n; ++k) {
       const int a = face[k], b = face[(k + 1) % n];
-      if (!directed.contains(key(b, a))) ++boundary[a], ++boundary[b];
-      angle[a] += corner_angle(xy(face[(k + n - 1) % n]), xy(a), xy(b));
+      if (!directed.contains(edge_key(b, a))) ++boundary[a], ++boundary[b];
+      angle[a] += corner_angle(t.xy(face[(k + n - 1) % n]), t.xy(a), t.xy(b));
     }
   }
   constexpr double two_pi = 2 * std::numbers::pi;
   for (std::size_t v = 0; v < nv; ++v) {
-    if (!used[v]) continue;
+    if (!t.used[v]) continue;
     if (boundary[v] > 2)
       throw InputError(
-          name, data.vertex_lines[v],
+          t.name, t.data.vertex_lines[v],
           fmt::format("non-manifold vertex {}: faces meet there at the vertex only", v + 1));
     if (boundary[v] == 0 ? std::abs(angle[v] - two_pi) > 1e-6 : angle[v] > two_pi + 1e-6)
       throw InputError(
-          name, data.vertex_lines[v],
+          t.name, t.data.vertex_lines[v],
           fmt::format("faces overlap around vertex {}: their angles there add up to {:.6g}°{}",
                       v + 1, angle[v] * 180 / std::numbers::pi,
                       boundary[v] == 0 ? ", not 360°" : ""));
   }
+}
 
-  // Drop vertices used by no face.
-  std::vector<int> index(nv, -1);
+// The mesh without the vertices that no face uses.
+PolyMesh without_unused_vertices(TilingFile& t) {
+  PolyMesh& mesh = t.mesh();
+  std::vector<int> index(mesh.vertices.size(), -1);
   PolyMesh out;
-  for (std::size_t v = 0; v < nv; ++v)
-    if (used[v])
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    if (t.used[v])
       index[v] = static_cast<int>(out.vertices.size()), out.vertices.push_back(mesh.vertices[v]);
   out.faces = std::move(mesh.faces);
   for (auto& face : out.faces)
     for (int& v : face) v = index[v];
   return out;
+}
+
+}  // namespace
+
+PolyMesh read_tiling(const std::filesystem::path& obj) {
+  ObjReadOptions options;
+  options.require_manifold = true;
+  TilingFile t{obj.string(), read_obj(obj, options), {}};
+  t.used.assign(t.mesh().vertices.size(), 0);
+  for (const auto& f : t.mesh().faces)
+    for (int v : f) t.used[v] = 1;
+  check_in_xy_plane(t);
+  orient_faces(t);
+  check_vertex_fans(t, directed_edges(t));
+  return without_unused_vertices(t);
 }
 
 }  // namespace voussoir
