@@ -120,6 +120,7 @@ inline DD dd_add(DD x, DD y) {
   return {sh, sl};
 }
 
+/// The negation of a double-word number (exact).
 inline DD dd_neg(DD x) { return {-x.hi, -x.lo}; }
 
 /// Double-word multiplication (absolute error well below 16u^2 |x||y|).

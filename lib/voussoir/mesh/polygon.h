@@ -22,6 +22,7 @@ Vec3 vertex_centroid(std::span<const Vec3> loop);
 struct FittedPlane {
   Vec3 point, normal;
 };
+/// The least-squares plane of the loop's points (see FittedPlane).
 FittedPlane best_fit_plane(std::span<const Vec3> loop);
 
 /// Distance from a point to a (nearly planar, convex) polygon: to its plane if the point
