@@ -151,5 +151,36 @@ TEST(Dmath, TheBitsAreSLEEFsDeterministicOnes) {
   EXPECT_EQ(bits(dmath::sincos_deg(30).sin), bits(dmath::sin(30 * (std::numbers::pi / 180))));
 }
 
+// The unscaled fast path must give the bits of the power-of-two-scaled formula, which is what
+// hypot computed before it existed: scaling changes no rounding while nothing under- or
+// overflows.
+TEST(Dmath, HypotFastPathHasTheBitsOfTheScaledFormula) {
+  auto scaled = [](double x, double y) {
+    x = std::fabs(x), y = std::fabs(y);
+    if (x < y) std::swap(x, y);
+    const int e = std::ilogb(x);
+    const double xs = std::scalbn(x, -e), ys = std::scalbn(y, -e);
+    return std::scalbn(std::sqrt(xs * xs + ys * ys), e);
+  };
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;  // splitmix64: the same draws everywhere
+  auto next = [&] {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  for (int i = 0; i < 200000; ++i) {
+    // Mantissa and exponent drawn separately: exponents from -420 to 420, around the bounds.
+    const auto draw = [&] {
+      const double m = 1 + static_cast<double>(next() >> 12) * 0x1p-52;
+      return std::ldexp((next() & 1) ? m : -m, static_cast<int>(next() % 841) - 420);
+    };
+    const double x = draw(), y = i % 3 == 0 ? x * (1 + 0x1p-30) : draw();
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(dmath::hypot(x, y)),
+              std::bit_cast<std::uint64_t>(scaled(x, y)))
+        << std::hexfloat << x << ", " << y;
+  }
+}
+
 }  // namespace
 }  // namespace voussoir

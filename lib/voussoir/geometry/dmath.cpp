@@ -54,6 +54,10 @@ double hypot(double x, double y) {
   if (std::isnan(x) || std::isnan(y)) return x + y;
   if (x < y) std::swap(x, y);
   if (y == 0) return x;
+  // Within [2^-400, 2^400] no square under- or overflows, so scaling by a power of two would
+  // change no rounding: the unscaled formula gives the same bits, faster.
+  constexpr double lo = 0x1p-400, hi = 0x1p400;
+  if (x <= hi && y >= lo) return std::sqrt(x * x + y * y);
   const int e = std::ilogb(x);
   const double xs = std::scalbn(x, -e), ys = std::scalbn(y, -e);  // xs in [1, 2)
   return std::scalbn(std::sqrt(xs * xs + ys * ys), e);
