@@ -59,6 +59,12 @@ Runner add_optimize_mesh_command(CLI::App& app) {
   cmd->add_option("--max-rounds", o.max_rounds,
                   "re-clustering rounds per stage at most (default 10)")
       ->check(positive_number());
+  cmd->add_option("--time-budget", o.time_budget_seconds,
+                  "stop optimising after this many seconds and return the best valid mesh so "
+                  "far (the planarizing solve still runs); results then depend on the machine "
+                  "(default: no limit)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("SECONDS");
   cmd->add_option("--planarize", o.planarize_factor,
                   "planarity weight factor of the final solve (default 1e4; 1 skips it)")
       ->check(CLI::Range(1.0, 1e12));

@@ -91,7 +91,8 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
                  "outer loop: at most this many (K_E, K_D) (default 12)")
       ->check(positive_number());
   cmd.add_option("--loop-time-budget", args.time_budget,
-                 "outer loop: start no new attempt after this many seconds")
+                 "outer loop: start no new attempt after this many seconds; each mesh optimization "
+                 "gets what is left of them (results then depend on the machine)")
       ->check(positive_number());
   add_polygon_tolerance_option(
       cmd, args.polygon_tolerance,

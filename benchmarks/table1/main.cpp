@@ -324,15 +324,15 @@ int main(int argc, char** argv) {
                  "other way round")
       ->check(CLI::IsMember({"run", "result"}));
   app.add_option("--time-budget", o.time_budget,
-                 "seconds per variant given to the merge, which stops (valid) when they run out; "
-                 "where it is "
-                 "reached, the result depends on the machine's speed (default 0 = none)")
+                 "seconds per variant given to the mesh optimization (ours) and to the merge, "
+                 "each of which stops (valid) when they run out; where it is reached, the "
+                 "result depends on the machine's speed (default 0 = none)")
       ->check(CLI::NonNegativeNumber);
   app.add_option(
          "--trial-budget", o.trial_budget,
          fmt::format(
              "merge trials per variant, after which the merge stops (valid): the same result on "
-             "every machine; the mesh optimisation has no budget (default {}; 0 = none)",
+             "every machine (default {}; 0 = none)",
              kDefaultTrialBudget))
       ->check(CLI::NonNegativeNumber);
   app.add_option("--jobs", o.jobs,

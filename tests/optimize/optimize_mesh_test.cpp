@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -121,6 +122,34 @@ TEST(OptimizeMesh, RejectsBadOptions) {
   o.weights.edge = 1;
   o.max_iterations = 0;
   EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+  o.max_iterations = 500;
+  o.time_budget_seconds = 0;
+  EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
+}
+
+// A spent time budget starts no E1 or E2 round, but the planarizing solve still runs: the
+// mesh is planar and convex. (The solver's stop hook, which ends a solve under way, is tested
+// in local_global_test.cpp.)
+TEST(OptimizeMesh, SpentTimeBudgetStillGivesAPlanarMesh) {
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  o.time_budget_seconds = 1e-9;
+  const MeshOptimizationResult r = optimize_mesh(jittered, jittered, o);
+  EXPECT_TRUE(r.stopped_by_time_budget);
+  ASSERT_EQ(r.solves.size(), 1u);
+  EXPECT_EQ(r.solves[0].stage, "planarize");
+  EXPECT_GT(r.solves[0].iterations, 1);
+  EXPECT_EQ(r.mesh.faces, jittered.faces);
+  EXPECT_LT(r.after.worst_planarity, 1e-3 * r.after.mean_edge_length);
+  const BaseMesh after = analyze_base_mesh(r.mesh);
+  EXPECT_GT(after.convexity[after.least_convex_face], 0);
+
+  o.time_budget_seconds = std::numeric_limits<double>::infinity();
+  const MeshOptimizationResult full = optimize_mesh(jittered, jittered, o);
+  EXPECT_FALSE(full.stopped_by_time_budget);
+  EXPECT_GT(full.solves.size(), 2u);
 }
 
 }  // namespace

@@ -71,6 +71,23 @@ TEST(LocalGlobalSolver, EnergyNeverIncreasesOnRandomProblems) {
   }
 }
 
+// The stop hook ends a solve after the iteration at which it first says so; until then the
+// iterates are those of the same solve without it.
+TEST(LocalGlobalSolver, StopHookEndsTheSolveUnderWay) {
+  RandomProblem stopped(4), full(4);
+  SolveOptions o;
+  o.max_iterations = 100;
+  o.relative_tolerance = 0;
+  const SolveReport r_full = full.solver.solve(full.x, o);
+  int calls = 0;
+  o.stop = [&calls] { return ++calls == 7; };
+  const SolveReport r = stopped.solver.solve(stopped.x, o);
+  EXPECT_EQ(r.iterations, 7);
+  EXPECT_FALSE(r.converged);
+  ASSERT_GT(r_full.energy.size(), r.energy.size());
+  for (std::size_t k = 0; k < r.energy.size(); ++k) EXPECT_EQ(r.energy[k], r_full.energy[k]);
+}
+
 TEST(LocalGlobalSolver, AndersonAccelerationReachesTheSameEnergyFaster) {
   int faster = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {

@@ -61,6 +61,9 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   params["planarize_factor"] = o.planarize_factor;
   params["min_corner_turn_deg"] = o.min_corner_turn_deg;
   params["tangential_smoothing"] = o.tangential_smoothing;
+  params["time_budget_seconds"] = std::isfinite(o.time_budget_seconds)
+                                      ? ordered_json(o.time_budget_seconds)
+                                      : ordered_json(nullptr);
   j["parameters"] = params;
   j["before"] = quality_json(r.before);
   j["after"] = quality_json(r.after);
@@ -80,6 +83,7 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   j["solves"] = solves;
   j["iterations"] = r.iterations;
   j["convexity_constraints"] = r.convexity_constraints;
+  j["stopped_by_time_budget"] = r.stopped_by_time_budget;
   j["energy_per_iteration"] = r.energy_trace;
   j["seconds"] = r.seconds;
   return j.dump(1) + "\n";

@@ -294,6 +294,8 @@ void check_options(const MeshOptimizationOptions& o) {
     throw std::invalid_argument("the relative tolerance must be non-negative");
   if (o.max_iterations < 1 || o.max_rounds < 1)
     throw std::invalid_argument("iteration and round limits must be at least 1");
+  if (!(o.time_budget_seconds > 0))
+    throw std::invalid_argument("the time budget must be positive (or infinite)");
   if (!(o.planarize_factor >= 1))
     throw std::invalid_argument("the planarize factor must be at least 1");
 }
@@ -324,13 +326,14 @@ class MeshOptimizer {
 
   MeshOptimizationResult run(const PolyMesh& base) {
     const auto t0 = std::chrono::steady_clock::now();
+    start_ = t0;
     const int ke = options_.edge_clusters, kd = options_.dihedral_clusters;
     result_.before = measure(pb_, b0_.mesh, ke, kd, options_.polygons);
     add_groups();
     recluster();
     init_corner_minima();
     stage("E1", [] {});
-    if (options_.polygon_stage) polygon_stage();
+    if (options_.polygon_stage && !out_of_time()) polygon_stage();
     if (groups_.planarity_index >= 0 && options_.planarize_factor > 1) planarize();
     result_.mesh = with_positions(base, x_);
     result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons,
@@ -437,7 +440,8 @@ class MeshOptimizer {
     MeshSolveRecord rec;
     rec.stage = stage;
     rec.round = round;
-    const solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
+    solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
+    if (stage != "planarize") solve_options.stop = [this] { return out_of_time(); };
     const solver::SolveReport r = solver_.solve(x_, solve_options, [&](int it, double energy) {
       if (progress_)
         progress_->report({fmt::format("optimize-mesh {}", stage), it, options_.max_iterations,
@@ -450,6 +454,15 @@ class MeshOptimizer {
     result_.energy_trace.insert(result_.energy_trace.end(), r.energy.begin(), r.energy.end());
     result_.iterations += r.iterations;
     return rec;
+  }
+
+  /// Whether the time budget has run out (recorded in the result once it has).
+  bool out_of_time() {
+    if (result_.stopped_by_time_budget) return true;
+    if (!std::isfinite(options_.time_budget_seconds)) return false;
+    const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - start_;
+    result_.stopped_by_time_budget = spent.count() >= options_.time_budget_seconds;
+    return result_.stopped_by_time_budget;
   }
 
   /// Each corner's minimum turn: the options' minimum, or half the initial turn if smaller.
@@ -503,7 +516,7 @@ class MeshOptimizer {
   /// Rounds of solving with the current targets, then re-clustering, until the assignment,
   /// the convexity constraints and the targets are stable (or the round limit).
   void stage(const std::string& name, const std::function<void()>& extra_targets) {
-    for (int round = 1; round <= options_.max_rounds; ++round) {
+    for (int round = 1; round <= options_.max_rounds && !out_of_time(); ++round) {
       MeshSolveRecord rec = solve(name, round, [&] {
         set_cluster_targets();
         extra_targets();
@@ -555,7 +568,7 @@ class MeshOptimizer {
       MeshSolveRecord rec = solve("planarize", round, [] {});
       rec.convexity_added = guard_convexity();
       result_.solves.push_back(rec);
-      if (rec.convexity_added == 0) break;
+      if (rec.convexity_added == 0 || out_of_time()) break;
     }
   }
 
@@ -572,6 +585,7 @@ class MeshOptimizer {
   std::vector<std::vector<bool>> corner_active_;
   std::vector<std::vector<double>> corner_min_turn_;
   int convexity_index_ = -1;
+  std::chrono::steady_clock::time_point start_;
   MeshOptimizationResult result_;
 };
 

@@ -59,6 +59,11 @@ struct MeshOptimizationOptions {
   double min_corner_turn_deg = 5;
   /// Run E2 after E1 (§5.1); false stops after E1.
   bool polygon_stage = true;
+  /// Wall-clock budget in seconds (infinity: none). When it runs out, the solve under way
+  /// ends and no further E1 or E2 round starts; the planarize solve still runs (once), so that
+  /// the faces come out planar: the result is the best valid mesh so far, and may overrun the
+  /// budget by that solve. With a budget, results depend on the machine's speed.
+  double time_budget_seconds = std::numeric_limits<double>::infinity();
   /// A last solve with the planarity weight multiplied by this factor, so that the faces come
   /// out planar to well below 1e-3 of the mean edge length (1 skips it).
   double planarize_factor = 1e4;
@@ -105,8 +110,9 @@ struct MeshOptimizationResult {
   std::vector<MeshSolveRecord> solves;
   /// Solver energy after every iteration, all solves concatenated.
   std::vector<double> energy_trace;
-  int iterations = 0;             ///< total local/global iterations
-  int convexity_constraints = 0;  ///< corners that needed a convexity constraint
+  int iterations = 0;                   ///< total local/global iterations
+  int convexity_constraints = 0;        ///< corners that needed a convexity constraint
+  bool stopped_by_time_budget = false;  ///< time_budget_seconds ran out before convergence
   double seconds = 0;
 };
 

@@ -144,7 +144,7 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
 /// One attempt of the outer loop with (K_E, K_D): optimise the base mesh (unless asked not
 /// to) and build; r.optimized and r.build describe it afterwards.
 RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd, RunResult& r,
-                   Progress* progress) {
+                   Clock::time_point start, Progress* progress) {
   const auto t = Clock::now();
   RunAttempt a;
   a.edge_clusters = ke;
@@ -155,7 +155,10 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd,
     MeshOptimizationOptions mo = o.mesh;
     mo.edge_clusters = ke;
     mo.dihedral_clusters = kd;
+    if (std::isfinite(o.time_budget_seconds))  // what is left of it, a little at least
+      mo.time_budget_seconds = std::max(o.time_budget_seconds - since(start), 1e-3);
     r.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
+    r.stopped_by_budget = r.stopped_by_budget || r.optimized->stopped_by_time_budget;
     base = r.optimized->mesh;
     const MeshQuality& q = r.optimized->after;
     a.surface_distance =
@@ -201,7 +204,7 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     }
     const auto [ke, kd] =
         fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
-    const RunAttempt& a = r.attempts.emplace_back(attempt(o, *surface, ke, kd, r, progress));
+    const RunAttempt& a = r.attempts.emplace_back(attempt(o, *surface, ke, kd, r, start, progress));
     report(
         progress, "run",
         fmt::format(

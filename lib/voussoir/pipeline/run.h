@@ -41,7 +41,8 @@ struct RunOptions {
   /// closeness term is a penalty, so with few clusters the mesh can drift off the surface to
   /// make its elements alike — that shell would not follow the design).
   double max_surface_distance = 0.5;
-  /// Outer loop: at most this many attempts and this much time (seconds, all stages).
+  /// Outer loop: at most this many attempts and this much time (seconds, all stages): no
+  /// attempt starts after it, and each mesh optimisation gets what is left of it.
   int max_attempts = 12;
   double time_budget_seconds = std::numeric_limits<double>::infinity();
   /// Stage options. The K_E/K_D fields inside them are set per attempt.
@@ -74,6 +75,7 @@ struct RunResult {
   std::optional<MeshOptimizationResult> optimized;
   BuildResult build;  ///< merged when a merge ran; build.metrics.errors.eq3: the final verdict
   std::optional<MergeResult> merge;
+  /// The outer loop or a mesh optimisation stopped at time_budget_seconds.
   bool stopped_by_budget = false;
   /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge.
   std::vector<std::pair<std::string, double>> seconds;

@@ -253,6 +253,7 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
       report.converged = true;
       break;
     }
+    if (options.stop && options.stop()) break;
   }
   return report;
 }

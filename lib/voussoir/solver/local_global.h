@@ -72,6 +72,8 @@ struct SolveOptions {
   /// off. An accelerated iterate is kept only if the energy does not increase, so the energy
   /// stays non-increasing either way.
   int anderson_history = 5;
+  /// Checked after every iteration, when set: true ends the solve there (not converged).
+  std::function<bool()> stop;
 };
 
 /// What a solve did.
