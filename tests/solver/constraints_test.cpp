@@ -70,6 +70,53 @@ TEST(PlanarityConstraints, ProjectsCentredPointsOntoTheirBestFitPlane) {
   EXPECT_NEAR((p - at).norm(), 0, 1e-14);
 }
 
+// A rotation about a unit axis by an angle given as cosine and sine (no libm).
+Eigen::Matrix3d rotation(Eigen::Vector3d axis, double c, double s) {
+  axis.normalize();
+  Eigen::Matrix3d k;
+  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+  return Eigen::Matrix3d::Identity() + s * k + (1 - c) * k * k;
+}
+
+TEST(PolygonShapeConstraints, ProjectsOntoTheNearestRigidCopyOfTheTemplate) {
+  // A planar pentagon template (centred), and two loops: a turned and shifted copy of it, and
+  // that copy with its corners disturbed.
+  Points tpl = rows({{2, 0, 0}, {1, 1.5, 0}, {-1, 1.2, 0}, {-1.5, -0.5, 0}, {0, -1.8, 0}});
+  tpl.rowwise() -= tpl.colwise().mean();
+  const Eigen::Matrix3d r = rotation({1, 2, 3}, 0.6, 0.8);
+  Points x(10, 3);
+  x.topRows(5) = tpl * r.transpose();
+  x.topRows(5).rowwise() += Eigen::RowVector3d(5, -2, 1);
+  x.bottomRows(5) = x.topRows(5);
+  x.bottomRows(5) +=
+      rows({{0.1, 0, -0.05}, {0, 0.1, 0.02}, {-0.04, 0, 0.1}, {0.02, -0.08, 0}, {0, 0.03, -0.06}});
+  PolygonShapeConstraints g({{0, 1, 2, 3, 4}, {5, 6, 7, 8, 9}}, {0, 0}, {tpl});
+  const Points ax = apply(g, x);
+  Points p(10, 3);
+  g.project(ax, p);
+  // The exact copy projects onto itself.
+  EXPECT_LT((p.topRows(5) - ax.topRows(5)).norm(), 1e-12);
+  // The disturbed one: a rigid copy of the template (same pairwise distances) ...
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      EXPECT_NEAR((p.row(5 + i) - p.row(5 + j)).norm(), (tpl.row(i) - tpl.row(j)).norm(), 1e-12);
+  // ... and no other rotation of the template is nearer to the rows.
+  const double d = (p.bottomRows(5) - ax.bottomRows(5)).squaredNorm();
+  for (int k = 0; k < 200; ++k) {
+    const double c = -1 + 2 * ((k * 37) % 200) / 200.0, sn = std::sqrt(1 - c * c);
+    const Eigen::Matrix3d q = rotation({1.0 + k % 3, 2.0 - k % 5, 0.5 + k % 7}, c, sn) * r;
+    EXPECT_LE(d, (tpl * q.transpose() - ax.bottomRows(5)).squaredNorm() + 1e-12) << k;
+  }
+}
+
+TEST(PolygonShapeConstraints, RejectsLoopsWithoutATemplateOfTheirSize) {
+  const Points tri = rows({{1, 0, 0}, {0, 1, 0}, {-1, -1, 0}});
+  EXPECT_THROW(PolygonShapeConstraints({{0, 1, 2, 3}}, {0}, {tri}), std::invalid_argument);
+  EXPECT_THROW(PolygonShapeConstraints({{0, 1, 2}}, {1}, {tri}), std::invalid_argument);
+  EXPECT_THROW(PolygonShapeConstraints({{0, 1}}, {0}, {tri}), std::invalid_argument);
+  EXPECT_THROW(PolygonShapeConstraints({{0, 1, 2}}, {}, {tri}), std::invalid_argument);
+}
+
 TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   // Target set 0: the plane z = 0; target set 1: the point (7, 7, 7).
   std::vector<ClosenessConstraints::ClosestPoint> sets = {

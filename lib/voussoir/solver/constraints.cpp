@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -120,6 +121,63 @@ void PlanarityConstraints::project(const Points& ax, Points& p) const {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     const Eigen::RowVector3d n = eig.eigenvectors().col(0).transpose();  // smallest variance
     p.middleRows(r0, len) = rows - (rows * n.transpose()) * n;
+  });
+}
+
+// ---- polygon shape ------------------------------------------------------------------------
+
+PolygonShapeConstraints::PolygonShapeConstraints(std::vector<std::vector<int>> loops,
+                                                 std::vector<int> group_of_loop,
+                                                 std::vector<Points> templates)
+    : loops_(std::move(loops)), group_of_loop_(std::move(group_of_loop)) {
+  if (group_of_loop_.size() != loops_.size())
+    throw std::invalid_argument("polygon shape: one group per loop is required");
+  offsets_.assign(1, 0);
+  for (const auto& loop : loops_) {
+    if (loop.size() < 3) throw std::invalid_argument("polygon shape: a loop with < 3 points");
+    offsets_.push_back(offsets_.back() + static_cast<int>(loop.size()));
+  }
+  set_templates(std::move(templates));
+}
+
+void PolygonShapeConstraints::set_templates(std::vector<Points> templates) {
+  for (std::size_t c = 0; c < loops_.size(); ++c) {
+    const int g = group_of_loop_[c];
+    if (g < 0 || g >= static_cast<int>(templates.size()) ||
+        templates[g].rows() != static_cast<int>(loops_[c].size()) || !templates[g].allFinite())
+      throw std::invalid_argument(
+          fmt::format("polygon shape: loop {} has no finite template of its size", c));
+  }
+  templates_ = std::move(templates);
+}
+
+int PolygonShapeConstraints::append_rows(int first_row,
+                                         std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) {
+    const auto& loop = loops_[c];
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const int row = first_row + offsets_[c] + static_cast<int>(k);
+      t.emplace_back(row, loop[k], 1.0);
+      add_mean(row, loop, -1.0, t);
+    }
+  }
+  return offsets_.back();
+}
+
+Eigen::Matrix3d best_rotation(const Points& from, const Points& to) {
+  const Eigen::Matrix3d h = from.transpose() * to;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
+  return svd.matrixV() * d * svd.matrixU().transpose();
+}
+
+void PolygonShapeConstraints::project(const Points& ax, Points& p) const {
+  for_each_constraint(size(), [&](int c) {
+    const int r0 = offsets_[c], len = offsets_[c + 1] - offsets_[c];
+    const Points rows = ax.middleRows(r0, len);
+    const Points& tpl = templates_[group_of_loop_[c]];
+    p.middleRows(r0, len) = tpl * best_rotation(tpl, rows).transpose();
   });
 }
 

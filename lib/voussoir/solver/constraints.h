@@ -51,6 +51,35 @@ class PlanarityConstraints : public ConstraintGroup {
   std::vector<int> offsets_;
 };
 
+/// Congruent polygons: each loop is pulled to a rigid copy of its group's template (E_polygon
+/// in its shape form). Rows: the loop's points minus their mean, as for planarity; projection:
+/// the template (centred, one row per corner in the loop's order) turned by the rotation that
+/// best aligns it to the rows (Kabsch, never a reflection), i.e. the nearest rigid copy. A
+/// planar template keeps the faces planar in the same solve. Templates are set between solves.
+class PolygonShapeConstraints : public ConstraintGroup {
+ public:
+  /// loops[c] (at least 3 points) follows templates[group_of_loop[c]] corner by corner.
+  PolygonShapeConstraints(std::vector<std::vector<int>> loops, std::vector<int> group_of_loop,
+                          std::vector<Points> templates);
+  std::string name() const override { return "polygon-shape"; }
+  int size() const override { return static_cast<int>(loops_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+  /// Replaces the templates (same count and corner counts); the factorisation stays valid.
+  void set_templates(std::vector<Points> templates);
+
+ private:
+  std::vector<std::vector<int>> loops_;
+  std::vector<int> group_of_loop_;
+  std::vector<Points> templates_;
+  std::vector<int> offsets_;
+};
+
+/// The rotation R (no reflection) minimising |from R^T - to|^2 for centred corresponding rows
+/// (Kabsch): from R^T is `from` turned onto `to`.
+Eigen::Matrix3d best_rotation(const Points& from, const Points& to);
+
 /// Point i is pulled to the closest point of a target set, given by a function from a point
 /// (and a hint: the previous answer, or the point itself the first time) to its closest point.
 /// Each constraint may use its own target set (an index into `closest`). One row per
