@@ -17,7 +17,7 @@ struct OptimizeMeshArgs {
   std::filesystem::path base_mesh, surface, out = "voussoir-out";
   MeshOptimizationOptions options;
   std::vector<double> lambda;
-  bool no_e2 = false, quiet = false;
+  bool no_e2 = false, e2_diagonals = false, quiet = false;
   int threads = 0;
 };
 
@@ -59,6 +59,12 @@ Runner add_optimize_mesh_command(CLI::App& app) {
   cmd->add_option("--max-rounds", o.max_rounds,
                   "re-clustering rounds per stage at most (default 10)")
       ->check(positive_number());
+  cmd->add_option("--max-surface-distance", o.max_surface_distance,
+                  "bound on every vertex's distance to the surface (boundary vertices: to the "
+                  "boundary), in mean edge lengths, enforced by the solver with adaptive "
+                  "closeness weights (default: none; `voussoir run` gives 0.5)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("H");
   cmd->add_option("--time-budget", o.time_budget_seconds,
                   "stop optimising after this many seconds and return the best valid mesh so "
                   "far (the planarizing solve still runs); results then depend on the machine "
@@ -79,12 +85,16 @@ Runner add_optimize_mesh_command(CLI::App& app) {
          "code)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-e2", args->no_e2, "stop after E1 (no polygon stage)");
+  cmd->add_flag("--e2-diagonals", args->e2_diagonals,
+                "E2 as in the paper: pull fan diagonals to their group's mean lengths (default: "
+                "each polygon onto a rigid copy of its group's template, congruent polygons)");
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
     MeshOptimizationOptions options = args->options;
     options.polygon_stage = !args->no_e2;
+    options.e2_shape = !args->e2_diagonals;
     if (!args->lambda.empty()) {
       for (double l : args->lambda)
         if (!(l >= 0) || !std::isfinite(l))

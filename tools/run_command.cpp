@@ -83,9 +83,9 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
       ->check(positive_number());
   cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(positive_number());
   cmd.add_option("--max-surface-distance", args.max_surface_distance,
-                 "outer loop: accept an attempt only if the optimized base mesh stays within this "
-                 "many mean "
-                 "edge lengths of the surface (default 0.5)")
+                 "the mesh optimization keeps every vertex within this many mean edge lengths of "
+                 "the surface (adaptive weights), and the outer loop accepts an attempt only if it "
+                 "did (default 0.5)")
       ->check(positive_number());
   cmd.add_option("--max-attempts", args.max_attempts,
                  "outer loop: at most this many (K_E, K_D) (default 12)")

@@ -77,7 +77,9 @@ TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
   EXPECT_LT(r.after.terms.edge, 0.1 * r.before.terms.edge);
   EXPECT_LT(r.after.terms.dihedral, 0.1 * r.before.terms.dihedral);
   EXPECT_LT(r.after.worst_planarity, 1e-3 * r.after.mean_edge_length);
-  EXPECT_LT(r.after.worst_surface_distance, 0.05 * r.after.mean_edge_length);
+  // E2's shape form pulls the polygons to one template harder than the diagonal form did, at a
+  // little closeness: 0.067 of the mean edge here, against 0.047 with --e2-diagonals.
+  EXPECT_LT(r.after.worst_surface_distance, 0.1 * r.after.mean_edge_length);
   // Every solve of the schedule has a non-increasing energy.
   std::size_t at = 0;
   for (const MeshSolveRecord& s : r.solves) {
@@ -93,6 +95,48 @@ TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
   // Faces stay convex.
   const BaseMesh after = analyze_base_mesh(r.mesh);
   EXPECT_GT(after.convexity[after.least_convex_face], 0);
+}
+
+// E2's shape form makes the polygons of each edge-ID group congruent: no group is split by
+// its fan diagonals afterwards, and they come out no worse than with the diagonal form.
+TEST(OptimizeMesh, ShapeFormOfE2MakesEachGroupCongruent) {
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  const MeshOptimizationResult shape = optimize_mesh(jittered, jittered, o);
+  o.e2_shape = false;
+  const MeshOptimizationResult diagonals = optimize_mesh(jittered, jittered, o);
+  EXPECT_EQ(shape.after.polygon_clusters, shape.after.edge_id_groups);
+  EXPECT_LE(shape.after.polygon_clusters, diagonals.after.polygon_clusters);
+  EXPECT_LT(shape.after.worst_planarity, 1e-3 * shape.after.mean_edge_length);
+}
+
+// The distance bound raises the closeness weights of the vertices beyond it: the cylinder
+// patch ends nearer its surface than without, and surface_bound_met says whether it ended
+// within the bound.
+TEST(OptimizeMesh, SurfaceBoundPullsTheMeshBackToTheSurface) {
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  const MeshOptimizationResult free = optimize_mesh(jittered, jittered, o);
+  o.max_surface_distance = 0.03;
+  const MeshOptimizationResult bounded = optimize_mesh(jittered, jittered, o);
+  const auto distance = [](const MeshOptimizationResult& r) {
+    return std::max(r.after.worst_surface_distance, r.after.worst_boundary_distance) /
+           r.after.mean_edge_length;
+  };
+  EXPECT_TRUE(free.surface_bound_met);  // no bound
+  EXPECT_GT(distance(free), 0.03);
+  EXPECT_LT(distance(bounded), 0.5 * distance(free));
+  EXPECT_EQ(bounded.surface_bound_met, distance(bounded) <= 0.03);
+  int raised = 0;
+  for (const MeshSolveRecord& s : bounded.solves) raised += s.beyond_bound;
+  EXPECT_GT(raised, 0);
+  EXPECT_LT(bounded.after.worst_planarity, 1e-3 * bounded.after.mean_edge_length);
+  o.max_surface_distance = 0;
+  EXPECT_THROW(optimize_mesh(jittered, jittered, o), std::invalid_argument);
 }
 
 TEST(OptimizeMesh, MeasuringTheInputGivesTheBeforeQuality) {

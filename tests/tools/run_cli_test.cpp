@@ -144,8 +144,13 @@ TEST(RunCli, EvaluateReproducesTheMetrics) {
   for (const char* key : kMetricKeys)
     EXPECT_EQ(evaluated.at("summary").at(key), result.at(key)) << key;
   EXPECT_EQ(evaluated.at("pass").at("eq3"), result.at("eq3"));
-  EXPECT_EQ(evaluated, json::parse(read_text(d.out / "build.json")).at("metrics"))
-      << "M' is written losslessly: the same metrics, bit for bit";
+  // M' is written losslessly: the same metrics, bit for bit. Only the diagnostics of how
+  // many contacts needed the refined or exact path may differ: the elements read back are
+  // given by their rounded vertices, not by the planes they were built from.
+  json built = json::parse(read_text(d.out / "build.json")).at("metrics");
+  json read_back = evaluated;
+  for (json* j : {&built, &read_back}) j->erase("refined_contacts"), j->erase("exact_contacts");
+  EXPECT_EQ(read_back, built) << "M' is written losslessly: the same metrics, bit for bit";
 }
 
 TEST(RunCli, DemoIsTheDefaultRun) {

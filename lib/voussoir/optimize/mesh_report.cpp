@@ -58,9 +58,13 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
                                        : ordered_json("inf");
   params["polygon_tolerance"] = o.polygons.tolerance;
   params["polygon_stage"] = o.polygon_stage;
+  params["e2_shape"] = o.e2_shape;
   params["planarize_factor"] = o.planarize_factor;
   params["min_corner_turn_deg"] = o.min_corner_turn_deg;
   params["tangential_smoothing"] = o.tangential_smoothing;
+  params["max_surface_distance_h"] = std::isfinite(o.max_surface_distance)
+                                         ? ordered_json(o.max_surface_distance)
+                                         : ordered_json(nullptr);
   params["time_budget_seconds"] = std::isfinite(o.time_budget_seconds)
                                       ? ordered_json(o.time_budget_seconds)
                                       : ordered_json(nullptr);
@@ -79,10 +83,12 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
                       {"energy_end", s.energy_end},
                       {"cluster_changes", s.label_changes},
                       {"convexity_added", s.convexity_added},
+                      {"beyond_bound", s.beyond_bound},
                       {"target_shift", s.target_shift}});
   j["solves"] = solves;
   j["iterations"] = r.iterations;
   j["convexity_constraints"] = r.convexity_constraints;
+  j["surface_bound_met"] = r.surface_bound_met;
   j["stopped_by_time_budget"] = r.stopped_by_time_budget;
   j["energy_per_iteration"] = r.energy_trace;
   j["seconds"] = r.seconds;

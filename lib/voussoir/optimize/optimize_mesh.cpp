@@ -1,5 +1,6 @@
 #include "voussoir/optimize/optimize_mesh.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -207,6 +208,70 @@ std::vector<double> diagonal_targets(const DiagonalTemplates& d, const Points& x
   return targets;
 }
 
+// The polygons of E2's groups in their groups' correspondence (loop k = the face's vertex
+// shift + k), for the shape form of E_polygon.
+struct ShapeGroups {
+  std::vector<std::vector<int>> loops;
+  std::vector<int> group_of_loop;
+  int group_count = 0;
+};
+
+ShapeGroups shape_groups(const BaseMesh& b, const PolygonClusters& pc) {
+  ShapeGroups g;
+  g.group_count = pc.count;
+  for (int f = 0; f < static_cast<int>(b.mesh.faces.size()); ++f) {
+    const auto& face = b.mesh.faces[f];
+    const int L = static_cast<int>(face.size());
+    std::vector<int> loop(L);
+    for (int k = 0; k < L; ++k) loop[k] = face[(pc.shift[f] + k) % L];
+    g.loops.push_back(std::move(loop));
+    g.group_of_loop.push_back(pc.cluster[f]);
+  }
+  return g;
+}
+
+// A loop's points at x, minus their mean.
+Points centred_loop(const Points& x, const std::vector<int>& loop) {
+  Points p(static_cast<int>(loop.size()), 3);
+  for (std::size_t k = 0; k < loop.size(); ++k) p.row(static_cast<int>(k)) = x.row(loop[k]);
+  p.rowwise() -= p.colwise().mean();
+  return p;
+}
+
+// The points projected onto their least-squares plane through the origin (centred input).
+Points flattened(const Points& p) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(p.transpose() * p);
+  const Eigen::RowVector3d n = eig.eigenvectors().col(0).transpose();
+  return p - (p * n.transpose()) * n;
+}
+
+// Each group's template at x: the members aligned (rotation only, the centring takes the
+// translation) onto the previous template, or onto the first member the first time,
+// averaged, centred and flattened. One Procrustes step per call; called once per round.
+std::vector<Points> shape_templates(const ShapeGroups& g, const Points& x,
+                                    const std::vector<Points>& previous) {
+  std::vector<Points> sum(g.group_count);
+  std::vector<int> count(g.group_count, 0);
+  for (std::size_t c = 0; c < g.loops.size(); ++c) {
+    const int k = g.group_of_loop[c];
+    const Points member = centred_loop(x, g.loops[c]);
+    const Points& ref = previous.empty() ? (count[k] == 0 ? member : sum[k]) : previous[k];
+    // member R^T ~ ref frame: R turns the member onto the reference.
+    const Points aligned = member * solver::best_rotation(member, ref).transpose();
+    if (count[k] == 0)
+      sum[k] = aligned;
+    else
+      sum[k] += aligned;
+    ++count[k];
+  }
+  for (int k = 0; k < g.group_count; ++k) {
+    sum[k] /= static_cast<double>(count[k]);
+    sum[k].rowwise() -= sum[k].colwise().mean();
+    sum[k] = flattened(sum[k]);
+  }
+  return sum;
+}
+
 MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd,
                     const PolygonClusterOptions& popt, Partition1D* edges_out = nullptr,
                     Partition1D* dihedrals_out = nullptr, PolygonClusters* polygons_out = nullptr) {
@@ -294,6 +359,8 @@ void check_options(const MeshOptimizationOptions& o) {
     throw std::invalid_argument("the relative tolerance must be non-negative");
   if (o.max_iterations < 1 || o.max_rounds < 1)
     throw std::invalid_argument("iteration and round limits must be at least 1");
+  if (!(o.max_surface_distance > 0))
+    throw std::invalid_argument("the surface distance bound must be positive (or infinite)");
   if (!(o.time_budget_seconds > 0))
     throw std::invalid_argument("the time budget must be positive (or infinite)");
   if (!(o.planarize_factor >= 1))
@@ -306,6 +373,8 @@ struct EnergyGroups {
   std::vector<solver::HingeAngleConstraints::Hinge> hinges;
   std::shared_ptr<solver::HingeAngleConstraints> dihedral;  ///< null without interior edges
   int planarity_index = -1;  ///< -1 without polygons beyond triangles
+  std::shared_ptr<solver::ClosenessConstraints> closeness;
+  std::vector<double> closeness_weights;  ///< per vertex: 1, raised by the distance bound
 };
 
 /// One run of optimize_mesh(): the problem, the solver, the positions and the clusters, with
@@ -335,6 +404,7 @@ class MeshOptimizer {
     stage("E1", [] {});
     if (options_.polygon_stage && !out_of_time()) polygon_stage();
     if (groups_.planarity_index >= 0 && options_.planarize_factor > 1) planarize();
+    result_.surface_bound_met = beyond_bound_count() == 0;
     result_.mesh = with_positions(base, x_);
     result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons,
                             &result_.edges, &result_.dihedrals, &result_.polygons);
@@ -398,9 +468,10 @@ class MeshOptimizer {
     if (!planar_loops.empty())
       groups_.planarity_index = solver_.add_group(
           std::make_shared<solver::PlanarityConstraints>(planar_loops), planarity_weight_);
-    solver_.add_group(
-        std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points()),
-        w.surface / scale2);
+    groups_.closeness =
+        std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points());
+    groups_.closeness_weights.assign(n, 1.0);
+    solver_.add_group(groups_.closeness, w.surface / scale2);
     solver_.add_group(std::make_shared<solver::LaplacianConstraints>(
                           all_points, pb_.neighbours,
                           options_.tangential_smoothing ? smoothing_projectors(pb_)
@@ -454,6 +525,50 @@ class MeshOptimizer {
     result_.energy_trace.insert(result_.energy_trace.end(), r.energy.begin(), r.energy.end());
     result_.iterations += r.iterations;
     return rec;
+  }
+
+  /// Distance of vertex v at x_ to its closeness target (surface, or boundary polyline).
+  double target_distance(int v) const {
+    const Vec3 p = to_vec(x_.row(v));
+    const Vec3 q = pb_.on_boundary[v] && pb_.boundary ? pb_.boundary->closest_boundary_point(p)
+                                                      : pb_.surface->closest_point(p);
+    return norm(p - q);
+  }
+
+  /// The distance bound: each vertex beyond max_surface_distance mean edge lengths of its
+  /// target has its closeness weight multiplied by (d / (0.8 H))^2 (2 to 100 per round, 1000
+  /// in all), so that the next solve pulls it inside with a margin. Returns the number of such
+  /// vertices (0 when the bound is off) and records whether the bound is met.
+  int enforce_surface_bound() {
+    if (!std::isfinite(options_.max_surface_distance)) return 0;
+    const double bound = surface_bound();
+    int raised = 0;
+    for (int v = 0; v < x_.rows(); ++v) {
+      const double d = target_distance(v);
+      if (d <= bound) continue;
+      double& w = groups_.closeness_weights[v];
+      const double excess = d / (0.8 * bound);
+      const double next = std::min(w * std::clamp(excess * excess, 2.0, 100.0), 1e3);
+      raised += next > w;
+      w = next;
+    }
+    if (raised > 0) groups_.closeness->set_weights(groups_.closeness_weights);
+    return raised;
+  }
+
+  /// max_surface_distance in model units at the current mean edge length.
+  double surface_bound() const {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
+    return options_.max_surface_distance * b.mean_edge_length;
+  }
+
+  /// Vertices now beyond max_surface_distance of their target (0 when the bound is off).
+  int beyond_bound_count() const {
+    if (!std::isfinite(options_.max_surface_distance)) return 0;
+    const double bound = surface_bound();
+    int beyond = 0;
+    for (int v = 0; v < x_.rows(); ++v) beyond += target_distance(v) > bound;
+    return beyond;
   }
 
   /// Whether the time budget has run out (recorded in the result once it has).
@@ -530,6 +645,7 @@ class MeshOptimizer {
       rec.target_shift = std::max(centroid_shift(old_edges, edge_part_) / b0_.mean_edge_length,
                                   centroid_shift(old_dihedrals, dihedral_part_));
       rec.convexity_added = guard_convexity();
+      rec.beyond_bound = enforce_surface_bound();
       result_.solves.push_back(rec);
       if (progress_)
         progress_->report(
@@ -538,17 +654,19 @@ class MeshOptimizer {
                          rec.iterations, rec.energy_end, rec.label_changes)},
             true);
       if (rec.label_changes == 0 && rec.convexity_added == 0 &&
-          rec.target_shift <= options_.target_tolerance)
+          rec.target_shift <= options_.target_tolerance && rec.beyond_bound == 0)
         break;
     }
   }
 
-  /// Stage E2: cluster the polygons, pull each polygon's fan diagonals to its cluster's mean.
+  /// Stage E2: cluster the polygons, pull each polygon's fan diagonals to its cluster's mean
+  /// (or each polygon onto its cluster's template, with e2_shape).
   void polygon_stage() {
     const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
     PolygonClusterOptions coarse;
     coarse.tolerance = options_.e2_polygon_tolerance;
     const PolygonClusters pc = cluster_polygons(b, edge_part_, coarse);
+    if (options_.e2_shape) return shape_stage(b, pc);
     const DiagonalTemplates d = diagonal_templates(b, pc);
     if (d.pairs.empty()) return;
     auto polygon_group =
@@ -558,6 +676,21 @@ class MeshOptimizer {
       std::vector<double> targets = diagonal_targets(d, x_);
       polygon_group->set_weights(strain_weights(targets, b0_.mean_edge_length));
       polygon_group->set_targets(std::move(targets));
+    });
+  }
+
+  /// E2 in the shape form: every polygon pulled onto a rigid copy of its group's template,
+  /// in units of the mean edge length; templates updated before each round.
+  void shape_stage(const BaseMesh& b, const PolygonClusters& pc) {
+    const ShapeGroups g = shape_groups(b, pc);
+    std::vector<Points> templates = shape_templates(g, x_, {});
+    auto shape =
+        std::make_shared<solver::PolygonShapeConstraints>(g.loops, g.group_of_loop, templates);
+    solver_.add_group(shape,
+                      options_.weights.polygon / (b0_.mean_edge_length * b0_.mean_edge_length));
+    stage("E2", [&] {
+      templates = shape_templates(g, x_, templates);
+      shape->set_templates(templates);
     });
   }
 

@@ -46,6 +46,11 @@ struct MeshOptimizationOptions {
   /// by fan diagonals within that fraction of the mean edge length, as `voussoir build` does.
   /// (Measured on the Table 1 inputs, the coarse groups give fewer strict clusters after E2.)
   double e2_polygon_tolerance = std::numeric_limits<double>::infinity();
+  /// The form of E_polygon in E2: false pulls each fan diagonal to its group's mean length (as
+  /// the paper); true pulls each polygon onto a rigid copy of its group's template, the mean of
+  /// the members aligned, flattened (congruent polygons, not only equal diagonals; planar in
+  /// the same solve).
+  bool e2_shape = true;
   /// The clustering that reports K_F after optimisation (the same as `voussoir build` uses).
   PolygonClusterOptions polygons;
   /// Smooth only the tangential part of each vertex's Laplacian (the default; keeps the
@@ -59,6 +64,14 @@ struct MeshOptimizationOptions {
   double min_corner_turn_deg = 5;
   /// Run E2 after E1 (§5.1); false stops after E1.
   bool polygon_stage = true;
+  /// A bound on the distance of every vertex to its target (the surface; the original
+  /// boundary for boundary vertices), in mean edge lengths; infinity turns it off. Enforced in
+  /// E1 and E2 with adaptive weights: after every round, the closeness weight of each vertex
+  /// beyond the bound grows with the square of its excess (at most 1000-fold in all), and a
+  /// stage ends only on a round that raised none. The planarizing solve raises none (raising
+  /// them there cost planarity), so MeshOptimizationResult::surface_bound_met, measured on the
+  /// final mesh, says whether it ended within the bound.
+  double max_surface_distance = std::numeric_limits<double>::infinity();
   /// Wall-clock budget in seconds (infinity: none). When it runs out, the solve under way
   /// ends and no further E1 or E2 round starts; the planarize solve still runs (once), so that
   /// the faces come out planar: the result is the best valid mesh so far, and may overrun the
@@ -97,6 +110,7 @@ struct MeshSolveRecord {
   bool converged = false;
   double energy_start = 0, energy_end = 0;
   int label_changes = 0;    ///< edges and dihedrals whose cluster changed after this solve
+  int beyond_bound = 0;     ///< vertices beyond max_surface_distance given a larger weight after it
   int convexity_added = 0;  ///< corners given a convexity constraint after this solve
   double target_shift = 0;  ///< largest centroid change after this solve (see target_tolerance)
 };
@@ -110,9 +124,11 @@ struct MeshOptimizationResult {
   std::vector<MeshSolveRecord> solves;
   /// Solver energy after every iteration, all solves concatenated.
   std::vector<double> energy_trace;
-  int iterations = 0;                   ///< total local/global iterations
-  int convexity_constraints = 0;        ///< corners that needed a convexity constraint
-  bool stopped_by_time_budget = false;  ///< time_budget_seconds ran out before convergence
+  int iterations = 0;             ///< total local/global iterations
+  int convexity_constraints = 0;  ///< corners that needed a convexity constraint
+  bool stopped_by_time_budget = false;
+  /// Every vertex within max_surface_distance of its target at the end (true when off).
+  bool surface_bound_met = true;  ///< time_budget_seconds ran out before convergence
   double seconds = 0;
 };
 

@@ -155,7 +155,8 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd,
     MeshOptimizationOptions mo = o.mesh;
     mo.edge_clusters = ke;
     mo.dihedral_clusters = kd;
-    if (std::isfinite(o.time_budget_seconds))  // what is left of it, a little at least
+    mo.max_surface_distance = o.max_surface_distance;  // enforced by the solver, then checked
+    if (std::isfinite(o.time_budget_seconds))          // what is left of it, a little at least
       mo.time_budget_seconds = std::max(o.time_budget_seconds - since(start), 1e-3);
     r.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
     r.stopped_by_budget = r.stopped_by_budget || r.optimized->stopped_by_time_budget;
