@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/detail/json_value.h"
 #include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir {
@@ -33,9 +34,7 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["change_boundary_sides"] = o.change_boundary_sides;
   params["merge_polygon_clusters"] = o.merge_polygon_clusters;
   params["target_templates"] = o.target_templates;
-  params["time_budget_seconds"] = std::isfinite(o.time_budget_seconds)
-                                      ? ordered_json(o.time_budget_seconds)
-                                      : ordered_json(nullptr);
+  params["time_budget_seconds"] = detail::finite_or_null(o.time_budget_seconds);
   params["trial_budget"] = o.trial_budget < std::numeric_limits<int>::max()
                                ? ordered_json(o.trial_budget)
                                : ordered_json(nullptr);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/detail/json_value.h"
 #include "voussoir/io/obj.h"
 
 namespace voussoir {
@@ -62,12 +63,8 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   params["planarize_factor"] = o.planarize_factor;
   params["min_corner_turn_deg"] = o.min_corner_turn_deg;
   params["tangential_smoothing"] = o.tangential_smoothing;
-  params["max_surface_distance_h"] = std::isfinite(o.max_surface_distance)
-                                         ? ordered_json(o.max_surface_distance)
-                                         : ordered_json(nullptr);
-  params["time_budget_seconds"] = std::isfinite(o.time_budget_seconds)
-                                      ? ordered_json(o.time_budget_seconds)
-                                      : ordered_json(nullptr);
+  params["max_surface_distance_h"] = detail::finite_or_null(o.max_surface_distance);
+  params["time_budget_seconds"] = detail::finite_or_null(o.time_budget_seconds);
   j["parameters"] = params;
   j["before"] = quality_json(r.before);
   j["after"] = quality_json(r.after);
