@@ -537,8 +537,8 @@ class MeshOptimizer {
 
   /// The distance bound: each vertex beyond max_surface_distance mean edge lengths of its
   /// target has its closeness weight multiplied by (d / (0.8 H))^2 (2 to 100 per round, 1000
-  /// in all), so that the next solve pulls it inside with a margin. Returns the number of such
-  /// vertices (0 when the bound is off) and records whether the bound is met.
+  /// in all), so that the next solve pulls it inside with a margin. Returns the number of
+  /// vertices whose weight grew (0 when the bound is off or every weight is at its cap).
   int enforce_surface_bound() {
     if (!std::isfinite(options_.max_surface_distance)) return 0;
     const double bound = surface_bound();

@@ -26,7 +26,7 @@ struct MeshEnergyWeights {
   double planarity = 1;  ///< λ3, E_planar: faces planar
   double surface = 1;  ///< λ4, E_surf: vertices on the surface (boundary vertices on the boundary)
   double smoothness = 1;  ///< λ5, E_smth: uniform Laplacian → 0
-  double polygon = 1;     ///< λ6, E_polygon (E2 only): fan diagonals → the polygon template
+  double polygon = 1;     ///< λ6, E_polygon (E2 only): polygons → their group template
 };
 
 struct MeshOptimizationOptions {
