@@ -21,6 +21,56 @@ struct OptimizeMeshArgs {
   int threads = 0;
 };
 
+// The optimisation's options: the parsed ones with the flags and --lambda applied.
+MeshOptimizationOptions options_from_args(const OptimizeMeshArgs& args) {
+  MeshOptimizationOptions options = args.options;
+  options.polygon_stage = !args.no_e2;
+  options.e2_shape = !args.e2_diagonals;
+  if (!args.lambda.empty()) {
+    for (double l : args.lambda)
+      if (!(l >= 0) || !std::isfinite(l))
+        throw InputError("--lambda", 0, "weights must be finite and non-negative");
+    MeshEnergyWeights& w = options.weights;
+    w.edge = args.lambda[0], w.dihedral = args.lambda[1], w.planarity = args.lambda[2];
+    w.surface = args.lambda[3], w.smoothness = args.lambda[4], w.polygon = args.lambda[5];
+    if (!(w.surface > 0)) throw InputError("--lambda", 0, "the surface weight λ4 must be positive");
+  }
+  return options;
+}
+
+// `voussoir optimize-mesh`: read, optimise, write, report.
+int run_optimize_mesh(const OptimizeMeshArgs& args) {
+  const auto limit = limit_threads(args.threads);
+  const MeshOptimizationOptions options = options_from_args(args);
+  ObjReadOptions read;
+  read.require_manifold = true;
+  const ObjData base = read_obj(args.base_mesh, read);
+  const ObjData surface = args.surface.empty() ? base : read_obj(args.surface);
+  TerminalProgress progress(args.quiet);
+  MeshOptimizationResult r;
+  try {
+    r = optimize_mesh(base.mesh, surface.mesh, options, &progress);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.base_mesh.string(), 0, e.what());
+  }
+  ensure_not_an_input(args.out / "base_mesh_optimized.obj", {args.base_mesh, args.surface});
+  write_mesh_optimization_outputs(r, options, args.out);
+  if (!args.quiet) {
+    fmt::print("{}", mesh_optimization_table(r));
+    fmt::print("  wrote {} and {}\n", (args.out / "base_mesh_optimized.obj").string(),
+               (args.out / "optimize_mesh.json").string());
+  }
+  fmt::print(
+      "K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  "
+      "planarity {:.2g}  surface {:.3g}  "
+      "{} iterations  {:.2f} s\n",
+      options.edge_clusters, options.dihedral_clusters, r.before.polygon_clusters,
+      r.after.polygon_clusters, r.before.edge_id_groups, r.after.edge_id_groups, r.after.terms.edge,
+      r.after.terms.dihedral, r.after.worst_planarity / r.after.mean_edge_length,
+      r.after.worst_surface_distance, r.iterations, r.seconds);
+  return kOk;
+}
+
 }  // namespace
 
 Runner add_optimize_mesh_command(CLI::App& app) {
@@ -90,50 +140,7 @@ Runner add_optimize_mesh_command(CLI::App& app) {
                 "each polygon onto a rigid copy of its group's template, congruent polygons)");
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
-  return [args]() -> int {
-    const auto limit = limit_threads(args->threads);
-    MeshOptimizationOptions options = args->options;
-    options.polygon_stage = !args->no_e2;
-    options.e2_shape = !args->e2_diagonals;
-    if (!args->lambda.empty()) {
-      for (double l : args->lambda)
-        if (!(l >= 0) || !std::isfinite(l))
-          throw InputError("--lambda", 0, "weights must be finite and non-negative");
-      MeshEnergyWeights& w = options.weights;
-      w.edge = args->lambda[0], w.dihedral = args->lambda[1], w.planarity = args->lambda[2];
-      w.surface = args->lambda[3], w.smoothness = args->lambda[4], w.polygon = args->lambda[5];
-      if (!(w.surface > 0))
-        throw InputError("--lambda", 0, "the surface weight λ4 must be positive");
-    }
-    ObjReadOptions read;
-    read.require_manifold = true;
-    const ObjData base = read_obj(args->base_mesh, read);
-    const ObjData surface = args->surface.empty() ? base : read_obj(args->surface);
-    TerminalProgress progress(args->quiet);
-    MeshOptimizationResult r;
-    try {
-      r = optimize_mesh(base.mesh, surface.mesh, options, &progress);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args->base_mesh.string(), 0, e.what());
-    }
-    ensure_not_an_input(args->out / "base_mesh_optimized.obj", {args->base_mesh, args->surface});
-    write_mesh_optimization_outputs(r, options, args->out);
-    if (!args->quiet) {
-      fmt::print("{}", mesh_optimization_table(r));
-      fmt::print("  wrote {} and {}\n", (args->out / "base_mesh_optimized.obj").string(),
-                 (args->out / "optimize_mesh.json").string());
-    }
-    fmt::print(
-        "K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  "
-        "planarity {:.2g}  surface {:.3g}  "
-        "{} iterations  {:.2f} s\n",
-        options.edge_clusters, options.dihedral_clusters, r.before.polygon_clusters,
-        r.after.polygon_clusters, r.before.edge_id_groups, r.after.edge_id_groups,
-        r.after.terms.edge, r.after.terms.dihedral,
-        r.after.worst_planarity / r.after.mean_edge_length, r.after.worst_surface_distance,
-        r.iterations, r.seconds);
-    return kOk;
-  };
+  return [args]() -> int { return run_optimize_mesh(*args); };
 }
 
 }  // namespace voussoir::cli
