@@ -15,16 +15,12 @@ listed with their messages.
 import argparse
 import json
 import math
+import os
 import statistics
 import sys
 
-
-def base_name(entry):
-    """The benchmark's name without what Google Benchmark appends (/iterations:1, ...)."""
-    name = entry.get("run_name") or entry["name"]
-    parts = [p for p in name.split("/")
-             if p.split(":")[0] not in ("iterations", "repeats", "min_time", "threads")]
-    return "/".join(parts)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from merge_bench_table import base_name  # noqa: E402  (the benchmark name without GB's suffixes)
 
 
 def seconds(entry):

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "voussoir/geometry/detail/kabsch.h"
+
 namespace voussoir {
 
 RigidTransform RigidTransform::inverse() const {
@@ -43,10 +45,7 @@ RigidTransform best_rigid_transform(std::span<const Vec3> from, std::span<const 
   for (std::size_t i = 0; i < from.size(); ++i)
     h += (Eigen::Vector3d(from[i].x, from[i].y, from[i].z) - cf) *
          (Eigen::Vector3d(to[i].x, to[i].y, to[i].z) - ct).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;  // no reflection
-  const Eigen::Matrix3d rot = svd.matrixV() * d * svd.matrixU().transpose();
+  const Eigen::Matrix3d rot = detail::rotation_from_covariance(h);
   const Eigen::Vector3d tr = ct - rot * cf;
   RigidTransform out;
   for (int i = 0; i < 3; ++i)

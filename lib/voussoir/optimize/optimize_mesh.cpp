@@ -1,6 +1,5 @@
 #include "voussoir/optimize/optimize_mesh.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -240,8 +239,7 @@ Points centred_loop(const Points& x, const std::vector<int>& loop) {
 
 // The points projected onto their least-squares plane through the origin (centred input).
 Points flattened(const Points& p) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(p.transpose() * p);
-  const Eigen::RowVector3d n = eig.eigenvectors().col(0).transpose();
+  const Eigen::RowVector3d n = solver::best_fit_normal(p);
   return p - (p * n.transpose()) * n;
 }
 

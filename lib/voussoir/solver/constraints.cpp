@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "voussoir/geometry/detail/kabsch.h"
 #include "voussoir/geometry/dmath.h"
 
 namespace voussoir::solver {
@@ -47,10 +48,35 @@ void for_each_constraint(int count, const Body& body) {
   });
 }
 
+// Row offsets of loops of at least 3 points, one row per point.
+std::vector<int> loop_offsets(const std::vector<std::vector<int>>& loops, const char* what) {
+  std::vector<int> offsets(1, 0);
+  for (const auto& loop : loops) {
+    if (loop.size() < 3)
+      throw std::invalid_argument(fmt::format("{}: a loop with fewer than 3 points", what));
+    offsets.push_back(offsets.back() + static_cast<int>(loop.size()));
+  }
+  return offsets;
+}
+
 // Adds the row "mean of `points`" (coefficient `scale` each) to `row`.
 void add_mean(int row, const std::vector<int>& points, double scale,
               std::vector<Eigen::Triplet<double>>& t) {
   for (int p : points) t.emplace_back(row, p, scale / static_cast<double>(points.size()));
+}
+
+// The rows "each point of each loop minus the loop's mean", from `first_row` on.
+int append_centred_rows(const std::vector<std::vector<int>>& loops, const std::vector<int>& offsets,
+                        int first_row, std::vector<Eigen::Triplet<double>>& t) {
+  for (std::size_t c = 0; c < loops.size(); ++c) {
+    const auto& loop = loops[c];
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const int row = first_row + offsets[c] + static_cast<int>(k);
+      t.emplace_back(row, loop[k], 1.0);
+      add_mean(row, loop, -1.0, t);
+    }
+  }
+  return offsets.back();
 }
 
 }  // namespace
@@ -93,33 +119,23 @@ void DistanceConstraints::project(const Points& ax, Points& p) const {
 // ---- planarity ----------------------------------------------------------------------------
 
 PlanarityConstraints::PlanarityConstraints(std::vector<std::vector<int>> loops)
-    : loops_(std::move(loops)) {
-  offsets_.assign(1, 0);
-  for (const auto& loop : loops_) {
-    if (loop.size() < 3) throw std::invalid_argument("planarity: a loop with fewer than 3 points");
-    offsets_.push_back(offsets_.back() + static_cast<int>(loop.size()));
-  }
-}
+    : loops_(std::move(loops)), offsets_(loop_offsets(loops_, "planarity")) {}
 
 int PlanarityConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
-  for (int c = 0; c < size(); ++c) {
-    const auto& loop = loops_[c];
-    for (std::size_t k = 0; k < loop.size(); ++k) {
-      const int row = first_row + offsets_[c] + static_cast<int>(k);
-      t.emplace_back(row, loop[k], 1.0);
-      add_mean(row, loop, -1.0, t);
-    }
-  }
-  return offsets_.back();
+  return append_centred_rows(loops_, offsets_, first_row, t);
+}
+
+Eigen::RowVector3d best_fit_normal(const Eigen::Ref<const Points>& centred) {
+  const Eigen::Matrix3d cov = centred.transpose() * centred;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  return eig.eigenvectors().col(0).transpose();  // smallest variance
 }
 
 void PlanarityConstraints::project(const Points& ax, Points& p) const {
   for_each_constraint(size(), [&](int c) {
     const int r0 = offsets_[c], len = offsets_[c + 1] - offsets_[c];
     const auto rows = ax.middleRows(r0, len);  // centred points
-    const Eigen::Matrix3d cov = rows.transpose() * rows;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    const Eigen::RowVector3d n = eig.eigenvectors().col(0).transpose();  // smallest variance
+    const Eigen::RowVector3d n = best_fit_normal(rows);
     p.middleRows(r0, len) = rows - (rows * n.transpose()) * n;
   });
 }
@@ -129,14 +145,11 @@ void PlanarityConstraints::project(const Points& ax, Points& p) const {
 PolygonShapeConstraints::PolygonShapeConstraints(std::vector<std::vector<int>> loops,
                                                  std::vector<int> group_of_loop,
                                                  std::vector<Points> templates)
-    : loops_(std::move(loops)), group_of_loop_(std::move(group_of_loop)) {
+    : loops_(std::move(loops)),
+      group_of_loop_(std::move(group_of_loop)),
+      offsets_(loop_offsets(loops_, "polygon shape")) {
   if (group_of_loop_.size() != loops_.size())
     throw std::invalid_argument("polygon shape: one group per loop is required");
-  offsets_.assign(1, 0);
-  for (const auto& loop : loops_) {
-    if (loop.size() < 3) throw std::invalid_argument("polygon shape: a loop with < 3 points");
-    offsets_.push_back(offsets_.back() + static_cast<int>(loop.size()));
-  }
   set_templates(std::move(templates));
 }
 
@@ -153,23 +166,11 @@ void PolygonShapeConstraints::set_templates(std::vector<Points> templates) {
 
 int PolygonShapeConstraints::append_rows(int first_row,
                                          std::vector<Eigen::Triplet<double>>& t) const {
-  for (int c = 0; c < size(); ++c) {
-    const auto& loop = loops_[c];
-    for (std::size_t k = 0; k < loop.size(); ++k) {
-      const int row = first_row + offsets_[c] + static_cast<int>(k);
-      t.emplace_back(row, loop[k], 1.0);
-      add_mean(row, loop, -1.0, t);
-    }
-  }
-  return offsets_.back();
+  return append_centred_rows(loops_, offsets_, first_row, t);
 }
 
 Eigen::Matrix3d best_rotation(const Points& from, const Points& to) {
-  const Eigen::Matrix3d h = from.transpose() * to;
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
-  return svd.matrixV() * d * svd.matrixU().transpose();
+  return detail::rotation_from_covariance(from.transpose() * to);
 }
 
 void PolygonShapeConstraints::project(const Points& ax, Points& p) const {

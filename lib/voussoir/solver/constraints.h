@@ -76,6 +76,10 @@ class PolygonShapeConstraints : public ConstraintGroup {
   std::vector<int> offsets_;
 };
 
+/// The unit normal of the least-squares plane through the origin of centred points (the
+/// direction of smallest variance): the planarity projection's normal.
+Eigen::RowVector3d best_fit_normal(const Eigen::Ref<const Points>& centred);
+
 /// The rotation R (no reflection) minimising |from R^T - to|^2 for centred corresponding rows
 /// (Kabsch): from R^T is `from` turned onto `to`.
 Eigen::Matrix3d best_rotation(const Points& from, const Points& to);
