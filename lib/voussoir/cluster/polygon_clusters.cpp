@@ -7,57 +7,101 @@
 #include <map>
 #include <stdexcept>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "voussoir/geometry/rigid.h"
 
 namespace voussoir {
 
 namespace {
 
-double distance(const std::vector<double>& a, const std::vector<double>& b) {
+double distance(const double* a, const double* b, std::size_t d) {
   double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  for (std::size_t i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
   return std::sqrt(s);
 }
 
-/// Lloyd's k-means on vectors from a deterministic farthest-point start.
-std::vector<int> kmeans_vectors(const std::vector<std::vector<double>>& x, int k,
-                                std::vector<std::vector<double>>& centres) {
-  const int n = static_cast<int>(x.size());
-  centres = {x[0]};
-  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
-  while (static_cast<int>(centres.size()) < k) {
-    int far = 0;
-    for (int i = 0; i < n; ++i) {
-      nearest[i] = std::min(nearest[i], distance(x[i], centres.back()));
+double distance(const std::vector<double>& a, const std::vector<double>& b) {
+  return distance(a.data(), b.data(), a.size());
+}
+
+/// Vectors of one length, stored row after row.
+struct Rows {
+  std::size_t n = 0, d = 0;
+  std::vector<double> v;
+  explicit Rows(const std::vector<std::vector<double>>& x) : n(x.size()), d(x[0].size()) {
+    v.reserve(n * d);
+    for (const auto& xi : x) v.insert(v.end(), xi.begin(), xi.end());
+  }
+  Rows(std::size_t rows, std::size_t dim) : n(rows), d(dim), v(rows * dim, 0.0) {}
+  const double* row(std::size_t i) const { return v.data() + i * d; }
+  double* row(std::size_t i) { return v.data() + i * d; }
+};
+
+/// Index of the centre nearest to `p`, the first of equals.
+int nearest_centre(const double* p, const Rows& centres) {
+  int best = 0;
+  double best_distance = distance(p, centres.row(0), centres.d);
+  for (std::size_t c = 1; c < centres.n; ++c) {
+    const double dc = distance(p, centres.row(c), centres.d);
+    if (dc < best_distance) best = static_cast<int>(c), best_distance = dc;
+  }
+  return best;
+}
+
+/// Deterministic farthest-point start: the first vector, then repeatedly the one farthest
+/// from the centres so far (the first of equals).
+Rows farthest_point_centres(const Rows& x, int k) {
+  Rows centres(k, x.d);
+  std::copy(x.row(0), x.row(0) + x.d, centres.row(0));
+  std::vector<double> nearest(x.n, std::numeric_limits<double>::infinity());
+  for (int c = 1; c < k; ++c) {
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < x.n; ++i) {
+      nearest[i] = std::min(nearest[i], distance(x.row(i), centres.row(c - 1), x.d));
       if (nearest[i] > nearest[far]) far = i;
     }
-    centres.push_back(x[far]);
+    std::copy(x.row(far), x.row(far) + x.d, centres.row(c));
   }
-  std::vector<int> label(n, -1);
+  return centres;
+}
+
+/// Each centre moved to the mean of its members (summed in index order); an empty cluster
+/// keeps its centre.
+void update_centres(const Rows& x, const std::vector<int>& label, Rows& centres) {
+  Rows sum(centres.n, x.d);
+  std::vector<int> count(centres.n, 0);
+  for (std::size_t i = 0; i < x.n; ++i) {
+    double* s = sum.row(label[i]);
+    for (std::size_t d = 0; d < x.d; ++d) s[d] += x.row(i)[d];
+    ++count[label[i]];
+  }
+  for (std::size_t c = 0; c < centres.n; ++c)
+    if (count[c] > 0)
+      for (std::size_t d = 0; d < x.d; ++d) centres.row(c)[d] = sum.row(c)[d] / count[c];
+}
+
+/// Lloyd's k-means on vectors from a deterministic farthest-point start. Written by hand (no
+/// packaged library gives this start and tie rule); the assignment step runs in parallel, each
+/// vector on its own, so the labels do not depend on the thread count.
+std::vector<int> kmeans_vectors(const std::vector<std::vector<double>>& vectors, int k,
+                                std::vector<std::vector<double>>& centres_out) {
+  const Rows x(vectors);
+  Rows centres = farthest_point_centres(x, k);
+  std::vector<int> label(x.n, -1), next(x.n);
   for (int iteration = 0; iteration < 100; ++iteration) {
-    bool changed = false;
-    for (int i = 0; i < n; ++i) {
-      int best = 0;
-      for (int c = 1; c < k; ++c)
-        if (distance(x[i], centres[c]) < distance(x[i], centres[best])) best = c;
-      if (best != label[i]) label[i] = best, changed = true;
-    }
-    if (!changed) break;
-    for (int c = 0; c < k; ++c) {
-      std::vector<double> sum(x[0].size(), 0.0);
-      int count = 0;
-      for (int i = 0; i < n; ++i)
-        if (label[i] == c) {
-          for (std::size_t d = 0; d < sum.size(); ++d) sum[d] += x[i][d];
-          ++count;
-        }
-      if (count > 0)
-        for (auto& v : sum) v /= count;
-      else
-        sum = centres[c];
-      centres[c] = sum;
-    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.n, 64), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i)
+        next[i] = nearest_centre(x.row(i), centres);
+    });
+    if (next == label) break;
+    label = next;
+    update_centres(x, label, centres);
   }
+  centres_out.assign(centres.n, {});
+  for (std::size_t c = 0; c < centres.n; ++c)
+    centres_out[c].assign(centres.row(c), centres.row(c) + x.d);
   return label;
 }
 
