@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -901,19 +902,32 @@ class MergeLoop {
     ++stats.trials;
   }
 
-  /// Clusters worth modifying: the m cheapest that have at least one feasible target, each
-  /// with its n closest targets.
-  std::vector<std::vector<MergeCandidate>> candidates() const {
-    std::vector<std::vector<MergeCandidate>> out;
+  /// Hands `visit` the target lists of the clusters worth modifying, in order (the m cheapest
+  /// that have at least one feasible target, each with its n closest targets), each list made
+  /// just before it is visited: a round that merges early does not pay for the lists after it.
+  /// Stops when `visit` returns true.
+  void visit_candidates(const std::function<bool(const std::vector<MergeCandidate>&)>& visit) {
     const int m = options_.modify_candidates > 0 ? options_.modify_candidates
                                                  : std::numeric_limits<int>::max();
     const int n = options_.target_candidates > 0 ? options_.target_candidates
                                                  : std::numeric_limits<int>::max();
+    int lists = 0;
     for (int c : state_.modification_candidates(state_.template_count())) {
-      if (static_cast<int>(out.size()) >= m) break;
-      auto t = state_.target_candidates(c, n);
-      if (!t.empty()) out.push_back(std::move(t));
+      if (lists >= m) break;
+      const std::vector<MergeCandidate> targets = state_.target_candidates(c, n);
+      if (targets.empty()) continue;
+      ++lists;
+      if (visit(targets)) return;
     }
+  }
+
+  /// All of visit_candidates' lists, made before any is tried.
+  std::vector<std::vector<MergeCandidate>> candidates() {
+    std::vector<std::vector<MergeCandidate>> out;
+    visit_candidates([&](const std::vector<MergeCandidate>& targets) {
+      out.push_back(targets);
+      return false;
+    });
     return out;
   }
 
@@ -944,12 +958,14 @@ class MergeLoop {
     bool keep_going = !result_.started_invalid && !reached_target();
     while (keep_going && !out_of_budget()) {
       bool merged = false;
-      for (const auto& targets : candidates()) {
+      // Failed trials leave the state as it was, so a list made after them is the one that
+      // would have been made before.
+      visit_candidates([&](const std::vector<MergeCandidate>& targets) {
         for (const MergeCandidate& c : targets)
           if ((merged = try_candidate(c))) break;
         report("merge", false);
-        if (merged || out_of_budget()) break;
-      }
+        return merged || out_of_budget();
+      });
       keep_going = merged && !reached_target();
     }
   }
