@@ -13,10 +13,11 @@
 //                base_mesh_optimized.obj when that directory exists (their code run on our
 //                machines), else result/.../base_mesh_optimized.obj (--their-mesh result
 //                prefers the latter).
-// Merge: exhaustive (m = n = 0) with merges across polygon clusters, polygon tolerance 0.05, by
-// default (--m, --n, --merge-polygons/--no-merge-polygons, --polygon-tolerance). The final
-// structure M' of every variant is evaluated exactly under the rigorous definition (Eq. 3 is
-// decided by it) and the upstream one (the rules of the authors' code, which Table 1 uses).
+// Merge: exhaustive (m = n = 0) with merges across polygon clusters, polygon tolerance inf
+// (edge-ID groups, the authors' K_F), by default (--m, --n, --merge-polygons /
+// --no-merge-polygons, --polygon-tolerance). The final structure M' of every variant is
+// evaluated exactly under the rigorous definition (Eq. 3 is decided by it) and the upstream one
+// (the rules of the authors' code, which Table 1 uses).
 //
 // Writes table1.csv (one line per row and variant, all values at full precision, with the
 // paper's values and the ratios), table1_times.csv (the times of the same lines and the
@@ -303,10 +304,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-merge-polygons", no_merge_polygons,
                "merge: only within polygon clusters (the paper's rule)")
       ->excludes(mp);
-  app.add_option("--polygon-tolerance", o.polygon_tolerance,
-                 "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
-                 "mean edge length "
-                 "(default 0.05; inf = edge-ID groups, like the authors' K_F)")
+  app.add_option(
+         "--polygon-tolerance", o.polygon_tolerance,
+         "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
+         "mean edge length "
+         "(default inf = edge-ID groups, like the authors' K_F; voussoir build's default is 0.05)")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             try {

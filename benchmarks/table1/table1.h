@@ -54,7 +54,9 @@ struct Options {
        progress = false;
   int m = 0, n = 0, jobs = 1, threads = 0;
   bool merge_polygons = true;
-  double polygon_tolerance = voussoir::PolygonClusterOptions{}.tolerance;
+  /// Polygon clusters are edge-ID groups (inf), as the authors count K_F: the same K_F as the
+  /// table's, and lower K_S on most rows. --polygon-tolerance 0.05 gives voussoir build's.
+  double polygon_tolerance = std::numeric_limits<double>::infinity();
   double time_budget = 0;  ///< seconds per variant for the merge; 0: none
   /// Merge trials per variant; 0: none. A work budget rather than a time budget, so that a
   /// row it stops gives the same result on every machine.
