@@ -29,6 +29,8 @@ target_link_libraries(voussoir_merge_bench PRIVATE
 # whole pipeline and build + merge on their optimized mesh; CSV + Markdown (scripts/bench table1).
 add_executable(voussoir_table1 table1/main.cpp table1/reference.cpp table1/runners.cpp table1/writers.cpp)
 target_compile_definitions(voussoir_table1 PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# tools/commands.h: the command-line validators it shares with the voussoir program.
+target_include_directories(voussoir_table1 PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(voussoir_table1 PRIVATE
   voussoir voussoir_support CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 

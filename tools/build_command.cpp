@@ -137,7 +137,8 @@ Runner add_build_command(CLI::App& app) {
   add_polygon_tolerance_option(
       *cmd, args->polygon_tolerance,
       "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
-      "fraction of the mean edge length (default 0.05)");
+      "fraction of the mean edge length (default 0.05; inf: edge-ID groups, like the authors' "
+      "K_F)");
   add_definition_option(*cmd, args->definition,
                         "metric definition for M': rigorous (default) or upstream");
   CLI::Option* merge =

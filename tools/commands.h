@@ -87,11 +87,24 @@ inline CLI::Option* add_definition_option(CLI::App& cmd, std::string& definition
       ->check(CLI::IsMember({"rigorous", "upstream"}));
 }
 
-/// --polygon-tolerance F >= 0 (polygon clusters' fan-diagonal tolerance, a fraction of the mean
-/// edge length), with the command's own help.
+/// A number >= 0, or inf (CLI11's NonNegativeNumber stops at the largest double).
+inline const CLI::Validator kNonNegativeOrInf(
+    [](std::string& text) -> std::string {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && v >= 0) return "";
+      } catch (const std::exception&) {
+      }
+      return "must be a number >= 0 or inf, got '" + text + "'";
+    },
+    "NONNEGATIVE|inf");
+
+/// --polygon-tolerance F >= 0 or inf (polygon clusters' fan-diagonal tolerance, a fraction of
+/// the mean edge length; inf: edge-ID groups), with the command's own help.
 inline CLI::Option* add_polygon_tolerance_option(CLI::App& cmd, double& tolerance,
                                                  const std::string& help) {
-  return cmd.add_option("--polygon-tolerance", tolerance, help)->check(CLI::NonNegativeNumber);
+  return cmd.add_option("--polygon-tolerance", tolerance, help)->check(kNonNegativeOrInf);
 }
 
 /// Limits TBB to `threads` workers for the lifetime of the returned object (0: no limit).

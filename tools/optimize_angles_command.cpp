@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -102,6 +103,14 @@ class BuildJson {
     return x;
   }
 
+  /// A number >= 0, or "inf" (how build.json writes an infinite polygon tolerance).
+  double tolerance(const std::string& section, const std::string& key) const {
+    const json& v = at(section, key);
+    if (v.is_string() && v.get<std::string>() == "inf")
+      return std::numeric_limits<double>::infinity();
+    return number(section, key, false);
+  }
+
   int positive_integer(const std::string& section, const std::string& key) const {
     const json& v = at(section, key);
     if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1'000'000'000)
@@ -134,7 +143,7 @@ BuildRecord read_build_record(const fs::path& path) {
   o.edge_clusters = j.positive_integer("parameters", "K_E");
   o.dihedral_clusters = j.positive_integer("parameters", "K_D");
   o.beta_deg = j.number("parameters", "beta_deg", true);
-  o.polygons.tolerance = j.number("parameters", "polygon_tolerance", false);
+  o.polygons.tolerance = j.tolerance("parameters", "polygon_tolerance");
   const std::string definition = j.string("parameters", "definition");
   const auto d = parse_metric_definition(definition);
   if (!d)

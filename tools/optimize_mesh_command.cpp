@@ -127,13 +127,13 @@ Runner add_optimize_mesh_command(CLI::App& app) {
   add_polygon_tolerance_option(
       *cmd, o.polygons.tolerance,
       "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "
-      "the mean edge length (default 0.05, as in `voussoir build`)");
+      "the mean edge length (default 0.05, as in `voussoir build`; inf: edge-ID groups)");
   cmd->add_option(
          "--e2-polygon-tolerance", o.e2_polygon_tolerance,
          "fan-diagonal tolerance of the polygon clusters E2 pulls together, as a fraction of "
          "the mean edge length (default inf: group by edge-cluster IDs alone, as the authors' "
          "code)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeOrInf);
   cmd->add_flag("--no-e2", args->no_e2, "stop after E1 (no polygon stage)");
   cmd->add_flag("--e2-diagonals", args->e2_diagonals,
                 "E2 as in the paper: pull fan diagonals to their group's mean lengths (default: "

@@ -97,7 +97,7 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
   add_polygon_tolerance_option(
       cmd, args.polygon_tolerance,
       "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction "
-      "of the mean edge length (default 0.05)");
+      "of the mean edge length (default 0.05; inf: edge-ID groups, like the authors' K_F)");
   add_definition_option(cmd, args.definition, "metric definition: rigorous (default) or upstream");
   cmd.add_flag("--no-optimize", args.no_optimize,
                "build on the remeshed base mesh without optimizing it");

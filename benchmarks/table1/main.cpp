@@ -40,6 +40,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "commands.h"
 #include "support/data_dirs.h"
 #include "table1.h"
 #include "voussoir/io/atomic_file.h"
@@ -309,17 +310,7 @@ int main(int argc, char** argv) {
          "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
          "mean edge length "
          "(default inf = edge-ID groups, like the authors' K_F; voussoir build's default is 0.05)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            try {
-              std::size_t used = 0;
-              const double v = std::stod(text, &used);
-              if (used == text.size() && v >= 0) return "";
-            } catch (...) {
-            }
-            return "must be a number >= 0 or inf, got '" + text + "'";
-          },
-          "TOLERANCE"));
+      ->check(voussoir::cli::kNonNegativeOrInf);
   app.add_option("--their-mesh", o.their_mesh,
                  "theirs-mesh input: run = upstream-run/<case>/ when it exists, else result/ "
                  "(default); result = the "

@@ -11,6 +11,7 @@
 #include <tbb/info.h>
 
 #include "table1.h"
+#include "voussoir/io/detail/json_value.h"
 #include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir::table1 {
@@ -506,13 +507,11 @@ ordered_json errors_json(const std::optional<ErrorSummary>& e) {
 }
 
 ordered_json options_json(const Options& o) {
-  return {
-      {"m", o.m},
-      {"n", o.n},
-      {"merge_polygons", o.merge_polygons},
-      {"polygon_tolerance", std::isfinite(o.polygon_tolerance) ? ordered_json(o.polygon_tolerance)
-                                                               : ordered_json("inf")},
-      {"their_mesh", o.their_mesh}};
+  return {{"m", o.m},
+          {"n", o.n},
+          {"merge_polygons", o.merge_polygons},
+          {"polygon_tolerance", voussoir::detail::number_or_inf(o.polygon_tolerance)},
+          {"their_mesh", o.their_mesh}};
 }
 
 ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, double wall) {

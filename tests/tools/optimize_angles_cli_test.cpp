@@ -204,6 +204,24 @@ TEST(OptimizeAnglesCli, BuildMergeGivesTheSameStructure) {
       << b.out;
 }
 
+TEST(OptimizeAnglesCli, InfinitePolygonToleranceRoundTripsThroughBuildJson) {
+  // inf groups polygons by edge IDs alone (the authors' K_F): build.json writes it as "inf",
+  // and optimize-angles rebuilds with it, as build --merge does.
+  TempDir tmp{"voussoir_optimize_angles_cli_test"};
+  const fs::path dir = tmp / "build", out = tmp / "merged", direct = tmp / "direct";
+  const std::string inf = " --polygon-tolerance inf";
+  ASSERT_EQ(testing::run_cli(tmp, build_args(dir) + inf + " --quiet").status, 0);
+  EXPECT_EQ(json::parse(read_text(dir / "build.json"))["parameters"]["polygon_tolerance"], "inf");
+  const RunResult a = testing::run_cli(tmp, optimize_args(dir, " --quiet --out " + quote(out)));
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(testing::run_cli(tmp, build_args(direct) + inf + " --merge --quiet").status, 0);
+  EXPECT_EQ(read_text(direct / "structure_M_prime.obj"), read_text(out / "structure_M_prime.obj"));
+  EXPECT_EQ(json::parse(read_text(out / "build.json"))["parameters"]["polygon_tolerance"], "inf");
+  for (const std::string bad : {"-1", "abc", "nan"})
+    expect_bad_input(testing::run_cli(tmp, build_args(tmp / "bad") + " --polygon-tolerance " + bad),
+                     "--polygon-tolerance: must be a number >= 0 or inf, got '" + bad + "'");
+}
+
 TEST(OptimizeAnglesCli, QuietPrintsOnlyTheSummaryLine) {
   TempDir tmp{"voussoir_optimize_angles_cli_test"};
   const fs::path dir = tmp / "build";

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/detail/json_value.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
 
@@ -191,7 +192,7 @@ void add_build_summary(const BuildResult& r, ordered_json& j) {
                      {"K_E", r.options.edge_clusters},
                      {"K_D", r.options.dihedral_clusters},
                      {"beta_deg", r.options.beta_deg},
-                     {"polygon_tolerance", r.options.polygons.tolerance},
+                     {"polygon_tolerance", detail::number_or_inf(r.options.polygons.tolerance)},
                      {"definition", std::string(to_string(r.options.metrics.definition))}};
   j["counts"] = {{"N", r.base.mesh.faces.size()},
                  {"K_E", r.edges.centroid.size()},

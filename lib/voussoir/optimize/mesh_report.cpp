@@ -54,10 +54,8 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   params["max_iterations"] = o.max_iterations;
   params["max_rounds"] = o.max_rounds;
   params["target_tolerance"] = o.target_tolerance;
-  params["e2_polygon_tolerance"] = std::isfinite(o.e2_polygon_tolerance)
-                                       ? ordered_json(o.e2_polygon_tolerance)
-                                       : ordered_json("inf");
-  params["polygon_tolerance"] = o.polygons.tolerance;
+  params["e2_polygon_tolerance"] = detail::number_or_inf(o.e2_polygon_tolerance);
+  params["polygon_tolerance"] = detail::number_or_inf(o.polygons.tolerance);
   params["polygon_stage"] = o.polygon_stage;
   params["e2_shape"] = o.e2_shape;
   params["planarize_factor"] = o.planarize_factor;

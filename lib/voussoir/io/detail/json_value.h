@@ -12,4 +12,10 @@ inline nlohmann::ordered_json finite_or_null(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
+/// The value, or the string "inf" where it is +infinity (a tolerance that groups everything).
+inline nlohmann::ordered_json number_or_inf(double value) {
+  return std::isinf(value) && value > 0 ? nlohmann::ordered_json("inf")
+                                        : nlohmann::ordered_json(value);
+}
+
 }  // namespace voussoir::detail
