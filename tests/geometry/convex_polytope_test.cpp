@@ -206,6 +206,37 @@ TEST(ConvexPolytope, ContainsIsExact) {
   EXPECT_FALSE(contains(tet, {0.25, 0.25, 0.5 + 0x1p-53}));
 }
 
+TEST(ConvexPolytope, VerticesWithinRoundingOfAPlaneAreCutExactly) {
+  // The box 0 <= x <= 1/3 (the plane 3x - 1 = 0: its vertices' x is not a double), cut by
+  // x <= fl(1/3), 1.9e-17 below 1/3, and by x <= the next double, 3.7e-17 above. Doubles
+  // cannot tell either side (the vertices' coordinates round to fl(1/3) itself); the second,
+  // double-double filter and the exact test must agree that the first plane cuts a sliver
+  // and the second nothing.
+  const double third = 1.0 / 3, above = std::nextafter(third, 1.0);
+  const std::vector<Halfspace> box = {{{3, 0, 0}, -1}, {{-1, 0, 0}, 0}, {{0, 1, 0}, -1},
+                                      {{0, -1, 0}, 0}, {{0, 0, 1}, -1}, {{0, 0, -1}, 0}};
+  const ConvexPolytope a = polytope_from_halfspaces(box);
+  ASSERT_EQ(exact_volume(a), q(1, 3));
+  auto cut = [&](double x) {
+    std::vector<Halfspace> hs = box;
+    hs.push_back({{1, 0, 0}, -x});
+    return polytope_from_halfspaces(hs);
+  };
+  const ConvexPolytope sliver_cut = cut(third), no_cut = cut(above);
+  EXPECT_EQ(exact_volume(sliver_cut), Rational(third));
+  EXPECT_LT(Rational(third), q(1, 3));
+  EXPECT_EQ(exact_volume(no_cut), q(1, 3));
+  // The same through intersect(), whose clip decides the sides of a's vertices.
+  const ConvexPolytope slab = polytope_from_halfspaces(std::vector<Halfspace>{{{1, 0, 0}, -third},
+                                                                              {{-1, 0, 0}, -1},
+                                                                              {{0, 1, 0}, -2},
+                                                                              {{0, -1, 0}, -1},
+                                                                              {{0, 0, 1}, -2},
+                                                                              {{0, 0, -1}, -1}});
+  EXPECT_EQ(exact_volume(intersect(a, slab)), Rational(third));
+  EXPECT_EQ(intersect(a, slab).vertex_count(), 8u);
+}
+
 TEST(ConvexPolytope, VolumeIsCorrectlyRounded) {
   // A thin sliver whose volume is not a double: the rounded value equals the exact one's
   // nearest double.

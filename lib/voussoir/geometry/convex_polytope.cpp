@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "voussoir/geometry/detail/approx_mp.h"
 #include "voussoir/geometry/detail/clip.h"
@@ -166,7 +167,12 @@ T six_volume(const PolytopeData& p) {
   std::vector<std::optional<std::array<T, 4>>> plane_cache(p.planes.size());
   std::vector<std::array<T, 3>> x;
   x.reserve(p.vertices.size());
-  for (const auto& v : p.vertices) x.push_back(detail::vertex_enclosure<T>(p, v, plane_cache));
+  for (const auto& v : p.vertices) {
+    if constexpr (std::is_same_v<T, ApproxDD>)
+      x.push_back(detail::vertex_enclosure_dd(p, v));  // the same values, cached per vertex
+    else
+      x.push_back(detail::vertex_enclosure<T>(p, v, plane_cache));
+  }
   const int o = p.faces[0].cycle[0];
   T sum(0.0);
   for (const auto& f : p.faces) {

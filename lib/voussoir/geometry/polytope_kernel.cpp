@@ -1,8 +1,11 @@
 // Planes, vertices and the side-of-plane predicate of the exact polytope kernel.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "voussoir/geometry/detail/approx_mp.h"
 #include "voussoir/geometry/detail/orientation.h"
@@ -97,7 +100,7 @@ PlaneRec coefficient_plane(Vec3 n, double d) {
     throw std::invalid_argument("halfspace normal must be non-zero");
   PlaneRec p;
   p.kind = PlaneRec::Kind::kCoefficients;
-  p.exact = std::make_shared<LazyExact<ExactPlane>>();
+  p.lazy = std::make_shared<PlaneLazy>();
   p.pts[0] = n;
   p.pts[1] = {d, 0, 0};
   set_approx(p, n.x, n.y, n.z, d);
@@ -107,7 +110,7 @@ PlaneRec coefficient_plane(Vec3 n, double d) {
 PlaneRec three_point_plane(Vec3 p0, Vec3 p1, Vec3 p2) {
   PlaneRec p;
   p.kind = PlaneRec::Kind::kThreePoints;
-  p.exact = std::make_shared<LazyExact<ExactPlane>>();
+  p.lazy = std::make_shared<PlaneLazy>();
   p.pts = {p0, p1, p2};
   const AVec n = cross(sub(p1, p0), sub(p2, p0));
   const ApproxD d = -dot(n, AVec{p0.x, p0.y, p0.z});
@@ -119,15 +122,15 @@ PlaneRec exact_coefficient_plane(const ExactPlane& e) {
   if (e.a == 0 && e.b == 0 && e.c == 0) throw std::invalid_argument("plane normal is zero");
   PlaneRec p;
   p.kind = PlaneRec::Kind::kExact;
-  p.exact = std::make_shared<LazyExact<ExactPlane>>();
-  p.exact->get([&] { return e; });
+  p.lazy = std::make_shared<PlaneLazy>();
+  p.lazy->exact.get([&] { return e; });
   const auto c = scaled_into_double_range(e);
   set_approx(p, to_approx(c[0]), to_approx(c[1]), to_approx(c[2]), to_approx(c[3]));
   return p;
 }
 
 PlaneRec negated(const PlaneRec& p) {
-  PlaneRec q = p;  // shares the exact cache, which holds the un-negated plane
+  PlaneRec q = p;  // shares the lazy caches, which hold the un-negated plane
   q.negated = !p.negated;
   q.a = -p.a;
   q.b = -p.b;
@@ -165,7 +168,7 @@ ExactPlane compute_exact_plane(const PlaneRec& p) {
 }  // namespace
 
 const ExactPlane& exact_plane(const PlaneRec& p) {
-  return p.exact->get([&] { return compute_exact_plane(p); });
+  return p.lazy->exact.get([&] { return compute_exact_plane(p); });
 }
 
 namespace {
@@ -218,7 +221,7 @@ std::array<T, 4> plane_enclosure(const PlaneRec& p) {
 VertexRec point_vertex(Vec3 p) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPoint;
-  v.exact = std::make_shared<LazyExact<ExactPoint>>();
+  v.lazy = std::make_shared<VertexLazy>();
   v.p = p;
   return v;
 }
@@ -286,7 +289,7 @@ bool line_vertex_approx(VertexRec& v, const PlaneRec& pl) {
 VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
   VertexRec v;
   v.kind = VertexRec::Kind::kPlanes;
-  v.exact = std::make_shared<LazyExact<ExactPoint>>();
+  v.lazy = std::make_shared<VertexLazy>();
   v.planes = {i, j, k};
   const PlaneRec &p1 = poly.planes[i], &p2 = poly.planes[j], &p3 = poly.planes[k];
   // Three planes through one common input point meet exactly there (typically a vertex of
@@ -323,8 +326,8 @@ VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
     return v;
   }
   // Ill-conditioned: compute exactly and round.
-  const ExactPoint& e =
-      v.exact->get([&] { return solve_exact(exact_plane(p1), exact_plane(p2), exact_plane(p3)); });
+  const ExactPoint& e = v.lazy->exact.get(
+      [&] { return solve_exact(exact_plane(p1), exact_plane(p2), exact_plane(p3)); });
   v.p = {round_to_nearest(coordinate(e, 0)), round_to_nearest(coordinate(e, 1)),
          round_to_nearest(coordinate(e, 2))};
   v.err = std::fmax(std::fabs(v.p.x), std::fmax(std::fabs(v.p.y), std::fabs(v.p.z))) * 0x1p-52 +
@@ -333,7 +336,7 @@ VertexRec plane_vertex(const PolytopeData& poly, int i, int j, int k) {
 }
 
 const ExactPoint& exact_point(const PolytopeData& poly, const VertexRec& v) {
-  return v.exact->get([&]() -> ExactPoint {
+  return v.lazy->exact.get([&]() -> ExactPoint {
     if (v.kind == VertexRec::Kind::kPoint) {
       std::vector<mpz_class> z;
       const long k = to_common_integers({v.p.x, v.p.y, v.p.z}, z);
@@ -419,6 +422,15 @@ template std::array<ApproxDD, 3> vertex_enclosure<ApproxDD>(
 template std::array<ApproxMP, 3> vertex_enclosure<ApproxMP>(
     const PolytopeData&, const VertexRec&, std::vector<std::optional<std::array<ApproxMP, 4>>>&);
 
+std::array<ApproxDD, 3> vertex_enclosure_dd(const PolytopeData& poly, const VertexRec& v) {
+  if (v.kind == VertexRec::Kind::kPoint) return {ApproxDD(v.p.x), ApproxDD(v.p.y), ApproxDD(v.p.z)};
+  return v.lazy->enclosure.get([&] {
+    thread_local std::vector<std::optional<std::array<ApproxDD, 4>>> cache;
+    cache.assign(poly.planes.size(), std::nullopt);  // reuses its storage
+    return vertex_enclosure<ApproxDD>(poly, v, cache);
+  });
+}
+
 namespace {
 
 std::optional<int> filtered_side(const PlaneRec& pl, const VertexRec& v) {
@@ -426,6 +438,30 @@ std::optional<int> filtered_side(const PlaneRec& pl, const VertexRec& v) {
   const ApproxD s =
       a * ApproxD(v.p.x, v.err) + b * ApproxD(v.p.y, v.err) + c * ApproxD(v.p.z, v.err) + d;
   return s.sign();
+}
+
+/// The plane's double-double coefficients, computed once per plane (shared by its copies).
+std::array<ApproxDD, 4> cached_plane_enclosure(const PlaneRec& plane) {
+  std::array<ApproxDD, 4> r = plane.lazy->enclosure.get([&] {
+    PlaneRec positive = plane;
+    positive.negated = false;
+    return plane_enclosure<ApproxDD>(positive);
+  });
+  if (plane.negated)
+    for (auto& x : r) x = -x;
+  return r;
+}
+
+/// The sign at double-double precision, for a vertex the double filter could not place. In
+/// the structures measured (Arch 4-8^2: 310 000 such calls in a build + merge) every one lay
+/// near the plane but not on it (on-plane cases are caught by construction first), and this
+/// decides them without exact arithmetic. Planes known only exactly are left to the exact test.
+std::optional<int> refined_side(const PlaneRec& plane, const PolytopeData& poly,
+                                const VertexRec& v) {
+  if (plane.kind == PlaneRec::Kind::kExact) return std::nullopt;
+  const std::array<ApproxDD, 3> x = vertex_enclosure_dd(poly, v);
+  const std::array<ApproxDD, 4> q = cached_plane_enclosure(plane);
+  return (q[0] * x[0] + q[1] * x[1] + q[2] * x[2] + q[3]).sign();
 }
 
 int exact_side(const PlaneRec& plane, const ExactPoint& x) {
@@ -458,7 +494,7 @@ bool same_plane(const PlaneRec& a, const PlaneRec& b) {
     return std::all_of(a.pts.begin(), a.pts.end(), [&](Vec3 q) { return contains_point(b, q); });
   if (a.kind == PlaneRec::Kind::kCoefficients)
     return a.pts[0] == b.pts[0] && a.pts[1].x == b.pts[1].x;
-  return a.exact == b.exact;
+  return a.lazy == b.lazy;
 }
 
 /// True when v lies on the plane by construction: one of its defining points or planes is
@@ -475,6 +511,7 @@ int side_of(const PlaneRec& plane, const PolytopeData& poly, const VertexRec& v)
   if (auto s = filtered_side(plane, v)) return *s;
   if (on_plane_by_construction(plane, poly, v)) return 0;
   if (auto s = point_side(plane, v)) return *s;
+  if (auto s = refined_side(plane, poly, v)) return *s;
   return exact_side(plane, exact_point(poly, v));
 }
 

@@ -53,6 +53,20 @@ class LazyExact {
   T value_;
 };
 
+/// The lazily computed data of a plane, shared by every copy of its record (and by its
+/// negation): exact coefficients and certified double-double ones, both without `negated`.
+struct PlaneLazy {
+  LazyExact<ExactPlane> exact;
+  LazyExact<std::array<certified::ApproxDD, 4>> enclosure;
+};
+
+/// The lazily computed data of a vertex, shared by every copy of its record: exact
+/// coordinates, and certified double-double ones for the predicates' second filter.
+struct VertexLazy {
+  LazyExact<ExactPoint> exact;
+  LazyExact<std::array<certified::ApproxDD, 3>> enclosure;
+};
+
 /// A plane known exactly. The halfspace it bounds is {x : a x + b y + c z + d <= 0}, with the
 /// normal (a, b, c) pointing out of the polytope.
 struct PlaneRec {
@@ -66,8 +80,8 @@ struct PlaneRec {
   std::array<Vec3, 3> pts{};
   /// Filter data: |a - a*|, |b - b*|, |c - c*| <= en and |d - d*| <= ed.
   double a = 0, b = 0, c = 0, d = 0, en = 0, ed = 0;
-  /// Exact coefficients of the plane without `negated` applied (lazily computed).
-  std::shared_ptr<LazyExact<ExactPlane>> exact;
+  /// Exact and double-double coefficients without `negated` applied (lazily computed).
+  std::shared_ptr<PlaneLazy> lazy;
 };
 
 /// A vertex: an input point (exact double coordinates) or the intersection of three planes.
@@ -82,9 +96,9 @@ struct VertexRec {
   /// face meeting a nearly parallel face) loses most of the precision of double-doubles.
   std::array<Vec3, 2> line{};
   int line_plane = -1;
-  Vec3 p;                                        ///< exact (kPoint) or approximate coordinates
-  double err = 0;                                ///< bound on |p_i - exact_i| for each coordinate
-  std::shared_ptr<LazyExact<ExactPoint>> exact;  ///< exact coordinates (lazily computed)
+  Vec3 p;                            ///< exact (kPoint) or approximate coordinates
+  double err = 0;                    ///< bound on |p_i - exact_i| for each coordinate
+  std::shared_ptr<VertexLazy> lazy;  ///< exact and double-double coordinates (lazily computed)
 };
 
 /// One face: its supporting plane and its vertices in cyclic order (counter-clockwise seen
@@ -146,6 +160,10 @@ Rational exact_coordinate(const ExactPoint& p, int k);
 template <class T>
 std::array<T, 3> vertex_enclosure(const PolytopeData& poly, const VertexRec& v,
                                   std::vector<std::optional<std::array<T, 4>>>& plane_cache);
+
+/// vertex_enclosure<ApproxDD>, computed once per vertex and shared by the record's copies.
+std::array<certified::ApproxDD, 3> vertex_enclosure_dd(const PolytopeData& poly,
+                                                       const VertexRec& v);
 
 // ---- predicates ---------------------------------------------------------------------
 
