@@ -37,19 +37,25 @@ def base_name(entry):
     return "/".join(parts)
 
 
-def collect(benchmarks):
-    """run name -> (counters of the median, or None) and run name -> error message."""
+def group_runs(benchmarks):
+    """Google Benchmark entries by run name: the median aggregate (when repeated), the single
+    runs in their order, and the error message of each failed run."""
     medians, singles, errors = {}, OrderedDict(), OrderedDict()
     for b in benchmarks:
         name = base_name(b)
         if b.get("error_occurred"):
             errors[name] = b.get("error_message", "")
-            continue
-        if b.get("run_type") == "aggregate":
+        elif b.get("run_type") == "aggregate":
             if b.get("aggregate_name") == "median":
                 medians[name] = b
         else:
             singles.setdefault(name, []).append(b)
+    return medians, singles, errors
+
+
+def collect(benchmarks):
+    """run name -> (counters of the median, or None) and run name -> error message."""
+    medians, singles, errors = group_runs(benchmarks)
     out = OrderedDict()
     for name in list(singles) + [n for n in medians if n not in singles]:
         if name in medians:

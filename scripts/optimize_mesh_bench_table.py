@@ -20,7 +20,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from merge_bench_table import base_name  # noqa: E402  (the benchmark name without GB's suffixes)
+from merge_bench_table import group_runs  # noqa: E402  (entries by name: median, runs, errors)
 
 
 def seconds(entry):
@@ -30,16 +30,7 @@ def seconds(entry):
 
 def collect(benchmarks):
     """Per case: faces, vertices, iterations and the median seconds; and the skipped ones."""
-    runs, medians, skipped = {}, {}, {}
-    for b in benchmarks:
-        name = base_name(b)
-        if b.get("error_occurred"):
-            skipped[name] = b.get("error_message", "")
-            continue
-        if b.get("aggregate_name") == "median":
-            medians[name] = b
-        elif b.get("run_type", "iteration") == "iteration":
-            runs.setdefault(name, []).append(b)
+    medians, runs, skipped = group_runs(benchmarks)
     rows = []
     for name in sorted(set(runs) | set(medians)):
         if name in medians:
