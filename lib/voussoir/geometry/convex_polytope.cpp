@@ -161,18 +161,25 @@ bool contains(const ConvexPolytope& p, Vec3 point) {
 
 namespace {
 
+/// Certified coordinates of every vertex in number type T (the double-double ones are the
+/// per-vertex cached values; other precisions share a plane cache for this call).
+template <class T>
+std::vector<std::array<T, 3>> vertex_enclosures(const PolytopeData& p) {
+  std::vector<std::array<T, 3>> x;
+  x.reserve(p.vertices.size());
+  if constexpr (std::is_same_v<T, ApproxDD>) {
+    for (const auto& v : p.vertices) x.push_back(detail::vertex_enclosure_dd(p, v));
+  } else {
+    std::vector<std::optional<std::array<T, 4>>> plane_cache(p.planes.size());
+    for (const auto& v : p.vertices) x.push_back(detail::vertex_enclosure<T>(p, v, plane_cache));
+  }
+  return x;
+}
+
 /// 6 × volume as a certified enclosure in number type T: a fan of tetrahedra from one vertex.
 template <class T>
 T six_volume(const PolytopeData& p) {
-  std::vector<std::optional<std::array<T, 4>>> plane_cache(p.planes.size());
-  std::vector<std::array<T, 3>> x;
-  x.reserve(p.vertices.size());
-  for (const auto& v : p.vertices) {
-    if constexpr (std::is_same_v<T, ApproxDD>)
-      x.push_back(detail::vertex_enclosure_dd(p, v));  // the same values, cached per vertex
-    else
-      x.push_back(detail::vertex_enclosure<T>(p, v, plane_cache));
-  }
+  const std::vector<std::array<T, 3>> x = vertex_enclosures<T>(p);
   const int o = p.faces[0].cycle[0];
   T sum(0.0);
   for (const auto& f : p.faces) {
