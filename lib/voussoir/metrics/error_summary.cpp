@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -13,6 +14,11 @@ namespace voussoir {
 ThresholdCheck check_thresholds(const ErrorSummary& e, const Thresholds& t) {
   return {e.c_avg < t.c_avg, e.c_max < t.c_max, e.g_avg < t.g_avg,
           e.g_max < t.g_max, e.o_avg < t.o_avg, e.o_max < t.o_max};
+}
+
+double largest_threshold_ratio(const ErrorSummary& e, const Thresholds& t) {
+  return std::max({e.c_avg / t.c_avg, e.c_max / t.c_max, e.g_avg / t.g_avg, e.g_max / t.g_max,
+                   e.o_avg / t.o_avg, e.o_max / t.o_max});
 }
 
 namespace detail {

@@ -26,4 +26,8 @@ struct ErrorSummary {
 /// The six comparisons of Eq. 3 (each error strictly below its threshold).
 ThresholdCheck check_thresholds(const ErrorSummary& errors, const Thresholds& thresholds);
 
+/// The largest ratio of an error to its threshold: below 1 when Eq. 3 holds. The merges that
+/// go past the thresholds pick the candidate for which it is lowest.
+double largest_threshold_ratio(const ErrorSummary& errors, const Thresholds& thresholds);
+
 }  // namespace voussoir
