@@ -32,9 +32,11 @@ inline CLI::Validator whole_number_at_least(int low, std::string what) {
 ///   --modify-candidates M   m, the clusters to modify tried per round (default 10, 0 = all)
 ///   --target-candidates N   n, the targets tried per cluster to modify (default 10, 0 = all)
 ///   --exhaustive            m = n = 0 (excludes the two above)
-///   --target-templates K    fixed-count mode: merge past Eq. 3 down to K templates
+///   --target-templates K    fixed-count mode: exactly K templates (docs/merge.md)
 ///   --fixed-boundary        keep boundary sides at 90° (change_boundary_sides = false)
 ///   --merge-polygons        also merge across polygon clusters with the same edge IDs
+///   --join-shapes           then join classes by shape while Eq. 3 holds
+///   --shape-candidates N    pairs evaluated exactly per join by shape (default 10, 0 = all)
 ///   --time-budget SECONDS   stop after this long (the structure is valid at every stop)
 ///   --trial-budget N        stop after N merge trials (the same result on every machine)
 /// With `needs` (e.g. build's --merge flag), each of them requires that option.
@@ -63,8 +65,10 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
   added.push_back(
       cmd.add_option(
              "--target-templates", options.target_templates,
-             "fixed-count mode (Fig. 15): after the merges that keep Eq. 3, keep merging "
-             "past the thresholds, the lowest errors first, until at most K templates remain")
+             "fixed-count mode (Fig. 15): exactly K templates, any K from the number of "
+             "polygon side counts to N. After the merges that keep Eq. 3, merge angles past "
+             "the thresholds, then join classes by shape, the lowest errors first; a K above "
+             "the build's K_S refines its classes by shape")
           ->type_name("K")
           ->check(whole_number_at_least(1, ">= 1")));
   added.push_back(cmd.add_flag_callback(
@@ -74,6 +78,15 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
       "--merge-polygons", [&options] { options.merge_polygon_clusters = true; },
       "beyond the paper: also merge clusters whose polygons have the same edge-cluster IDs but "
       "different fan diagonals (different polygon clusters), when Eq. 3 allows; K_F can drop"));
+  added.push_back(cmd.add_flag_callback(
+      "--join-shapes", [&options] { options.join_by_shape = true; },
+      "beyond the paper: after the angle merges, join element classes by shape (one template "
+      "averaged over both) while Eq. 3 holds, the lowest errors first"));
+  added.push_back(
+      cmd.add_option("--shape-candidates", options.shape_candidates,
+                     "joins by shape: how many of the pairs of classes closest in shape are "
+                     "evaluated exactly per join (default 10; 0 = all, quadratic in K_S)")
+          ->check(whole_number_at_least(0, ">= 0 (0 = all)")));
   added.push_back(
       cmd.add_option("--time-budget", options.time_budget_seconds,
                      "stop merging after this many seconds (default: no limit); the result is "

@@ -17,6 +17,7 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/build.h"
+#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/io/input_error.h"
@@ -233,6 +234,12 @@ int run_optimize_angles(const OptimizeAnglesArgs& args) {
   MergeResult merged;
   {
     TerminalProgress progress(args.quiet);
+    try {
+      if (args.merge.target_templates > 0)
+        check_target_templates(r.base.mesh, args.merge.target_templates);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--target-templates", 0, e.what());
+    }
     try {
       merged = merge_clusters(r, args.merge, &progress);
     } catch (const std::invalid_argument& e) {

@@ -1,6 +1,7 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
   build/build.cpp
+  build/merge_by_shape.cpp
   build/merge_clusters.cpp
   build/merge_report.cpp
   cluster/kmeans1d.cpp

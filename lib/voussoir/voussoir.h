@@ -5,6 +5,7 @@
 #pragma once
 
 #include "voussoir/build/build.h"
+#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/cluster/kmeans1d.h"

@@ -348,10 +348,10 @@ TEST(MergeClusters, FixedCountModeGoesPastTheThresholdsAndReportsTheErrors) {
   EXPECT_TRUE(normal.metrics.pass.all());
   MergeOptions o;
   o.modify_candidates = o.target_candidates = 4;
-  o.target_templates = 1;  // below K_F: as far as merges go
+  o.target_templates = 1;  // below K_F: angle merges, then joins by shape
   const MergeResult m = merge_clusters(r, o);
-  EXPECT_LT(m.templates_after, plain.templates_after);
-  EXPECT_GE(m.templates_after, r.polygons.count);
+  EXPECT_EQ(m.templates_after, 1);
+  EXPECT_GT(m.stats.shape_joins, 0);
   EXPECT_FALSE(r.metrics.pass.all()) << "past the thresholds";
   ASSERT_FALSE(m.steps.empty());
   EXPECT_EQ(m.steps.back().templates, m.templates_after);

@@ -269,9 +269,29 @@ TEST(OptimizeAnglesCli, OptionsReachMergeJson) {
     EXPECT_EQ(p.at("target_candidates").get<int>(), 2);
     EXPECT_EQ(p.at("target_templates").get<int>(), 2);
     const int ks = merge.at("after").at("K_S").get<int>();
-    EXPECT_LE(ks, 3);
+    EXPECT_EQ(ks, 2) << "exactly the asked count";
     EXPECT_EQ(json::parse(read_text(out / "build.json")).at("counts").at("K_S").get<int>(), ks);
+    int previous = merge.at("before").at("K_S").get<int>();
+    for (const json& step : merge.at("steps")) {
+      const std::string kind = step.at("kind").get<std::string>();
+      EXPECT_TRUE(kind == "angles" || kind == "shape") << kind;
+      EXPECT_LT(step.at("K_S").get<int>(), previous);
+      previous = step.at("K_S").get<int>();
+    }
+    EXPECT_EQ(merge.at("stats").at("shape_joins").get<int>() > 0,
+              merge.at("steps").back().at("kind") == "shape");
   }
+}
+
+TEST(BuildMergeCli, TemplateCountsNoStructureHasAreBadInput) {
+  TempDir tmp{"voussoir_optimize_angles_cli_test"};
+  const RunResult r =
+      testing::run_cli(tmp, build_args(tmp / "out") + " --merge --target-templates 100000");
+  expect_bad_input(r, "--target-templates: the target template count 100000 is above N = ");
+  EXPECT_FALSE(fs::exists(tmp / "out" / "merge.json"));
+  expect_bad_input(
+      testing::run_cli(tmp, build_args(tmp / "out") + " --merge --shape-candidates -1"),
+      "--shape-candidates");
 }
 
 // --- bad input ------------------------------------------------------------------------------

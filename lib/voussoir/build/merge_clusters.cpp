@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/metrics/incremental.h"
 #include "voussoir/metrics/report.h"
@@ -71,12 +72,7 @@ MergeRejection rejection_of(LabelChange c) {
 
 int mod(int a, int n) { return ((a % n) + n) % n; }
 
-/// Largest ratio of an error to its Eq. 3 threshold: below 1 when Eq. 3 holds.
-double error_score(const Metrics& m) {
-  const Thresholds& t = m.thresholds;
-  return std::max({m.errors.c_avg / t.c_avg, m.errors.c_max / t.c_max, m.errors.g_avg / t.g_avg,
-                   m.errors.g_max / t.g_max, m.errors.o_avg / t.o_avg, m.errors.o_max / t.o_max});
-}
+double error_score(const Metrics& m) { return largest_threshold_ratio(m.errors, m.thresholds); }
 
 MergeStep step_of(const Metrics& m, int templates, int modified_size, double seconds) {
   return {templates, modified_size, m.errors, seconds};
@@ -813,8 +809,10 @@ std::size_t MergeState::contacts_evaluated() const {
 namespace {
 
 void check_merge_options(const MergeOptions& options) {
-  if (options.modify_candidates < 0 || options.target_candidates < 0)
-    throw std::invalid_argument("merge: m and n must be at least 1 (or 0 for all)");
+  if (options.modify_candidates < 0 || options.target_candidates < 0 ||
+      options.shape_candidates < 0)
+    throw std::invalid_argument(
+        "merge: m, n and the shape candidates must be at least 1 (or 0 for all)");
   if (options.target_templates < 0)
     throw std::invalid_argument("merge: the target template count must be positive");
   if (!(options.time_budget_seconds > 0))
@@ -838,15 +836,29 @@ class MergeLoop {
     evaluated_before_ = state_.contacts_evaluated();
   }
 
-  /// Runs both phases, then describes the merged structure in `build`.
+  /// Runs the phases, then describes the merged structure in `build`: the merges that keep
+  /// Eq. 3, then in fixed-count mode angle merges past the thresholds and joins by shape down
+  /// to the target; a target above the build's K_S refines its classes by shape instead.
   MergeResult run(BuildResult& build) {
-    keep_eq3_phase();
-    fixed_count_phase();
-    report(options_.target_templates > 0 ? "merge (fixed count)" : "merge", true);
+    const bool refine = options_.target_templates > state_.template_count();
+    if (!refine) {
+      keep_eq3_phase();
+      fixed_count_phase();
+      report(options_.target_templates > 0 ? "merge (fixed count)" : "merge", true);
+    }
     update_build(build);
-    result_.templates_after = state_.template_count();
+    if (result_.stopped_by_budget) {
+    } else if (options_.target_templates > 0) {
+      if (build.classes.size() != options_.target_templates) shape_phase(build, refine, false);
+    } else if (options_.join_by_shape && !result_.started_invalid) {
+      shape_phase(build, false, true);
+    }
+    result_.templates_after = build.classes.size();
+    result_.target_reached =
+        options_.target_templates == 0 || result_.templates_after == options_.target_templates;
     result_.polygon_clusters_after = build.polygons.count;
-    result_.stats.contacts_evaluated = state_.contacts_evaluated() - evaluated_before_;
+    result_.stats.contacts_evaluated =
+        state_.contacts_evaluated() - evaluated_before_ + result_.stats.contacts_evaluated_by_shape;
     result_.stats.seconds = elapsed();
     return std::move(result_);
   }
@@ -935,16 +947,28 @@ class MergeLoop {
     return options_.target_templates > 0 && state_.template_count() <= options_.target_templates;
   }
 
+  /// state_.try_merge, counted; in fixed-count mode a merge that would leave fewer templates
+  /// than the target (one merge can join several clusters) is undone and counted with those
+  /// that do not lower K_S as they should.
+  MergeRejection try_merge(const MergeCandidate& c, bool check_eq3) {
+    MergeRejection r = state_.try_merge(c, check_eq3);
+    if (r == MergeRejection::kNone && options_.target_templates > 0 &&
+        state_.template_count() < options_.target_templates) {
+      state_.undo_last();
+      r = MergeRejection::kNoDecrease;
+    }
+    count(r);
+    return r;
+  }
+
   /// One candidate, and if the instances alone would not lower K_S, with the neighbours'
   /// templates changing as a whole. True when it was applied.
   bool try_candidate(MergeCandidate c) {
     const int size = static_cast<int>(state_.members(c.modify).size());
-    MergeRejection r = state_.try_merge(c);
-    count(r);
+    MergeRejection r = try_merge(c, true);
     if (r == MergeRejection::kNoDecrease || r == MergeRejection::kConflict) {
       c.propagate = true;
-      r = state_.try_merge(c);
-      count(r);
+      r = try_merge(c, true);
     }
     if (r != MergeRejection::kNone) return false;
     record(size);
@@ -978,9 +1002,7 @@ class MergeLoop {
       for (MergeCandidate c : targets)
         for (bool propagate : {false, true}) {
           c.propagate = propagate;
-          const MergeRejection r = state_.try_merge(c, false);
-          count(r);
-          if (r != MergeRejection::kNone) continue;
+          if (try_merge(c, false) != MergeRejection::kNone) continue;
           const double score = error_score(state_.metrics());
           state_.undo_last();
           if (score < best_score) best_score = score, best = c;
@@ -1000,6 +1022,33 @@ class MergeLoop {
       record(size);
       report("merge (fixed count)", false);
     }
+  }
+
+  /// Joins by shape (merge_by_shape) until the target: from the build's classes, or from
+  /// one class per element within them when `refine`; with `keep_eq3` (join_by_shape) while
+  /// Eq. 3 holds. Its steps follow the angle merges'.
+  void shape_phase(BuildResult& build, bool refine, bool keep_eq3) {
+    ShapeMergeOptions o;
+    o.target_templates =
+        keep_eq3 ? smallest_template_count(build.base.mesh) : options_.target_templates;
+    o.candidates = options_.shape_candidates;
+    o.within_classes = refine;
+    o.keep_eq3 = keep_eq3;
+    const int trials_before = result_.stats.trials;
+    o.out_of_budget = [&](int trials) {
+      result_.stats.trials = trials_before + trials;
+      return out_of_budget();
+    };
+    const double offset = elapsed();
+    const ShapeMergeResult shapes = merge_by_shape(build, o, progress_);
+    result_.stats.trials = trials_before + shapes.trials;
+    result_.stats.accepted += static_cast<int>(shapes.steps.size());
+    result_.stats.rejected_eq3 += shapes.invalid + shapes.rejected_eq3;
+    result_.stats.shape_joins = static_cast<int>(shapes.steps.size());
+    result_.stats.contacts_evaluated_by_shape = shapes.contacts_evaluated;
+    if (refine) result_.refined_from = shapes.metrics_before.errors;
+    for (const ShapeMergeStep& s : shapes.steps)
+      result_.steps.push_back({s.templates, s.joined_size, s.errors, offset + s.seconds, true});
   }
 
   /// The build now describes the merged structure, rebuilt from its angles exactly as
@@ -1033,6 +1082,8 @@ class MergeLoop {
 
 MergeResult merge_clusters(BuildResult& build, const MergeOptions& options, Progress* progress) {
   check_merge_options(options);
+  if (options.target_templates > 0)
+    check_target_templates(build.base.mesh, options.target_templates);
   return MergeLoop(build, options, progress).run(build);
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,9 +32,18 @@ struct MergeOptions {
   /// instances share one template averaged over both shapes. Eq. 3 decides, as for every
   /// merge; K_F can then drop too.
   bool merge_polygon_clusters = false;
-  /// Fixed-count mode (the paper's Fig. 15) when > 0: after the merges that keep Eq. 3, keep
-  /// merging past the thresholds until at most this many templates remain, each step taking
-  /// the merge whose errors (the largest ratio of an error to its threshold) are lowest.
+  /// Beyond the paper: after the angle merges, join classes by shape (merge_by_shape) while
+  /// Eq. 3 holds, the lowest errors first. The labels then no longer decide the classes.
+  bool join_by_shape = false;
+  /// Joins by shape: how many of the pairs closest in shape are evaluated exactly per join
+  /// (merge_by_shape's candidates; 0: all pairs, quadratic in K_S).
+  int shape_candidates = 10;
+  /// Fixed-count mode (the paper's Fig. 15) when > 0: exactly this many templates, any count
+  /// from the number of polygon side counts to N. After the merges that keep Eq. 3, keep
+  /// merging angles past the thresholds, each step taking the merge whose errors (the largest
+  /// ratio of an error to its threshold) are lowest; when no angle merge is left, join
+  /// classes by shape (merge_by_shape). Above the build's K_S, its classes are refined by
+  /// shape instead.
   int target_templates = 0;
   /// Stop after this many seconds (the structure is valid at every stop). Where it is
   /// reached the result depends on the machine's speed; trial_budget does not.
@@ -50,7 +60,8 @@ enum class MergeRejection {
   kViolatesEq2,       ///< some changed angle would break Eq. 2
   kBoundaryFixed,     ///< a boundary side would change, and boundary sides are fixed
   kConflict,          ///< two instances ask for different angles on one edge
-  kNoDecrease,        ///< K_S would not decrease (the changes split other clusters)
+  kNoDecrease,        ///< K_S would not decrease (the changes split other clusters), or would drop
+                      ///< below the fixed-count target
   kViolatesEq3,       ///< the merged structure breaks Eq. 3
   kInvalidElement,    ///< a changed element or template is not a valid convex element
   kKnownFailure,      ///< not tried again: it broke Eq. 3 and nothing it touches changed since
@@ -69,6 +80,10 @@ struct MergeStats {
   int skipped_known_failures =
       0;  ///< trials not repeated: they failed Eq. 3 and nothing they touch changed
   std::size_t contacts_evaluated = 0;  ///< contact evaluations by the exact evaluator
+  /// Of the accepted merges, the joins by shape (fixed-count mode), and the contact
+  /// evaluations they made.
+  int shape_joins = 0;
+  std::size_t contacts_evaluated_by_shape = 0;
   double seconds = 0;
 };
 
@@ -78,6 +93,8 @@ struct MergeStep {
   int modified_class_size = 0;
   ErrorSummary errors;
   double seconds = 0;  ///< since the merge loop started
+  /// A join of two classes by shape (merge_by_shape), not a change of augmented angles.
+  bool by_shape = false;
 };
 
 struct MergeResult {
@@ -92,6 +109,13 @@ struct MergeResult {
   /// M' broke Eq. 3 before merging, so no merge could keep it and none was tried (except in
   /// the fixed-count mode's second phase).
   bool started_invalid = false;
+  /// Fixed-count mode with a target above the build's K_S: the build's classes were refined,
+  /// from one template per element joined by shape within them; these are that start's
+  /// errors (K_S = N).
+  std::optional<ErrorSummary> refined_from;
+  /// Fixed-count mode: false when the target count was not reached (a budget ran out, or no
+  /// join left gives valid elements).
+  bool target_reached = true;
 };
 
 /// Runs the cluster merge of §5.2 on a build and updates it in place: angles, planes, M,

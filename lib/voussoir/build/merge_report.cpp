@@ -33,6 +33,8 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   params["target_candidates"] = o.target_candidates;
   params["change_boundary_sides"] = o.change_boundary_sides;
   params["merge_polygon_clusters"] = o.merge_polygon_clusters;
+  params["join_by_shape"] = o.join_by_shape;
+  params["shape_candidates"] = o.shape_candidates;
   params["target_templates"] = o.target_templates;
   params["time_budget_seconds"] = detail::finite_or_null(o.time_budget_seconds);
   params["trial_budget"] = o.trial_budget < std::numeric_limits<int>::max()
@@ -52,15 +54,21 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
                   {"no_decrease", s.rejected_no_decrease},
                   {"eq3", s.rejected_eq3}}},
                 {"skipped_known_failures", s.skipped_known_failures},
+                {"shape_joins", s.shape_joins},
                 {"contacts_evaluated", s.contacts_evaluated},
                 {"seconds", s.seconds}};
   j["K_F"] = {{"before", r.polygon_clusters_before}, {"after", r.polygon_clusters_after}};
   j["stopped_by_budget"] = r.stopped_by_budget;
   j["started_invalid"] = r.started_invalid;
+  j["target_reached"] = r.target_reached;
+  j["refined_from"] =
+      r.refined_from ? state_json(static_cast<int>(r.metrics_before.element_count), *r.refined_from)
+                     : ordered_json(nullptr);
   ordered_json steps = ordered_json::array();
   for (const MergeStep& step : r.steps) {
     ordered_json e = state_json(step.templates, step.errors);
     e["modified_class_size"] = step.modified_class_size;
+    e["kind"] = step.by_shape ? "shape" : "angles";
     e["seconds"] = step.seconds;
     steps.push_back(std::move(e));
   }
@@ -79,6 +87,14 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
   if (r.polygon_clusters_after != r.polygon_clusters_before)
     out += fmt::format("  K_F {} -> {} (clusters of different polygon clusters merged)\n",
                        r.polygon_clusters_before, r.polygon_clusters_after);
+  if (!r.target_reached)
+    out += fmt::format(
+        "  the target template count was not reached: {}\n",
+        r.stopped_by_budget ? "the budget ran out" : "no join left gives valid elements");
+  if (s.shape_joins > 0)
+    out += fmt::format(
+        "  {} of the merges joined classes by shape{} (fixed-count mode; see docs/merge.md)\n",
+        s.shape_joins, r.refined_from ? ", refining the build's classes from one per element" : "");
   if (r.started_invalid)
     out +=
         "  M' broke Eq. 3 before merging, so no merge can keep it: nothing was tried that needs "

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
@@ -194,6 +195,10 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
   } else {
     remesh(o, r, progress);
   }
+
+  // A fixed template count the base mesh cannot have is refused before any work on it.
+  if (o.merge_clusters && o.merge.target_templates > 0)
+    check_target_templates(r.base_mesh, o.merge.target_templates);
 
   // 2. The outer loop: optimise and build for growing (K_E, K_D) until Eq. 3 holds.
   const bool fixed = o.edge_clusters > 0;
