@@ -305,6 +305,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-merge-polygons", no_merge_polygons,
                "merge: only within polygon clusters (the paper's rule)")
       ->excludes(mp);
+  app.add_flag("--join-shapes", o.join_shapes,
+               "merge: then join classes by shape while Eq. 3 holds (beyond the paper; off)");
   app.add_option(
          "--polygon-tolerance", o.polygon_tolerance,
          "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "

@@ -56,6 +56,7 @@ voussoir::MergeOptions merge_options(const Options& o) {
   mo.modify_candidates = o.m;
   mo.target_candidates = o.n;
   mo.merge_polygon_clusters = o.merge_polygons;
+  mo.join_by_shape = o.join_shapes;
   if (o.time_budget > 0) mo.time_budget_seconds = o.time_budget;
   if (o.trial_budget > 0) mo.trial_budget = o.trial_budget;
   return mo;

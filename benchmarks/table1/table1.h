@@ -54,6 +54,7 @@ struct Options {
        progress = false;
   int m = 0, n = 0, jobs = 1, threads = 0;
   bool merge_polygons = true;
+  bool join_shapes = false;  ///< merge: join classes by shape while Eq. 3 holds
   /// Polygon clusters are edge-ID groups (inf), as the authors count K_F: the same K_F as the
   /// table's, and lower K_S on most rows. --polygon-tolerance 0.05 gives voussoir build's.
   double polygon_tolerance = std::numeric_limits<double>::infinity();

@@ -347,7 +347,8 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   md += "# Table 1, reproduced\n\n";
   md += fmt::format("Made by `{}` ({}).\n\n", o.command, machine_line(o, wall));
   md += fmt::format(
-      "Merge: m = {}, n = {} (0 = all), merges across polygon clusters {}, polygon tolerance {}{}. "
+      "Merge: m = {}, n = {} (0 = all), merges across polygon clusters {}, joins by shape {}, "
+      "polygon tolerance {}{}. "
       "Variants: *authors' result* = their result shell evaluated by voussoir; *ours* = voussoir's "
       "whole "
       "pipeline from the Model_remeshed input (optimize mesh, build, merge); *theirs-mesh* = "
@@ -355,7 +356,8 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       "merge on the authors' optimized base mesh. Table 1's errors are under the authors' "
       "(upstream) rules; "
       "Eq. 3 is decided by the rigorous ones.\n\n",
-      o.m, o.n, o.merge_polygons ? "on" : "off", o.polygon_tolerance, budget_text(o));
+      o.m, o.n, o.merge_polygons ? "on" : "off", o.join_shapes ? "on" : "off", o.polygon_tolerance,
+      budget_text(o));
 
   auto err = [](const std::optional<ErrorSummary>& e, int which) -> std::string {
     if (!e) return "–";
@@ -507,11 +509,14 @@ ordered_json errors_json(const std::optional<ErrorSummary>& e) {
 }
 
 ordered_json options_json(const Options& o) {
-  return {{"m", o.m},
-          {"n", o.n},
-          {"merge_polygons", o.merge_polygons},
-          {"polygon_tolerance", voussoir::detail::number_or_inf(o.polygon_tolerance)},
-          {"their_mesh", o.their_mesh}};
+  ordered_json j = {{"m", o.m},
+                    {"n", o.n},
+                    {"merge_polygons", o.merge_polygons},
+                    {"polygon_tolerance", voussoir::detail::number_or_inf(o.polygon_tolerance)},
+                    {"their_mesh", o.their_mesh}};
+  // Only when on, so that references made before the option existed stay comparable.
+  if (o.join_shapes) j["join_shapes"] = true;
+  return j;
 }
 
 ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, double wall) {
