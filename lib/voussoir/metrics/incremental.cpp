@@ -65,6 +65,7 @@ IncrementalEvaluator::Undo::~Undo() = default;
 
 IncrementalEvaluator::IncrementalEvaluator(const Structure& structure, MetricOptions options)
     : impl_(std::make_unique<Impl>()) {
+  detail::check_definition_applies(structure, options.definition);
   Impl& im = *impl_;
   im.structure = &structure;
   im.options = options;

@@ -589,9 +589,19 @@ Metrics aggregate(const Structure& s, const MetricOptions& options,
   return m;
 }
 
+void check_definition_applies(const Structure& s, MetricDefinition definition) {
+  if (definition != MetricDefinition::kUpstream) return;
+  for (const Element& e : s.elements)
+    if (e.top < 0 || e.bottom < 0)
+      throw std::invalid_argument(
+          "the upstream definition needs each element's caps, which come from a base mesh; "
+          "evaluate a structure without one with the rigorous definition");
+}
+
 }  // namespace detail
 
 Metrics evaluate(const Structure& s, const MetricOptions& options) {
+  detail::check_definition_applies(s, options.definition);
   std::vector<int> elements(s.elements.size());
   std::iota(elements.begin(), elements.end(), 0);
   std::vector<std::size_t> contacts(s.contacts.size());

@@ -217,6 +217,25 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
   return e;
 }
 
+/// The element of every component, built in parallel; the first error (in component order)
+/// is thrown.
+std::vector<Element> build_elements(const PolyMesh& m, const std::vector<std::vector<int>>& comps,
+                                    const Naming& naming, const StructureReadOptions& options) {
+  const std::size_t n = comps.size();
+  std::vector<Element> built(n);
+  std::vector<std::exception_ptr> errors(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
+    try {
+      built[c] = build_element(m, comps[c], static_cast<int>(c), naming, options);
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return built;
+}
+
 /// For each row, a distinct column minimising the total cost (bitmask dynamic programming
 /// over columns; at most ~20). All -1 when no assignment with finite costs exists.
 std::vector<int> min_cost_assignment(const std::vector<std::vector<double>>& cost) {
@@ -348,17 +367,7 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
                                  "faces; each base face needs exactly one element",
                                  comps.size(), bname, n));
   const Naming naming{sname, face_lines};
-  std::vector<Element> built(n);
-  std::vector<std::exception_ptr> errors(n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
-    try {
-      built[c] = build_element(smesh, comps[c], static_cast<int>(c), naming, options);
-    } catch (...) {
-      errors[c] = std::current_exception();
-    }
-  });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  std::vector<Element> built = build_elements(smesh, comps, naming, options);
 
   // Match elements to base faces: nearest element centre to the base face centroid, which
   // must be a bijection with every base centroid inside its element.
@@ -423,6 +432,14 @@ std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology
     out.push_back(c);
   }
   return out;
+}
+
+std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::string& name,
+                                   const std::vector<int>& face_lines,
+                                   const StructureReadOptions& options) {
+  if (structure_mesh.faces.empty()) throw InputError(name, 0, "the structure has no faces");
+  const Naming naming{name, face_lines};
+  return build_elements(structure_mesh, components(structure_mesh), naming, options);
 }
 
 Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, int f,

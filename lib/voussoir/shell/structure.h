@@ -85,6 +85,14 @@ Structure make_structure(const PolyMesh& structure_mesh, const PolyMesh& base_me
                          const std::vector<int>& structure_face_lines = {},
                          const StructureReadOptions& options = {});
 
+/// The elements of a structure mesh without a base mesh: one per connected component, in
+/// order of the component's first face, each the exact convex hull of its vertices with its
+/// faces (coplanar pieces merged) and no caps or sides. Throws InputError naming `name` (and
+/// the line, from `face_lines`) for an empty mesh, a flat or a non-convex element.
+std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::string& name,
+                                   const std::vector<int>& face_lines = {},
+                                   const StructureReadOptions& options = {});
+
 /// The element of base face f from a mesh of that one element (e.g. a placed template):
 /// exactly what make_structure builds for it — the exact convex hull of its vertices, coplanar
 /// pieces merged, caps and side faces assigned. Throws InputError like make_structure.

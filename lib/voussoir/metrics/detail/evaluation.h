@@ -51,6 +51,10 @@ std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition d
                                           const certified::ApproxDD& total,
                                           std::span<const std::size_t> which);
 
+/// Throws std::invalid_argument when the definition cannot be applied to the structure: the
+/// upstream one needs caps (a base mesh).
+void check_definition_applies(const Structure& s, MetricDefinition definition);
+
 /// The metrics of `s` from its cached element volumes and contact raws (indexed like
 /// s.elements and s.contacts): V̄, correctly rounded ratios, maxima and means. Refines loose
 /// raws in place and fills in exact volumes where the enclosures cannot decide a rounding.
