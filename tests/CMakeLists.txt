@@ -24,6 +24,7 @@ add_executable(voussoir_tests
   remesh/parameterize_test.cpp
   remesh/surfaces_test.cpp
   remesh/tilings_test.cpp
+  shell/assembly_test.cpp
   shell/augmented_angles_test.cpp
   shell/seamless_test.cpp
   shell/structure_test.cpp

@@ -11,6 +11,7 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/shell/assembly.h"
 #include "voussoir/shell/structure.h"
 
 namespace voussoir::cli {
@@ -25,6 +26,7 @@ struct EvaluateArgs {
   bool quiet = false;
   int threads = 0;
   double max_concavity = StructureReadOptions{}.max_concavity;
+  ContactSearchOptions contacts;
 };
 
 double parse_number(std::string_view s, const std::string& what) {
@@ -83,14 +85,38 @@ Runner add_evaluate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
       "Measure the contact, gap and overlap errors of a shell structure, exactly.\n"
-      "The structure OBJ holds one closed convex element per connected component (any order);\n"
-      "the base mesh OBJ is the polygon mesh it was built on (one element per face).");
+      "The structure OBJ holds one closed convex element per connected component (any order).\n"
+      "With --base-mesh (the polygon mesh it was built on, one element per face) the contacts\n"
+      "are the base mesh's interior edges; without it they are found from the geometry: faces\n"
+      "of two elements that face each other and overlap (--contact-* options; rigorous\n"
+      "definition only). See docs/metrics.md.");
   // Files are checked when read, so that errors name the file (and line) in one format.
   cmd->add_option("--structure", args->structure,
                   "structure OBJ: one element per connected component")
       ->required();
-  cmd->add_option("--base-mesh", args->base_mesh, "base mesh OBJ (manifold polygon mesh)")
-      ->required();
+  CLI::Option* base =
+      cmd->add_option("--base-mesh", args->base_mesh,
+                      "base mesh OBJ (manifold polygon mesh); without it the contacts are found "
+                      "from the geometry");
+  const ContactSearchOptions defaults;
+  cmd->add_option("--contact-angle", args->contacts.max_angle_deg,
+                  fmt::format("without --base-mesh: two faces are a contact when their outward "
+                              "normals are within this many degrees of opposite (default {:g})",
+                              defaults.max_angle_deg))
+      ->check(CLI::Range(0.0, 89.999))
+      ->excludes(base);
+  cmd->add_option("--contact-distance", args->contacts.max_distance,
+                  fmt::format("... and every vertex of each lies within this fraction of the "
+                              "smaller element's diameter from the other's plane (default {:g})",
+                              defaults.max_distance))
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(base);
+  cmd->add_option("--contact-overlap", args->contacts.min_overlap,
+                  fmt::format("... and, projected, they share at least this fraction of the "
+                              "smaller face's area (default {:g})",
+                              defaults.min_overlap))
+      ->check(CLI::Range(1e-12, 1.0))
+      ->excludes(base);
   add_definition_option(
       *cmd, args->definition,
       "rigorous (default): facing faces, gap = hull of the facing faces minus both "
@@ -112,7 +138,8 @@ Runner add_evaluate_command(CLI::App& app) {
   add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
-    const std::vector<std::filesystem::path> inputs{args->structure, args->base_mesh};
+    std::vector<std::filesystem::path> inputs{args->structure};
+    if (!args->base_mesh.empty()) inputs.push_back(args->base_mesh);
     for (const auto* out : {&args->json, &args->csv})
       if (!out->empty()) ensure_not_an_input(*out, inputs);
     MetricOptions options;
@@ -121,7 +148,13 @@ Runner add_evaluate_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     StructureReadOptions read_options;
     read_options.max_concavity = args->max_concavity;
-    const Structure s = read_structure(args->structure, args->base_mesh, read_options);
+    if (args->base_mesh.empty() && options.definition == MetricDefinition::kUpstream)
+      throw InputError("--definition", 0,
+                       "the upstream definition needs --base-mesh (it uses each element's caps "
+                       "and the base edges); without a base mesh use the rigorous one");
+    const Structure s = args->base_mesh.empty()
+                            ? read_assembly(args->structure, read_options, args->contacts)
+                            : read_structure(args->structure, args->base_mesh, read_options);
     const auto t1 = std::chrono::steady_clock::now();
     const Metrics m = evaluate(s, options);
     const auto t2 = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ add_library(voussoir
   remesh/map_tiling.cpp
   remesh/parameterize.cpp
   remesh/surfaces.cpp
+  shell/assembly.cpp
   shell/augmented_angles.cpp
   shell/seamless.cpp
   shell/structure.cpp

@@ -38,6 +38,7 @@
 #include "voussoir/remesh/parameterize.h"
 #include "voussoir/remesh/surfaces.h"
 #include "voussoir/remesh/tilings.h"
+#include "voussoir/shell/assembly.h"
 #include "voussoir/shell/augmented_angles.h"
 #include "voussoir/shell/seamless.h"
 #include "voussoir/shell/structure.h"

@@ -78,8 +78,9 @@ TEST(Cli, HelpListsEveryEvaluateOption) {
 
   const RunResult help = testing::run_cli(dir, "evaluate --help");
   EXPECT_EQ(help.status, 0) << help.err;
-  for (const char* option : {"--structure", "--base-mesh", "--definition", "--thresholds", "--json",
-                             "--csv", "--check", "--quiet", "--threads"})
+  for (const char* option :
+       {"--structure", "--base-mesh", "--definition", "--thresholds", "--json", "--csv", "--check",
+        "--quiet", "--threads", "--contact-angle", "--contact-distance", "--contact-overlap"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option << " missing from:\n" << help.out;
   EXPECT_NE(help.out.find("rigorous"), std::string::npos);
   EXPECT_NE(help.out.find("upstream"), std::string::npos);
@@ -104,6 +105,30 @@ TEST(Cli, EvaluatePrintsTable) {
   EXPECT_EQ(u.status, 0) << u.err;
   EXPECT_NE(u.out.find("upstream metrics"), std::string::npos) << u.out;
   EXPECT_NE(u.out.find("Eq. 3: NOT satisfied"), std::string::npos) << u.out;
+}
+
+TEST(Cli, EvaluateWithoutABaseMeshFindsTheContacts) {
+  Fixture f;
+  const fs::path json = f.dir / "alone.json";
+  const RunResult r = testing::run_cli(
+      f.dir, "evaluate --structure " + quote(f.good.string()) + " --json " + quote(json.string()));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 elements, 1 contacts (0 base edges)"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  EXPECT_EQ(j.at("contacts").at(0).at("base_edge"), -1);
+  // The gap of 0.25 is beyond the default distance (0.1 of the diameter √3): no contact,
+  // until the distance allows it; then the same errors as with the base mesh.
+  const std::string gap = "evaluate --structure " + quote(f.gap.string());
+  EXPECT_NE(testing::run_cli(f.dir, gap).out.find("0 contacts"), std::string::npos);
+  const RunResult wide = testing::run_cli(
+      f.dir, gap + " --contact-distance 0.2 --quiet --json " + quote(json.string()));
+  EXPECT_EQ(wide.status, 0) << wide.err;
+  EXPECT_EQ(nlohmann::json::parse(read_text(json)).at("summary").at("G_max").get<double>(), 0.25);
+  expect_bad_input(testing::run_cli(f.dir, gap + " --definition upstream"),
+                   "--definition: the upstream definition needs --base-mesh");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --contact-angle 5"),
+                   "--base-mesh excludes --contact-angle");
+  expect_bad_input(testing::run_cli(f.dir, gap + " --contact-overlap 2"), "--contact-overlap");
 }
 
 TEST(Cli, QuietPrintsNothing) {

@@ -1,0 +1,46 @@
+// Block assemblies without a base mesh: contacts found from the geometry (faces of two
+// elements that touch), so that any assembly can be evaluated, not only ours.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voussoir/shell/structure.h"
+
+namespace voussoir {
+
+/// When two element faces are a contact. Lengths are relative to the smaller of the two
+/// elements' diameters (their bounding-box diagonals), areas to the smaller face.
+struct ContactSearchOptions {
+  /// The outward normals are within this many degrees of opposite.
+  double max_angle_deg = 20;
+  /// Every vertex of each face lies within this distance of the other face's plane.
+  double max_distance = 0.1;
+  /// Projected on their common plane, the two faces share at least this fraction of the
+  /// smaller face's area.
+  double min_overlap = 0.2;
+};
+
+/// Every pair of faces of different elements that face each other as the options say, as
+/// contacts sorted by (element i < element j, face of i, face of j); a pair of elements may
+/// touch through several interfaces. Contact::base_edge is -1 and both Contact::ends are the
+/// centroid of the shared area. Candidates come from a Boost R-tree over the faces' bounding
+/// boxes. Throws std::invalid_argument for options out of range.
+std::vector<Contact> find_contacts(const std::vector<Element>& elements,
+                                   const ContactSearchOptions& options = {});
+
+/// A structure from a mesh of elements alone (mesh_elements, then find_contacts): no base
+/// mesh, base_edge_count 0, so only the rigorous metrics apply. `name` and `face_lines` as
+/// for mesh_elements.
+Structure make_assembly(const PolyMesh& structure_mesh, const std::string& name,
+                        const std::vector<int>& face_lines = {},
+                        const StructureReadOptions& read_options = {},
+                        const ContactSearchOptions& search_options = {});
+
+/// Reads a structure OBJ (one element per connected component) and calls make_assembly.
+Structure read_assembly(const std::filesystem::path& structure_obj,
+                        const StructureReadOptions& read_options = {},
+                        const ContactSearchOptions& search_options = {});
+
+}  // namespace voussoir
