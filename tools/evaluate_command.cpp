@@ -23,6 +23,7 @@ struct EvaluateArgs {
   std::string definition = "rigorous";
   std::string thresholds;
   bool check = false;
+  int worst = 0;
   bool quiet = false;
   int threads = 0;
   double max_concavity = StructureReadOptions{}.max_concavity;
@@ -133,6 +134,11 @@ Runner add_evaluate_command(CLI::App& app) {
                   "(a vertex outside a face's plane or inside the hull); default 0.001. Elements "
                   "are evaluated as the convex hulls of their vertices")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--worst", args->worst,
+                  "print the N worst contacts of each metric: elements, file components, faces, "
+                  "base edge and position")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check", args->check, "exit with status 1 if any threshold fails");
   add_quiet_flag(*cmd, args->quiet, "print nothing on success");
   add_threads_option(*cmd, args->threads);
@@ -162,6 +168,7 @@ Runner add_evaluate_command(CLI::App& app) {
     if (!args->csv.empty()) write_file_atomically(args->csv, contacts_to_csv(m));
     if (!args->quiet) {
       fmt::print("{}", metrics_table(m));
+      if (args->worst > 0) fmt::print("{}", worst_contacts_table(m, args->worst));
       fmt::print("  time: read {:.3f} s, evaluate {:.3f} s\n",
                  std::chrono::duration<double>(t1 - t0).count(),
                  std::chrono::duration<double>(t2 - t1).count());

@@ -464,12 +464,16 @@ TEST(MetricsReport, CsvHasHeaderAndOneRowPerContact) {
   EXPECT_EQ(csv.back(), '\n');
   const auto lines = split(csv, '\n');
   ASSERT_EQ(lines.size(), 1 + m.contacts.size());
-  EXPECT_EQ(lines[0], "base_edge,element_i,element_j,contact_deg,gap,overlap");
+  EXPECT_EQ(lines[0],
+            "base_edge,element_i,element_j,contact_deg,gap,overlap,component_i,component_j,"
+            "face_i,face_j,x,y,z");
   for (std::size_t k = 0; k < m.contacts.size(); ++k) {
     SCOPED_TRACE(k);
     const auto fields = split(lines[k + 1], ',');
-    ASSERT_EQ(fields.size(), 6u);
+    ASSERT_EQ(fields.size(), 13u);
     const ContactMetrics& c = m.contacts[k];
+    EXPECT_EQ(std::stoi(fields[8]), c.face[0]);
+    EXPECT_EQ(std::stod(fields[12]), c.position.z);
     EXPECT_EQ(std::stoi(fields[0]), c.base_edge);
     EXPECT_EQ(std::stoi(fields[1]), c.element[0]);
     EXPECT_EQ(std::stoi(fields[2]), c.element[1]);

@@ -129,6 +129,12 @@ TEST(Cli, EvaluateWithoutABaseMeshFindsTheContacts) {
   expect_bad_input(testing::run_cli(f.dir, f.inputs(f.good) + " --contact-angle 5"),
                    "--base-mesh excludes --contact-angle");
   expect_bad_input(testing::run_cli(f.dir, gap + " --contact-overlap 2"), "--contact-overlap");
+  const RunResult worst = testing::run_cli(f.dir, gap + " --contact-distance 0.2 --worst 1");
+  EXPECT_NE(worst.out.find("worst gap errors"), std::string::npos) << worst.out;
+  EXPECT_NE(worst.out.find("0.25 of V̄  elements 0 and 1 (file components 1 and 2, faces 5 and 4) "
+                           "at (1.125, 0.5, 0.5)"),
+            std::string::npos)
+      << worst.out;
 }
 
 TEST(Cli, QuietPrintsNothing) {
@@ -157,7 +163,11 @@ TEST(Cli, WritesJsonAndCsv) {
   EXPECT_EQ(j.at("pass").at("G_max").get<bool>(), false);
   EXPECT_EQ(j.at("pass").at("eq3").get<bool>(), false);
   const std::string text = read_text(csv);
-  EXPECT_EQ(text, "base_edge,element_i,element_j,contact_deg,gap,overlap\n1,0,1,0,0.25,0\n");
+  // The contact: base edge 1, the faces x = 1 and x = 1.25 (5 and 4), at the edge's midpoint.
+  EXPECT_EQ(text,
+            "base_edge,element_i,element_j,contact_deg,gap,overlap,component_i,component_j,face_i,"
+            "face_j,x,y,z\n1,0,1,0,0.25,0,0,1,5,4,1,0.5,0.5\n");
+  EXPECT_EQ(j.at("contacts").at(0).at("position"), nlohmann::json::parse("[1, 0.5, 0.5]"));
   // No temporary files left behind.
   int files = 0;
   for (const auto& entry : fs::directory_iterator(f.dir.path())) files += entry.is_regular_file();

@@ -463,8 +463,15 @@ class Aggregation {
     m.contacts.resize(nc_);
     for (std::size_t k = 0; k < nc_; ++k) {
       ContactMetrics& cm = m.contacts[k];
-      cm.base_edge = s_.contacts[k].base_edge;
-      cm.element = s_.contacts[k].element;
+      const Contact& c = s_.contacts[k];
+      cm.base_edge = c.base_edge;
+      cm.element = c.element;
+      cm.face = c.face;
+      cm.position = (c.ends[0] + c.ends[1]) / 2.0;
+      for (int i = 0; i < 2; ++i)
+        cm.component[i] = c.element[i] < static_cast<int>(s_.source_component.size())
+                              ? s_.source_component[c.element[i]]
+                              : c.element[i];
       cm.contact_deg = raw_[k].contact_deg;
       cm.gap = round_or(ratio(raw_[k].gap_volume), [&]() -> Rational {
         return exact_of(k).first * Rational(N_) / exact_total();

@@ -35,8 +35,12 @@ struct MetricOptions {
 
 /// The errors at one contact.
 struct ContactMetrics {
-  int base_edge = -1;
+  int base_edge = -1;  ///< -1 for contacts found from the geometry (no base mesh)
   std::array<int, 2> element{-1, -1};
+  std::array<int, 2> face{-1, -1};       ///< the facing faces (Element::faces)
+  std::array<int, 2> component{-1, -1};  ///< the elements' connected components in the file
+  /// Where it is: the base edge's midpoint, or the centroid of the shared area.
+  Vec3 position;
   double contact_deg = 0;  ///< C_ij, degrees
   double gap = 0;          ///< G_ij, fraction of the mean element volume
   double overlap = 0;      ///< O_ij, fraction of the mean element volume

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "voussoir/metrics/detail/error_json.h"
 
@@ -23,6 +25,9 @@ std::string metrics_to_json(const Metrics& m) {
   for (const ContactMetrics& c : m.contacts)
     contacts.push_back({{"base_edge", c.base_edge},
                         {"elements", {c.element[0], c.element[1]}},
+                        {"components", {c.component[0], c.component[1]}},
+                        {"faces", {c.face[0], c.face[1]}},
+                        {"position", {c.position.x, c.position.y, c.position.z}},
                         {"C_deg", c.contact_deg},
                         {"G", c.gap},
                         {"O", c.overlap}});
@@ -33,11 +38,45 @@ std::string metrics_to_json(const Metrics& m) {
 }
 
 std::string contacts_to_csv(const Metrics& m) {
-  std::string out = "base_edge,element_i,element_j,contact_deg,gap,overlap\n";
+  std::string out =
+      "base_edge,element_i,element_j,contact_deg,gap,overlap,component_i,component_j,face_i,"
+      "face_j,x,y,z\n";
   for (const ContactMetrics& c : m.contacts)
-    out += fmt::format("{},{},{},{},{},{}\n", c.base_edge, c.element[0], c.element[1],
-                       c.contact_deg, c.gap, c.overlap);
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.base_edge, c.element[0],
+                    c.element[1], c.contact_deg, c.gap, c.overlap, c.component[0], c.component[1],
+                    c.face[0], c.face[1], c.position.x, c.position.y, c.position.z);
   return out;
+}
+
+std::string worst_contacts_table(const Metrics& m, int n) {
+  struct Column {
+    const char* name;
+    double ContactMetrics::*value;
+    const char* unit;
+  };
+  std::string s;
+  for (const Column& col : {Column{"contact", &ContactMetrics::contact_deg, "°"},
+                            Column{"gap", &ContactMetrics::gap, " of V̄"},
+                            Column{"overlap", &ContactMetrics::overlap, " of V̄"}}) {
+    std::vector<const ContactMetrics*> order;
+    for (const ContactMetrics& c : m.contacts) order.push_back(&c);
+    // Largest first; ties in contact order, so that the list is the same on every machine.
+    std::stable_sort(order.begin(), order.end(),
+                     [&](const auto* a, const auto* b) { return a->*col.value > b->*col.value; });
+    order.resize(std::min<std::size_t>(order.size(), static_cast<std::size_t>(std::max(n, 0))));
+    s += fmt::format(
+        "  worst {} errors (elements 0-based as in the JSON; file components from 1):\n", col.name);
+    for (const ContactMetrics* c : order)
+      s += fmt::format(
+          "    {:.6g}{}  elements {} and {} (file components {} and {}, faces {} and {}){} at "
+          "({:.6g}, {:.6g}, {:.6g})\n",
+          c->*col.value, col.unit, c->element[0], c->element[1], c->component[0] + 1,
+          c->component[1] + 1, c->face[0], c->face[1],
+          c->base_edge >= 0 ? fmt::format(", base edge {}", c->base_edge) : std::string(),
+          c->position.x, c->position.y, c->position.z);
+  }
+  return s;
 }
 
 std::string metrics_table(const Metrics& m) {

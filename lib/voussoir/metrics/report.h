@@ -12,9 +12,14 @@ namespace voussoir {
 /// threshold) and every contact. Doubles are written in shortest round-trip form.
 std::string metrics_to_json(const Metrics& m);
 
-/// CSV with one row per contact: base_edge, element_i, element_j, contact_deg, gap, overlap
-/// (0-based indices, as in the JSON).
+/// CSV with one row per contact: base_edge, element_i, element_j, contact_deg, gap, overlap,
+/// component_i, component_j (the elements' connected components in the file), face_i, face_j
+/// (the facing faces), x, y, z (where it is); 0-based indices, as in the JSON.
 std::string contacts_to_csv(const Metrics& m);
+
+/// The n worst contacts of each metric, largest first: value, elements (and their file
+/// components, 1-based like OBJ lines), facing faces, base edge and position.
+std::string worst_contacts_table(const Metrics& m, int n);
 
 /// A readable summary table (several lines, ends with a newline).
 std::string metrics_table(const Metrics& m);
