@@ -11,6 +11,7 @@ add_executable(voussoir_tests
   geometry/convex_polytope_test.cpp
   geometry/dmath_test.cpp
   geometry/nef_agreement_test.cpp
+  io/blocks_test.cpp
   io/obj_test.cpp
   mesh/base_mesh_test.cpp
   mesh/topology_test.cpp

@@ -8,7 +8,9 @@
 
 #include "commands.h"
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/shell/assembly.h"
@@ -28,6 +30,7 @@ struct EvaluateArgs {
   int threads = 0;
   double max_concavity = StructureReadOptions{}.max_concavity;
   ContactSearchOptions contacts;
+  std::string blocks_by = "component";
 };
 
 double parse_number(std::string_view s, const std::string& what) {
@@ -79,6 +82,21 @@ Thresholds parse_thresholds(const std::string& text) {
   return t;
 }
 
+/// The structure (any block format, one element per connected component) matched to the
+/// base mesh's faces.
+Structure read_with_base_mesh(const EvaluateArgs& args, const StructureReadOptions& options) {
+  if (args.blocks_by == "group")
+    throw InputError("--blocks-by", 0,
+                     "with --base-mesh the elements are the connected components (they are "
+                     "matched to base faces); leave out --blocks-by group");
+  const BlockFile file = read_blocks(args.structure);
+  ObjReadOptions base_options;
+  base_options.require_manifold = true;
+  const ObjData base = read_obj(args.base_mesh, base_options);
+  return make_structure(file.mesh, base.mesh, args.structure.string(), args.base_mesh.string(),
+                        file.face_lines, options);
+}
+
 }  // namespace
 
 Runner add_evaluate_command(CLI::App& app) {
@@ -93,8 +111,13 @@ Runner add_evaluate_command(CLI::App& app) {
       "definition only). See docs/metrics.md.");
   // Files are checked when read, so that errors name the file (and line) in one format.
   cmd->add_option("--structure", args->structure,
-                  "structure OBJ: one element per connected component")
+                  "structure file: OBJ, OFF, PLY, STL (one element per connected component, or "
+                  "per OBJ group with --blocks-by group) or a JSON list of blocks")
       ->required();
+  cmd->add_option("--blocks-by", args->blocks_by,
+                  "OBJ without --base-mesh: one element per connected component (default) or "
+                  "per `o`/`g` group")
+      ->check(CLI::IsMember({"component", "group"}));
   CLI::Option* base =
       cmd->add_option("--base-mesh", args->base_mesh,
                       "base mesh OBJ (manifold polygon mesh); without it the contacts are found "
@@ -158,17 +181,18 @@ Runner add_evaluate_command(CLI::App& app) {
       throw InputError("--definition", 0,
                        "the upstream definition needs --base-mesh (it uses each element's caps "
                        "and the base edges); without a base mesh use the rigorous one");
+    const BlocksBy by = args->blocks_by == "group" ? BlocksBy::kGroup : BlocksBy::kComponent;
     const Structure s = args->base_mesh.empty()
-                            ? read_assembly(args->structure, read_options, args->contacts)
-                            : read_structure(args->structure, args->base_mesh, read_options);
+                            ? read_assembly(args->structure, by, read_options, args->contacts)
+                            : read_with_base_mesh(*args, read_options);
     const auto t1 = std::chrono::steady_clock::now();
     const Metrics m = evaluate(s, options);
     const auto t2 = std::chrono::steady_clock::now();
-    if (!args->json.empty()) write_file_atomically(args->json, metrics_to_json(m));
+    if (!args->json.empty()) write_file_atomically(args->json, metrics_to_json(m, s.element_names));
     if (!args->csv.empty()) write_file_atomically(args->csv, contacts_to_csv(m));
     if (!args->quiet) {
       fmt::print("{}", metrics_table(m));
-      if (args->worst > 0) fmt::print("{}", worst_contacts_table(m, args->worst));
+      if (args->worst > 0) fmt::print("{}", worst_contacts_table(m, args->worst, s.element_names));
       fmt::print("  time: read {:.3f} s, evaluate {:.3f} s\n",
                  std::chrono::duration<double>(t1 - t0).count(),
                  std::chrono::duration<double>(t2 - t1).count());

@@ -16,6 +16,7 @@ add_library(voussoir
   geometry/rational.cpp
   geometry/rigid.cpp
   io/atomic_file.cpp
+  io/blocks.cpp
   io/input_error.cpp
   io/obj.cpp
   mesh/base_mesh.cpp

@@ -171,7 +171,7 @@ TEST(Assembly, AuthorsResultShellsGiveTheBaseMeshContacts) {
       GTEST_LOG_(INFO) << dir << ": not readable with its base mesh: " << e.what();
       continue;
     }
-    alone = read_assembly(shell, read);
+    alone = read_assembly(shell, BlocksBy::kComponent, read);
     const std::set<ContactKey> a = keys(with_base), b = keys(alone);
     std::vector<ContactKey> only_base, only_geometry;
     std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_base));

@@ -166,7 +166,9 @@ class Parser {
         parse_vertex(tokens, line_number);
       else if (keyword == "f")
         parse_face(tokens, line_number);
-      // Everything else (vt, vn, vp, o, g, s, usemtl, mtllib, l, p, ...) is ignored.
+      else if (keyword == "o" || keyword == "g")
+        parse_group(tokens);
+      // Everything else (vt, vn, vp, s, usemtl, mtllib, l, p, ...) is ignored.
     }
     finish();
     return std::move(data_);
@@ -175,6 +177,19 @@ class Parser {
  private:
   [[noreturn]] void fail(int line, std::string problem) const {
     throw InputError(name_, line, std::move(problem));
+  }
+
+  /// `o NAME` or `g NAME ...`: a group starts at the next face (the names joined by spaces).
+  /// A group that gets no face before the next one is dropped.
+  void parse_group(Tokens& tokens) {
+    std::string name;
+    for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
+      if (!name.empty()) name.push_back(' ');
+      name.append(token);
+    }
+    const int first = static_cast<int>(data_.mesh.faces.size());
+    if (!data_.groups.empty() && data_.groups.back().first == first) data_.groups.pop_back();
+    data_.groups.emplace_back(first, std::move(name));
   }
 
   /// `v x y z [extra values]`: the extras (w, or an r g b colour) are checked and ignored.

@@ -25,15 +25,18 @@ struct ObjData {
   PolyMesh mesh;
   std::vector<int> vertex_lines;
   std::vector<int> face_lines;
+  /// The `o` and `g` groups: (index of the group's first face, name), ascending; a group
+  /// runs to the next one. Faces before the first group belong to none.
+  std::vector<std::pair<int, std::string>> groups;
 };
 
 /// Reads an OBJ file. Accepts `v x y z [w | r g b]`, `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn`
-/// and negative (relative) indices; ignores comments, blank lines, `vt`, `vn`, `o`, `g`, `s`,
-/// `usemtl`, `mtllib`, `l` and other keywords. Throws InputError naming the file, the line and
-/// the problem for: a missing or unreadable file, an empty file (no vertices), a non-numeric,
-/// missing, NaN or infinite coordinate, a face index that is 0 or out of range, a face with
-/// fewer than 3 vertices, a vertex repeated within a face, no faces (if required) and a
-/// non-manifold edge (if required).
+/// and negative (relative) indices; records `o` and `g` groups; ignores comments, blank
+/// lines, `vt`, `vn`, `s`, `usemtl`, `mtllib`, `l` and other keywords. Throws InputError
+/// naming the file, the line and the problem for: a missing or unreadable file, an empty file
+/// (no vertices), a non-numeric, missing, NaN or infinite coordinate, a face index that is 0
+/// or out of range, a face with fewer than 3 vertices, a vertex repeated within a face, no
+/// faces (if required) and a non-manifold edge (if required).
 ObjData read_obj(const std::filesystem::path& path, const ObjReadOptions& options = {});
 
 /// Parses OBJ text; `name` stands for the file name in error messages.

@@ -10,7 +10,7 @@
 
 namespace voussoir {
 
-std::string metrics_to_json(const Metrics& m) {
+std::string metrics_to_json(const Metrics& m, const std::vector<std::string>& element_names) {
   using nlohmann::ordered_json;
   ordered_json j;
   j["definition"] = std::string(to_string(m.definition));
@@ -34,6 +34,7 @@ std::string metrics_to_json(const Metrics& m) {
   j["refined_contacts"] = m.refined_contacts;
   j["exact_contacts"] = m.exact_contacts;
   j["contacts"] = std::move(contacts);
+  if (!element_names.empty()) j["element_names"] = element_names;
   return j.dump(1) + "\n";
 }
 
@@ -49,7 +50,13 @@ std::string contacts_to_csv(const Metrics& m) {
   return out;
 }
 
-std::string worst_contacts_table(const Metrics& m, int n) {
+std::string worst_contacts_table(const Metrics& m, int n,
+                                 const std::vector<std::string>& element_names) {
+  auto named = [&](int e) {
+    return e >= 0 && e < static_cast<int>(element_names.size())
+               ? fmt::format(" '{}'", element_names[e])
+               : std::string();
+  };
   struct Column {
     const char* name;
     double ContactMetrics::*value;
@@ -69,10 +76,10 @@ std::string worst_contacts_table(const Metrics& m, int n) {
         "  worst {} errors (elements 0-based as in the JSON; file components from 1):\n", col.name);
     for (const ContactMetrics* c : order)
       s += fmt::format(
-          "    {:.6g}{}  elements {} and {} (file components {} and {}, faces {} and {}){} at "
-          "({:.6g}, {:.6g}, {:.6g})\n",
-          c->*col.value, col.unit, c->element[0], c->element[1], c->component[0] + 1,
-          c->component[1] + 1, c->face[0], c->face[1],
+          "    {:.6g}{}  elements {}{} and {}{} (file components {} and {}, faces {} and {}){} "
+          "at ({:.6g}, {:.6g}, {:.6g})\n",
+          c->*col.value, col.unit, c->element[0], named(c->element[0]), c->element[1],
+          named(c->element[1]), c->component[0] + 1, c->component[1] + 1, c->face[0], c->face[1],
           c->base_edge >= 0 ? fmt::format(", base edge {}", c->base_edge) : std::string(),
           c->position.x, c->position.y, c->position.z);
   }

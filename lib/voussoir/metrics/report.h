@@ -3,14 +3,16 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "voussoir/metrics/metrics.h"
 
 namespace voussoir {
 
 /// JSON with the definition, thresholds, counts, summary (averages, maxima, pass/fail per
-/// threshold) and every contact. Doubles are written in shortest round-trip form.
-std::string metrics_to_json(const Metrics& m);
+/// threshold), every contact and, when given, the elements' names ("element_names"). Doubles
+/// are written in shortest round-trip form.
+std::string metrics_to_json(const Metrics& m, const std::vector<std::string>& element_names = {});
 
 /// CSV with one row per contact: base_edge, element_i, element_j, contact_deg, gap, overlap,
 /// component_i, component_j (the elements' connected components in the file), face_i, face_j
@@ -18,8 +20,10 @@ std::string metrics_to_json(const Metrics& m);
 std::string contacts_to_csv(const Metrics& m);
 
 /// The n worst contacts of each metric, largest first: value, elements (and their file
-/// components, 1-based like OBJ lines), facing faces, base edge and position.
-std::string worst_contacts_table(const Metrics& m, int n);
+/// components, 1-based like OBJ lines, and names when given), facing faces, base edge and
+/// position.
+std::string worst_contacts_table(const Metrics& m, int n,
+                                 const std::vector<std::string>& element_names = {});
 
 /// A readable summary table (several lines, ends with a newline).
 std::string metrics_table(const Metrics& m);

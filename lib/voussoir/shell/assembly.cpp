@@ -14,7 +14,6 @@
 #include <tuple>
 
 #include "voussoir/geometry/dmath.h"
-#include "voussoir/io/obj.h"
 #include "voussoir/mesh/polygon.h"
 
 namespace voussoir {
@@ -176,21 +175,27 @@ Structure make_assembly(const PolyMesh& structure_mesh, const std::string& name,
                         const std::vector<int>& face_lines,
                         const StructureReadOptions& read_options,
                         const ContactSearchOptions& search_options) {
+  return make_assembly(BlockFile{structure_mesh, face_lines, {}, {}}, name, read_options,
+                       search_options);
+}
+
+Structure make_assembly(const BlockFile& file, const std::string& name,
+                        const StructureReadOptions& read_options,
+                        const ContactSearchOptions& search_options) {
   Structure s;
-  s.elements = mesh_elements(structure_mesh, name, face_lines, read_options);
+  s.elements = mesh_elements(file.mesh, name, file.face_lines, read_options, file.blocks);
   s.contacts = find_contacts(s.elements, search_options);
   s.base_edge_count = 0;
   s.source_component.resize(s.elements.size());
   for (std::size_t e = 0; e < s.elements.size(); ++e) s.source_component[e] = static_cast<int>(e);
+  s.element_names = file.names;
   return s;
 }
 
-Structure read_assembly(const std::filesystem::path& structure_obj,
+Structure read_assembly(const std::filesystem::path& path, BlocksBy by,
                         const StructureReadOptions& read_options,
                         const ContactSearchOptions& search_options) {
-  const ObjData structure = read_obj(structure_obj);
-  return make_assembly(structure.mesh, structure_obj.string(), structure.face_lines, read_options,
-                       search_options);
+  return make_assembly(read_blocks(path, by), path.string(), read_options, search_options);
 }
 
 }  // namespace voussoir

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "voussoir/io/blocks.h"
 #include "voussoir/shell/structure.h"
 
 namespace voussoir {
@@ -38,8 +39,14 @@ Structure make_assembly(const PolyMesh& structure_mesh, const std::string& name,
                         const StructureReadOptions& read_options = {},
                         const ContactSearchOptions& search_options = {});
 
-/// Reads a structure OBJ (one element per connected component) and calls make_assembly.
-Structure read_assembly(const std::filesystem::path& structure_obj,
+/// The same from a block file (io/blocks.h): its blocks (or connected components) and their
+/// names.
+Structure make_assembly(const BlockFile& file, const std::string& name,
+                        const StructureReadOptions& read_options = {},
+                        const ContactSearchOptions& search_options = {});
+
+/// Reads a block file (OBJ, OFF, PLY, STL or JSON; read_blocks) and calls make_assembly.
+Structure read_assembly(const std::filesystem::path& path, BlocksBy by = BlocksBy::kComponent,
                         const StructureReadOptions& read_options = {},
                         const ContactSearchOptions& search_options = {});
 

@@ -436,10 +436,12 @@ std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology
 
 std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::string& name,
                                    const std::vector<int>& face_lines,
-                                   const StructureReadOptions& options) {
+                                   const StructureReadOptions& options,
+                                   const std::vector<std::vector<int>>& blocks) {
   if (structure_mesh.faces.empty()) throw InputError(name, 0, "the structure has no faces");
   const Naming naming{name, face_lines};
-  return build_elements(structure_mesh, components(structure_mesh), naming, options);
+  return build_elements(structure_mesh, blocks.empty() ? components(structure_mesh) : blocks,
+                        naming, options);
 }
 
 Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, int f,

@@ -56,6 +56,8 @@ struct Structure {
   /// For each element, the index of its connected component in the structure file (element
   /// order in files is not trusted; elements are matched to base faces geometrically).
   std::vector<int> source_component;
+  /// For each element, its name in the file (OBJ groups, JSON blocks); empty when unnamed.
+  std::vector<std::string> element_names;
 };
 
 /// The contacts of elements indexed like the base mesh's faces: one per interior edge, with
@@ -86,12 +88,14 @@ Structure make_structure(const PolyMesh& structure_mesh, const PolyMesh& base_me
                          const StructureReadOptions& options = {});
 
 /// The elements of a structure mesh without a base mesh: one per connected component, in
-/// order of the component's first face, each the exact convex hull of its vertices with its
-/// faces (coplanar pieces merged) and no caps or sides. Throws InputError naming `name` (and
-/// the line, from `face_lines`) for an empty mesh, a flat or a non-convex element.
+/// order of the component's first face (or one per entry of `blocks`, each a list of faces), each
+/// the exact convex hull of its vertices with its faces (coplanar pieces merged) and no caps or
+/// sides. Throws InputError naming `name` (and the line, from `face_lines`) for an empty mesh, a
+/// flat or a non-convex element.
 std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::string& name,
                                    const std::vector<int>& face_lines = {},
-                                   const StructureReadOptions& options = {});
+                                   const StructureReadOptions& options = {},
+                                   const std::vector<std::vector<int>>& blocks = {});
 
 /// The element of base face f from a mesh of that one element (e.g. a placed template):
 /// exactly what make_structure builds for it — the exact convex hull of its vertices, coplanar

@@ -1,0 +1,169 @@
+#include "voussoir/io/blocks.h"
+
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Simple_cartesian.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+
+namespace voussoir {
+
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// Checks what every format must give: faces of at least 3 distinct in-range vertices and
+/// finite coordinates. `where(f)` names face f's place in the file.
+template <class Where>
+void check_mesh(const PolyMesh& m, const std::string& name, Where where) {
+  if (m.faces.empty()) throw InputError(name, 0, "no faces");
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const Vec3 p = m.vertices[v];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError(name, 0, fmt::format("vertex {} has a coordinate that is not finite", v));
+  }
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const auto& face = m.faces[f];
+    if (face.size() < 3)
+      throw InputError(
+          name, 0, fmt::format("{} has {} vertices, at least 3 are needed", where(f), face.size()));
+    for (int v : face)
+      if (v < 0 || v >= static_cast<int>(m.vertices.size()))
+        throw InputError(name, 0,
+                         fmt::format("{} names vertex {}, which does not exist", where(f), v));
+  }
+}
+
+BlockFile read_obj_blocks(const std::filesystem::path& path, BlocksBy by) {
+  ObjData d = read_obj(path);
+  BlockFile out{std::move(d.mesh), std::move(d.face_lines), {}, {}};
+  if (by == BlocksBy::kComponent) return out;
+  const std::string name = path.string();
+  if (d.groups.empty())
+    throw InputError(name, 0, "blocks by group, but the file has no `o` or `g` lines");
+  if (d.groups.front().first > 0)
+    throw InputError(name, out.face_lines.at(0), "this face comes before the first `o` or `g`");
+  const int nf = static_cast<int>(out.mesh.faces.size());
+  for (std::size_t g = 0; g < d.groups.size(); ++g) {
+    const int end = g + 1 < d.groups.size() ? d.groups[g + 1].first : nf;
+    std::vector<int> faces;
+    for (int f = d.groups[g].first; f < end; ++f) faces.push_back(f);
+    out.blocks.push_back(std::move(faces));
+    out.names.push_back(d.groups[g].second);
+  }
+  return out;
+}
+
+/// OFF, PLY, STL through CGAL's polygon-soup readers: one block per connected component.
+BlockFile read_soup_blocks(const std::filesystem::path& path) {
+  using Point = CGAL::Simple_cartesian<double>::Point_3;
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw InputError(name, 0, "no such file");
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(name, points, polygons);
+  } catch (const std::exception& e) {
+    throw InputError(name, 0, fmt::format("cannot be read: {}", e.what()));
+  }
+  if (!ok)
+    throw InputError(name, 0,
+                     fmt::format("not a valid {} file (CGAL's reader rejected it)",
+                                 lower_extension(path).substr(1)));
+  BlockFile out;
+  for (const Point& p : points) out.mesh.vertices.push_back({p.x(), p.y(), p.z()});
+  for (const auto& poly : polygons) out.mesh.faces.emplace_back(poly.begin(), poly.end());
+  out.face_lines.assign(out.mesh.faces.size(), 0);
+  check_mesh(out.mesh, name, [](std::size_t f) { return fmt::format("face {}", f + 1); });
+  return out;
+}
+
+/// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
+BlockFile read_json_blocks(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::ifstream in(path);
+  if (!in) throw InputError(name, 0, "cannot be opened");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
+  }
+  if (!j.is_object() || !j.contains("blocks") || !j["blocks"].is_array() || j["blocks"].empty())
+    throw InputError(name, 0,
+                     "expected {\"blocks\": [ {\"vertices\": ..., \"faces\": ...}, ... ]}");
+  BlockFile out;
+  bool named = false;
+  for (std::size_t b = 0; b < j["blocks"].size(); ++b) {
+    const nlohmann::json& block = j["blocks"][b];
+    const std::string where = fmt::format("block {}", b + 1);
+    if (!block.is_object() || !block.contains("vertices") || !block.contains("faces") ||
+        !block["vertices"].is_array() || !block["faces"].is_array())
+      throw InputError(name, 0, where + ": needs \"vertices\" and \"faces\" arrays");
+    const int first = static_cast<int>(out.mesh.vertices.size());
+    for (const auto& v : block["vertices"]) {
+      if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+          !v[2].is_number())
+        throw InputError(name, 0, where + ": a vertex must be [x, y, z]");
+      out.mesh.vertices.push_back({v[0].get<double>(), v[1].get<double>(), v[2].get<double>()});
+    }
+    const int count = static_cast<int>(out.mesh.vertices.size()) - first;
+    std::vector<int> faces;
+    for (const auto& f : block["faces"]) {
+      std::vector<int> face;
+      if (!f.is_array()) throw InputError(name, 0, where + ": a face must be a list of indices");
+      for (const auto& i : f) {
+        if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() >= count)
+          throw InputError(name, 0,
+                           fmt::format("{}: face index {} is not one of its {} vertices", where,
+                                       i.dump(), count));
+        face.push_back(first + static_cast<int>(i.get<long long>()));
+      }
+      if (face.size() < 3)
+        throw InputError(name, 0,
+                         fmt::format("{}: face {} has {} vertices, at least 3 are needed", where,
+                                     faces.size() + 1, face.size()));
+      faces.push_back(static_cast<int>(out.mesh.faces.size()));
+      out.mesh.faces.push_back(std::move(face));
+    }
+    if (faces.empty()) throw InputError(name, 0, where + ": no faces");
+    out.blocks.push_back(std::move(faces));
+    named = named || block.contains("name");
+    out.names.push_back(block.contains("name") && block["name"].is_string()
+                            ? block["name"].get<std::string>()
+                            : fmt::format("block {}", b + 1));
+  }
+  if (!named) out.names.clear();
+  out.face_lines.assign(out.mesh.faces.size(), 0);
+  check_mesh(out.mesh, name, [](std::size_t f) { return fmt::format("face {}", f + 1); });
+  return out;
+}
+
+}  // namespace
+
+BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by) {
+  const std::string ext = lower_extension(path);
+  if (by == BlocksBy::kGroup && ext != ".obj")
+    throw InputError(path.string(), 0, "blocks by group need an OBJ file (`o` / `g` lines)");
+  if (ext == ".obj") return read_obj_blocks(path, by);
+  if (ext == ".off" || ext == ".ply" || ext == ".stl") return read_soup_blocks(path);
+  if (ext == ".json") return read_json_blocks(path);
+  throw InputError(path.string(), 0,
+                   fmt::format("unknown format '{}': use .obj, .off, .ply, .stl or .json", ext));
+}
+
+}  // namespace voussoir

@@ -1,0 +1,38 @@
+// Block assemblies from common file formats: OBJ (by connected component or by `o`/`g`
+// group), OFF, PLY and STL (CGAL's readers), and a JSON list of blocks.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voussoir/mesh/poly_mesh.h"
+
+namespace voussoir {
+
+/// How an OBJ file is split into blocks.
+enum class BlocksBy {
+  kComponent,  ///< one block per connected component (faces sharing vertex indices)
+  kGroup,      ///< one block per `o` / `g` group
+};
+
+/// The faces of a file and the blocks they make.
+struct BlockFile {
+  PolyMesh mesh;
+  std::vector<int> face_lines;  ///< 1-based source line of each face (0 where unknown)
+  /// The faces of each block; empty: one block per connected component.
+  std::vector<std::vector<int>> blocks;
+  /// The name of each block (OBJ groups, JSON "name"); empty when the file names none.
+  std::vector<std::string> names;
+};
+
+/// Reads a block file, the format from its extension (.obj, .off, .ply, .stl, .json; case
+/// ignored). A JSON file is {"blocks": [{"name": optional string, "vertices": [[x, y, z],
+/// ...], "faces": [[i, j, k, ...], ...]}, ...]} with 0-based indices into the block's own
+/// vertices. Throws InputError naming the file (and the line, or the JSON block) for an
+/// unknown extension, a file the format's reader rejects, non-finite coordinates, indices out
+/// of range, faces of fewer than 3 vertices, no faces, and `by` kGroup on a file without
+/// groups or with faces outside every group.
+BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by = BlocksBy::kComponent);
+
+}  // namespace voussoir
