@@ -15,6 +15,12 @@ endif()
 option(VOUSSOIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOUSSOIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# Debian's Python, whose pytest-3 and numpy the tests use (not another python3 on PATH).
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
@@ -39,6 +45,7 @@ find_library(SLEEF_LIBRARY sleef REQUIRED)
 add_subdirectory(lib/voussoir)
 add_subdirectory(tools)
 
+
 if(VOUSSOIR_BUILD_TESTS OR VOUSSOIR_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)
 endif()
@@ -48,4 +55,17 @@ if(VOUSSOIR_BUILD_TESTS)
 endif()
 if(VOUSSOIR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+# The Python module, when pybind11 and the Python headers are there (scripts/setup installs
+# pybind11-dev, python3-dev, python3-numpy and python3-pytest).
+option(VOUSSOIR_BUILD_PYTHON "Build the voussoir Python module (needs pybind11)" ON)
+if(VOUSSOIR_BUILD_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python3_Development_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 or the Python headers not found: no Python module")
+  endif()
 endif()

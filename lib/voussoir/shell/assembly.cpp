@@ -117,7 +117,7 @@ std::optional<Contact> contact_between(const std::vector<Element>& elements, con
   const double area = bg::area(shared);
   if (!(area >= o.min_overlap * std::min(bg::area(pa), bg::area(pb))) || area <= 0)
     return std::nullopt;
-  Point2 c2;
+  Point2 c2(0.0, 0.0);
   bg::centroid(shared, c2);
   const double height = (dot(a.centroid, frame.m) + dot(b.centroid, frame.m)) / 2;
   const Vec3 centre = c2.x() * frame.u + c2.y() * frame.v + height * frame.m;

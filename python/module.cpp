@@ -1,0 +1,226 @@
+// voussoir._core: the Python entry points (pybind11). Thin: each call converts its inputs to
+// the library's plain data, calls one library function and returns dicts and numpy arrays.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "voussoir/build/build.h"
+#include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/merge_report.h"
+#include "voussoir/io/blocks.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+#include "voussoir/metrics/metrics.h"
+#include "voussoir/pipeline/run.h"
+#include "voussoir/shell/assembly.h"
+
+namespace py = pybind11;
+using namespace voussoir;
+
+namespace {
+
+/// One block from Python: a dict {"vertices", "faces"[, "name"]} or a (vertices, faces) pair;
+/// vertices an (n, 3) array-like, faces a list of index lists.
+void add_block(BlockFile& file, const py::handle& block, std::size_t index, bool& named) {
+  py::object vertices, faces;
+  std::string name = "block " + std::to_string(index + 1);
+  if (py::isinstance<py::dict>(block)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(block);
+    if (!d.contains("vertices") || !d.contains("faces"))
+      throw py::value_error(name + ": a block dict needs \"vertices\" and \"faces\"");
+    vertices = d["vertices"];
+    faces = d["faces"];
+    if (d.contains("name")) name = py::str(d["name"]), named = true;
+  } else {
+    const py::sequence pair = py::reinterpret_borrow<py::sequence>(block);
+    if (pair.size() != 2) throw py::value_error(name + ": expected (vertices, faces)");
+    vertices = pair[0];
+    faces = pair[1];
+  }
+  const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices);
+  if (!v || v.ndim() != 2 || v.shape(1) != 3)
+    throw py::value_error(name + ": vertices must be an (n, 3) array");
+  const int first = static_cast<int>(file.mesh.vertices.size());
+  const auto r = v.unchecked<2>();
+  for (py::ssize_t i = 0; i < r.shape(0); ++i)
+    file.mesh.vertices.push_back({r(i, 0), r(i, 1), r(i, 2)});
+  std::vector<int> block_faces;
+  for (const py::handle& f : faces) {
+    std::vector<int> face;
+    for (const py::handle& i : f) {
+      const long long k = py::cast<long long>(i);
+      if (k < 0 || k >= r.shape(0))
+        throw py::value_error(name + ": face index " + std::to_string(k) + " is not one of its " +
+                              std::to_string(r.shape(0)) + " vertices");
+      face.push_back(first + static_cast<int>(k));
+    }
+    block_faces.push_back(static_cast<int>(file.mesh.faces.size()));
+    file.mesh.faces.push_back(std::move(face));
+  }
+  file.blocks.push_back(std::move(block_faces));
+  file.names.push_back(name);
+}
+
+/// A structure from a path (any block format) or a list of blocks.
+Structure read_input(const py::object& structure, const std::optional<std::string>& base_mesh,
+                     BlocksBy by, const ContactSearchOptions& search) {
+  if (py::isinstance<py::str>(structure) || py::hasattr(structure, "__fspath__")) {
+    const std::filesystem::path path = py::cast<std::filesystem::path>(structure);
+    if (!base_mesh) return read_assembly(path, by, {}, search);
+    const BlockFile file = read_blocks(path);
+    ObjReadOptions o;
+    o.require_manifold = true;
+    return make_structure(file.mesh, read_obj(*base_mesh, o).mesh, path.string(), *base_mesh,
+                          file.face_lines);
+  }
+  if (base_mesh) throw py::value_error("base_mesh needs the structure as a file path");
+  BlockFile file;
+  bool named = false;
+  std::size_t index = 0;
+  for (const py::handle& block : structure) add_block(file, block, index++, named);
+  if (!named) file.names.clear();
+  file.face_lines.assign(file.mesh.faces.size(), 0);
+  return make_assembly(file, "blocks", {}, search);
+}
+
+py::dict errors_dict(const ErrorSummary& e) {
+  py::dict d;
+  d["C_avg_deg"] = e.c_avg, d["C_max_deg"] = e.c_max, d["G_avg"] = e.g_avg, d["G_max"] = e.g_max;
+  d["O_avg"] = e.o_avg, d["O_max"] = e.o_max, d["eq3"] = e.eq3;
+  return d;
+}
+
+/// The metrics as a dict; per-contact values as numpy arrays.
+py::dict metrics_dict(const Metrics& m, const Structure& s) {
+  const auto k = static_cast<py::ssize_t>(m.contacts.size());
+  py::array_t<int> elements({k, py::ssize_t(2)}), faces({k, py::ssize_t(2)}), edge(k);
+  py::array_t<double> position({k, py::ssize_t(3)}), c(k), g(k), o(k);
+  auto el = elements.mutable_unchecked<2>();
+  auto fa = faces.mutable_unchecked<2>();
+  auto po = position.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < k; ++i) {
+    const ContactMetrics& cm = m.contacts[i];
+    el(i, 0) = cm.element[0], el(i, 1) = cm.element[1];
+    fa(i, 0) = cm.face[0], fa(i, 1) = cm.face[1];
+    po(i, 0) = cm.position.x, po(i, 1) = cm.position.y, po(i, 2) = cm.position.z;
+    edge.mutable_at(i) = cm.base_edge;
+    c.mutable_at(i) = cm.contact_deg, g.mutable_at(i) = cm.gap, o.mutable_at(i) = cm.overlap;
+  }
+  py::dict contacts;
+  contacts["elements"] = elements, contacts["faces"] = faces, contacts["position"] = position;
+  contacts["base_edge"] = edge, contacts["C_deg"] = c, contacts["G"] = g, contacts["O"] = o;
+  py::dict d;
+  d["definition"] = std::string(to_string(m.definition));
+  d["element_count"] = m.element_count;
+  d["contact_count"] = m.contact_count;
+  d["mean_element_volume"] = m.mean_element_volume;
+  d["summary"] = errors_dict(m.errors);
+  d["contacts"] = contacts;
+  d["element_names"] = s.element_names;
+  return d;
+}
+
+py::dict evaluate_py(const py::object& structure, std::optional<std::string> base_mesh,
+                     const std::string& definition, const std::string& blocks_by,
+                     double contact_angle, double contact_distance, double contact_overlap) {
+  const auto def = parse_metric_definition(definition);
+  if (!def) throw py::value_error("definition must be 'rigorous' or 'upstream'");
+  if (blocks_by != "component" && blocks_by != "group")
+    throw py::value_error("blocks_by must be 'component' or 'group'");
+  const ContactSearchOptions search{contact_angle, contact_distance, contact_overlap};
+  const Structure s = read_input(
+      structure, base_mesh, blocks_by == "group" ? BlocksBy::kGroup : BlocksBy::kComponent, search);
+  MetricOptions options;
+  options.definition = *def;
+  py::gil_scoped_release release;
+  const Metrics m = evaluate(s, options);
+  py::gil_scoped_acquire acquire;
+  return metrics_dict(m, s);
+}
+
+py::dict build_summary(const BuildResult& r) {
+  py::dict d;
+  d["N"] = static_cast<int>(r.base.mesh.faces.size());
+  d["K_E"] = r.options.edge_clusters, d["K_D"] = r.options.dihedral_clusters;
+  d["K_F"] = r.polygons.count, d["K_S"] = r.classes.size();
+  d["errors"] = errors_dict(r.metrics.errors);
+  d["summary_line"] = build_summary_line(r);
+  return d;
+}
+
+py::dict build_py(const std::string& base_mesh, double thickness, int ke, int kd,
+                  std::optional<std::string> out, bool merge, int target_templates) {
+  ObjReadOptions o;
+  o.require_manifold = true;
+  BuildOptions b;
+  b.thickness = thickness, b.edge_clusters = ke, b.dihedral_clusters = kd;
+  const PolyMesh mesh = read_obj(base_mesh, o).mesh;
+  py::gil_scoped_release release;
+  BuildResult r = build_shell(mesh, b);
+  std::optional<MergeResult> merged;
+  MergeOptions mo;
+  mo.target_templates = target_templates;
+  if (merge || target_templates > 0) merged = merge_clusters(r, mo);
+  if (out) {
+    write_build_outputs(r, *out);
+    if (merged) write_merge_report(*out, *merged, mo, r.metrics);
+  }
+  py::gil_scoped_acquire acquire;
+  return build_summary(r);
+}
+
+py::dict run_py(double thickness, std::optional<std::string> surface,
+                std::optional<std::string> tiling, std::optional<std::string> base_mesh,
+                double scale, int ke, int kd, std::optional<std::string> out) {
+  RunOptions o;
+  o.thickness = thickness;
+  if (surface) o.surface = read_obj(*surface).mesh;
+  if (base_mesh) {
+    ObjReadOptions read;
+    read.require_manifold = true;
+    o.base_mesh = read_obj(*base_mesh, read).mesh;
+  } else if (tiling) {
+    o.tiling_name = *tiling;
+  } else {
+    throw py::value_error("give a base_mesh, or a surface and a tiling name");
+  }
+  o.placement.scale = scale;
+  o.edge_clusters = ke, o.dihedral_clusters = kd;
+  py::gil_scoped_release release;
+  const RunResult r = run_pipeline(o);
+  if (out) write_run_outputs(o, r, *out);
+  py::gil_scoped_acquire acquire;
+  py::dict d = build_summary(r.build);
+  d["summary_line"] = run_summary_line(r);
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "voussoir: masonry shell structures with discrete equivalence classes";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  m.def("evaluate", &evaluate_py, py::arg("structure"), py::arg("base_mesh") = py::none(),
+        py::arg("definition") = "rigorous", py::arg("blocks_by") = "component",
+        py::arg("contact_angle") = ContactSearchOptions{}.max_angle_deg,
+        py::arg("contact_distance") = ContactSearchOptions{}.max_distance,
+        py::arg("contact_overlap") = ContactSearchOptions{}.min_overlap,
+        "Exact contact, gap and overlap errors of a structure: a file path (OBJ, OFF, PLY, STL, "
+        "JSON) or a list of blocks (dicts with vertices, faces and an optional name, or "
+        "(vertices, faces) pairs).");
+  m.def("build", &build_py, py::arg("base_mesh"), py::arg("thickness"), py::arg("ke") = 1,
+        py::arg("kd") = 1, py::arg("out") = py::none(), py::arg("merge") = false,
+        py::arg("target_templates") = 0,
+        "`voussoir build` (and --merge): a base mesh OBJ to templates; writes the outputs to "
+        "`out` when given.");
+  m.def("run", &run_py, py::arg("thickness"), py::arg("surface") = py::none(),
+        py::arg("tiling") = py::none(), py::arg("base_mesh") = py::none(), py::arg("scale") = 1.0,
+        py::arg("ke") = 0, py::arg("kd") = 0, py::arg("out") = py::none(),
+        "`voussoir run`: the whole pipeline from a surface and an Archimedean tiling name, or "
+        "from a base mesh; ke = kd = 0 lets the outer loop choose them.");
+}

@@ -1,0 +1,108 @@
+"""The Python module: evaluate from files and from block lists (the same numbers as the
+command line), per-contact numpy arrays, clear errors, and the thin build call."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import voussoir
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DATA = os.environ.get("VOUSSOIR_DATA_DIR")
+FACES = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
+
+
+def box(x0, z0=0.0):
+    """The corners of the unit box at (x0, 0, z0), index k = x + 2y + 4z."""
+    return np.array([[x0 + (k & 1), (k >> 1) & 1, z0 + (k >> 2)] for k in range(8)], dtype=float)
+
+
+def test_block_list_gives_contacts_and_arrays():
+    blocks = [{"name": "left", "vertices": box(0), "faces": FACES},
+              {"name": "right", "vertices": box(1.1), "faces": FACES}]
+    m = voussoir.evaluate(blocks)
+    assert m["definition"] == "rigorous"
+    assert m["element_count"] == 2 and m["contact_count"] == 1
+    assert m["element_names"] == ["left", "right"]
+    c = m["contacts"]
+    assert c["elements"].tolist() == [[0, 1]]
+    assert c["base_edge"].tolist() == [-1]
+    np.testing.assert_allclose(c["position"], [[1.05, 0.5, 0.5]])
+    # A 1 x 1 x 0.1 slab between two unit boxes: G = 0.1 of the mean volume, exactly rounded.
+    assert c["G"].dtype == np.float64
+    assert c["G"][0] == pytest.approx(0.1, rel=1e-14)
+    assert m["summary"]["G_max"] == c["G"][0]
+    assert m["summary"]["eq3"] is False  # G_max 0.1 > 0.05
+
+
+def test_pairs_and_files_agree_with_the_command_line(tmp_path):
+    pairs = [(box(0), FACES), (box(1), FACES), (box(0, 1.0).tolist(), FACES)]
+    m = voussoir.evaluate(pairs)
+    assert m["contact_count"] == 2  # beside, and on top of the first
+    obj = tmp_path / "blocks.obj"
+    with open(obj, "w") as f:
+        for b, (v, _) in enumerate(pairs):
+            for p in np.asarray(v):
+                f.write("v %r %r %r\n" % tuple(p))
+        for b in range(len(pairs)):
+            for face in FACES:
+                f.write("f " + " ".join(str(i + 1 + 8 * b) for i in face) + "\n")
+    from_file = voussoir.evaluate(str(obj))
+    cli = tmp_path / "m.json"
+    voussoir_bin = os.path.join(ROOT, os.environ.get("BUILD_DIR", "build"), "tools", "voussoir")
+    if os.path.exists(voussoir_bin):
+        subprocess.run([voussoir_bin, "evaluate", "--structure", str(obj), "--quiet",
+                        "--json", str(cli)], check=True)
+        with open(cli) as f:
+            j = json.load(f)
+        for key in ("C_max_deg", "G_avg", "O_max"):
+            assert from_file["summary"][key] == j["summary"][key] == m["summary"][key]
+
+
+def test_bad_input_is_a_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="vertices must be an \\(n, 3\\) array"):
+        voussoir.evaluate([{"vertices": [[0, 0], [1, 0]], "faces": []}])
+    with pytest.raises(ValueError, match="face index 9 is not one of its 8 vertices"):
+        voussoir.evaluate([(box(0), [[0, 1, 9]])])
+    with pytest.raises(ValueError, match="definition must be"):
+        voussoir.evaluate([(box(0), FACES)], definition="paper")
+    with pytest.raises(voussoir.InputError, match="file not found"):
+        voussoir.evaluate(str(tmp_path / "missing.obj"))
+    with pytest.raises(ValueError, match="upstream definition needs"):
+        voussoir.evaluate([(box(0), FACES), (box(1), FACES)], definition="upstream")
+
+
+@pytest.mark.skipif(not DATA, reason="VOUSSOIR_DATA_DIR not set: the authors' data is absent")
+def test_authors_shell_with_and_without_base_mesh():
+    d = os.path.join(DATA, "result", "fig_17_fabrication", "Dome")
+    shell = os.path.join(d, "shell_structure_optimized.obj")
+    with_base = voussoir.evaluate(shell, base_mesh=os.path.join(d, "base_mesh_optimized.obj"))
+    alone = voussoir.evaluate(shell)
+    assert with_base["contact_count"] == alone["contact_count"] == 76
+    for key in ("C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg", "O_max"):
+        assert with_base["summary"][key] == alone["summary"][key]
+    upstream = voussoir.evaluate(shell, base_mesh=os.path.join(d, "base_mesh_optimized.obj"),
+                                 definition="upstream")
+    assert upstream["definition"] == "upstream"
+
+
+def test_build_merges_to_a_template_count(tmp_path):
+    base = tmp_path / "grid.obj"
+    with open(base, "w") as f:  # a 4 x 4 grid on the dome z = -(x² + y²) / 20
+        n = 4
+        for j in range(n + 1):
+            for i in range(n + 1):
+                x, y = i - n / 2, j - n / 2
+                f.write(f"v {x} {y} {-(x * x + y * y) / 20}\n")
+        for j in range(n):
+            for i in range(n):
+                v = lambda a, b: b * (n + 1) + a + 1
+                f.write(f"f {v(i, j)} {v(i + 1, j)} {v(i + 1, j + 1)} {v(i, j + 1)}\n")
+    r = voussoir.build(str(base), thickness=0.3, ke=1, kd=2, target_templates=2,
+                       out=str(tmp_path / "out"))
+    assert r["N"] == 16 and r["K_S"] == 2
+    assert (tmp_path / "out" / "merge.json").exists()
+    assert r["summary_line"].startswith("N 16")
