@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "fixtures.h"
+#include "metrics_compare.h"
 #include "test_data.h"
 #include "voussoir/build/build.h"
 #include "voussoir/io/input_error.h"
@@ -60,15 +61,7 @@ std::vector<std::tuple<int, int, double, double, double>> per_contact(const Metr
 /// edges aside).
 void expect_same_errors(const Metrics& a, const Metrics& b, const Structure& sa,
                         const Structure& sb) {
-  EXPECT_EQ(a.element_count, b.element_count);
-  EXPECT_EQ(a.contact_count, b.contact_count);
-  EXPECT_EQ(a.mean_element_volume, b.mean_element_volume);
-  EXPECT_EQ(a.errors.c_avg, b.errors.c_avg);
-  EXPECT_EQ(a.errors.c_max, b.errors.c_max);
-  EXPECT_EQ(a.errors.g_avg, b.errors.g_avg);
-  EXPECT_EQ(a.errors.g_max, b.errors.g_max);
-  EXPECT_EQ(a.errors.o_avg, b.errors.o_avg);
-  EXPECT_EQ(a.errors.o_max, b.errors.o_max);
+  testing::expect_same_summary(a, b);
   EXPECT_EQ(per_contact(a, sa), per_contact(b, sb));
 }
 
