@@ -259,6 +259,16 @@ TEST(RunCli, KeWithoutKdIsBadInput) {
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
+TEST(RunCli, TemplateCountAboveNIsBadInput) {
+  // The built-in dome has 188 elements: 189 templates are refused after remeshing, before the
+  // mesh optimization.
+  TempDir tmp{"voussoir_run_cli_test"};
+  expect_bad_input(
+      testing::run_cli(tmp, "run --quiet --target-templates 189 --out " + quote(tmp / "out")),
+      "built-in input: the target template count 189 is above N = 188");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
 TEST(RunCli, InputWithoutThicknessIsBadInput) {
   TempDir tmp{"voussoir_run_cli_test"};
   expect_bad_input(testing::run_cli(tmp, "run --surface " + quote(small_surface(tmp)) +
