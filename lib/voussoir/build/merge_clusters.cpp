@@ -847,12 +847,13 @@ class MergeLoop {
       report(options_.target_templates > 0 ? "merge (fixed count)" : "merge", true);
     }
     update_build(build);
-    if (result_.stopped_by_budget) {
-    } else if (options_.target_templates > 0) {
-      if (build.classes.size() != options_.target_templates) shape_phase(build, refine, false);
-    } else if (options_.join_by_shape && !result_.started_invalid) {
+    const bool fixed_count = options_.target_templates > 0;
+    if (!result_.stopped_by_budget && fixed_count &&
+        build.classes.size() != options_.target_templates)
+      shape_phase(build, refine, false);
+    if (!result_.stopped_by_budget && !fixed_count && options_.join_by_shape &&
+        !result_.started_invalid)
       shape_phase(build, false, true);
-    }
     result_.templates_after = build.classes.size();
     result_.target_reached =
         options_.target_templates == 0 || result_.templates_after == options_.target_templates;
