@@ -19,6 +19,10 @@ if(VOUSSOIR_BUILD_TESTS)
   else()
     message(STATUS "pytest not found: the Python module's tests are not registered")
   endif()
+  # `pip install .` from the checkout: a whole second build, so in the long suite.
+  add_test(NAME PipInstall COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-pip
+                                   ${CMAKE_BINARY_DIR}/pip-target)
+  set_tests_properties(PipInstall PROPERTIES LABELS long)
 endif()
 # The static library goes into a shared module.
 set_target_properties(voussoir PROPERTIES POSITION_INDEPENDENT_CODE ON)
