@@ -192,6 +192,12 @@ Runner add_evaluate_command(CLI::App& app) {
     if (!args->csv.empty()) write_file_atomically(args->csv, contacts_to_csv(m));
     if (!args->quiet) {
       fmt::print("{}", metrics_table(m));
+      if (args->base_mesh.empty() && s.contacts.empty() && s.elements.size() > 1)
+        fmt::print(
+            "  no two of the {} elements touch as --contact-angle {:g}, --contact-distance {:g} "
+            "and --contact-overlap {:g} ask; loosen them if they should\n",
+            s.elements.size(), args->contacts.max_angle_deg, args->contacts.max_distance,
+            args->contacts.min_overlap);
       if (args->worst > 0) fmt::print("{}", worst_contacts_table(m, args->worst, s.element_names));
       fmt::print("  time: read {:.3f} s, evaluate {:.3f} s\n",
                  std::chrono::duration<double>(t1 - t0).count(),

@@ -119,7 +119,10 @@ TEST(Cli, EvaluateWithoutABaseMeshFindsTheContacts) {
   // The gap of 0.25 is beyond the default distance (0.1 of the diameter √3): no contact,
   // until the distance allows it; then the same errors as with the base mesh.
   const std::string gap = "evaluate --structure " + quote(f.gap.string());
-  EXPECT_NE(testing::run_cli(f.dir, gap).out.find("0 contacts"), std::string::npos);
+  const RunResult apart = testing::run_cli(f.dir, gap + " --worst 1");
+  EXPECT_NE(apart.out.find("0 contacts"), std::string::npos) << apart.out;
+  EXPECT_NE(apart.out.find("no two of the 2 elements touch"), std::string::npos) << apart.out;
+  EXPECT_NE(apart.out.find("none, there are no contacts"), std::string::npos) << apart.out;
   const RunResult wide = testing::run_cli(
       f.dir, gap + " --contact-distance 0.2 --quiet --json " + quote(json.string()));
   EXPECT_EQ(wide.status, 0) << wide.err;

@@ -73,7 +73,8 @@ std::string worst_contacts_table(const Metrics& m, int n,
                      [&](const auto* a, const auto* b) { return a->*col.value > b->*col.value; });
     order.resize(std::min<std::size_t>(order.size(), static_cast<std::size_t>(std::max(n, 0))));
     s += fmt::format(
-        "  worst {} errors (elements 0-based as in the JSON; file components from 1):\n", col.name);
+        "  worst {} errors (elements 0-based as in the JSON; file components from 1):{}\n",
+        col.name, order.empty() ? " none, there are no contacts" : "");
     for (const ContactMetrics* c : order)
       s += fmt::format(
           "    {:.6g}{}  elements {}{} and {}{} (file components {} and {}, faces {} and {}){} "
