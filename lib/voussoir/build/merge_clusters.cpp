@@ -662,9 +662,7 @@ struct MergeState::Impl {
       changed_elements.push_back(f);
       for (int k : evaluator->contacts_of(f)) {
         Contact& c = structure.contacts[k];
-        const MeshEdge& edge = base.topology.edges[c.base_edge];
-        c.face = {structure.elements[c.element[0]].side_of_edge[edge.side[0]],
-                  structure.elements[c.element[1]].side_of_edge[edge.side[1]]};
+        c.face = facing_faces(base.topology.edges[c.base_edge], structure.elements);
       }
     }
     return true;

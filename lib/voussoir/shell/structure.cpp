@@ -417,6 +417,11 @@ Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std:
   return s;
 }
 
+std::array<int, 2> facing_faces(const MeshEdge& edge, const std::vector<Element>& elements) {
+  return {elements[edge.face[0]].side_of_edge[edge.side[0]],
+          elements[edge.face[1]].side_of_edge[edge.side[1]]};
+}
+
 std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology& topo,
                                         const std::vector<Element>& elements) {
   std::vector<Contact> out;
@@ -426,8 +431,7 @@ std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology
     Contact c;
     c.base_edge = ei;
     c.element = {me.face[0], me.face[1]};
-    c.face = {elements[me.face[0]].side_of_edge[me.side[0]],
-              elements[me.face[1]].side_of_edge[me.side[1]]};
+    c.face = facing_faces(me, elements);
     c.ends = {base.vertices[me.v[0]], base.vertices[me.v[1]]};
     out.push_back(c);
   }

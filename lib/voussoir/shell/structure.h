@@ -60,6 +60,10 @@ struct Structure {
   std::vector<std::string> element_names;
 };
 
+/// The facing faces across an interior base edge: the side face (Element::side_of_edge) that
+/// each of the edge's two faces' elements has for it (elements indexed like the base faces).
+std::array<int, 2> facing_faces(const MeshEdge& edge, const std::vector<Element>& elements);
+
 /// The contacts of elements indexed like the base mesh's faces: one per interior edge, with
 /// the two elements' side faces for that edge (Element::side_of_edge).
 std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology& topology,
