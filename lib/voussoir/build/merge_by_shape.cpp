@@ -197,9 +197,7 @@ class ShapeMerger {
   }
 
   void refresh_faces(Contact& k) const {
-    const MeshEdge& edge = build_.base.topology.edges[k.base_edge];
-    k.face = {structure_.elements[k.element[0]].side_of_edge[edge.side[0]],
-              structure_.elements[k.element[1]].side_of_edge[edge.side[1]]};
+    k.face = facing_faces(build_.base.topology.edges[k.base_edge], structure_.elements);
   }
 
   // --- Ward's criterion ----------------------------------------------------------------
@@ -311,21 +309,19 @@ class ShapeMerger {
     return j;
   }
 
-  /// Puts the join's elements into M' (swapping the old ones into the join) and updates the
-  /// contacts' faces and the evaluation.
-  IncrementalEvaluator::Undo swap_in(Join& j) {
+  /// Exchanges the join's elements with M''s (a second call undoes the first) and updates
+  /// the facing faces of their contacts.
+  void swap_elements(Join& j) {
     for (std::size_t i = 0; i < j.members.size(); ++i)
       std::swap(structure_.elements[j.members[i]], j.elements[i]);
     for (int f : j.members)
       for (int k : evaluator_->contacts_of(f)) refresh_faces(structure_.contacts[k]);
-    return evaluator_->update(j.members);
   }
 
-  void swap_out(Join& j) {
-    for (std::size_t i = 0; i < j.members.size(); ++i)
-      std::swap(structure_.elements[j.members[i]], j.elements[i]);
-    for (int f : j.members)
-      for (int k : evaluator_->contacts_of(f)) refresh_faces(structure_.contacts[k]);
+  /// Puts the join's elements into M' and updates the evaluation.
+  IncrementalEvaluator::Undo swap_in(Join& j) {
+    swap_elements(j);
+    return evaluator_->update(j.members);
   }
 
   /// The largest error/threshold ratio with the join in place and whether Eq. 3 holds;
@@ -340,7 +336,7 @@ class ShapeMerger {
     } catch (const std::exception&) {
       score.reset();
     }
-    swap_out(j);
+    swap_elements(j);
     return score;
   }
 
