@@ -71,12 +71,11 @@ Structure read_input(const py::object& structure, const std::optional<std::strin
                      BlocksBy by, const ContactSearchOptions& search) {
   if (py::isinstance<py::str>(structure) || py::hasattr(structure, "__fspath__")) {
     const std::filesystem::path path = py::cast<std::filesystem::path>(structure);
-    if (!base_mesh) return read_assembly(path, by, {}, search);
-    const BlockFile file = read_blocks(path);
-    ObjReadOptions o;
-    o.require_manifold = true;
-    return make_structure(file.mesh, read_obj(*base_mesh, o).mesh, path.string(), *base_mesh,
-                          file.face_lines);
+    if (base_mesh && by == BlocksBy::kGroup)
+      throw py::value_error(
+          "with base_mesh the elements are the connected components (they are matched to base "
+          "faces); leave out blocks_by='group'");
+    return base_mesh ? read_structure(path, *base_mesh) : read_assembly(path, by, {}, search);
   }
   if (base_mesh) throw py::value_error("base_mesh needs the structure as a file path");
   BlockFile file;

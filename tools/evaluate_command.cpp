@@ -8,9 +8,7 @@
 
 #include "commands.h"
 #include "voussoir/io/atomic_file.h"
-#include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
-#include "voussoir/io/obj.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/shell/assembly.h"
@@ -89,12 +87,7 @@ Structure read_with_base_mesh(const EvaluateArgs& args, const StructureReadOptio
     throw InputError("--blocks-by", 0,
                      "with --base-mesh the elements are the connected components (they are "
                      "matched to base faces); leave out --blocks-by group");
-  const BlockFile file = read_blocks(args.structure);
-  ObjReadOptions base_options;
-  base_options.require_manifold = true;
-  const ObjData base = read_obj(args.base_mesh, base_options);
-  return make_structure(file.mesh, base.mesh, args.structure.string(), args.base_mesh.string(),
-                        file.face_lines, options);
+  return read_structure(args.structure, args.base_mesh, options);
 }
 
 }  // namespace

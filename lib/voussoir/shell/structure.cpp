@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/mesh/disjoint_sets.h"
@@ -460,14 +461,14 @@ Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, in
   return e;
 }
 
-Structure read_structure(const std::filesystem::path& structure_obj,
+Structure read_structure(const std::filesystem::path& structure_file,
                          const std::filesystem::path& base_mesh_obj,
                          const StructureReadOptions& options) {
-  const ObjData structure = read_obj(structure_obj);
+  const BlockFile structure = read_blocks(structure_file);
   ObjReadOptions base_options;
   base_options.require_manifold = true;
   const ObjData base = read_obj(base_mesh_obj, base_options);
-  return make_structure(structure.mesh, base.mesh, structure_obj.string(), base_mesh_obj.string(),
+  return make_structure(structure.mesh, base.mesh, structure_file.string(), base_mesh_obj.string(),
                         structure.face_lines, options);
 }
 

@@ -107,9 +107,9 @@ std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::st
 Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base_mesh, int f,
                           const StructureReadOptions& options = {});
 
-/// Reads a structure OBJ and its base-mesh OBJ (which must be manifold) and calls
-/// make_structure.
-Structure read_structure(const std::filesystem::path& structure_obj,
+/// Reads a structure (any format of read_blocks, one element per connected component) and
+/// its base-mesh OBJ (which must be manifold) and calls make_structure.
+Structure read_structure(const std::filesystem::path& structure_file,
                          const std::filesystem::path& base_mesh_obj,
                          const StructureReadOptions& options = {});
 
