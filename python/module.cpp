@@ -26,9 +26,9 @@ namespace {
 
 /// One block from Python: a dict {"vertices", "faces"[, "name"]} or a (vertices, faces) pair;
 /// vertices an (n, 3) array-like, faces a list of index lists.
-void add_block(BlockFile& file, const py::handle& block, std::size_t index, bool& named) {
+void add_block(BlockFile& file, const py::handle& block, bool& named) {
   py::object vertices, faces;
-  std::string name = "block " + std::to_string(index + 1);
+  std::string name = "block " + std::to_string(file.blocks.size() + 1);
   if (py::isinstance<py::dict>(block)) {
     const py::dict d = py::reinterpret_borrow<py::dict>(block);
     if (!d.contains("vertices") || !d.contains("faces"))
@@ -45,25 +45,10 @@ void add_block(BlockFile& file, const py::handle& block, std::size_t index, bool
   const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices);
   if (!v || v.ndim() != 2 || v.shape(1) != 3)
     throw py::value_error(name + ": vertices must be an (n, 3) array");
-  const int first = static_cast<int>(file.mesh.vertices.size());
   const auto r = v.unchecked<2>();
-  for (py::ssize_t i = 0; i < r.shape(0); ++i)
-    file.mesh.vertices.push_back({r(i, 0), r(i, 1), r(i, 2)});
-  std::vector<int> block_faces;
-  for (const py::handle& f : faces) {
-    std::vector<int> face;
-    for (const py::handle& i : f) {
-      const long long k = py::cast<long long>(i);
-      if (k < 0 || k >= r.shape(0))
-        throw py::value_error(name + ": face index " + std::to_string(k) + " is not one of its " +
-                              std::to_string(r.shape(0)) + " vertices");
-      face.push_back(first + static_cast<int>(k));
-    }
-    block_faces.push_back(static_cast<int>(file.mesh.faces.size()));
-    file.mesh.faces.push_back(std::move(face));
-  }
-  file.blocks.push_back(std::move(block_faces));
-  file.names.push_back(name);
+  std::vector<Vec3> points;
+  for (py::ssize_t i = 0; i < r.shape(0); ++i) points.push_back({r(i, 0), r(i, 1), r(i, 2)});
+  append_block(file, points, py::cast<std::vector<std::vector<long long>>>(faces), std::move(name));
 }
 
 /// A structure from a path (any block format) or a list of blocks.
@@ -80,10 +65,8 @@ Structure read_input(const py::object& structure, const std::optional<std::strin
   if (base_mesh) throw py::value_error("base_mesh needs the structure as a file path");
   BlockFile file;
   bool named = false;
-  std::size_t index = 0;
-  for (const py::handle& block : structure) add_block(file, block, index++, named);
+  for (const py::handle& block : structure) add_block(file, block, named);
   if (!named) file.names.clear();
-  file.face_lines.assign(file.mesh.faces.size(), 0);
   return make_assembly(file, "blocks", {}, search);
 }
 

@@ -92,6 +92,39 @@ BlockFile read_soup_blocks(const std::filesystem::path& path) {
   return out;
 }
 
+/// A JSON value as a face index: any integer (append_block checks the range), else the
+/// message append_block gives for one out of range.
+long long json_index(const nlohmann::json& i, const std::string& where, std::size_t count) {
+  if (!i.is_number_integer())
+    throw std::invalid_argument(
+        fmt::format("{}: face index {} is not one of its {} vertices", where, i.dump(), count));
+  return i.get<long long>();
+}
+
+/// One JSON block's vertices and faces, checked for their JSON types.
+void append_json_block(BlockFile& out, const nlohmann::json& block) {
+  const std::string where = fmt::format("block {}", out.blocks.size() + 1);
+  if (!block.is_object() || !block.contains("vertices") || !block.contains("faces") ||
+      !block["vertices"].is_array() || !block["faces"].is_array())
+    throw std::invalid_argument(where + ": needs \"vertices\" and \"faces\" arrays");
+  std::vector<Vec3> vertices;
+  for (const auto& v : block["vertices"]) {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number())
+      throw std::invalid_argument(where + ": a vertex must be [x, y, z]");
+    vertices.push_back({v[0].get<double>(), v[1].get<double>(), v[2].get<double>()});
+  }
+  std::vector<std::vector<long long>> faces;
+  for (const auto& f : block["faces"]) {
+    if (!f.is_array()) throw std::invalid_argument(where + ": a face must be a list of indices");
+    std::vector<long long> face;
+    for (const auto& i : f) face.push_back(json_index(i, where, vertices.size()));
+    faces.push_back(std::move(face));
+  }
+  const bool named = block.contains("name") && block["name"].is_string();
+  append_block(out, vertices, faces, named ? block["name"].get<std::string>() : where);
+}
+
 /// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
 BlockFile read_json_blocks(const std::filesystem::path& path) {
   const std::string name = path.string();
@@ -108,52 +141,50 @@ BlockFile read_json_blocks(const std::filesystem::path& path) {
                      "expected {\"blocks\": [ {\"vertices\": ..., \"faces\": ...}, ... ]}");
   BlockFile out;
   bool named = false;
-  for (std::size_t b = 0; b < j["blocks"].size(); ++b) {
-    const nlohmann::json& block = j["blocks"][b];
-    const std::string where = fmt::format("block {}", b + 1);
-    if (!block.is_object() || !block.contains("vertices") || !block.contains("faces") ||
-        !block["vertices"].is_array() || !block["faces"].is_array())
-      throw InputError(name, 0, where + ": needs \"vertices\" and \"faces\" arrays");
-    const int first = static_cast<int>(out.mesh.vertices.size());
-    for (const auto& v : block["vertices"]) {
-      if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-          !v[2].is_number())
-        throw InputError(name, 0, where + ": a vertex must be [x, y, z]");
-      out.mesh.vertices.push_back({v[0].get<double>(), v[1].get<double>(), v[2].get<double>()});
+  for (const nlohmann::json& block : j["blocks"]) {
+    try {
+      append_json_block(out, block);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(name, 0, e.what());
     }
-    const int count = static_cast<int>(out.mesh.vertices.size()) - first;
-    std::vector<int> faces;
-    for (const auto& f : block["faces"]) {
-      std::vector<int> face;
-      if (!f.is_array()) throw InputError(name, 0, where + ": a face must be a list of indices");
-      for (const auto& i : f) {
-        if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() >= count)
-          throw InputError(name, 0,
-                           fmt::format("{}: face index {} is not one of its {} vertices", where,
-                                       i.dump(), count));
-        face.push_back(first + static_cast<int>(i.get<long long>()));
-      }
-      if (face.size() < 3)
-        throw InputError(name, 0,
-                         fmt::format("{}: face {} has {} vertices, at least 3 are needed", where,
-                                     faces.size() + 1, face.size()));
-      faces.push_back(static_cast<int>(out.mesh.faces.size()));
-      out.mesh.faces.push_back(std::move(face));
-    }
-    if (faces.empty()) throw InputError(name, 0, where + ": no faces");
-    out.blocks.push_back(std::move(faces));
     named = named || block.contains("name");
-    out.names.push_back(block.contains("name") && block["name"].is_string()
-                            ? block["name"].get<std::string>()
-                            : fmt::format("block {}", b + 1));
   }
   if (!named) out.names.clear();
-  out.face_lines.assign(out.mesh.faces.size(), 0);
-  check_mesh(out.mesh, name, [](std::size_t f) { return fmt::format("face {}", f + 1); });
   return out;
 }
 
 }  // namespace
+
+void append_block(BlockFile& file, const std::vector<Vec3>& vertices,
+                  const std::vector<std::vector<long long>>& faces, std::string name) {
+  const std::string where = fmt::format("block {}", file.blocks.size() + 1);
+  for (std::size_t v = 0; v < vertices.size(); ++v)
+    if (!std::isfinite(vertices[v].x) || !std::isfinite(vertices[v].y) ||
+        !std::isfinite(vertices[v].z))
+      throw std::invalid_argument(
+          fmt::format("{}: vertex {} has a coordinate that is not finite", where, v));
+  if (faces.empty()) throw std::invalid_argument(where + ": no faces");
+  const int first = static_cast<int>(file.mesh.vertices.size());
+  std::vector<int> block;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    std::vector<int> face;
+    for (long long i : faces[f]) {
+      if (i < 0 || i >= static_cast<long long>(vertices.size()))
+        throw std::invalid_argument(fmt::format("{}: face index {} is not one of its {} vertices",
+                                                where, i, vertices.size()));
+      face.push_back(first + static_cast<int>(i));
+    }
+    if (face.size() < 3)
+      throw std::invalid_argument(fmt::format("{}: face {} has {} vertices, at least 3 are needed",
+                                              where, f + 1, face.size()));
+    block.push_back(static_cast<int>(file.mesh.faces.size()));
+    file.mesh.faces.push_back(std::move(face));
+    file.face_lines.push_back(0);
+  }
+  file.mesh.vertices.insert(file.mesh.vertices.end(), vertices.begin(), vertices.end());
+  file.blocks.push_back(std::move(block));
+  file.names.push_back(std::move(name));
+}
 
 BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by) {
   const std::string ext = lower_extension(path);

@@ -26,6 +26,13 @@ struct BlockFile {
   std::vector<std::string> names;
 };
 
+/// Appends one block: its own vertices, faces of 0-based indices into them, and its name.
+/// Throws std::invalid_argument naming the block (`block N`, counted from 1) for a
+/// coordinate that is not finite, an index out of range, a face of fewer than 3 vertices or
+/// no faces. For readers of block lists (JSON files, the Python module).
+void append_block(BlockFile& file, const std::vector<Vec3>& vertices,
+                  const std::vector<std::vector<long long>>& faces, std::string name);
+
 /// Reads a block file, the format from its extension (.obj, .off, .ply, .stl, .json; case
 /// ignored). A JSON file is {"blocks": [{"name": optional string, "vertices": [[x, y, z],
 /// ...], "faces": [[i, j, k, ...], ...]}, ...]} with 0-based indices into the block's own
