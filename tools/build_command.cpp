@@ -8,7 +8,6 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/io/input_error.h"
@@ -89,12 +88,7 @@ int run_build(const BuildArgs& args) {
   std::optional<MergeResult> merged;
   if (args.merge) {
     TerminalProgress progress(args.quiet);
-    try {
-      if (args.merge_options.target_templates > 0)
-        check_target_templates(r.base.mesh, args.merge_options.target_templates);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("--target-templates", 0, e.what());
-    }
+    check_target_templates_option(r.base.mesh, args.merge_options);
     try {
       merged = merge_clusters(r, args.merge_options, &progress);
     } catch (const std::invalid_argument& e) {

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "commands.h"
+#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_clusters.h"
+#include "voussoir/io/input_error.h"
 
 namespace voussoir::cli {
 
@@ -104,6 +106,17 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
   for (CLI::Option* o : added) {
     o->group(group);
     if (needs) o->needs(needs);
+  }
+}
+
+/// Refuses, as --target-templates bad input, a fixed template count that no structure on
+/// this base mesh has (check_target_templates); nothing when the mode is off.
+inline void check_target_templates_option(const PolyMesh& base_mesh, const MergeOptions& options) {
+  if (options.target_templates == 0) return;
+  try {
+    check_target_templates(base_mesh, options.target_templates);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--target-templates", 0, e.what());
   }
 }
 

@@ -17,7 +17,6 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_by_shape.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/io/input_error.h"
@@ -234,12 +233,7 @@ int run_optimize_angles(const OptimizeAnglesArgs& args) {
   MergeResult merged;
   {
     TerminalProgress progress(args.quiet);
-    try {
-      if (args.merge.target_templates > 0)
-        check_target_templates(r.base.mesh, args.merge.target_templates);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("--target-templates", 0, e.what());
-    }
+    check_target_templates_option(r.base.mesh, args.merge);
     try {
       merged = merge_clusters(r, args.merge, &progress);
     } catch (const std::invalid_argument& e) {
