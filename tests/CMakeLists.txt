@@ -10,6 +10,7 @@ add_executable(voussoir_tests
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
   geometry/dmath_test.cpp
+  geometry/exact_solid_test.cpp
   geometry/nef_agreement_test.cpp
   io/blocks_test.cpp
   io/obj_test.cpp

@@ -8,6 +8,7 @@ add_library(voussoir
   cluster/polygon_clusters.cpp
   geometry/convex_polytope.cpp
   geometry/dmath.cpp
+  geometry/exact_solid.cpp
   geometry/exact_vector.cpp
   geometry/orientation.cpp
   geometry/polytope_clip.cpp
