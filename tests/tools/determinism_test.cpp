@@ -104,19 +104,46 @@ bool is_dispatched_math_function(std::string name) {
   return false;
 }
 
-/// The undefined symbols of a binary or archive, as `nm` lists them (`dynamic` for -D).
-std::vector<std::string> undefined_symbols(const std::string& file, bool dynamic,
-                                           const std::filesystem::path& log) {
+/// The undefined symbols of a binary or archive as `nm` lists them (`dynamic` for -D), by
+/// archive member ("" for a binary or object file).
+std::vector<std::pair<std::string, std::string>> undefined_symbols(
+    const std::string& file, bool dynamic, const std::filesystem::path& log) {
   const std::string cmd = std::string("nm ") + (dynamic ? "-D " : "") + "--undefined-only " +
                           quote(file) + " >" + quote(log) + " 2>&1";
   const int raw = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << cmd << ": " << read_text(log);
-  std::vector<std::string> names;
+  std::vector<std::pair<std::string, std::string>> names;
   std::istringstream in(read_text(log));
-  for (std::string line; std::getline(in, line);)
+  std::string member;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == ':') member = line.substr(0, line.size() - 1);
     if (const auto u = line.find(" U "); u != std::string::npos)
-      names.push_back(line.substr(u + 3));
+      names.emplace_back(member, line.substr(u + 3));
+  }
   return names;
+}
+
+// The one exception: CGAL's box_intersection_d, inside the Nef boolean operations of
+// geometry/exact_solid.cpp, sizes a segment tree with std::log. That decides only in which
+// order the intersecting box pairs are found, never which pairs, so never a Nef polyhedron or
+// its exact volume. It may be imported by that archive member and by the programs linking it,
+// and by nothing else: the programs' own objects are checked one by one.
+constexpr const char* kNefMember = "exact_solid.cpp.o";
+
+bool allowed(const std::string& member, std::string name, bool program) {
+  if (const auto at = name.find('@'); at != std::string::npos) name.resize(at);
+  return name == "log" && (member == kNefMember || (program && member.empty()));
+}
+
+/// The object files of the CMake target `target` that builds `program` (beside it).
+std::vector<std::string> program_objects(const std::filesystem::path& program,
+                                         const std::string& target) {
+  std::vector<std::string> out;
+  const auto dir = program.parent_path() / "CMakeFiles" / (target + ".dir");
+  if (!std::filesystem::exists(dir)) return out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.path().extension() == ".o") out.push_back(e.path().string());
+  return out;
 }
 
 TEST(Determinism, NoProgramOrLibraryObjectCallsGlibcTranscendentals) {
@@ -125,18 +152,29 @@ TEST(Determinism, NoProgramOrLibraryObjectCallsGlibcTranscendentals) {
   TempDir dir("voussoir-imports");
   struct Binary {
     std::string path;
-    bool dynamic;
+    bool dynamic, program;
+    std::string target;  // of a program
   };
-  std::vector<Binary> binaries = {
-      {VOUSSOIR_CLI, true}, {VOUSSOIR_MAKE_DATASETS, true}, {VOUSSOIR_LIBRARY, false}};
+  std::vector<Binary> binaries = {{VOUSSOIR_CLI, true, true, "voussoir_cli"},
+                                  {VOUSSOIR_MAKE_DATASETS, true, true, "make_datasets"},
+                                  {VOUSSOIR_LIBRARY, false, false, ""}};
 #ifdef VOUSSOIR_TABLE1
-  binaries.push_back({VOUSSOIR_TABLE1, true});
+  binaries.push_back({VOUSSOIR_TABLE1, true, true, "voussoir_table1"});
 #endif
+  std::vector<Binary> objects;
+  for (const Binary& b : binaries)
+    if (b.program)
+      for (const std::string& o : program_objects(b.path, b.target))
+        objects.push_back({o, false, false, ""});
+  EXPECT_FALSE(objects.empty()) << "no object files beside the programs";
+  binaries.insert(binaries.end(), objects.begin(), objects.end());
   for (const Binary& b : binaries) {
-    const std::vector<std::string> names = undefined_symbols(b.path, b.dynamic, dir / "nm.txt");
+    const auto names = undefined_symbols(b.path, b.dynamic, dir / "nm.txt");
     EXPECT_FALSE(names.empty()) << b.path << ": nm listed no undefined symbols";
-    for (const std::string& name : names)
-      EXPECT_FALSE(is_dispatched_math_function(name)) << b.path << " uses " << name;
+    for (const auto& [member, name] : names)
+      if (!allowed(member, name, b.program))
+        EXPECT_FALSE(is_dispatched_math_function(name))
+            << b.path << " " << member << " uses " << name;
   }
 }
 
