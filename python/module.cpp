@@ -53,21 +53,23 @@ void add_block(BlockFile& file, const py::handle& block, bool& named) {
 
 /// A structure from a path (any block format) or a list of blocks.
 Structure read_input(const py::object& structure, const std::optional<std::string>& base_mesh,
-                     BlocksBy by, const ContactSearchOptions& search) {
+                     BlocksBy by, const ContactSearchOptions& search,
+                     const StructureReadOptions& read) {
   if (py::isinstance<py::str>(structure) || py::hasattr(structure, "__fspath__")) {
     const std::filesystem::path path = py::cast<std::filesystem::path>(structure);
     if (base_mesh && by == BlocksBy::kGroup)
       throw py::value_error(
           "with base_mesh the elements are the connected components (they are matched to base "
           "faces); leave out blocks_by='group'");
-    return base_mesh ? read_structure(path, *base_mesh) : read_assembly(path, by, {}, search);
+    return base_mesh ? read_structure(path, *base_mesh, read)
+                     : read_assembly(path, by, read, search);
   }
   if (base_mesh) throw py::value_error("base_mesh needs the structure as a file path");
   BlockFile file;
   bool named = false;
   for (const py::handle& block : structure) add_block(file, block, named);
   if (!named) file.names.clear();
-  return make_assembly(file, "blocks", {}, search);
+  return make_assembly(file, "blocks", read, search);
 }
 
 py::dict errors_dict(const ErrorSummary& e) {
@@ -101,6 +103,7 @@ py::dict metrics_dict(const Metrics& m, const Structure& s) {
   d["element_count"] = m.element_count;
   d["contact_count"] = m.contact_count;
   d["mean_element_volume"] = m.mean_element_volume;
+  d["solid_elements"] = m.solid_elements;
   d["summary"] = errors_dict(m.errors);
   d["contacts"] = contacts;
   d["element_names"] = s.element_names;
@@ -109,14 +112,22 @@ py::dict metrics_dict(const Metrics& m, const Structure& s) {
 
 py::dict evaluate_py(const py::object& structure, std::optional<std::string> base_mesh,
                      const std::string& definition, const std::string& blocks_by,
-                     double contact_angle, double contact_distance, double contact_overlap) {
+                     double contact_angle, double contact_distance, double contact_overlap,
+                     const std::string& elements, double max_concavity) {
   const auto def = parse_metric_definition(definition);
   if (!def) throw py::value_error("definition must be 'rigorous' or 'upstream'");
+  StructureReadOptions read;
+  const auto reading = parse_element_reading(elements);
+  if (!reading) throw py::value_error("elements must be 'auto', 'convex' or 'nef'");
+  read.elements = *reading;
+  if (!(max_concavity >= 0)) throw py::value_error("max_concavity must be non-negative");
+  read.max_concavity = max_concavity;
   if (blocks_by != "component" && blocks_by != "group")
     throw py::value_error("blocks_by must be 'component' or 'group'");
   const ContactSearchOptions search{contact_angle, contact_distance, contact_overlap};
-  const Structure s = read_input(
-      structure, base_mesh, blocks_by == "group" ? BlocksBy::kGroup : BlocksBy::kComponent, search);
+  const Structure s =
+      read_input(structure, base_mesh,
+                 blocks_by == "group" ? BlocksBy::kGroup : BlocksBy::kComponent, search, read);
   MetricOptions options;
   options.definition = *def;
   py::gil_scoped_release release;
@@ -192,9 +203,12 @@ PYBIND11_MODULE(_core, m) {
         py::arg("contact_angle") = ContactSearchOptions{}.max_angle_deg,
         py::arg("contact_distance") = ContactSearchOptions{}.max_distance,
         py::arg("contact_overlap") = ContactSearchOptions{}.min_overlap,
+        py::arg("elements") = "auto",
+        py::arg("max_concavity") = StructureReadOptions{}.max_concavity,
         "Exact contact, gap and overlap errors of a structure: a file path (OBJ, OFF, PLY, STL, "
         "JSON) or a list of blocks (dicts with vertices, faces and an optional name, or "
-        "(vertices, faces) pairs).");
+        "(vertices, faces) pairs). elements: 'auto' (convex hulls, and the solids their faces "
+        "bound for elements not convex within max_concavity), 'convex' or 'nef'.");
   m.def("build", &build_py, py::arg("base_mesh"), py::arg("thickness"), py::arg("ke") = 1,
         py::arg("kd") = 1, py::arg("out") = py::none(), py::arg("merge") = false,
         py::arg("target_templates") = 0,

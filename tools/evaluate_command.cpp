@@ -27,6 +27,7 @@ struct EvaluateArgs {
   bool quiet = false;
   int threads = 0;
   double max_concavity = StructureReadOptions{}.max_concavity;
+  std::string elements = "auto";
   ContactSearchOptions contacts;
   std::string blocks_by = "component";
 };
@@ -145,10 +146,16 @@ Runner add_evaluate_command(CLI::App& app) {
                   "pairs such as c_max=5,g_avg=0.01");
   cmd->add_option("--json", args->json, "write the summary and every contact as JSON");
   cmd->add_option("--csv", args->csv, "write one row per contact as CSV");
+  cmd->add_option("--elements", args->elements,
+                  "auto (default): an element convex within --max-concavity is the exact convex "
+                  "hull of its vertices (fast), any other the solid its faces bound (CGAL Nef "
+                  "polyhedra, exact, slow); convex: hulls only, refusing the others; nef: every "
+                  "element as the solid its faces bound")
+      ->check(CLI::IsMember({"auto", "convex", "nef"}));
   cmd->add_option("--max-concavity", args->max_concavity,
-                  "reject elements that are not convex by more than this fraction of their size "
-                  "(a vertex outside a face's plane or inside the hull); default 0.001. Elements "
-                  "are evaluated as the convex hulls of their vertices")
+                  "how far an element may be from convex, as a fraction of its size (a vertex "
+                  "outside a face's plane or inside the hull), and still be read as its convex "
+                  "hull; default 0.001")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--worst", args->worst,
                   "print the N worst contacts of each metric: elements, file components, faces, "
@@ -170,6 +177,7 @@ Runner add_evaluate_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     StructureReadOptions read_options;
     read_options.max_concavity = args->max_concavity;
+    read_options.elements = *parse_element_reading(args->elements);
     if (args->base_mesh.empty() && options.definition == MetricDefinition::kUpstream)
       throw InputError("--definition", 0,
                        "the upstream definition needs --base-mesh (it uses each element's caps "

@@ -75,6 +75,26 @@ def test_bad_input_is_a_clear_error(tmp_path):
         voussoir.evaluate([(box(0), FACES), (box(1), FACES)], definition="upstream")
 
 
+def test_non_convex_block_is_its_solid():
+    # An L-shaped prism ([0,2]^2 without [1,2]^2, height 1, volume 3) and a unit box whose
+    # face x = 1.9 reaches 0.1 into the L's lower arm: overlap 0.1, V = (3 + 1) / 2.
+    ring = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
+    vertices = [(x, y, z) for z in (0.0, 1.0) for (x, y) in ring]
+    faces = [[5, 4, 3, 2, 1, 0], [6, 7, 8, 9, 10, 11]]
+    faces += [[k, (k + 1) % 6, 6 + (k + 1) % 6, 6 + k] for k in range(6)]
+    blocks = [(np.array(vertices, dtype=float), faces), (box(1.9), FACES)]
+    m = voussoir.evaluate(blocks)
+    assert m["solid_elements"] == 1
+    assert m["mean_element_volume"] == 2.0
+    assert m["summary"]["O_max"] == pytest.approx(0.05, rel=1e-14)
+    with pytest.raises(voussoir.InputError, match="element 1 is not convex"):
+        voussoir.evaluate(blocks, elements="convex")
+    hull = voussoir.evaluate(blocks, max_concavity=1.0)  # the hull also lacks a corner triangle
+    assert hull["solid_elements"] == 0 and hull["mean_element_volume"] == 2.25
+    with pytest.raises(ValueError, match="elements must be"):
+        voussoir.evaluate(blocks, elements="hull")
+
+
 @pytest.mark.skipif(not DATA, reason="VOUSSOIR_DATA_DIR not set: the authors' data is absent")
 def test_authors_shell_with_and_without_base_mesh():
     d = os.path.join(DATA, "result", "fig_17_fabrication", "Dome")

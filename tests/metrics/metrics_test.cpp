@@ -21,6 +21,7 @@
 
 #include "fixtures.h"
 #include "voussoir/geometry/dmath.h"
+#include "voussoir/io/input_error.h"
 #include "voussoir/metrics/report.h"
 
 namespace voussoir {
@@ -411,6 +412,103 @@ TEST(MetricsDeterminism, OverlapAgreesWithIndependentExactComputation) {
 }
 
 // --- JSON and CSV -----------------------------------------------------------------------
+
+// --- non-convex elements (CGAL Nef polyhedra) -------------------------------------------------
+
+/// The box [x0, 1.25] x [0,1]^2 and the box [1,2] x [0,1]^2 whose top is dented: four
+/// triangles around (1.5, 0.5, 0.75), a pyramid of volume 1/12 cut out (element volume 11/12).
+PolyMesh cube_and_dented_box() {
+  PolyMesh m;
+  add_box(m, {0, 0, 0}, {1.25, 1, 1});
+  const int o = static_cast<int>(m.vertices.size());
+  for (const Vec3& v : box_corners({1, 0, 0}, {2, 1, 1})) m.vertices.push_back(v);
+  m.vertices.push_back({1.5, 0.5, 0.75});
+  for (int f : {0, 2, 3, 4, 5}) {
+    std::vector<int> g;
+    for (int v : testing::kBoxFaces[f]) g.push_back(o + v);
+    m.faces.push_back(g);
+  }
+  const auto& top = testing::kBoxFaces[1];
+  for (int k = 0; k < 4; ++k) m.faces.push_back({o + top[k], o + top[(k + 1) % 4], o + 8});
+  return m;
+}
+
+TEST(MetricsSolids, NonConvexElementOverlapHasItsClosedForm) {
+  const PolyMesh m = cube_and_dented_box();
+  // The overlap is [1, 1.25] x [0,1]^2 less the part of the dent there: at height z the
+  // dent is a square of half-width s = 2 (z - 0.75) about x = 1.5, reaching x < 1.25 when
+  // s > 1/4, so the part is the integral over s in [1/4, 1/2] of (s - 1/4) s ds = 5/384.
+  // Overlap 1/4 - 5/384 = 91/384; V̄ = (5/4 + 11/12) / 2 = 13/12; O = 7/32.
+  const Structure s = make_structure(m, two_squares(), "s.obj", "b.obj");
+  EXPECT_FALSE(s.elements[0].solid);
+  ASSERT_TRUE(s.elements[1].solid);
+  EXPECT_EQ(volume(*s.elements[1].solid), Rational(11, 12));
+  for (const MetricOptions& o : {MetricOptions{}, upstream()}) {
+    const Metrics e = evaluate(s, o);
+    EXPECT_EQ(e.solid_elements, 1);
+    EXPECT_EQ(e.mean_element_volume, round_to_nearest(Rational(13, 12)));
+    EXPECT_EQ(e.errors.o_max, 7.0 / 32);
+    EXPECT_EQ(e.errors.g_max, 0.0);  // the cube fills the hull of the facing faces
+    EXPECT_EQ(e.errors.c_max, 0.0);
+  }
+  // Read as its convex hull (a box), the overlap would be 1/4 of V̄ = 9/8: 2/9.
+  StructureReadOptions hull;
+  hull.max_concavity = 1;
+  const Metrics h = evaluate(make_structure(m, two_squares(), "s.obj", "b.obj", {}, hull));
+  EXPECT_EQ(h.solid_elements, 0);
+  EXPECT_EQ(h.errors.o_max, round_to_nearest(Rational(2, 9)));
+  // Convex elements only: refused, naming the element.
+  StructureReadOptions convex;
+  convex.elements = ElementReading::kConvex;
+  try {
+    make_structure(m, two_squares(), "s.obj", "b.obj", {}, convex);
+    ADD_FAILURE() << "a non-convex element was accepted as convex";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("element 2 is not convex"), std::string::npos);
+  }
+}
+
+/// A 3 x 3 grid of hexahedra with exactly planar faces: boxes whose sides are moved by
+/// multiples of 1/1024 (gaps and overlaps) and whose x-faces lean by such multiples (contact
+/// angles). Their hulls are exactly the solids their faces bound.
+Structure leaning_grid(std::uint64_t seed, const StructureReadOptions& read) {
+  std::mt19937_64 rng(seed);
+  auto step = [&rng](int range) {
+    return static_cast<double>(static_cast<int>(rng() % (2 * range + 1)) - range) / 1024;
+  };
+  PolyMesh m;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      std::array<Vec3, 8> p =
+          box_corners({i + step(8), j + step(8), 0}, {i + 1 + step(8), j + 1 + step(8), 1});
+      const double lean_lo = step(16), lean_hi = step(16);
+      for (Vec3& v : p)
+        if (v.z == 1) v.x += (v.x < i + 0.5 ? lean_lo : lean_hi);
+      add_hexahedron(m, p, static_cast<unsigned>(i + 3 * j) * 5u & 63u);
+    }
+  return make_structure(m, grid(3), "s.obj", "b.obj", {}, read);
+}
+
+TEST(MetricsSolids, NefReadingOfConvexElementsGivesTheConvexKernelsNumbers) {
+  StructureReadOptions convex, nef;
+  convex.elements = ElementReading::kConvex;
+  nef.elements = ElementReading::kNef;
+  const Structure a = leaning_grid(17, convex), b = leaning_grid(17, nef);
+  for (const Element& e : b.elements) EXPECT_TRUE(e.solid);
+  for (const MetricOptions& o : {MetricOptions{}, upstream()}) {
+    SCOPED_TRACE(std::string(to_string(o.definition)));
+    const Metrics ma = evaluate(a, o), mb = evaluate(b, o);
+    EXPECT_EQ(ma.solid_elements, 0);
+    EXPECT_EQ(mb.solid_elements, 9);
+    expect_bitwise_equal(ma, mb);
+    EXPECT_GT(ma.errors.o_max, 0);
+    EXPECT_GT(ma.errors.g_max, 0);
+    // (The upstream contact error is the best-aligned pair of sides, here parallel y-faces.)
+    if (o.definition == MetricDefinition::kRigorous) {
+      EXPECT_GT(ma.errors.c_max, 0);
+    }
+  }
+}
 
 TEST(MetricsReport, JsonParsesWithEverySection) {
   const Metrics m = evaluate(tilted());

@@ -50,9 +50,10 @@ Vec3 base_centroid(const PolyMesh& b, int f) {
 bool near(Vec3 a, Vec3 b, double tol = 1e-12) { return norm(a - b) <= tol; }
 
 /// Runs make_structure and returns the InputError it throws (fails the test otherwise).
-InputError make_error(const PolyMesh& s, const PolyMesh& b) {
+InputError make_error(const PolyMesh& s, const PolyMesh& b,
+                      const StructureReadOptions& options = {}) {
   try {
-    make_structure(s, b, "s.obj", "b.obj");
+    make_structure(s, b, "s.obj", "b.obj", {}, options);
   } catch (const InputError& e) {
     return e;
   } catch (const std::exception& e) {
@@ -337,7 +338,11 @@ TEST(StructureReadErrors, ElementFarFromConvex) {
   }
   const auto& top = kBoxFaces[1];
   for (int k = 0; k < 4; ++k) m.faces.push_back({o + top[k], o + top[(k + 1) % 4], c});
-  const InputError e = make_error(m, two_squares());
+  // Read as convex elements only, it is refused with the deviation; by default it is the solid
+  // its faces bound.
+  StructureReadOptions convex;
+  convex.elements = ElementReading::kConvex;
+  const InputError e = make_error(m, two_squares(), convex);
   EXPECT_EQ(e.file(), "s.obj");
   EXPECT_CONTAINS(e.problem(), "element 2 is not convex");
   EXPECT_CONTAINS(e.problem(), "vertex 17");  // 1-based index of the pushed vertex
@@ -345,9 +350,18 @@ TEST(StructureReadErrors, ElementFarFromConvex) {
   // 0.2 of a diameter of sqrt(3): 11.5%.
   EXPECT_CONTAINS(e.problem(), "11.5%");
 
+  EXPECT_TRUE(make_structure(m, two_squares(), "s.obj", "b.obj").elements[1].solid);
+  // Without one of its sides it bounds nothing: refused, saying why.
+  PolyMesh open = m;
+  open.faces.erase(open.faces.begin() + 8);
+  const InputError unclosed = make_error(open, two_squares());
+  EXPECT_CONTAINS(unclosed.problem(), "element 2 is not convex and does not bound a solid");
+  EXPECT_CONTAINS(unclosed.problem(), "do not close");
+
   // Pushed in by less than the tolerance (0.1% of the diameter), it is accepted as convex.
   m.vertices[c].z = 1 - 1e-4;
-  EXPECT_NO_THROW(make_structure(m, two_squares(), "s.obj", "b.obj"));
+  EXPECT_FALSE(make_structure(m, two_squares(), "s.obj", "b.obj", {}, convex).elements[1].solid);
+  EXPECT_FALSE(make_structure(m, two_squares(), "s.obj", "b.obj").elements[1].solid);
 }
 
 TEST(StructureReadErrors, FlatElement) {
@@ -507,38 +521,55 @@ namespace voussoir {
 namespace {
 
 // The authors' code run on Roof_6^3_F133 wrote twelve non-convex elements (caps with reflex
-// corners; every vertex still on the convex hull). Evaluating their hulls instead would
-// invent overlaps of 0.19 V̄ that the file's solids do not have (checked by Monte Carlo with
-// scripts/mc_check.py): the reader must refuse them, naming the element and the deviation.
-TEST(StructureReadUpstreamRun, NonConvexElementsOfRoof63AreRejected) {
+// corners, six of them with self-intersecting hexagons as caps; every vertex still on the
+// convex hull).
+// Read as convex elements they are refused, naming the element and the deviation; by default
+// they are the solids their faces bound (CGAL Nef polyhedra, even-odd rule). The contact of
+// elements 66 and 95 then overlaps as the file's solids do: scripts/mc_check.py (winding
+// numbers of the fan-triangulated faces, 8e6 samples, seed 1) gives 2.49e-7 with the 99%
+// interval [2.3871e-7, 2.59906e-7]; the hulls would overlap by 0.188 V̄.
+TEST(StructureReadUpstreamRun, NonConvexElementsOfRoof63AreEvaluatedAsTheirSolids) {
   auto run = testing::upstream_run_dir();
   if (!run) GTEST_SKIP() << "upstream-run data not found (beside VOUSSOIR_DATA_DIR)";
   const auto dir = *run / "Roof_6^3_F133";
+  const auto shell = dir / "shell_structure.obj", base = dir / "base_mesh_optimized.obj";
+  StructureReadOptions convex;
+  convex.elements = ElementReading::kConvex;
   try {
-    read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj");
-    FAIL() << "non-convex elements were accepted";
+    read_structure(shell, base, convex);
+    FAIL() << "non-convex elements were accepted as convex";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("is not convex"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("outside the plane"), std::string::npos) << e.what();
     EXPECT_GT(e.line(), 0);
   }
-  // With the check relaxed, the hulls are evaluated; the contact of elements 66 and 95 then
-  // overlaps by 0.188 V̄ (the hulls' exact overlap, confirmed by Monte Carlo on the hulls).
+  const Structure s = read_structure(shell, base);
+  int solids = 0;
+  for (const Element& e : s.elements) solids += e.solid.has_value();
+  EXPECT_EQ(solids, 12);
+  ASSERT_TRUE(s.elements[95].solid);
+  for (const MetricDefinition def : {MetricDefinition::kRigorous, MetricDefinition::kUpstream}) {
+    MetricOptions options;
+    options.definition = def;
+    const Metrics m = evaluate(s, options);
+    const auto c = std::find_if(m.contacts.begin(), m.contacts.end(),
+                                [](const ContactMetrics& k) { return k.base_edge == 227; });
+    ASSERT_NE(c, m.contacts.end());
+    EXPECT_EQ(c->element[0] + c->element[1], 66 + 95);
+    const double overlap = c->overlap * m.mean_element_volume;
+    EXPECT_GT(overlap, 2.3871e-7);
+    EXPECT_LT(overlap, 2.59906e-7);
+  }
+  // Read as their hulls (as the Table 1 tests read the authors' shells), 0.188 V̄.
   StructureReadOptions lax;
   lax.max_concavity = 1;
-  const Structure s =
-      read_structure(dir / "shell_structure.obj", dir / "base_mesh_optimized.obj", lax);
   MetricOptions up;
   up.definition = MetricDefinition::kUpstream;
-  const Metrics m = evaluate(s, up);
-  bool found = false;
-  for (const auto& c : m.contacts)
-    if (c.base_edge == 227) {
-      found = true;
-      EXPECT_EQ(c.element[0] + c.element[1], 66 + 95);
-      EXPECT_NEAR(c.overlap, 0.1881848404, 1e-9);
-    }
-  EXPECT_TRUE(found);
+  const Metrics h = evaluate(read_structure(shell, base, lax), up);
+  const auto c = std::find_if(h.contacts.begin(), h.contacts.end(),
+                              [](const ContactMetrics& k) { return k.base_edge == 227; });
+  ASSERT_NE(c, h.contacts.end());
+  EXPECT_NEAR(c->overlap, 0.1881848404, 1e-9);
 }
 
 }  // namespace

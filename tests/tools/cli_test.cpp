@@ -80,7 +80,8 @@ TEST(Cli, HelpListsEveryEvaluateOption) {
   EXPECT_EQ(help.status, 0) << help.err;
   for (const char* option :
        {"--structure", "--base-mesh", "--definition", "--thresholds", "--json", "--csv", "--check",
-        "--quiet", "--threads", "--contact-angle", "--contact-distance", "--contact-overlap"})
+        "--quiet", "--threads", "--contact-angle", "--contact-distance", "--contact-overlap",
+        "--elements", "--max-concavity", "--worst", "--blocks-by"})
     EXPECT_NE(help.out.find(option), std::string::npos) << option << " missing from:\n" << help.out;
   EXPECT_NE(help.out.find("rigorous"), std::string::npos);
   EXPECT_NE(help.out.find("upstream"), std::string::npos);
@@ -138,6 +139,46 @@ TEST(Cli, EvaluateWithoutABaseMeshFindsTheContacts) {
                            "at (1.125, 0.5, 0.5)"),
             std::string::npos)
       << worst.out;
+}
+
+TEST(Cli, NonConvexElementsAreTheirSolidsOrRefused) {
+  Fixture f;
+  // The second box's top is dented: four triangles around (1.5, 0.5, 0.75).
+  std::string dented = box_obj(0, 1, 0);
+  for (const Vec3& p : box_corners({1, 0, 0}, {2, 1, 1}))
+    dented +=
+        "v " + std::to_string(p.x) + ' ' + std::to_string(p.y) + ' ' + std::to_string(p.z) + '\n';
+  dented += "v 1.5 0.5 0.75\n";
+  for (int face : {0, 2, 3, 4, 5}) {
+    dented += 'f';
+    for (int v : kBoxFaces[face]) dented += ' ' + std::to_string(v + 9);
+    dented += '\n';
+  }
+  const auto& top = kBoxFaces[1];
+  for (int k = 0; k < 4; ++k)
+    dented +=
+        "f " + std::to_string(top[k] + 9) + ' ' + std::to_string(top[(k + 1) % 4] + 9) + " 17\n";
+  const fs::path structure = f.dir / "dented.obj", json = f.dir / "dented.json";
+  write_text(structure, dented);
+  const RunResult r =
+      testing::run_cli(f.dir, f.inputs(structure) + " --json " + quote(json.string()));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 of the 2 elements evaluated as the solids their faces bound"),
+            std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  EXPECT_EQ(j.at("solid_elements"), 1);
+  EXPECT_EQ(j.at("mean_element_volume").get<double>(), 23.0 / 24);  // (1 + 11/12) / 2
+  const RunResult all = testing::run_cli(f.dir, f.inputs(structure) + " --elements nef");
+  EXPECT_NE(all.out.find("2 of the 2 elements"), std::string::npos) << all.out;
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(structure) + " --elements convex"),
+                   "element 2 is not convex");
+  expect_bad_input(testing::run_cli(f.dir, f.inputs(structure) + " --elements hull"), "--elements");
+  // The convex file has no solid elements, and its JSON says nothing about them.
+  const RunResult plain =
+      testing::run_cli(f.dir, f.inputs(f.good) + " --json " + quote(json.string()));
+  EXPECT_EQ(plain.out.find("solids"), std::string::npos) << plain.out;
+  EXPECT_FALSE(nlohmann::json::parse(read_text(json)).contains("solid_elements"));
 }
 
 TEST(Cli, QuietPrintsNothing) {

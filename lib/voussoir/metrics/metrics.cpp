@@ -217,9 +217,41 @@ std::vector<ConvexPolytope> gap_pieces(const Element& a, const Element& b, const
   return out;
 }
 
+/// An element as an exact solid: its own for elements read as solids, else its hull's.
+ExactSolid element_solid(const Element& e) { return e.solid ? *e.solid : solid_of(e.body); }
+
+/// Exact gap and overlap volumes of a contact with a non-convex element (Element::solid),
+/// through CGAL Nef polyhedra: the overlap vol(a ∩ b), and the rigorous gap by
+/// inclusion–exclusion, vol(H) - vol(H ∩ a) - vol(H ∩ b) + vol(H ∩ a ∩ b), which is exact here.
+/// Not thread-safe (CGAL's lazy exact numbers): called for one contact at a time.
+std::pair<Rational, Rational> solid_contact_volumes(const Structure& s, const Contact& c,
+                                                    MetricDefinition def) {
+  const Element& a = s.elements[c.element[0]];
+  const Element& b = s.elements[c.element[1]];
+  const ExactSolid sa = element_solid(a), sb = element_solid(b);
+  const Rational overlap = volume(intersect(sa, sb));
+  Rational gap(0);
+  if (def == MetricDefinition::kRigorous) {
+    const ConvexPolytope h = convex_hull(concat(a.faces[c.face[0]].loop, b.faces[c.face[1]].loop));
+    if (h.dimension() == 3) {
+      const ExactSolid sh = solid_of(h), ha = intersect(sh, sa);
+      gap = volume(sh) - volume(ha) - volume(intersect(sh, sb)) + volume(intersect(ha, sb));
+    }
+  } else if (overlap == 0) {
+    gap = six_gap_volume_exact(upstream_gap_corners(s, c)) / 6;
+    if (gap < 0) gap = -gap;
+  }
+  return {gap, overlap};
+}
+
+bool has_solid(const Structure& s, const Contact& c) {
+  return s.elements[c.element[0]].solid || s.elements[c.element[1]].solid;
+}
+
 /// Exact gap and overlap volumes of one contact (the slow path).
 std::pair<Rational, Rational> exact_contact_volumes(const Structure& s, const Contact& c,
                                                     MetricDefinition def) {
+  if (has_solid(s, c)) return solid_contact_volumes(s, c, def);
   const Element& a = s.elements[c.element[0]];
   const Element& b = s.elements[c.element[1]];
   const ConvexPolytope ab = intersect(a.body, b.body);
@@ -285,8 +317,15 @@ ContactRaw evaluate_contact(const Structure& s, const Contact& c, MetricDefiniti
   ContactRaw r;
   const Element& a = s.elements[c.element[0]];
   const Element& b = s.elements[c.element[1]];
-  std::tie(r.gap_volume, r.overlap_volume) =
-      contact_volume_enclosures(s, c, def, EnclosurePrecision::kDoubleDouble, good_enough);
+  if (has_solid(s, c)) {
+    r.exact = solid_contact_volumes(s, c, def);
+    r.gap_volume = to_enclosure(r.exact->first);
+    r.overlap_volume = to_enclosure(r.exact->second);
+    r.level = 2;
+  } else {
+    std::tie(r.gap_volume, r.overlap_volume) =
+        contact_volume_enclosures(s, c, def, EnclosurePrecision::kDoubleDouble, good_enough);
+  }
   if (def == MetricDefinition::kRigorous) {
     // Contact: outward normal of a's facing face against the inward normal of b's.
     r.contact_u = outward_normal(a, c.face[0]);
@@ -386,8 +425,13 @@ namespace detail {
 std::vector<ElementVolume> element_volumes(const Structure& s, std::span<const int> which) {
   std::vector<ElementVolume> out(which.size());
   tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
-    out[i].enclosure = volume_enclosure(s.elements[which[i]].body);
+    if (!s.elements[which[i]].solid) out[i].enclosure = volume_enclosure(s.elements[which[i]].body);
   });
+  for (std::size_t i = 0; i < which.size(); ++i)  // solids one at a time (not thread-safe)
+    if (const auto& solid = s.elements[which[i]].solid) {
+      out[i].exact = volume(*solid);
+      out[i].enclosure = voussoir::to_enclosure(*out[i].exact);
+    }
   return out;
 }
 
@@ -404,13 +448,18 @@ std::vector<ContactRaw> evaluate_contacts(const Structure& s, MetricDefinition d
   const auto good_enough = [&](const ApproxDD& v) { return gap_good_enough(v, total, N); };
   std::vector<ContactRaw> raw(which.size());
   std::vector<std::exception_ptr> errors(which.size());
-  tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
+  const auto evaluate_one = [&](std::size_t i) {
     try {
       raw[i] = evaluate_contact(s, s.contacts[which[i]], def, good_enough);
     } catch (...) {
       errors[i] = std::current_exception();
     }
+  };
+  tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
+    if (!has_solid(s, s.contacts[which[i]])) evaluate_one(i);
   });
+  for (std::size_t i = 0; i < which.size(); ++i)  // solids one at a time (not thread-safe)
+    if (has_solid(s, s.contacts[which[i]])) evaluate_one(i);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   return raw;
@@ -591,6 +640,7 @@ Metrics aggregate(const Structure& s, const MetricOptions& options,
     m.refined_contacts += r.level >= 1;
     m.exact_contacts += r.level == 2;
   }
+  for (const Element& e : s.elements) m.solid_elements += e.solid.has_value();
   m.pass = check_thresholds(m.errors, options.thresholds);
   m.errors.eq3 = m.pass.all();
   return m;

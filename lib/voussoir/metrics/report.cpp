@@ -33,6 +33,7 @@ std::string metrics_to_json(const Metrics& m, const std::vector<std::string>& el
                         {"O", c.overlap}});
   j["refined_contacts"] = m.refined_contacts;
   j["exact_contacts"] = m.exact_contacts;
+  if (m.solid_elements > 0) j["solid_elements"] = m.solid_elements;  // as before, when none
   j["contacts"] = std::move(contacts);
   if (!element_names.empty()) j["element_names"] = element_names;
   return j.dump(1) + "\n";
@@ -107,6 +108,11 @@ std::string metrics_table(const Metrics& m) {
                    m.errors.o_max, fmt::format("{:g} / {:g}", t.o_avg, t.o_max),
                    verdict(m.pass.o_avg, m.pass.o_max));
   s += fmt::format("  Eq. 3: {}\n", m.pass.all() ? "satisfied" : "NOT satisfied");
+  if (m.solid_elements > 0)
+    s += fmt::format(
+        "  {} of the {} elements evaluated as the solids their faces bound (CGAL Nef "
+        "polyhedra)\n",
+        m.solid_elements, m.element_count);
   return s;
 }
 

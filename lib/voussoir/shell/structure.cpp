@@ -139,33 +139,34 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
   return out;
 }
 
-/// Builds an element from the faces of one connected component.
-Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int comp,
-                      const Naming& naming, const StructureReadOptions& options) {
+/// The vertex indices of a component's faces, sorted and distinct, and their points.
+std::pair<std::vector<int>, std::vector<Vec3>> component_vertices(
+    const PolyMesh& m, const std::vector<int>& comp_faces) {
   std::vector<int> vids;
   for (int f : comp_faces) vids.insert(vids.end(), m.faces[f].begin(), m.faces[f].end());
   std::sort(vids.begin(), vids.end());
   vids.erase(std::unique(vids.begin(), vids.end()), vids.end());
   std::vector<Vec3> pts;
   for (int v : vids) pts.push_back(m.vertices[v]);
-  const int line = naming.line_of_face(comp_faces[0]);
-  Element e;
-  e.body = convex_hull(pts);
-  if (e.body.dimension() < 3)
-    throw InputError(naming.file, line,
-                     fmt::format("element {} is flat (its vertices span only {} dimensions)",
-                                 comp + 1, std::max(0, e.body.dimension())));
+  return {std::move(vids), std::move(pts)};
+}
+
+/// The diagonal of the points' bounding box.
+double bounding_diameter(const std::vector<Vec3>& pts) {
   Vec3 lo = pts[0], hi = pts[0];
   for (const Vec3& p : pts) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
-  const double diameter = norm(hi - lo);
-  // Convexity: how deep does any vertex lie inside the hull?
+  return norm(hi - lo);
+}
+
+/// How deep the deepest vertex lies inside the hull, and which vertex (index into pts).
+std::pair<double, int> deepest_inside(const ConvexPolytope& hull, const std::vector<Vec3>& pts) {
   std::vector<std::pair<Vec3, Vec3>> planes;  // (point, outward unit normal)
-  for (std::size_t f = 0; f < e.body.face_count(); ++f) {
+  for (std::size_t f = 0; f < hull.face_count(); ++f) {
     std::vector<Vec3> loop;
-    for (int v : e.body.face(f)) loop.push_back(e.body.vertex(v));
+    for (int v : hull.face(f)) loop.push_back(hull.vertex(v));
     planes.emplace_back(vertex_centroid(loop), newell_normal(loop));
   }
   double depth = 0;
@@ -173,24 +174,44 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
   for (std::size_t i = 0; i < pts.size(); ++i) {
     double d = std::numeric_limits<double>::infinity();
     for (const auto& [c, n] : planes) d = std::min(d, -dot(pts[i] - c, n));
-    if (d > depth) {
-      depth = d;
-      deepest = vids[i];
-    }
+    if (d > depth) depth = d, deepest = static_cast<int>(i);
   }
-  if (depth > options.max_concavity * diameter)
-    throw InputError(
-        naming.file, line,
-        fmt::format("element {} is not convex: vertex {} lies {:.6g} inside its convex "
-                    "hull ({:.3g}% of the element's size; at most {:.3g}% allowed)",
-                    comp + 1, deepest + 1, depth, 100 * depth / diameter,
-                    100 * options.max_concavity));
-  // Faces, oriented outward, coplanar pieces merged.
-  const Vec3 centre = vertex_centroid(pts);
+  return {depth, deepest};
+}
+
+/// One component read as a convex element: its hull, and its faces oriented away from the
+/// vertex centroid; `not_convex` says why it is not convex, if it is not.
+struct ConvexReading {
+  Element element;
   std::vector<std::vector<int>> loops;
+  double diameter = 0;
+  std::optional<InputError> not_convex;
+};
+
+ConvexReading read_convex(const PolyMesh& m, const std::vector<int>& comp_faces, int comp,
+                          const Naming& naming, const StructureReadOptions& options) {
+  const auto [vids, pts] = component_vertices(m, comp_faces);
+  const int line = naming.line_of_face(comp_faces[0]);
+  ConvexReading r;
+  r.element.body = convex_hull(pts);
+  if (r.element.body.dimension() < 3)
+    throw InputError(naming.file, line,
+                     fmt::format("element {} is flat (its vertices span only {} dimensions)",
+                                 comp + 1, std::max(0, r.element.body.dimension())));
+  r.diameter = bounding_diameter(pts);
+  const double allowed = options.max_concavity * r.diameter;
+  const auto [depth, deepest] = deepest_inside(r.element.body, pts);
+  if (depth > allowed)
+    r.not_convex =
+        InputError(naming.file, line,
+                   fmt::format("element {} is not convex: vertex {} lies {:.6g} inside its convex "
+                               "hull ({:.3g}% of the element's size; at most {:.3g}% allowed)",
+                               comp + 1, vids[deepest] + 1, depth, 100 * depth / r.diameter,
+                               100 * options.max_concavity));
   // Every face of a convex element lies in a supporting plane: no vertex of the element may
   // be outside it. (Vertices on the hull can still describe a non-convex solid, e.g. a cap
   // with reflex corners; the hull-depth test above does not see that.)
+  const Vec3 centre = vertex_centroid(pts);
   double excursion = 0;
   int worst_vertex = -1, worst_face = -1;
   for (int f : comp_faces) {
@@ -203,38 +224,87 @@ Element build_element(const PolyMesh& m, const std::vector<int>& comp_faces, int
       const double out = dot(pts[i] - c, n);
       if (out > excursion) excursion = out, worst_vertex = vids[i], worst_face = f;
     }
-    loops.push_back(std::move(l));
+    r.loops.push_back(std::move(l));
   }
-  if (excursion > options.max_concavity * diameter)
+  if (excursion > allowed && !r.not_convex)
+    r.not_convex =
+        InputError(naming.file, naming.line_of_face(worst_face),
+                   fmt::format("element {} is not convex: vertex {} lies {:.6g} outside the plane "
+                               "of this face ({:.3g}% of the element's size; at most {:.3g}% "
+                               "allowed)",
+                               comp + 1, worst_vertex + 1, excursion, 100 * excursion / r.diameter,
+                               100 * options.max_concavity));
+  return r;
+}
+
+/// The solid the component's faces bound (CGAL Nef polyhedron), with its faces oriented
+/// outward; `r` is its convex reading. Not thread-safe (CGAL's lazy exact numbers are
+/// shared): called for one element at a time.
+Element read_solid(const PolyMesh& m, const std::vector<int>& comp_faces, int comp,
+                   const Naming& naming, ConvexReading r) {
+  const auto [vids, pts] = component_vertices(m, comp_faces);
+  std::vector<std::vector<int>> local;
+  for (int f : comp_faces) {
+    std::vector<int> l;
+    for (int v : m.faces[f])
+      l.push_back(static_cast<int>(std::lower_bound(vids.begin(), vids.end(), v) - vids.begin()));
+    local.push_back(std::move(l));
+  }
+  SolidFromFaces solid;
+  try {
+    solid = solid_from_faces(pts, local);
+  } catch (const std::invalid_argument& e) {
     throw InputError(
-        naming.file, naming.line_of_face(worst_face),
-        fmt::format("element {} is not convex: vertex {} lies {:.6g} outside the plane "
-                    "of this face ({:.3g}% of the element's size; at most {:.3g}% "
-                    "allowed)",
-                    comp + 1, worst_vertex + 1, excursion, 100 * excursion / diameter,
-                    100 * options.max_concavity));
-  for (auto& l : merge_coplanar(m, std::move(loops), options.coplanar_tolerance * diameter))
+        naming.file, naming.line_of_face(comp_faces[0]),
+        fmt::format("element {} is not convex and does not bound a solid: {}", comp + 1, e.what()));
+  }
+  r.element.solid = std::move(solid.solid);
+  for (std::size_t k = 0; k < comp_faces.size(); ++k) {
+    r.loops[k] = m.faces[comp_faces[k]];
+    if (solid.reversed[k]) std::reverse(r.loops[k].begin(), r.loops[k].end());
+  }
+  return std::move(r.element);
+}
+
+/// The element of one component, or nothing when it is to be read as a solid (which
+/// read_solid does, one at a time).
+std::optional<Element> build_element(const PolyMesh& m, const std::vector<int>& comp_faces,
+                                     int comp, const Naming& naming,
+                                     const StructureReadOptions& options, bool solids_here) {
+  ConvexReading r = read_convex(m, comp_faces, comp, naming, options);
+  const bool solid = options.elements == ElementReading::kNef ||
+                     (r.not_convex && options.elements == ElementReading::kAuto);
+  if (!solid && r.not_convex) throw *r.not_convex;
+  if (solid && !solids_here) return std::nullopt;
+  const double tolerance = options.coplanar_tolerance * r.diameter;
+  std::vector<std::vector<int>> loops = r.loops;
+  Element e = solid ? read_solid(m, comp_faces, comp, naming, std::move(r)) : std::move(r.element);
+  for (auto& l : merge_coplanar(m, std::move(loops), tolerance))
     e.faces.push_back({face_points(m, l)});
   return e;
 }
 
-/// The element of every component, built in parallel; the first error (in component order)
-/// is thrown.
+/// The element of every component: convex ones built in parallel, solids one after another
+/// (see read_solid); the first error (in component order) is thrown.
 std::vector<Element> build_elements(const PolyMesh& m, const std::vector<std::vector<int>>& comps,
                                     const Naming& naming, const StructureReadOptions& options) {
   const std::size_t n = comps.size();
-  std::vector<Element> built(n);
+  std::vector<std::optional<Element>> built(n);
   std::vector<std::exception_ptr> errors(n);
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
     try {
-      built[c] = build_element(m, comps[c], static_cast<int>(c), naming, options);
+      built[c] = build_element(m, comps[c], static_cast<int>(c), naming, options, false);
     } catch (...) {
       errors[c] = std::current_exception();
     }
   });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-  return built;
+  std::vector<Element> out(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (errors[c]) std::rethrow_exception(errors[c]);
+    out[c] = built[c] ? std::move(*built[c])
+                      : *build_element(m, comps[c], static_cast<int>(c), naming, options, true);
+  }
+  return out;
 }
 
 /// For each row, a distinct column minimising the total cost (bitmask dynamic programming
@@ -350,6 +420,24 @@ void assign_caps_and_sides(Element& e, const PolyMesh& base, int f, const std::s
 
 }  // namespace
 
+std::string_view to_string(ElementReading reading) {
+  switch (reading) {
+    case ElementReading::kConvex:
+      return "convex";
+    case ElementReading::kNef:
+      return "nef";
+    case ElementReading::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+std::optional<ElementReading> parse_element_reading(std::string_view text) {
+  for (ElementReading r : {ElementReading::kAuto, ElementReading::kConvex, ElementReading::kNef})
+    if (text == to_string(r)) return r;
+  return std::nullopt;
+}
+
 Structure make_structure(const PolyMesh& smesh, const PolyMesh& base, const std::string& sname,
                          const std::string& bname, const std::vector<int>& face_lines,
                          const StructureReadOptions& options) {
@@ -456,7 +544,7 @@ Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, in
   const Naming naming{name, no_lines};
   std::vector<int> all(element_mesh.faces.size());
   std::iota(all.begin(), all.end(), 0);
-  Element e = build_element(element_mesh, all, f, naming, options);
+  Element e = *build_element(element_mesh, all, f, naming, options, true);
   assign_caps_and_sides(e, base, f, name, 0, f);
   return e;
 }

@@ -3,10 +3,13 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "voussoir/geometry/convex_polytope.h"
+#include "voussoir/geometry/exact_solid.h"
 #include "voussoir/mesh/poly_mesh.h"
 #include "voussoir/mesh/topology.h"
 
@@ -23,10 +26,14 @@ struct ElementFace {
   int polytope_face = -1;
 };
 
-/// A convex element (voussoir) of a shell structure.
+/// An element (voussoir) of a shell structure: convex, or the solid its faces bound.
 struct Element {
-  /// The exact convex polytope of the element.
+  /// The exact convex polytope of the element (for a `solid` element, its convex hull, which
+  /// matches it to a base face and sizes it).
   ConvexPolytope body;
+  /// For an element read as the solid its faces bound (ElementReading): that solid, exactly
+  /// (a CGAL Nef polyhedron); its volumes are computed on it instead of `body`.
+  std::optional<ExactSolid> solid;
   /// Its faces as polygons (from the file; coplanar pieces merged).
   std::vector<ElementFace> faces;
   /// The caps: the faces facing along +N and -N of its base face.
@@ -69,11 +76,30 @@ std::array<int, 2> facing_faces(const MeshEdge& edge, const std::vector<Element>
 std::vector<Contact> structure_contacts(const PolyMesh& base, const MeshTopology& topology,
                                         const std::vector<Element>& elements);
 
+/// How elements read from files are represented.
+enum class ElementReading {
+  /// Convex within `max_concavity`: the exact convex hull of the vertices (fast kernel);
+  /// otherwise the solid the faces bound (CGAL Nef polyhedron, slow and exact).
+  kAuto,
+  /// Always the convex hull; an element not convex within `max_concavity` is refused.
+  kConvex,
+  /// Always the solid the faces bound (a reference for the convex kernel; slow).
+  kNef,
+};
+
+/// "auto", "convex" or "nef".
+std::string_view to_string(ElementReading reading);
+/// Parses "auto", "convex" or "nef".
+std::optional<ElementReading> parse_element_reading(std::string_view text);
+
 /// Tolerances for reading structures written by other programs (rounded coordinates).
 struct StructureReadOptions {
-  /// Largest allowed depth of an element vertex inside the element's convex hull, relative
-  /// to the element's diameter; deeper means the element is not convex.
+  /// Largest allowed depth of an element vertex inside the element's convex hull (or outside
+  /// the plane of one of its faces), relative to the element's diameter; deeper means the
+  /// element is not convex.
   double max_concavity = 1e-3;
+  /// Convex hulls, solids bounded by the faces, or each as it is (the default).
+  ElementReading elements = ElementReading::kAuto;
   /// Adjacent file faces of an element whose vertices lie within this distance (relative to
   /// the element's diameter) of a common plane are one face.
   double coplanar_tolerance = 1e-4;
@@ -84,7 +110,8 @@ struct StructureReadOptions {
 /// and `base_name` name the inputs in error messages; `structure_face_lines` (optional) gives
 /// the source line of each structure face. Throws InputError for: a different number of
 /// elements and base faces, elements that cannot be matched to base faces, an element that
-/// is far from convex (with the deviation), an element without two caps or without a face
+/// is far from convex when only convex ones are allowed (with the deviation), faces that bound
+/// no solid, an element without two caps or without a face
 /// for some side of its base face.
 Structure make_structure(const PolyMesh& structure_mesh, const PolyMesh& base_mesh,
                          const std::string& structure_name, const std::string& base_name,
@@ -93,9 +120,10 @@ Structure make_structure(const PolyMesh& structure_mesh, const PolyMesh& base_me
 
 /// The elements of a structure mesh without a base mesh: one per connected component, in
 /// order of the component's first face (or one per entry of `blocks`, each a list of faces), each
-/// the exact convex hull of its vertices with its faces (coplanar pieces merged) and no caps or
-/// sides. Throws InputError naming `name` (and the line, from `face_lines`) for an empty mesh, a
-/// flat or a non-convex element.
+/// the exact convex hull of its vertices or the solid its faces bound (options.elements), with
+/// its faces (coplanar pieces merged) and no caps or sides. Throws InputError naming `name` (and
+/// the line, from `face_lines`) for an empty mesh, a flat element, a non-convex element when
+/// only convex ones are allowed, or faces that bound no solid.
 std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::string& name,
                                    const std::vector<int>& face_lines = {},
                                    const StructureReadOptions& options = {},
