@@ -7,6 +7,7 @@ add_executable(voussoir_tests
   build/merge_clusters_test.cpp
   cluster/kmeans1d_test.cpp
   cluster/polygon_clusters_test.cpp
+  export/export_test.cpp
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
   geometry/dmath_test.cpp
@@ -70,3 +71,9 @@ set_tests_properties(InstalledPackage PROPERTIES LABELS default TIMEOUT 300)
 # Every C++ file follows .clang-format, and no line is over 100 characters (scripts/check-format).
 add_test(NAME Formatting COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
 set_tests_properties(Formatting PROPERTIES LABELS default)
+
+# glTF written by `voussoir run --gltf`, checked by the Khronos glTF-Validator (npm, web/);
+# skipped without node or the validator.
+add_test(NAME GltfValidator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/gltf_validator_test.sh
+                                    $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(GltfValidator PROPERTIES LABELS default SKIP_RETURN_CODE 77)

@@ -19,7 +19,7 @@ namespace voussoir::cli {
 namespace {
 
 struct BuildArgs {
-  std::filesystem::path base_mesh, out = "voussoir-out";
+  std::filesystem::path base_mesh, out = "voussoir-out", gltf;
   double thickness = 0;
   int ke = 1, kd = 1;
   double beta = 10;
@@ -104,6 +104,7 @@ int run_build(const BuildArgs& args) {
     std::filesystem::remove(args.out / "merge.json", ec);
   }
   if (!args.quiet) print_build_report(args, r, merged);
+  write_requested_exports(args.out, args.gltf, args.quiet);
   fmt::print("{}\n", build_summary_line(r));
   return kOk;
 }
@@ -147,6 +148,8 @@ Runner add_build_command(CLI::App& app) {
                     "then merge element clusters (§5.2; see `voussoir optimize-angles`); "
                     "the outputs describe the merged structure");
   add_merge_options(*cmd, args->merge_options, "Merge options (with --merge)", merge);
+  cmd->add_option("--gltf", args->gltf,
+                  "also write M' as binary glTF (.glb), as `voussoir export DIR --gltf` does");
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
   return [args]() -> int { return run_build(*args); };

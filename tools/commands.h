@@ -50,6 +50,14 @@ Runner add_run_command(CLI::App& app);
 /// Adds `demo` (`run` on the built-in default input) to the app.
 Runner add_demo_command(CLI::App& app);
 
+/// Adds `export` (glTF, fabrication files, report of a build directory) to the app.
+Runner add_export_command(CLI::App& app);
+
+/// Writes the exports asked for of the shell in `dir` (nothing when `gltf` is empty); for
+/// `export` and the --gltf options of `build` and `run`.
+void write_requested_exports(const std::filesystem::path& dir, const std::filesystem::path& gltf,
+                             bool quiet);
+
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).
 inline CLI::Validator positive_number() {

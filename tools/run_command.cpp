@@ -29,7 +29,7 @@ constexpr double kDefaultScale = 1.2, kDefaultThickness = 0.5;
 constexpr const char* kDefaultTiling = "4^4";
 
 struct RunArgs {
-  std::filesystem::path surface, tiling_file, base_mesh, out = "voussoir-out";
+  std::filesystem::path surface, tiling_file, base_mesh, out = "voussoir-out", gltf;
   std::string tiling;
   double scale = 0, rotate = 0, thickness = 0;
   std::string offset;
@@ -248,6 +248,7 @@ int run_command(const RunArgs& args) {
   }
   write_run_outputs(o, r, args.out);
   if (!args.quiet) print_run_report(o, r, builtin, args.out);
+  write_requested_exports(args.out, args.gltf, args.quiet);
   fmt::print("{}\n", run_summary_line(r));
   return kOk;
 }
@@ -273,6 +274,8 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "the final structure, merge.json (when merged) and run.json. See docs/run.md.");
   if (!demo) add_input_and_stage_options(*cmd, *args);
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
+  cmd->add_option("--gltf", args->gltf,
+                  "also write M' as binary glTF (.glb), as `voussoir export DIR --gltf` does");
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
   return [args]() -> int { return run_command(*args); };

@@ -6,6 +6,9 @@ add_library(voussoir
   build/merge_report.cpp
   cluster/kmeans1d.cpp
   cluster/polygon_clusters.cpp
+  export/fabrication.cpp
+  export/gltf.cpp
+  export/shell_files.cpp
   geometry/convex_polytope.cpp
   geometry/dmath.cpp
   geometry/exact_solid.cpp

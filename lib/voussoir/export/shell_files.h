@@ -1,0 +1,60 @@
+// A built shell as `voussoir build` and `run` write it (build.json, templates/, M′), read back
+// for the exports: glTF, fabrication sheets, the report.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/metrics/error_summary.h"
+#include "voussoir/metrics/metrics.h"
+
+namespace voussoir {
+
+/// One template: its shape in its canonical frame and how many elements use it.
+struct TemplateShape {
+  int id = 0;
+  int count = 0;
+  /// An element of M′ that is a placed copy of it.
+  int reference_element = 0;
+  /// Its volume (build.json; model units cubed).
+  double volume = 0;
+  PolyMesh mesh;
+};
+
+/// One element of M′: the template it is a copy of and where.
+struct PlacedElement {
+  int element = 0;
+  int template_id = 0;
+  /// Template frame -> the element, a row-major 4 x 4 rigid transform.
+  std::array<double, 16> transform{};
+};
+
+/// What the exports need of a build output directory.
+struct ShellFiles {
+  std::filesystem::path dir;
+  int n = 0, ke = 0, kd = 0, kf = 0;
+  std::string definition;
+  std::vector<TemplateShape> templates;
+  std::vector<PlacedElement> elements;  ///< in element order
+  ErrorSummary errors;
+  Thresholds thresholds;
+  std::vector<ContactMetrics> contacts;
+  /// Per element, its worst contact: the largest ratio of a contact's C, G or O to its Eq. 3
+  /// maximum (C_max, G_max, O_max), over the element's contacts; 0 without contacts.
+  std::vector<double> worst_ratio;
+};
+
+/// Reads DIR/build.json and the template OBJ files it names. Throws InputError naming the
+/// file for a missing or malformed one.
+ShellFiles read_shell_files(const std::filesystem::path& dir);
+
+/// A template's vertices placed by an element's transform.
+Vec3 place(const std::array<double, 16>& transform, Vec3 p);
+
+/// The Table 1-shaped line of the shell: N, K_E, K_D, K_F, K_S, N/K_S and the six errors.
+std::string table1_line(const ShellFiles& shell);
+
+}  // namespace voussoir

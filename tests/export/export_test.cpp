@@ -1,0 +1,167 @@
+// The exports of a built shell (export/): the glTF nodes place exact copies of the templates
+// where M′ has its elements, coloured by template and by worst contact error; the fabrication
+// files add up to the shell; bad directories are clear errors.
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <tiny_gltf.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cli_fixtures.h"
+#include "voussoir/export/fabrication.h"
+#include "voussoir/export/gltf.h"
+#include "voussoir/export/shell_files.h"
+#include "voussoir/io/blocks.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/io/obj.h"
+
+namespace voussoir {
+namespace {
+
+using testing::quote;
+using testing::TempDir;
+
+/// A small built shell (the built-in dome with squares of edge 2, not merged: 4 templates).
+struct Built {
+  TempDir dir{"voussoir_export_test"};
+  std::filesystem::path out = dir / "out", glb = dir / "out" / "shell.glb";
+  Built() {
+    const auto r =
+        testing::run_cli(dir, "run --scale 2 --no-merge --quiet --out " + quote(out.string()) +
+                                  " --gltf " + quote(glb.string()));
+    EXPECT_EQ(r.status, 0) << r.err;
+  }
+};
+
+tinygltf::Model load(const std::filesystem::path& glb) {
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  EXPECT_TRUE(loader.LoadBinaryFromFile(&m, &err, &warn, glb.string())) << err;
+  return m;
+}
+
+std::array<double, 3> base_colour(const tinygltf::Model& m, const tinygltf::Node& n) {
+  const auto& f = m.materials.at(m.meshes.at(n.mesh).primitives.at(0).material)
+                      .pbrMetallicRoughness.baseColorFactor;
+  return {f[0], f[1], f[2]};
+}
+
+TEST(ExportGltf, NodesPlaceTheTemplatesWhereMPrimeHasItsElements) {
+  Built b;
+  const ShellFiles s = read_shell_files(b.out);
+  ASSERT_EQ(s.templates.size(), 4u);
+  const tinygltf::Model m = load(b.glb);
+  ASSERT_EQ(m.scenes.size(), 2u);
+  EXPECT_EQ(m.scenes[0].name, "by template");
+  EXPECT_EQ(m.scenes[1].name, "by worst contact error");
+  const BlockFile mprime = read_blocks(b.out / "structure_M_prime.obj");
+  ASSERT_EQ(m.scenes[0].nodes.size(), s.elements.size());
+  std::set<std::array<double, 3>> colours;
+  for (std::size_t i = 0; i < s.elements.size(); ++i) {
+    SCOPED_TRACE(i);
+    const tinygltf::Node& n = m.nodes.at(m.scenes[0].nodes[i]);
+    EXPECT_EQ(n.extras.Get("element").GetNumberAsInt(), static_cast<int>(i));
+    const int t = n.extras.Get("template").GetNumberAsInt();
+    EXPECT_EQ(t, s.elements[i].template_id);
+    ASSERT_EQ(n.matrix.size(), 16u);
+    // The node matrix (column-major) moves the template's vertices onto the element's.
+    std::array<double, 16> row_major;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) row_major[4 * r + c] = n.matrix[4 * c + r];
+    const PolyMesh& tm = s.templates[t].mesh;
+    for (std::size_t v = 0; v < tm.vertices.size(); ++v) {
+      const Vec3 placed = place(row_major, tm.vertices[v]);
+      double nearest = 1e300;  // M′'s vertex nearest to it
+      for (const Vec3& w : mprime.mesh.vertices) nearest = std::min(nearest, norm(w - placed));
+      EXPECT_LT(nearest, 1e-9);
+    }
+    const Rgb rgb = template_colour(t);
+    colours.insert(base_colour(m, n));
+    EXPECT_NEAR(base_colour(m, n)[0], std::pow(((rgb[0] / 255.0) + 0.055) / 1.055, 2.4), 1e-12);
+    // The error scene: the same element, coloured by its worst contact.
+    const tinygltf::Node& e = m.nodes.at(m.scenes[1].nodes[i]);
+    EXPECT_EQ(e.extras.Get("element").GetNumberAsInt(), static_cast<int>(i));
+    EXPECT_EQ(e.extras.Get("worst_ratio").GetNumberAsDouble(), s.worst_ratio[i]);
+  }
+  EXPECT_EQ(colours.size(), std::min<std::size_t>(s.templates.size(), template_palette_size()));
+}
+
+TEST(ExportGltf, WorstRatiosComeFromTheContacts) {
+  Built b;
+  const ShellFiles s = read_shell_files(b.out);
+  ASSERT_FALSE(s.contacts.empty());
+  double largest = 0;
+  for (const ContactMetrics& c : s.contacts)
+    largest = std::max({largest, c.contact_deg / s.thresholds.c_max, c.gap / s.thresholds.g_max,
+                        c.overlap / s.thresholds.o_max});
+  EXPECT_EQ(*std::max_element(s.worst_ratio.begin(), s.worst_ratio.end()), largest);
+  EXPECT_GT(largest, 0);
+  EXPECT_EQ(error_colour(0), (Rgb{0x44, 0x01, 0x54}));
+  EXPECT_EQ(error_colour(0.999), (Rgb{0xFD, 0xE7, 0x25}));
+  EXPECT_EQ(error_colour(1.0), (Rgb{0xCC, 0x33, 0x11}));
+  EXPECT_EQ(hex(error_colour(1.0)), "#cc3311");
+}
+
+TEST(ExportFabrication, FilesAddUpToTheShell) {
+  Built b;
+  const ShellFiles s = read_shell_files(b.out);
+  const auto fab = b.dir / "fab";
+  const auto files = write_fabrication(s, fab, {true, 1000});
+  EXPECT_EQ(files.size(), 2 * s.templates.size() + 3);
+  const auto rows = fabrication_sheet(s, {true, 1000});
+  int count = 0;
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    SCOPED_TRACE(t);
+    count += rows[t].count;
+    EXPECT_DOUBLE_EQ(rows[t].volume, s.templates[t].volume * 1e9);
+    const PolyMesh& mesh = s.templates[t].mesh;
+    EXPECT_EQ(rows[t].side_angles_deg.size(), mesh.faces.size() - 2);
+    for (double a : rows[t].side_angles_deg) {
+      EXPECT_GT(a, 45);
+      EXPECT_LT(a, 135);
+    }
+    // The binary STL: 80-byte header, count, 50 bytes per triangle of the fanned faces.
+    std::size_t triangles = 0;
+    for (const auto& f : mesh.faces) triangles += f.size() - 2;
+    const auto stl = fab / "templates" / fmt::format("template_{:03}.stl", t + 1);
+    EXPECT_EQ(std::filesystem::file_size(stl), 84 + 50 * triangles);
+    const PolyMesh obj =
+        read_obj(fab / "templates" / fmt::format("template_{:03}.obj", t + 1)).mesh;
+    EXPECT_EQ(obj.vertices.size(), mesh.vertices.size());
+    EXPECT_DOUBLE_EQ(obj.vertices[0].x, 1000 * mesh.vertices[0].x);
+  }
+  EXPECT_EQ(count, s.n);
+  EXPECT_EQ(testing::line_count(testing::read_text(fab / "placements.csv")),
+            static_cast<int>(s.elements.size()) + 1);
+  EXPECT_NE(testing::read_text(fab / "fabrication_sheet.md").find("| 1 | "), std::string::npos);
+}
+
+TEST(ExportErrors, DirectoryWithoutABuildIsAClearError) {
+  TempDir dir{"voussoir_export_test"};
+  try {
+    read_shell_files(dir.path());
+    FAIL() << "read an empty directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("build.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("file not found"), std::string::npos) << e.what();
+  }
+  testing::write_text(dir / "build.json", "{\"counts\": {}}");
+  try {
+    read_shell_files(dir.path());
+    FAIL() << "read a build.json without its sections";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a build.json"), std::string::npos) << e.what();
+  }
+  const auto r = testing::run_cli(dir, "export " + quote(dir.path().string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("nothing to export"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace voussoir

@@ -1,0 +1,73 @@
+// `voussoir export DIR`: the built shell in DIR (from `build` or `run`) as glTF, fabrication
+// files and the HTML report.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "commands.h"
+#include "voussoir/export/fabrication.h"
+#include "voussoir/export/gltf.h"
+#include "voussoir/export/shell_files.h"
+#include "voussoir/io/input_error.h"
+
+namespace voussoir::cli {
+
+namespace {
+
+struct ExportArgs {
+  std::filesystem::path dir, gltf, fabrication;
+  std::string units = "model";
+  double mm_per_unit = FabricationUnits{}.mm_per_unit;
+  bool quiet = false;
+};
+
+}  // namespace
+
+void write_requested_exports(const std::filesystem::path& dir, const std::filesystem::path& gltf,
+                             bool quiet) {
+  if (gltf.empty()) return;
+  const ShellFiles shell = read_shell_files(dir);
+  write_gltf(shell, gltf);
+  if (!quiet)
+    fmt::print(
+        "wrote {} ({} elements, {} templates; scenes by template and by worst contact "
+        "error)\n",
+        gltf.string(), shell.elements.size(), shell.templates.size());
+}
+
+Runner add_export_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Export the shell that `build` or `run` wrote into DIR (build.json, templates/)");
+  cmd->add_option("dir", args->dir, "the output directory of build or run")->required();
+  cmd->add_option("--gltf", args->gltf,
+                  "write M' as binary glTF 2.0 (.glb): one node per element coloured by "
+                  "template, and a second scene coloured by its worst contact error");
+  cmd->add_option("--fabrication", args->fabrication,
+                  "write into this directory, per template, a binary STL and an OBJ "
+                  "(templates/template_NNN.*), the fabrication sheet (fabrication_sheet.csv and "
+                  ".md: count, size, volume, side-face angles) and placements.csv (element, "
+                  "template, 4x4 transform)");
+  cmd->add_option("--units", args->units, "lengths of the fabrication files: model (default) or mm")
+      ->check(CLI::IsMember({"model", "mm"}));
+  cmd->add_option("--mm-per-unit", args->mm_per_unit,
+                  "millimetres per model unit for --units mm (default 1000: the model is in "
+                  "metres)")
+      ->check(positive_number());
+  add_quiet_flag(*cmd, args->quiet, "print nothing on success");
+  return [args]() -> int {
+    if (args->gltf.empty() && args->fabrication.empty())
+      throw InputError("export", 0, "nothing to export: give --gltf FILE or --fabrication DIR");
+    write_requested_exports(args->dir, args->gltf, args->quiet);
+    if (!args->fabrication.empty()) {
+      const FabricationUnits units{args->units == "mm", args->mm_per_unit};
+      const auto files = write_fabrication(read_shell_files(args->dir), args->fabrication, units);
+      if (!args->quiet)
+        fmt::print("wrote {} fabrication files into {} ({})\n", files.size(),
+                   args->fabrication.string(), units.name());
+    }
+    return kOk;
+  };
+}
+
+}  // namespace voussoir::cli
