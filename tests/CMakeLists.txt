@@ -77,3 +77,10 @@ set_tests_properties(Formatting PROPERTIES LABELS default)
 add_test(NAME GltfValidator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/gltf_validator_test.sh
                                     $<TARGET_FILE:voussoir_cli>)
 set_tests_properties(GltfValidator PROPERTIES LABELS default SKIP_RETURN_CODE 77)
+
+# report.html from `voussoir run`, opened from file:// in headless Chromium: no errors, and a
+# screenshot whose 3-D view shows the template colours; skipped without chromium.
+add_test(NAME ReportBrowser COMMAND ${Python3_EXECUTABLE}
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/web/report_browser_test.py
+                                    $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(ReportBrowser PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 400)

@@ -53,6 +53,9 @@ Runner add_demo_command(CLI::App& app);
 /// Adds `export` (glTF, fabrication files, report of a build directory) to the app.
 Runner add_export_command(CLI::App& app);
 
+/// Adds `report` (DIR/report.html of a build directory) to the app.
+Runner add_report_command(CLI::App& app);
+
 /// Writes the exports asked for of the shell in `dir` (nothing when `gltf` is empty); for
 /// `export` and the --gltf options of `build` and `run`.
 void write_requested_exports(const std::filesystem::path& dir, const std::filesystem::path& gltf,

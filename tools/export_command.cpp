@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "voussoir/export/fabrication.h"
 #include "voussoir/export/gltf.h"
+#include "voussoir/export/report.h"
 #include "voussoir/export/shell_files.h"
 #include "voussoir/io/input_error.h"
 
@@ -66,6 +67,24 @@ Runner add_export_command(CLI::App& app) {
         fmt::print("wrote {} fabrication files into {} ({})\n", files.size(),
                    args->fabrication.string(), units.name());
     }
+    return kOk;
+  };
+}
+
+Runner add_report_command(CLI::App& app) {
+  auto dir = std::make_shared<std::filesystem::path>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "Write DIR/report.html for the shell that `build` or `run` wrote into DIR: a 3-D view "
+      "(colour by template or by worst contact error, details on hover), the Table 1-shaped "
+      "row, the thresholds, box plots of the per-contact errors and run's attempts. "
+      "Self-contained (three.js inlined): open it from disk, no network needed");
+  cmd->add_option("dir", *dir, "the output directory of build or run")->required();
+  add_quiet_flag(*cmd, *quiet, "print nothing on success");
+  return [dir, quiet]() -> int {
+    const auto path = write_report(*dir);
+    if (!*quiet) fmt::print("wrote {}\n", path.string());
     return kOk;
   };
 }

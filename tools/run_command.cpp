@@ -12,6 +12,7 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/merge_report.h"
+#include "voussoir/export/report.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
@@ -39,7 +40,7 @@ struct RunArgs {
   double time_budget = 0;
   double polygon_tolerance = PolygonClusterOptions{}.tolerance;
   std::string definition = "rigorous";
-  bool no_optimize = false, no_merge = false, quiet = false;
+  bool no_optimize = false, no_merge = false, no_report = false, quiet = false;
   int threads = 0;
   MergeOptions merge;
 };
@@ -228,6 +229,18 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
   fmt::print("  wrote {}\n", (out / "run.json").string());
 }
 
+/// Writes OUT/report.html, or says on stderr why it cannot (a build without three.js).
+void write_run_report(const std::filesystem::path& out, bool quiet) {
+  if (!report_available()) {
+    fmt::print(stderr,
+               "voussoir: note: no report.html: built without three.js (run "
+               "scripts/setup, which installs it with npm, and rebuild)\n");
+    return;
+  }
+  const auto path = write_report(out);
+  if (!quiet) fmt::print("  wrote {}\n", path.string());
+}
+
 /// Runs the pipeline as the arguments say, writes its outputs and prints its report.
 int run_command(const RunArgs& args) {
   const auto limit = limit_threads(args.threads);
@@ -249,6 +262,7 @@ int run_command(const RunArgs& args) {
   write_run_outputs(o, r, args.out);
   if (!args.quiet) print_run_report(o, r, builtin, args.out);
   write_requested_exports(args.out, args.gltf, args.quiet);
+  if (!args.no_report) write_run_report(args.out, args.quiet);
   fmt::print("{}\n", run_summary_line(r));
   return kOk;
 }
@@ -276,6 +290,8 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
   cmd->add_option("--gltf", args->gltf,
                   "also write M' as binary glTF (.glb), as `voussoir export DIR --gltf` does");
+  cmd->add_flag("--no-report", args->no_report,
+                "do not write report.html (the HTML report, as `voussoir report DIR`)");
   add_quiet_flag(*cmd, args->quiet);
   add_threads_option(*cmd, args->threads);
   return [args]() -> int { return run_command(*args); };

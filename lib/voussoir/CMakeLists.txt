@@ -8,6 +8,7 @@ add_library(voussoir
   cluster/polygon_clusters.cpp
   export/fabrication.cpp
   export/gltf.cpp
+  export/report.cpp
   export/shell_files.cpp
   geometry/convex_polytope.cpp
   geometry/dmath.cpp
@@ -47,6 +48,13 @@ add_library(voussoir
   solver/local_global.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
+# The report's JavaScript: three.js from web/node_modules (scripts/setup runs npm ci) and
+# export/report_viewer.js, embedded as strings (cmake/embed_web_sources.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/embed_web_sources.cmake)
+voussoir_embed_web_sources(${CMAKE_CURRENT_BINARY_DIR}/generated/web_sources.cpp
+                           ${PROJECT_SOURCE_DIR}/web/node_modules/three
+                           ${CMAKE_CURRENT_SOURCE_DIR}/export/report_viewer.js)
+target_sources(voussoir PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/web_sources.cpp)
 target_include_directories(voussoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib> $<INSTALL_INTERFACE:include>)
 # Public headers use GMP (Rational) and Eigen (the solver). The other dependencies are
 # private: header-only ones only at build time; the libraries by name, as a static library's

@@ -15,6 +15,7 @@
 #include "cli_fixtures.h"
 #include "voussoir/export/fabrication.h"
 #include "voussoir/export/gltf.h"
+#include "voussoir/export/report.h"
 #include "voussoir/export/shell_files.h"
 #include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
@@ -140,6 +141,42 @@ TEST(ExportFabrication, FilesAddUpToTheShell) {
   EXPECT_EQ(testing::line_count(testing::read_text(fab / "placements.csv")),
             static_cast<int>(s.elements.size()) + 1);
   EXPECT_NE(testing::read_text(fab / "fabrication_sheet.md").find("| 1 | "), std::string::npos);
+}
+
+TEST(ExportReport, BoxStatsFollowTukey) {
+  // 1..9 and an outlier at 40: quartiles 3 and 7 of the ten values by linear interpolation
+  // (3.25, 7.75), whiskers to the furthest values within 1.5 IQR.
+  const BoxStats b = box_stats({9, 1, 2, 3, 4, 5, 6, 7, 8, 40});
+  EXPECT_DOUBLE_EQ(b.q1, 3.25);
+  EXPECT_DOUBLE_EQ(b.median, 5.5);
+  EXPECT_DOUBLE_EQ(b.q3, 7.75);
+  EXPECT_EQ(b.low, 1);
+  EXPECT_EQ(b.high, 9);
+  EXPECT_EQ(b.outliers, std::vector<double>{40});
+}
+
+TEST(ExportReport, ReportHasEverySectionAndItsData) {
+  if (!report_available()) GTEST_SKIP() << "built without three.js (web/node_modules)";
+  Built b;
+  const ShellFiles s = read_shell_files(b.out);
+  const std::string h = testing::read_text(b.out / "report.html");  // run wrote it
+  EXPECT_EQ(h, report_html(s));
+  for (const char* part : {"<!doctype html>", "id='view'", "name='colour' value='error'", "<svg",
+                           "Attempts of <code>voussoir run</code>", "three-module", "OrbitControls",
+                           "Eq. 3 satisfied"})
+    EXPECT_NE(h.find(part), std::string::npos) << part;
+  EXPECT_NE(h.find(table1_line(s)), std::string::npos);
+  // The page itself (before the inlined data and scripts): no times, nothing fetched.
+  const std::string page = h.substr(0, h.find("<script type='application/json'"));
+  EXPECT_EQ(page.find("seconds"), std::string::npos);  // times stay in run.json
+  EXPECT_EQ(page.find("src="), std::string::npos);
+  EXPECT_EQ(page.find("href="), std::string::npos);
+  const auto at = h.find("id='voussoir-data'>") + 19;
+  const nlohmann::json data = nlohmann::json::parse(h.substr(at, h.find("</script>", at) - at));
+  EXPECT_EQ(data["elements"].size(), s.elements.size());
+  EXPECT_EQ(data["contacts"].size(), s.contacts.size());
+  EXPECT_EQ(data["elements"][0]["template_colour"],
+            hex(template_colour(s.elements[0].template_id)));
 }
 
 TEST(ExportErrors, DirectoryWithoutABuildIsAClearError) {

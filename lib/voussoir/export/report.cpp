@@ -1,0 +1,254 @@
+#include "voussoir/export/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "voussoir/export/detail/web_sources.h"
+#include "voussoir/export/gltf.h"
+#include "voussoir/io/atomic_file.h"
+#include "voussoir/mesh/polygon.h"
+
+namespace voussoir {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+/// A template's flat-shaded triangles (every face fanned from its first corner).
+ordered_json template_json(const TemplateShape& t) {
+  ordered_json pos = ordered_json::array(), nrm = ordered_json::array();
+  for (const auto& face : t.mesh.faces) {
+    const std::vector<Vec3> loop = face_points(t.mesh, face);
+    const Vec3 n = normalized(newell_normal(loop));
+    for (std::size_t k = 1; k + 1 < loop.size(); ++k)
+      for (const Vec3& p : {loop[0], loop[k], loop[k + 1]}) {
+        pos.insert(pos.end(), {p.x, p.y, p.z});
+        nrm.insert(nrm.end(), {n.x, n.y, n.z});
+      }
+  }
+  return {{"id", t.id}, {"count", t.count}, {"positions", pos}, {"normals", nrm}};
+}
+
+std::string data_json(const ShellFiles& s) {
+  ordered_json templates = ordered_json::array(), elements = ordered_json::array(),
+               contacts = ordered_json::array();
+  for (const TemplateShape& t : s.templates) templates.push_back(template_json(t));
+  for (const PlacedElement& e : s.elements)
+    elements.push_back({{"element", e.element},
+                        {"template", e.template_id},
+                        {"transform", e.transform},
+                        {"worst_ratio", s.worst_ratio[e.element]},
+                        {"template_colour", hex(template_colour(e.template_id))},
+                        {"error_colour", hex(error_colour(s.worst_ratio[e.element]))}});
+  for (const ContactMetrics& c : s.contacts)
+    contacts.push_back(
+        {{"elements", c.element}, {"C", c.contact_deg}, {"G", c.gap}, {"O", c.overlap}});
+  return ordered_json{{"templates", templates}, {"elements", elements}, {"contacts", contacts}}
+      .dump();
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  const double at = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(at);
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (at - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+/// One panel at x0: the box of `values` on an axis from 0 to a little above the data and the
+/// average threshold, the thresholds as dashed lines (the maximum noted when above the axis).
+std::string box_panel(const std::string& title, const std::vector<double>& values, double avg_t,
+                      double max_t, double x0) {
+  const BoxStats b = box_stats(values);
+  const double data_top = b.outliers.empty() ? b.high : std::max(b.high, b.outliers.back());
+  const double top = std::max(data_top, avg_t) * 1.15;
+  const double h = 220, y0 = 40, axis = x0 + 45, cx = x0 + 95;
+  const auto y = [&](double v) { return y0 + h - h * v / top; };
+  std::string s = fmt::format(
+      "<g><text x='{0:.1f}' y='16' text-anchor='middle' font-weight='bold'>{1}</text>"
+      "<line x1='{2:.1f}' y1='{3:.1f}' x2='{2:.1f}' y2='{4:.1f}' stroke='#444'/>"
+      "<text x='{5:.1f}' y='{3:.1f}' text-anchor='end' font-size='10'>0</text>"
+      "<text x='{5:.1f}' y='{6:.1f}' text-anchor='end' font-size='10'>{7:.3g}</text>",
+      cx, title, axis, y(0), y0, axis - 3, y0 + 8, top);
+  for (const auto& [v, name] : {std::pair{avg_t, "avg"}, std::pair{max_t, "max"}}) {
+    if (v > top) {
+      s += fmt::format(
+          "<text x='{:.1f}' y='{:.1f}' font-size='10' fill='#cc3311'>{} {:g} "
+          "(above)</text>",
+          cx + 25, y0 + 10, name, v);
+      continue;
+    }
+    s += fmt::format(
+        "<line x1='{0:.1f}' y1='{1:.2f}' x2='{2:.1f}' y2='{1:.2f}' stroke='#cc3311' "
+        "stroke-dasharray='4 3'/><text x='{2:.1f}' y='{3:.2f}' font-size='10' "
+        "fill='#cc3311'>{4} {5:g}</text>",
+        axis, y(v), cx + 25, y(v) - 2, name, v);
+  }
+  if (values.empty()) return s + "</g>";
+  s += fmt::format(
+      "<line x1='{0:.1f}' y1='{1:.2f}' x2='{0:.1f}' y2='{2:.2f}' stroke='#333'/>"
+      "<line x1='{0:.1f}' y1='{3:.2f}' x2='{0:.1f}' y2='{4:.2f}' stroke='#333'/>"
+      "<rect x='{5:.1f}' y='{3:.2f}' width='40' height='{6:.2f}' fill='#88ccee' stroke='#333'/>"
+      "<line x1='{5:.1f}' y1='{7:.2f}' x2='{8:.1f}' y2='{7:.2f}' stroke='#333' "
+      "stroke-width='2'/>",
+      cx, y(b.low), y(b.q1), y(b.q3), y(b.high), cx - 20, y(b.q1) - y(b.q3), y(b.median), cx + 20);
+  for (double o : b.outliers)
+    s += fmt::format("<circle cx='{:.1f}' cy='{:.2f}' r='2' fill='none' stroke='#333'/>", cx, y(o));
+  return s + fmt::format(
+                 "<text x='{:.1f}' y='{:.1f}' text-anchor='middle' font-size='10'>{} "
+                 "contacts</text></g>",
+                 cx, y0 + h + 16, values.size());
+}
+
+std::string thresholds_table(const ShellFiles& s) {
+  const ErrorSummary& e = s.errors;
+  const Thresholds& t = s.thresholds;
+  const ThresholdCheck p = check_thresholds(e, t);
+  const auto row = [](const char* name, double avg, double max, double ta, double tm, bool pa,
+                      bool pm) {
+    return fmt::format(
+        "<tr><td>{}</td><td>{:.6g}</td><td>{:.6g}</td><td>{:g} / {:g}</td><td class='{}'>{}</td>"
+        "</tr>",
+        name, avg, max, ta, tm, pa && pm ? "pass" : "fail",
+        pa && pm ? "pass" : (pa || pm ? "FAIL (one)" : "FAIL"));
+  };
+  return "<table><tr><th>metric</th><th>average</th><th>max</th><th>threshold avg / max</th>"
+         "<th>Eq. 3</th></tr>" +
+         row("contact C (°)", e.c_avg, e.c_max, t.c_avg, t.c_max, p.c_avg, p.c_max) +
+         row("gap G (/V̄)", e.g_avg, e.g_max, t.g_avg, t.g_max, p.g_avg, p.g_max) +
+         row("overlap O (/V̄)", e.o_avg, e.o_max, t.o_avg, t.o_max, p.o_avg, p.o_max) + "</table>";
+}
+
+/// `run`'s attempts (run.json), one row each; "" when the directory has no run.json.
+std::string attempts_table(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "run.json");
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("attempts") || j["attempts"].empty()) return "";
+  // Every field but times, which stay in run.json (results and times are kept apart).
+  const auto shown = [](const std::string& key) {
+    return key.find("seconds") == std::string::npos;
+  };
+  std::string s = "<h2>Attempts of <code>voussoir run</code></h2><table><tr>";
+  for (const auto& [key, value] : j["attempts"][0].items())
+    if (shown(key)) s += fmt::format("<th>{}</th>", key);
+  s += "</tr>";
+  for (const auto& a : j["attempts"]) {
+    s += "<tr>";
+    for (const auto& [key, value] : a.items())
+      if (shown(key))
+        s += value.is_number_float() ? fmt::format("<td>{:.4g}</td>", value.get<double>())
+                                     : fmt::format("<td>{}</td>", value.dump());
+    s += "</tr>";
+  }
+  return s + "</table>";
+}
+
+std::string legends(const ShellFiles& s) {
+  std::string t = "<div data-legend='template'>";
+  for (const TemplateShape& x : s.templates)
+    t += fmt::format("<span class='swatch' style='background:{}'></span>template {} ({}) ",
+                     hex(template_colour(x.id)), x.id + 1, x.count);
+  if (static_cast<int>(s.templates.size()) > template_palette_size())
+    t += fmt::format("<br>(colours repeat after {} templates)", template_palette_size());
+  t += "</div><div data-legend='error' hidden>worst contact of the element, as a fraction of "
+       "its Eq. 3 maximum (C/C_max, G/G_max, O/O_max): ";
+  for (int k = 0; k < 8; ++k)
+    t += fmt::format("<span class='swatch' style='background:{}'></span>{:.3g}–{:.3g} ",
+                     hex(error_colour(k / 8.0)), k / 8.0, (k + 1) / 8.0);
+  return t + fmt::format("<span class='swatch' style='background:{}'></span>≥ 1 (fails)</div>",
+                         hex(error_colour(1.0)));
+}
+
+constexpr const char* kStyle =
+    "body{font-family:system-ui,sans-serif;margin:1.5em;color:#222;max-width:1200px}"
+    "code,.line{font-family:ui-monospace,monospace}.line{background:#f4f4f4;padding:.5em}"
+    "table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;"
+    "text-align:right}.pass{color:#117733}.fail{color:#cc3311;font-weight:bold}"
+    "#view{position:relative;width:100%;height:560px;border:1px solid #ccc}"
+    "#tip{position:absolute;background:#fff;border:1px solid #888;padding:6px;font-size:12px;"
+    "pointer-events:none}.swatch{display:inline-block;width:12px;height:12px;margin:0 3px 0 8px;"
+    "vertical-align:middle}";
+
+// Records errors, so that a test (and a user) can see the page ran cleanly.
+constexpr const char* kErrorHooks =
+    "<script>document.body.dataset.errors='0';const voussoirError=(m)=>{const d=document.body."
+    "dataset;d.errors=String(Number(d.errors)+1);d.lastError=String(m);};"
+    "window.addEventListener('error',(e)=>voussoirError(e.message));window.addEventListener("
+    "'unhandledrejection',(e)=>voussoirError(e.reason));for(const k of['error','warn']){const "
+    "f=console[k];console[k]=(...a)=>{voussoirError(a.join(' '));f.apply(console,a);};}"
+    "</script>";
+
+}  // namespace
+
+bool report_available() { return !detail::three_module_source().empty(); }
+
+BoxStats box_stats(std::vector<double> v) {
+  BoxStats b;
+  if (v.empty()) return b;
+  std::sort(v.begin(), v.end());
+  b.q1 = quantile(v, 0.25), b.median = quantile(v, 0.5), b.q3 = quantile(v, 0.75);
+  const double reach = 1.5 * (b.q3 - b.q1);
+  b.low = b.q1, b.high = b.q3;
+  for (double x : v) {
+    if (x < b.q1 - reach || x > b.q3 + reach) {
+      b.outliers.push_back(x);
+      continue;
+    }
+    b.low = std::min(b.low, x), b.high = std::max(b.high, x);
+  }
+  return b;
+}
+
+std::string error_box_plots_svg(const ShellFiles& s) {
+  std::vector<double> c, g, o;
+  for (const ContactMetrics& m : s.contacts)
+    c.push_back(m.contact_deg), g.push_back(m.gap), o.push_back(m.overlap);
+  const Thresholds& t = s.thresholds;
+  return "<svg xmlns='http://www.w3.org/2000/svg' width='660' height='290' "
+         "font-family='sans-serif' font-size='12'>" +
+         box_panel("contact C (°)", c, t.c_avg, t.c_max, 0) +
+         box_panel("gap G (/V̄)", g, t.g_avg, t.g_max, 220) +
+         box_panel("overlap O (/V̄)", o, t.o_avg, t.o_max, 440) + "</svg>";
+}
+
+std::string report_html(const ShellFiles& s) {
+  if (!report_available())
+    throw std::runtime_error(
+        "this voussoir was built without three.js (web/node_modules); run scripts/setup, which "
+        "installs it with npm, and rebuild");
+  std::string h = fmt::format(
+      "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>voussoir report: {0}"
+      "</title><style>{1}</style></head><body data-ready='no'>{2}<h1>voussoir report: {0}</h1>"
+      "<p class='line'>{3}</p>{4}<h2>The shell</h2><p>Drag to turn, scroll to zoom, "
+      "right-drag to pan; hover an element for its template and contacts. Colour by "
+      "<label><input type='radio' name='colour' value='template' checked> template</label> "
+      "<label><input type='radio' name='colour' value='error'> worst contact error</label></p>"
+      "{5}<div id='view'><div id='tip' hidden></div></div>"
+      "<h2>Per-contact errors</h2>{6}",
+      s.dir.filename().string(), kStyle, kErrorHooks, table1_line(s), thresholds_table(s),
+      legends(s), error_box_plots_svg(s));
+  h += attempts_table(s.dir);
+  h += fmt::format(
+      "<p><small>Written by voussoir from {}/build.json. three.js {} (MIT licence, © three.js "
+      "authors) is inlined below; the page needs no network.</small></p>",
+      s.dir.filename().string(), detail::three_version());
+  h += "<script type='application/json' id='voussoir-data'>" + data_json(s) + "</script>";
+  h += "<script type='text/plain' id='three-module'>" + detail::three_module_source() +
+       "</script><script type='text/plain' id='three-orbit'>" +
+       detail::three_orbit_controls_source() + "</script>";
+  return h + "<script type='module'>" + detail::report_viewer_source() +
+         "</script></body></html>\n";
+}
+
+std::filesystem::path write_report(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "report.html";
+  write_file_atomically(path, report_html(read_shell_files(dir)));
+  return path;
+}
+
+}  // namespace voussoir

@@ -1,0 +1,38 @@
+// The self-contained HTML report of a built shell: a 3-D view (three.js, inlined), colour by
+// template or by worst contact error, per-element details on hover, the Table 1-shaped row
+// and thresholds, box plots of the per-contact errors, and `run`'s attempts.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voussoir/export/shell_files.h"
+
+namespace voussoir {
+
+/// Whether three.js was found at build time (web/node_modules); without it there is no report.
+bool report_available();
+
+/// The five-number summary of a box plot (Tukey's whiskers: the furthest values within 1.5
+/// interquartile ranges of the box) and the values beyond the whiskers.
+struct BoxStats {
+  double low = 0, q1 = 0, median = 0, q3 = 0, high = 0;
+  std::vector<double> outliers;
+};
+
+/// Box-plot statistics of the values (quartiles by linear interpolation, as numpy's default).
+BoxStats box_stats(std::vector<double> values);
+
+/// Fig. 10-style box plots of the per-contact C, G and O, one panel each, with the Eq. 3
+/// average and maximum thresholds as dashed lines, as an SVG element.
+std::string error_box_plots_svg(const ShellFiles& shell);
+
+/// The report of the shell in `shell.dir`, with `run`'s attempts when DIR/run.json has them.
+/// Throws std::runtime_error when !report_available().
+std::string report_html(const ShellFiles& shell);
+
+/// Writes DIR/report.html (atomically) and returns its path.
+std::filesystem::path write_report(const std::filesystem::path& dir);
+
+}  // namespace voussoir

@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""ctest ReportBrowser: `voussoir run` writes report.html; headless Chromium opens it from
+file:// and must find no errors (the page counts uncaught errors and console errors and
+warnings in data-errors), and its screenshot must show the 3-D view not blank, with at least
+min(K_S, palette size) of the template colours. Exit 77 (skipped) without chromium.
+
+    tests/web/report_browser_test.py VOUSSOIR_BINARY
+"""
+import colorsys
+import html
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import matplotlib.image
+import numpy as np
+
+# Paul Tol's "muted" palette, as export/gltf.cpp colours templates.
+PALETTE = ["#cc6677", "#332288", "#ddcc77", "#117733", "#88ccee", "#882255", "#44aa99",
+           "#999933", "#aa4499"]
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--enable-unsafe-swiftshader", "--window-size=1280,1400", "--virtual-time-budget=10000"]
+
+
+def chromium(tmp, url, *args):
+    profile = tempfile.mkdtemp(dir=tmp)
+    done = subprocess.run(["chromium", *FLAGS, f"--user-data-dir={profile}", *args, url],
+                          capture_output=True, text=True, timeout=180)
+    if done.returncode != 0:
+        sys.exit(f"chromium failed ({done.returncode}): {done.stderr[-2000:]}")
+    return done
+
+
+def hue(hex_colour):
+    r, g, b = (int(hex_colour[i:i + 2], 16) / 255 for i in (1, 3, 5))
+    return colorsys.rgb_to_hsv(r, g, b)[0] * 360
+
+
+def colours_seen(pixels, wanted):
+    """Which of the wanted palette colours appear (by hue, lit or shaded) on 100+ pixels."""
+    rgb = pixels[..., :3].reshape(-1, 3)
+    mx, mn = rgb.max(axis=1), rgb.min(axis=1)
+    saturated = (mx - mn) > 0.12
+    hsv = np.array([colorsys.rgb_to_hsv(*p) for p in rgb[saturated]])
+    seen = []
+    for c in wanted:
+        d = np.abs(((hsv[:, 0] * 360 - hue(c)) + 180) % 360 - 180)
+        if np.count_nonzero(d < 6) >= 100:
+            seen.append(c)
+    return seen, np.count_nonzero(saturated) / len(rgb)
+
+
+def main():
+    if shutil.which("chromium") is None:
+        print("SKIP: chromium not found (scripts/setup installs Debian's chromium)")
+        return 77
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "out")
+        subprocess.run([sys.argv[1], "run", "--scale", "2", "--no-merge", "--quiet", "--out", out],
+                       check=True)
+        with open(os.path.join(out, "build.json")) as f:
+            ks = json.load(f)["counts"]["K_S"]
+        report = os.path.join(out, "report.html")
+        url = "file://" + report
+        dom = chromium(tmp, url, "--dump-dom").stdout
+        body = re.search(r"<body([^>]*)>", dom).group(1)
+        attrs = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z-]+)="([^"]*)"', body)}
+        print("body:", attrs)
+        assert attrs.get("errors") == "0", f"errors on the page: {attrs.get('last-error')}"
+        assert attrs.get("ready") == "yes", "the viewer did not finish"
+        rect = json.loads(attrs["canvas"])
+        shot = os.path.join(tmp, "shot.png")
+        chromium(tmp, url, f"--screenshot={shot}")
+        image = matplotlib.image.imread(shot)
+        x0, y0 = int(rect["left"]) + 2, int(rect["top"]) + 2
+        view = image[y0:y0 + int(rect["height"]) - 4, x0:x0 + int(rect["width"]) - 4]
+        wanted = PALETTE[:min(ks, len(PALETTE))]
+        seen, coloured = colours_seen(view, wanted)
+        print(f"K_S {ks}; template colours seen {len(seen)} of {len(wanted)}: {seen}; "
+              f"{100 * coloured:.1f}% of the view coloured")
+        assert coloured > 0.03, "the 3-D view is blank"
+        assert len(seen) >= len(wanted), f"only {seen} of {wanted} in the view"
+        if len(sys.argv) > 2:  # keep the screenshot (for the README)
+            shutil.copy(shot, sys.argv[2])
+    print("report.html: no errors, view drawn")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
