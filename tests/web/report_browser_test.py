@@ -7,33 +7,21 @@ min(K_S, palette size) of the template colours. Exit 77 (skipped) without chromi
     tests/web/report_browser_test.py VOUSSOIR_BINARY
 """
 import colorsys
-import html
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
 import tempfile
 
-import matplotlib.image
 import numpy as np
 
 # Paul Tol's "muted" palette, as export/gltf.cpp colours templates.
 PALETTE = ["#cc6677", "#332288", "#ddcc77", "#117733", "#88ccee", "#882255", "#44aa99",
            "#999933", "#aa4499"]
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--enable-unsafe-swiftshader", "--window-size=1280,1400", "--virtual-time-budget=10000"]
-
-
-def chromium(tmp, url, *args):
-    profile = tempfile.mkdtemp(dir=tmp)
-    done = subprocess.run(["chromium", *FLAGS, f"--user-data-dir={profile}", *args, url],
-                          capture_output=True, text=True, timeout=180)
-    if done.returncode != 0:
-        sys.exit(f"chromium failed ({done.returncode}): {done.stderr[-2000:]}")
-    return done
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "scripts"))
+from report_screenshot import page_state, view_pixels  # noqa: E402
 
 
 def hue(hex_colour):
@@ -65,28 +53,18 @@ def main():
                        check=True)
         with open(os.path.join(out, "build.json")) as f:
             ks = json.load(f)["counts"]["K_S"]
-        report = os.path.join(out, "report.html")
-        url = "file://" + report
-        dom = chromium(tmp, url, "--dump-dom").stdout
-        body = re.search(r"<body([^>]*)>", dom).group(1)
-        attrs = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z-]+)="([^"]*)"', body)}
-        print("body:", attrs)
-        assert attrs.get("errors") == "0", f"errors on the page: {attrs.get('last-error')}"
-        assert attrs.get("ready") == "yes", "the viewer did not finish"
-        rect = json.loads(attrs["canvas"])
-        shot = os.path.join(tmp, "shot.png")
-        chromium(tmp, url, f"--screenshot={shot}")
-        image = matplotlib.image.imread(shot)
-        x0, y0 = int(rect["left"]) + 2, int(rect["top"]) + 2
-        view = image[y0:y0 + int(rect["height"]) - 4, x0:x0 + int(rect["width"]) - 4]
+        url = "file://" + os.path.join(out, "report.html")
+        state = page_state(url)
+        print("body:", state)
+        assert state.get("errors") == "0", f"errors on the page: {state.get('last-error')}"
+        assert state.get("ready") == "yes", "the viewer did not finish"
+        view = view_pixels(url, state)
         wanted = PALETTE[:min(ks, len(PALETTE))]
         seen, coloured = colours_seen(view, wanted)
         print(f"K_S {ks}; template colours seen {len(seen)} of {len(wanted)}: {seen}; "
               f"{100 * coloured:.1f}% of the view coloured")
         assert coloured > 0.03, "the 3-D view is blank"
         assert len(seen) >= len(wanted), f"only {seen} of {wanted} in the view"
-        if len(sys.argv) > 2:  # keep the screenshot (for the README)
-            shutil.copy(shot, sys.argv[2])
     print("report.html: no errors, view drawn")
     return 0
 

@@ -230,13 +230,14 @@ std::string report_html(const ShellFiles& s) {
       "<label><input type='radio' name='colour' value='error'> worst contact error</label></p>"
       "{5}<div id='view'><div id='tip' hidden></div></div>"
       "<h2>Per-contact errors</h2>{6}",
-      s.dir.filename().string(), kStyle, kErrorHooks, table1_line(s), thresholds_table(s),
-      legends(s), error_box_plots_svg(s));
+      fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
+      table1_line(s), thresholds_table(s), legends(s), error_box_plots_svg(s));
   h += attempts_table(s.dir);
   h += fmt::format(
-      "<p><small>Written by voussoir from {}/build.json. three.js {} (MIT licence, © three.js "
-      "authors) is inlined below; the page needs no network.</small></p>",
-      s.dir.filename().string(), detail::three_version());
+      "<p><small>Written by voussoir from build.json and templates/ of a build directory (the "
+      "page says nothing of where, so that it is the same wherever it is made). three.js {} (MIT "
+      "licence, © three.js authors) is inlined below; the page needs no network.</small></p>",
+      detail::three_version());
   h += "<script type='application/json' id='voussoir-data'>" + data_json(s) + "</script>";
   h += "<script type='text/plain' id='three-module'>" + detail::three_module_source() +
        "</script><script type='text/plain' id='three-orbit'>" +
