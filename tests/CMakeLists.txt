@@ -23,6 +23,7 @@ add_executable(voussoir_tests
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
   pipeline/run_test.cpp
+  remesh/holes_test.cpp
   remesh/map_tiling_test.cpp
   remesh/parameterize_test.cpp
   remesh/surfaces_test.cpp

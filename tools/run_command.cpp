@@ -196,9 +196,12 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
         kDefaultTiling, o.placement.scale, o.thickness);
   if (r.remeshed)
     fmt::print(
-        "remesh: {} polygons ({} outside the surface, {} disconnected or pinched dropped); ARAP "
+        "remesh: {} polygons ({} outside the surface,{} {} disconnected or pinched dropped); ARAP "
         "distortion σ {:.3f} .. {:.3f}, {} flipped triangles\n",
         r.remeshed->kept, r.remeshed->dropped_outside,
+        r.surface_holes > 0
+            ? fmt::format(" {} over its {} holes,", r.remeshed->dropped_holes, r.surface_holes)
+            : "",
         r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
         r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
         r.parameterization->flipped_triangles.size());

@@ -36,6 +36,7 @@ add_library(voussoir
   optimize/surface_projector.cpp
   pipeline/run.cpp
   remesh/tilings.cpp
+  remesh/holes.cpp
   remesh/map_tiling.cpp
   remesh/parameterize.cpp
   remesh/surfaces.cpp

@@ -16,6 +16,7 @@
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/optimize/mesh_report.h"
+#include "voussoir/remesh/holes.h"
 #include "voussoir/remesh/tilings.h"
 
 namespace voussoir {
@@ -113,7 +114,9 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   if (o.tiling.faces.empty() && o.tiling_name.empty())
     throw std::invalid_argument("no tiling given");
   report(progress, "remesh", "parameterizing the surface (ARAP)", false);
-  r.parameterization = parameterize_arap(o.surface);
+  const FilledSurface filled = fill_holes(o.surface);
+  r.surface_holes = filled.holes;
+  r.parameterization = parameterize_arap(filled.mesh);
   TilingPlacement placement = o.placement;
   if (!(placement.scale > 0) || !std::isfinite(placement.scale))
     throw std::invalid_argument("the tiling scale must be a positive number");
@@ -129,7 +132,8 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
     tiling = archimedean_tiling(o.tiling_name, size, size);
   }
   r.tiling_placed = placed_tiling(tiling, placement);
-  r.remeshed = map_tiling(o.surface, *r.parameterization, centred(tiling), placement);
+  r.remeshed = map_tiling(filled.mesh, *r.parameterization, centred(tiling), placement,
+                          filled.hole_triangles);
   r.base_mesh = r.remeshed->mesh;
   add_seconds(r.seconds, "remesh", since(t));
   report(progress, "remesh",
@@ -283,6 +287,10 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                      {"area_ratio_min", d.area_ratio_min},
                      {"area_ratio_max", d.area_ratio_max}}},
                    {"flipped_triangles", r.parameterization->flipped_triangles.size()}};
+    if (r.surface_holes > 0) {  // (absent for disks, as before holes were handled)
+      j["remesh"]["surface_holes"] = r.surface_holes;
+      j["remesh"]["dropped_holes"] = r.remeshed->dropped_holes;
+    }
   }
   ordered_json attempts = ordered_json::array();
   for (const RunAttempt& a : r.attempts) {

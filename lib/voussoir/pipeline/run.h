@@ -66,10 +66,13 @@ struct RunAttempt {
 };
 
 struct RunResult {
-  std::optional<Parameterization> parameterization;  ///< when remeshed
-  std::optional<MappedBaseMesh> remeshed;            ///< when remeshed
-  PolyMesh tiling_placed;                            ///< the tiling in the uv plane, when remeshed
-  PolyMesh base_mesh;                                ///< the base mesh the attempts start from
+  std::optional<Parameterization> parameterization;  ///< when remeshed (of the filled surface)
+  /// Holes of the surface closed for the parameterization (fill_holes()); their polygons are
+  /// dropped (remeshed->dropped_holes).
+  int surface_holes = 0;
+  std::optional<MappedBaseMesh> remeshed;  ///< when remeshed
+  PolyMesh tiling_placed;                  ///< the tiling in the uv plane, when remeshed
+  PolyMesh base_mesh;                      ///< the base mesh the attempts start from
   std::vector<RunAttempt> attempts;
   /// The last attempt's (the first that met Eq. 3, or the last tried) stages.
   std::optional<MeshOptimizationResult> optimized;

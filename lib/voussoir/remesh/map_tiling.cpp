@@ -138,6 +138,48 @@ class UvLocator {
   mutable std::vector<TreeValue> candidates_;
 };
 
+/// Which uv polygons overlap, with positive area, the triangles that close the surface's holes.
+class HoleTest {
+ public:
+  HoleTest(const PolyMesh& surface, const std::vector<Uv>& uv, const std::vector<int>& holes) {
+    std::vector<TreeValue> boxes;
+    for (int t : holes) {
+      Ring r;
+      for (int k : {0, 2, 1, 0}) r.push_back(point(uv[surface.faces.at(t)[k]]));
+      bg::correct(r);
+      boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(rings_.size()));
+      rings_.push_back(std::move(r));
+    }
+    tree_ = Tree(boxes.begin(), boxes.end());
+  }
+
+  bool overlaps_a_hole(const std::vector<Uv>& polygon) const {
+    if (rings_.empty()) return false;
+    Ring p;
+    for (const Uv& q : polygon) p.push_back(point(q));
+    p.push_back(p.front());
+    bg::correct(p);
+    const double area = bg::area(p);
+    std::vector<TreeValue> hits;
+    tree_.query(bgi::intersects(bg::return_envelope<Box>(p)), std::back_inserter(hits));
+    for (const TreeValue& h : hits) {
+      std::vector<Ring> common;
+      bg::intersection(p, rings_[h.second], common);
+      double a = 0;
+      for (const Ring& c : common) a += bg::area(c);
+      if (a > 1e-9 * area) return true;
+    }
+    return false;
+  }
+
+ private:
+  using Ring = bg::model::ring<BoxPoint>;
+  using Tree = bgi::rtree<TreeValue, bgi::quadratic<16>>;
+  static BoxPoint point(Uv q) { return BoxPoint(q[0], q[1]); }
+  std::vector<Ring> rings_;
+  Tree tree_;
+};
+
 std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) |
          static_cast<std::uint32_t>(std::max(a, b));
@@ -243,7 +285,8 @@ int remove_pinches(const std::vector<std::vector<int>>& polygons, std::vector<in
 }  // namespace
 
 MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
-                          const PolyMesh& tiling, const TilingPlacement& placement) {
+                          const PolyMesh& tiling, const TilingPlacement& placement,
+                          const std::vector<int>& hole_triangles) {
   check_inputs(surface, uv, tiling, placement);
 
   double signed_total = 0;
@@ -288,6 +331,14 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
       ++result.dropped_outside;
   }
   result.reversed = orientation < 0;
+  const HoleTest holes(surface, uv.uv, hole_triangles);
+  std::erase_if(candidates, [&](int f) {
+    std::vector<Uv> poly;
+    for (int v : polygons[f]) poly.push_back(placed[v]);
+    const bool over = holes.overlaps_a_hole(poly);
+    result.dropped_holes += over;
+    return over;
+  });
 
   if (candidates.empty()) {
     double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},

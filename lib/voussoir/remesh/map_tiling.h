@@ -39,6 +39,9 @@ struct MappedBaseMesh {
   /// Tiling faces dropped to undo a pinch: at a vertex where faces of the kept piece form
   /// several fans (touching only at that vertex), all fans but the largest are dropped.
   int dropped_nonmanifold = 0;
+  /// Tiling faces over a hole of the surface: their uv polygon overlaps (with positive area)
+  /// a triangle that closes the hole (fill_holes()).
+  int dropped_holes = 0;
   /// True if the uv map reverses the surface's orientation, so that the tiling's polygons
   /// (counter-clockwise in uv) were reversed.
   bool reversed = false;
@@ -56,7 +59,8 @@ struct MappedBaseMesh {
 /// face is made counter-clockwise in uv when the uv map keeps the surface's orientation
 /// (total signed uv area > 0), clockwise otherwise, so its normal agrees with the surface's.
 /// Polygons are not clipped: one whose vertices are all inside but whose edges cross a notch
-/// of a non-convex uv domain is kept.
+/// of a non-convex uv domain is kept. `hole_triangles` are faces of `surface` that close holes
+/// (fill_holes()): polygons over them are dropped, after those outside.
 ///
 /// Throws std::invalid_argument if the surface is not a triangle mesh with valid indices, the
 /// uv count differs from the vertex count, a uv or tiling coordinate is not finite, a tiling
@@ -64,6 +68,7 @@ struct MappedBaseMesh {
 /// finite, or no polygon is left (the message gives the uv domain's and the placed tiling's
 /// bounding boxes).
 MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
-                          const PolyMesh& tiling, const TilingPlacement& placement = {});
+                          const PolyMesh& tiling, const TilingPlacement& placement = {},
+                          const std::vector<int>& hole_triangles = {});
 
 }  // namespace voussoir
