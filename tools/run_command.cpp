@@ -205,6 +205,9 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
         r.remeshed->dropped_disconnected + r.remeshed->dropped_nonmanifold,
         r.parameterization->distortion.sigma_min, r.parameterization->distortion.sigma_max,
         r.parameterization->flipped_triangles.size());
+  if (r.remeshed)
+    fmt::print("  the placed tiling covers {:.1f}% of the surface's parameter domain\n",
+               100 * (1 - r.remeshed->uncovered_fraction));
   for (std::size_t k = 0; k < r.attempts.size(); ++k) {
     const RunAttempt& a = r.attempts[k];
     fmt::print(
@@ -231,6 +234,9 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
         r.stopped_by_budget ? " (stopped by the time budget)" : "");
   fmt::print("  wrote {}\n", (out / "run.json").string());
 }
+
+/// Above this uncovered fraction of the surface's parameter domain, run warns.
+constexpr double kUncoveredWarning = 0.02;
 
 /// Writes OUT/report.html, or says on stderr why it cannot (a build without three.js).
 void write_run_report(const std::filesystem::path& out, bool quiet) {
@@ -264,6 +270,11 @@ int run_command(const RunArgs& args) {
   }
   write_run_outputs(o, r, args.out);
   if (!args.quiet) print_run_report(o, r, builtin, args.out);
+  if (r.remeshed && r.remeshed->uncovered_fraction > kUncoveredWarning)
+    fmt::print(stderr,
+               "voussoir: warning: the placed tiling leaves {:.1f}% of the surface uncovered (of "
+               "its parameter domain); use a larger tiling patch, or a larger --scale\n",
+               100 * r.remeshed->uncovered_fraction);
   write_requested_exports(args.out, args.gltf, args.quiet);
   if (!args.no_report) write_run_report(args.out, args.quiet);
   fmt::print("{}\n", run_summary_line(r));

@@ -72,6 +72,11 @@ TEST(FillHoles, PolygonsOverTheHoleAreDropped) {
       map_tiling(f.mesh, flat_uv(f.mesh), rect_grid(6, 6), {}, f.hole_triangles);
   EXPECT_EQ(aligned.dropped_holes, 4);
   EXPECT_EQ(aligned.kept, 32);
+  EXPECT_EQ(aligned.uncovered_fraction, 0);
+  // A 2 x 2 patch covers 4 of the surface's 32 (the hole not counted): 28/32 uncovered.
+  EXPECT_EQ(
+      map_tiling(f.mesh, flat_uv(f.mesh), rect_grid(2, 2), {}, f.hole_triangles).uncovered_fraction,
+      28.0 / 32);
   // Moved by a quarter: nine squares reach into the hole, and the outer ring leaves the domain.
   const MappedBaseMesh shifted =
       map_tiling(f.mesh, flat_uv(f.mesh), rect_grid(6, 6), {1, 0, {0.25, 0.25}}, f.hole_triangles);

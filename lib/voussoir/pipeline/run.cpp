@@ -281,6 +281,7 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                    {"dropped_outside", r.remeshed->dropped_outside},
                    {"dropped_disconnected", r.remeshed->dropped_disconnected},
                    {"dropped_nonmanifold", r.remeshed->dropped_nonmanifold},
+                   {"uncovered_fraction", r.remeshed->uncovered_fraction},
                    {"distortion",
                     {{"sigma_min", d.sigma_min},
                      {"sigma_max", d.sigma_max},

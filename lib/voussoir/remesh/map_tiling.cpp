@@ -180,6 +180,43 @@ class HoleTest {
   Tree tree_;
 };
 
+/// The area fraction of the surface's uv triangles (all but `skip`) whose centroid lies in no
+/// placed tile.
+double uncovered_fraction(const PolyMesh& surface, const std::vector<Uv>& uv,
+                          const std::vector<int>& skip, const PolyMesh& tiling,
+                          const std::vector<Uv>& placed) {
+  using Ring = bg::model::ring<BoxPoint>;
+  std::vector<Ring> tiles;
+  std::vector<TreeValue> boxes;
+  for (const auto& f : tiling.faces) {
+    Ring r;
+    for (int v : f) r.push_back(BoxPoint(placed[v][0], placed[v][1]));
+    r.push_back(r.front());
+    bg::correct(r);
+    boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(tiles.size()));
+    tiles.push_back(std::move(r));
+  }
+  const bgi::rtree<TreeValue, bgi::quadratic<16>> tree(boxes.begin(), boxes.end());
+  std::vector<char> skipped(surface.faces.size(), 0);
+  for (int t : skip) skipped[t] = 1;
+  double total = 0, uncovered = 0;
+  std::vector<TreeValue> hits;
+  for (std::size_t t = 0; t < surface.faces.size(); ++t) {
+    if (skipped[t]) continue;
+    const auto& f = surface.faces[t];
+    const Uv a = uv[f[0]], b = uv[f[1]], c = uv[f[2]];
+    const double area = std::abs(cross2(a, b, c));
+    const BoxPoint centroid((a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3);
+    hits.clear();
+    tree.query(bgi::intersects(centroid), std::back_inserter(hits));
+    total += area;
+    if (std::none_of(hits.begin(), hits.end(),
+                     [&](const TreeValue& h) { return bg::covered_by(centroid, tiles[h.second]); }))
+      uncovered += area;
+  }
+  return total > 0 ? uncovered / total : 0;
+}
+
 std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) |
          static_cast<std::uint32_t>(std::max(a, b));
@@ -331,6 +368,7 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
       ++result.dropped_outside;
   }
   result.reversed = orientation < 0;
+  result.uncovered_fraction = uncovered_fraction(surface, uv.uv, hole_triangles, tiling, placed);
   const HoleTest holes(surface, uv.uv, hole_triangles);
   std::erase_if(candidates, [&](int f) {
     std::vector<Uv> poly;

@@ -42,6 +42,11 @@ struct MappedBaseMesh {
   /// Tiling faces over a hole of the surface: their uv polygon overlaps (with positive area)
   /// a triangle that closes the hole (fill_holes()).
   int dropped_holes = 0;
+  /// The fraction of the surface's uv domain (its own triangles, not those that close holes,
+  /// by area) that no placed tile covers, sampled at the triangles' centroids: about 0 for a
+  /// tiling that covers the surface (tiles cut by the boundary still count), large for a
+  /// patch smaller than the surface.
+  double uncovered_fraction = 0;
   /// True if the uv map reverses the surface's orientation, so that the tiling's polygons
   /// (counter-clockwise in uv) were reversed.
   bool reversed = false;
