@@ -2,6 +2,7 @@
 // (or a base mesh) -> remesh -> optimize mesh -> build -> merge -> evaluate.
 #include <fmt/format.h>
 
+#include <charconv>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -31,6 +32,7 @@ constexpr const char* kDefaultTiling = "4^4";
 
 struct RunArgs {
   std::filesystem::path surface, tiling_file, base_mesh, out = "voussoir-out", gltf;
+  std::string repeat;
   std::string tiling;
   double scale = 0, rotate = 0, thickness = 0;
   std::string offset;
@@ -57,13 +59,19 @@ std::array<double, 2> parse_offset(const std::string& text) {
 
 /// The options of `run` that `demo` does not take (its input is fixed).
 void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
-  cmd.add_option("--surface", args.surface, "input surface: a triangle mesh OBJ of disk topology");
+  cmd.add_option("--surface", args.surface,
+                 "input surface: a triangle mesh OBJ of genus 0 (a disk, possibly with holes)");
   auto* t = cmd.add_option(
       "--tiling", args.tiling,
       "an Archimedean tiling by vertex configuration (see `voussoir tiling --list`)");
   auto* tf = cmd.add_option("--tiling-file", args.tiling_file,
                             "a tiling OBJ in the xy plane (e.g. the authors' TilePattern files)");
   t->excludes(tf);
+  cmd.add_option("--repeat", args.repeat,
+                 "repeat the --tiling-file, a periodic unit cell, over the whole surface: by its "
+                 "two translations X1,Y1,X2,Y2 (in the file's units), or 'auto' for the cell's "
+                 "bounding box (a rectangular cell)")
+      ->needs(tf);
   cmd.add_option("--base-mesh", args.base_mesh,
                  "start from this base mesh instead (no remeshing); --surface is then the surface "
                  "it stays close to")
@@ -107,6 +115,28 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
 }
 
 /// The input of the run: the built-in dome, or the files named (read and checked here), which
+/// --repeat's X1,Y1,X2,Y2.
+TilingPeriods parse_periods(const std::string& text) {
+  std::vector<double> v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    double x = 0;
+    const auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !std::isfinite(x))
+      throw InputError("--repeat", 0,
+                       fmt::format("'{}' is not a number: give auto or X1,Y1,X2,Y2", item));
+    v.push_back(x);
+    at = comma + 1;
+  }
+  if (v.size() != 4)
+    throw InputError(
+        "--repeat", 0,
+        fmt::format("{} numbers given: give auto or the two translations X1,Y1,X2,Y2", v.size()));
+  return {{v[0], v[1]}, {v[2], v[3]}};
+}
+
 /// are appended to `inputs`.
 void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
                     std::vector<std::filesystem::path>& inputs) {
@@ -135,6 +165,10 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
   } else if (!args.tiling_file.empty()) {
     o.tiling = read_tiling(args.tiling_file);
     inputs.push_back(args.tiling_file);
+    if (!args.repeat.empty()) {
+      o.repeat_tiling = true;
+      if (args.repeat != "auto") o.periods = parse_periods(args.repeat);
+    }
   } else if (!args.tiling.empty()) {
     try {
       find_archimedean_tiling(args.tiling);

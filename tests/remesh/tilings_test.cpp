@@ -464,6 +464,15 @@ TEST(ReadTiling, RejectsBadTilings) {
                   "faces overlap around vertex 1");
   expect_rejected(tmp, "degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n",
                   "zero area");
+  // An L-shaped hexagon: not convex, named with its reflex corner.
+  expect_rejected(tmp, "ell.obj",
+                  "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n",
+                  ":7: face 1 is not convex: it turns clockwise at its corner 4 (vertex 4)");
+  // Two squares overlapping away from any shared edge or vertex.
+  expect_rejected(tmp, "stacked.obj",
+                  "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 0\nv 1.5 0.5 0\nv 1.5 1.5 0\n"
+                  "v 0.5 1.5 0\nf 1 2 3 4\nf 5 6 7 8\n",
+                  ":10: faces 1 (line 9) and 2 overlap (by 0.25 of the smaller one's area)");
   expect_rejected(tmp, "empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces");
   expect_rejected(tmp, "missing.obj", "", "empty file");
 }
@@ -502,6 +511,52 @@ TEST(ReadTiling, AuthorsTilePatterns) {
     EXPECT_EQ(a.components, 1);
     ASSERT_EQ(a.configurations.size(), 1u);
     EXPECT_EQ(a.configurations.begin()->first, canonical(configuration_of(name)));
+  }
+}
+
+}  // namespace
+}  // namespace voussoir
+
+namespace voussoir {
+namespace {
+
+/// An L tromino of unit squares: (0,0), (1,0) and (0,1), with welded vertices.
+PolyMesh l_tromino() {
+  PolyMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0},
+                {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}};
+  m.faces = {{0, 1, 4, 3}, {1, 2, 5, 4}, {3, 4, 7, 6}};
+  return m;
+}
+
+TEST(RepeatTiling, RectangularCellsAreDetectedAndRepeated) {
+  const PolyMesh cell = testing::rect_grid(2, 3);  // unit squares on [0, 2] x [0, 3]
+  const auto p = rectangular_periods(cell);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->t1, (std::array<double, 2>{2, 0}));
+  EXPECT_EQ(p->t2, (std::array<double, 2>{0, 3}));
+  const PolyMesh big = repeat_tiling(cell, *p, {-5, 5, -5, 5}, "cell.obj");
+  // Every unit square of the box and around it, once: a unit grid welded into one mesh.
+  EXPECT_EQ(big.faces.size() % 6, 0u);
+  EXPECT_EQ(big.vertices.size() + big.faces.size(),
+            static_cast<std::size_t>(build_topology(big).edges.size()) + 1);  // a disk
+  // A cell that does not fill its bounding box has no rectangular periods.
+  EXPECT_FALSE(rectangular_periods(l_tromino()));
+}
+
+TEST(RepeatTiling, GivenTranslationsTileOrAreAClearError) {
+  // The L tromino tiles the plane by (1, 1) and (2, -1) (a lattice of index 3).
+  const PolyMesh big = repeat_tiling(l_tromino(), {{1, 1}, {2, -1}}, {0, 6, 0, 6}, "l.obj");
+  EXPECT_EQ(big.faces.size() % 3, 0u);
+  EXPECT_EQ(big.vertices.size() + big.faces.size(),
+            static_cast<std::size_t>(build_topology(big).edges.size()) + 1);  // a disk
+  try {
+    repeat_tiling(l_tromino(), {{1, 0}, {0, 1}}, {0, 3, 0, 3}, "l.obj");
+    ADD_FAILURE() << "overlapping copies were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not tile the plane with these translations"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -12,6 +12,7 @@
 #include "voussoir/build/merge_report.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
@@ -107,6 +108,22 @@ PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement)
   return placed;
 }
 
+/// The unit cell o.tiling repeated to cover the parameter domain [lo, hi] at any rotation and
+/// offset shift (in tiling units, about the cell's centre).
+PolyMesh repeated_cell(const RunOptions& o, double scale, Uv lo, Uv hi) {
+  std::optional<TilingPeriods> p = o.periods ? o.periods : rectangular_periods(o.tiling);
+  if (!p)
+    throw InputError("--repeat", 0,
+                     "the tiling file is not periodic by its bounding box (its tiles do not fill "
+                     "it, or four copies side by side do not fit together); give its two "
+                     "translations as --repeat X1,Y1,X2,Y2");
+  const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
+  const double half = 0.5 * (diagonal + 2 * shift) / scale;
+  const PolyMesh c = centred(o.tiling);
+  return repeat_tiling(c, *p, {-half, half, -half, half}, "--repeat");
+}
+
 /// Stage 1, remesh: ARAP parameterization of the surface, the tiling mapped through it.
 void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   const auto t = Clock::now();
@@ -130,6 +147,8 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
     const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
     const double size = (diagonal + 2 * shift) / placement.scale + 4;
     tiling = archimedean_tiling(o.tiling_name, size, size);
+  } else if (o.repeat_tiling) {
+    tiling = repeated_cell(o, placement.scale, lo, hi);
   }
   r.tiling_placed = placed_tiling(tiling, placement);
   r.remeshed = map_tiling(filled.mesh, *r.parameterization, centred(tiling), placement,

@@ -17,6 +17,7 @@
 #include "voussoir/progress.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
+#include "voussoir/remesh/tilings.h"
 
 namespace voussoir {
 
@@ -29,6 +30,10 @@ struct RunOptions {
   /// cover the parameter domain at any rotation, or a given tiling (e.g. read_tiling()).
   std::string tiling_name;
   PolyMesh tiling;
+  /// `tiling` is a periodic unit cell, to be repeated over the surface's parameter domain by
+  /// `periods`, or by its bounding box (rectangular_periods()) when they are not given.
+  bool repeat_tiling = false;
+  std::optional<TilingPeriods> periods;
   std::optional<PolyMesh> base_mesh;
   /// Where the tiling goes in the parameter domain: its bounding box is first centred on the
   /// domain's, then scaled, rotated about its centre and moved by the offset (map_tiling).

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +19,7 @@
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/mesh/topology.h"
 
 namespace voussoir {
 
@@ -692,7 +696,187 @@ PolyMesh without_unused_vertices(TilingFile& t) {
   return out;
 }
 
+// Every face convex: counter-clockwise (after orient_faces), no corner turns clockwise by more
+// than a rounding error (sine 1e-6 of the corner's edges; straight corners are allowed).
+void check_convex_faces(const TilingFile& t) {
+  const auto& faces = t.data.mesh.faces;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& face = faces[f];
+    const std::size_t n = face.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const P2 a = t.xy(face[(k + n - 1) % n]), b = t.xy(face[k]), c = t.xy(face[(k + 1) % n]);
+      const P2 u = b - a, w = c - b;
+      const double turn = u.x * w.y - u.y * w.x;
+      if (turn < -1e-6 * dmath::hypot(u.x, u.y) * dmath::hypot(w.x, w.y))
+        throw InputError(t.name, t.data.face_lines[f],
+                         fmt::format("face {} is not convex: it turns clockwise at its corner "
+                                     "{} (vertex {}); tiles must be convex polygons",
+                                     f + 1, k + 1, face[k] + 1));
+    }
+  }
+}
+
+// No two faces overlap with positive area (those around a shared edge or vertex were checked
+// already; this also finds faces that overlap elsewhere): a Boost R-tree over the faces'
+// boxes, Boost.Geometry's intersection of the candidates.
+void check_no_overlaps(const TilingFile& t) {
+  namespace bg = boost::geometry;
+  namespace bgi = boost::geometry::index;
+  using Point = bg::model::point<double, 2, bg::cs::cartesian>;
+  using Ring = bg::model::ring<Point>;
+  using Box = bg::model::box<Point>;
+  const auto& faces = t.data.mesh.faces;
+  std::vector<Ring> rings;
+  std::vector<std::pair<Box, int>> boxes;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    Ring r;
+    for (int v : faces[f]) r.push_back(Point(t.xy(v).x, t.xy(v).y));
+    r.push_back(r.front());
+    bg::correct(r);
+    boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(f));
+    rings.push_back(std::move(r));
+  }
+  const bgi::rtree<std::pair<Box, int>, bgi::quadratic<16>> tree(boxes.begin(), boxes.end());
+  std::vector<std::pair<Box, int>> hits;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    hits.clear();
+    tree.query(bgi::intersects(boxes[f].first), std::back_inserter(hits));
+    const double area = bg::area(rings[f]);
+    for (const auto& [box, g] : hits) {
+      if (g <= static_cast<int>(f) || !bg::intersects(rings[f], rings[g])) continue;
+      std::vector<Ring> common;
+      bg::intersection(rings[f], rings[g], common);
+      double a = 0;
+      for (const Ring& c : common) a += bg::area(c);
+      if (a > 1e-6 * std::min(area, bg::area(rings[g])))
+        throw InputError(t.name, t.data.face_lines[g],
+                         fmt::format("faces {} (line {}) and {} overlap (by {:.3g} of the smaller "
+                                     "one's area); tiles may only meet along their edges",
+                                     f + 1, t.data.face_lines[f], g + 1,
+                                     a / std::min(area, bg::area(rings[g]))));
+    }
+  }
+}
+
+// The checks of a tiling file, on a mesh whose faces are oriented: convex faces, a manifold
+// fan around every vertex, no overlaps.
+void check_tiling(TilingFile& t) {
+  check_convex_faces(t);
+  check_vertex_fans(t, directed_edges(t));
+  check_no_overlaps(t);
+}
+
+/// The vertex of `out` at p, welding points within `tol` (a grid of cells `tol` wide, the
+/// neighbouring cells searched too); appended when there is none.
+int welded_vertex(PolyMesh& out, std::map<std::pair<long long, long long>, std::vector<int>>& grid,
+                  Vec3 p, double tol) {
+  const long long cx = std::llround(p.x / tol), cy = std::llround(p.y / tol);
+  for (long long dx = -1; dx <= 1; ++dx)
+    for (long long dy = -1; dy <= 1; ++dy) {
+      const auto it = grid.find({cx + dx, cy + dy});
+      if (it == grid.end()) continue;
+      for (int v : it->second)
+        if (std::abs(out.vertices[v].x - p.x) <= tol && std::abs(out.vertices[v].y - p.y) <= tol)
+          return v;
+    }
+  const int v = static_cast<int>(out.vertices.size());
+  out.vertices.push_back({p.x, p.y, 0});
+  grid[{cx, cy}].push_back(v);
+  return v;
+}
+
+/// The cell's largest extent.
+double cell_size(const PolyMesh& cell) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const Vec3& p : cell.vertices)
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  return std::max(x1 - x0, y1 - y0);
+}
+
+/// Copies of the cell at i t1 + j t2 for i in [i0, i1], j in [j0, j1], welded and checked.
+PolyMesh copies(const PolyMesh& cell, const TilingPeriods& p, std::array<long long, 4> range,
+                const std::string& name) {
+  const double tol = 1e-7 * cell_size(cell);
+  const long long count = (range[1] - range[0] + 1) * (range[3] - range[2] + 1);
+  if (count * static_cast<long long>(cell.faces.size()) > 2'000'000)
+    throw std::invalid_argument(
+        fmt::format("{}: repeating it to cover the surface needs {} copies, more than 2 million "
+                    "tiles; use a larger --scale",
+                    name, count));
+  TilingFile t{name, {}, {}};
+  std::map<std::pair<long long, long long>, std::vector<int>> grid;
+  for (long long i = range[0]; i <= range[1]; ++i)
+    for (long long j = range[2]; j <= range[3]; ++j) {
+      const double dx = i * p.t1[0] + j * p.t2[0], dy = i * p.t1[1] + j * p.t2[1];
+      for (const auto& f : cell.faces) {
+        std::vector<int> face;
+        for (int v : f)
+          face.push_back(welded_vertex(t.mesh(), grid,
+                                       {cell.vertices[v].x + dx, cell.vertices[v].y + dy, 0}, tol));
+        t.mesh().faces.push_back(std::move(face));
+      }
+    }
+  t.data.face_lines.assign(t.mesh().faces.size(), 0);
+  t.data.vertex_lines.assign(t.mesh().vertices.size(), 0);
+  t.used.assign(t.mesh().vertices.size(), 1);
+  try {
+    build_topology(t.mesh());  // no edge in more than two faces
+    check_tiling(t);
+  } catch (const std::exception& e) {
+    throw InputError(name, 0,
+                     fmt::format("the repeated cell does not tile the plane with these "
+                                 "translations ({:.6g}, {:.6g}) and ({:.6g}, {:.6g}): {}",
+                                 p.t1[0], p.t1[1], p.t2[0], p.t2[1], e.what()));
+  }
+  return std::move(t.mesh());
+}
+
 }  // namespace
+
+std::optional<TilingPeriods> rectangular_periods(const PolyMesh& cell) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const Vec3& p : cell.vertices)
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  // The cell must fill its bounding box (a diamond-shaped patch of squares does not), and four
+  // copies side by side must fit together.
+  double area = 0;
+  for (const auto& f : cell.faces) {
+    Tile tile;
+    for (int v : f) tile.push_back({cell.vertices[v].x, cell.vertices[v].y});
+    area += 0.5 * std::abs(area2(tile));
+  }
+  const double box = (x1 - x0) * (y1 - y0);
+  if (!(std::abs(area - box) <= 1e-6 * box)) return std::nullopt;
+  const TilingPeriods p{{x1 - x0, 0}, {0, y1 - y0}};
+  try {
+    copies(cell, p, {0, 1, 0, 1}, "cell");
+    return p;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+PolyMesh repeat_tiling(const PolyMesh& cell, const TilingPeriods& p,
+                       const std::array<double, 4>& box, const std::string& name) {
+  const double det = p.t1[0] * p.t2[1] - p.t1[1] * p.t2[0];
+  if (!(std::abs(det) > 0) || !std::isfinite(det))
+    throw InputError(name, 0, "the two --repeat translations must not be parallel");
+  // The range of (i, j) whose copies can reach the box: its corners in the basis t1, t2,
+  // widened by the cell's own extent.
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  const double size = cell_size(cell);
+  for (double x : {box[0] - size, box[1] + size})
+    for (double y : {box[2] - size, box[3] + size}) {
+      const double a = (x * p.t2[1] - y * p.t2[0]) / det, b = (p.t1[0] * y - p.t1[1] * x) / det;
+      lo[0] = std::min(lo[0], a), hi[0] = std::max(hi[0], a);
+      lo[1] = std::min(lo[1], b), hi[1] = std::max(hi[1], b);
+    }
+  return copies(
+      cell, p,
+      {static_cast<long long>(std::floor(lo[0])) - 1, static_cast<long long>(std::ceil(hi[0])) + 1,
+       static_cast<long long>(std::floor(lo[1])) - 1, static_cast<long long>(std::ceil(hi[1])) + 1},
+      name);
+}
 
 PolyMesh read_tiling(const std::filesystem::path& obj) {
   ObjReadOptions options;
@@ -703,7 +887,7 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
     for (int v : f) t.used[v] = 1;
   check_in_xy_plane(t);
   orient_faces(t);
-  check_vertex_fans(t, directed_edges(t));
+  check_tiling(t);
   return without_unused_vertices(t);
 }
 

@@ -2,7 +2,9 @@
 // tiling OBJ files (such as the paper authors' TilePattern/ files), read and checked.
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,5 +75,25 @@ PolyMesh archimedean_tiling(std::string_view name, double width, double height);
 /// are not, keeping their first vertex) and drops vertices used by no face. Throws InputError
 /// ("FILE:LINE: problem") otherwise, and for everything read_obj rejects.
 PolyMesh read_tiling(const std::filesystem::path& obj);
+
+/// The two translations of a periodic unit cell of a tiling.
+struct TilingPeriods {
+  std::array<double, 2> t1{}, t2{};
+};
+
+/// The translations of a cell whose bounding box is its period rectangle, (W, 0) and (0, H):
+/// found when the cell's tiles fill its bounding box (area to 1e-6) and four copies by them
+/// weld into a valid tiling (as read_tiling() checks a file); nothing otherwise (then give the
+/// translations).
+std::optional<TilingPeriods> rectangular_periods(const PolyMesh& cell);
+
+/// The cell (a tiling in the xy plane, counter-clockwise faces, as read_tiling() returns) copied
+/// by i t1 + j t2 over every (i, j) that reaches the box [x0, x1] x [y0, y1] (box = {x0, x1,
+/// y0, y1}), coincident vertices welded (within 1e-7 of the cell's size), and checked as
+/// read_tiling() checks a file. Throws InputError naming `name` when the copies do not tile
+/// (overlaps, non-manifold vertices), for parallel translations, and std::invalid_argument
+/// past 2 million tiles.
+PolyMesh repeat_tiling(const PolyMesh& cell, const TilingPeriods& periods,
+                       const std::array<double, 4>& box, const std::string& name);
 
 }  // namespace voussoir
