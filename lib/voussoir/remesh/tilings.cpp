@@ -785,12 +785,18 @@ int welded_vertex(PolyMesh& out, std::map<std::pair<long long, long long>, std::
   return v;
 }
 
+/// The bounding box of the vertices in the xy plane: {x0, x1, y0, y1}.
+std::array<double, 4> xy_box(const PolyMesh& m) {
+  std::array<double, 4> b{INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (const Vec3& p : m.vertices)
+    b = {std::min(b[0], p.x), std::max(b[1], p.x), std::min(b[2], p.y), std::max(b[3], p.y)};
+  return b;
+}
+
 /// The cell's largest extent.
 double cell_size(const PolyMesh& cell) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const Vec3& p : cell.vertices)
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  return std::max(x1 - x0, y1 - y0);
+  const auto b = xy_box(cell);
+  return std::max(b[1] - b[0], b[3] - b[2]);
 }
 
 /// Copies of the cell at i t1 + j t2 for i in [i0, i1], j in [j0, j1], welded and checked.
@@ -834,9 +840,7 @@ PolyMesh copies(const PolyMesh& cell, const TilingPeriods& p, std::array<long lo
 }  // namespace
 
 std::optional<TilingPeriods> rectangular_periods(const PolyMesh& cell) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const Vec3& p : cell.vertices)
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  const auto [x0, x1, y0, y1] = xy_box(cell);
   // The cell must fill its bounding box (a diamond-shaped patch of squares does not), and four
   // copies side by side must fit together.
   double area = 0;
