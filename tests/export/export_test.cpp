@@ -163,7 +163,7 @@ TEST(ExportReport, ReportHasEverySectionAndItsData) {
   EXPECT_EQ(h, report_html(s));
   for (const char* part : {"<!doctype html>", "id='view'", "name='colour' value='error'", "<svg",
                            "Attempts of <code>voussoir run</code>", "three-module", "OrbitControls",
-                           "Eq. 3 satisfied"})
+                           "Eq. 3 satisfied", "Where the tiling was kept"})
     EXPECT_NE(h.find(part), std::string::npos) << part;
   EXPECT_NE(h.find(table1_line(s)), std::string::npos);
   // The page itself (before the inlined data and scripts): no times, nothing fetched.

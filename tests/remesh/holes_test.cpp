@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,10 @@ TEST(FillHoles, PolygonsOverTheHoleAreDropped) {
   EXPECT_EQ(shifted.dropped_holes, 9);
   EXPECT_EQ(shifted.dropped_outside, 11);
   EXPECT_EQ(shifted.kept, 36 - 9 - 11);
+  ASSERT_EQ(shifted.tiling_fate.size(), 36u);
+  EXPECT_EQ(std::count(shifted.tiling_fate.begin(), shifted.tiling_fate.end(), kTileOverHole), 9);
+  EXPECT_EQ(std::count(shifted.tiling_fate.begin(), shifted.tiling_fate.end(), kTileOutside), 11);
+  EXPECT_EQ(std::count(shifted.tiling_fate.begin(), shifted.tiling_fate.end(), kTileKept), 16);
   for (const auto& face : shifted.mesh.faces)
     for (int v : face) {  // no kept corner inside the hole
       const Vec3 p = shifted.mesh.vertices[v];

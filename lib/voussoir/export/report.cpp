@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "voussoir/export/detail/web_sources.h"
 #include "voussoir/export/gltf.h"
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/obj.h"
 #include "voussoir/mesh/polygon.h"
 
 namespace voussoir {
@@ -148,6 +150,63 @@ std::string attempts_table(const std::filesystem::path& dir) {
   return s + "</table>";
 }
 
+/// Where `run`'s tiling was dropped: its placed tiles in the uv plane (tiling_placed.obj),
+/// filled by what became of them (tiling_fate.csv); tiles outside the domain only near it.
+/// "" when the directory has no remeshing.
+std::string tiling_plan_svg(const std::filesystem::path& dir) {
+  std::ifstream fates_in(dir / "tiling_fate.csv");
+  if (!fates_in || !std::filesystem::exists(dir / "tiling_placed.obj")) return "";
+  const PolyMesh t = read_obj(dir / "tiling_placed.obj").mesh;
+  std::vector<std::string> fate;
+  std::string line;
+  std::getline(fates_in, line);  // header
+  while (std::getline(fates_in, line)) fate.push_back(line.substr(line.find(',') + 1));
+  if (fate.size() != t.faces.size()) return "";
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (std::size_t f = 0; f < t.faces.size(); ++f)
+    if (fate[f] != "outside")
+      for (int v : t.faces[f])
+        x0 = std::min(x0, t.vertices[v].x), x1 = std::max(x1, t.vertices[v].x),
+        y0 = std::min(y0, t.vertices[v].y), y1 = std::max(y1, t.vertices[v].y);
+  if (!(x1 > x0 && y1 > y0)) return "";
+  const double pad = 0.04 * std::max(x1 - x0, y1 - y0), w = 520;
+  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
+  const double k = w / (x1 - x0), h = k * (y1 - y0);
+  const std::map<std::string, std::pair<const char*, const char*>> style = {
+      {"kept", {"#dddddd", "#999999"}},
+      {"outside", {"none", "#dddddd"}},
+      {"over_hole", {"#ee7733", "#999999"}},
+      {"disconnected", {"#cc3311", "#999999"}}};
+  std::map<std::string, int> count;
+  std::string s =
+      fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{:.0f}' height='{:.0f}'>", w, h);
+  for (std::size_t f = 0; f < t.faces.size(); ++f) {
+    ++count[fate[f]];
+    const auto st = style.find(fate[f]);
+    if (st == style.end()) continue;
+    std::string pts;
+    bool near = false;
+    for (int v : t.faces[f]) {
+      const Vec3 p = t.vertices[v];
+      near = near || (p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1);
+      pts += fmt::format("{:.1f},{:.1f} ", k * (p.x - x0), k * (y1 - p.y));
+    }
+    if (near)
+      s += fmt::format("<polygon points='{}' fill='{}' stroke='{}' stroke-width='0.5'/>", pts,
+                       st->second.first, st->second.second);
+  }
+  std::string legend;
+  for (const auto& [name, colours] : style)
+    legend += fmt::format(
+        "<span class='swatch' style='background:{};border:1px solid #999'>"
+        "</span>{} {} ",
+        colours.first == std::string("none") ? "#ffffff" : colours.first, count[name],
+        name == "over_hole" ? "over a hole" : name);
+  return "<h2>Where the tiling was kept and dropped</h2><p>The placed tiling in the surface's "
+         "parameter domain (tiling_placed.obj): " +
+         legend + "</p>" + s + "</svg>";
+}
+
 std::string legends(const ShellFiles& s) {
   std::string t = "<div data-legend='template'>";
   for (const TemplateShape& x : s.templates)
@@ -232,6 +291,7 @@ std::string report_html(const ShellFiles& s) {
       "<h2>Per-contact errors</h2>{6}",
       fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
       table1_line(s), thresholds_table(s), legends(s), error_box_plots_svg(s));
+  h += tiling_plan_svg(s.dir);
   h += attempts_table(s.dir);
   h += fmt::format(
       "<p><small>Written by voussoir from build.json and templates/ of a build directory (the "

@@ -263,6 +263,20 @@ std::string run_summary_line(const RunResult& r) {
   return fmt::format("{}  [{}; total {:.1f} s]", build_summary_line(r.build), times, total);
 }
 
+namespace {
+
+/// What became of each face of tiling_placed.obj: "face,fate" rows (kept, outside, over_hole,
+/// disconnected).
+std::string tiling_fate_csv(const MappedBaseMesh& m) {
+  static constexpr const char* kNames[] = {"kept", "outside", "over_hole", "disconnected"};
+  std::string s = "face,fate\n";
+  for (std::size_t f = 0; f < m.tiling_fate.size(); ++f)
+    s += fmt::format("{},{}\n", f, kNames[m.tiling_fate[f]]);
+  return s;
+}
+
+}  // namespace
+
 void write_run_outputs(const RunOptions& o, const RunResult& r, const std::filesystem::path& dir) {
   using nlohmann::ordered_json;
   std::filesystem::create_directories(dir);
@@ -273,6 +287,7 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
     w.comments = {
         "voussoir run: the tiling as placed in the surface's parameter domain (uv as x, y)"};
     write_obj(dir / "tiling_placed.obj", r.tiling_placed, w);
+    write_file_atomically(dir / "tiling_fate.csv", tiling_fate_csv(*r.remeshed));
   }
   w.comments = {r.remeshed ? "voussoir run: the tiling mapped onto the surface (ARAP)"
                            : "voussoir run: the input base mesh"};
@@ -285,6 +300,7 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   std::error_code ec;
   if (!r.merge) std::filesystem::remove(dir / "merge.json", ec);
   if (!r.remeshed) std::filesystem::remove(dir / "tiling_placed.obj", ec);
+  if (!r.remeshed) std::filesystem::remove(dir / "tiling_fate.csv", ec);
 
   ordered_json j;
   j["thickness"] = o.thickness;

@@ -369,12 +369,14 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
   }
   result.reversed = orientation < 0;
   result.uncovered_fraction = uncovered_fraction(surface, uv.uv, hole_triangles, tiling, placed);
+  result.tiling_fate.assign(tiling.faces.size(), kTileOutside);
   const HoleTest holes(surface, uv.uv, hole_triangles);
   std::erase_if(candidates, [&](int f) {
     std::vector<Uv> poly;
     for (int v : polygons[f]) poly.push_back(placed[v]);
     const bool over = holes.overlaps_a_hole(poly);
     result.dropped_holes += over;
+    result.tiling_fate[f] = over ? kTileOverHole : kTileDisconnected;  // until kept below
     return over;
   });
 
@@ -400,6 +402,7 @@ MappedBaseMesh map_tiling(const PolyMesh& surface, const Parameterization& uv,
     faces = largest_piece(polygons, faces, result.dropped_disconnected);
   }
   std::sort(faces.begin(), faces.end());
+  for (int f : faces) result.tiling_fate[f] = kTileKept;
 
   std::vector<int> index(nt, -1);
   for (int f : faces)

@@ -22,6 +22,14 @@ struct TilingPlacement {
   std::array<double, 2> offset{0, 0};
 };
 
+/// What became of a tiling face in map_tiling().
+enum TileFate : signed char {
+  kTileKept = 0,
+  kTileOutside = 1,       ///< a vertex outside the uv domain
+  kTileOverHole = 2,      ///< over a hole of the surface
+  kTileDisconnected = 3,  ///< outside the largest connected piece, or removed at a pinch
+};
+
 /// The base mesh made by mapping a tiling onto a surface, with what was left out.
 struct MappedBaseMesh {
   /// The polygons kept, lifted onto the surface, oriented counter-clockwise about the
@@ -47,6 +55,9 @@ struct MappedBaseMesh {
   /// tiling that covers the surface (tiles cut by the boundary still count), large for a
   /// patch smaller than the surface.
   double uncovered_fraction = 0;
+  /// What became of each tiling face: TileFate (kept, outside, over a hole, disconnected or
+  /// pinched), indexed like the tiling's faces.
+  std::vector<signed char> tiling_fate;
   /// True if the uv map reverses the surface's orientation, so that the tiling's polygons
   /// (counter-clockwise in uv) were reversed.
   bool reversed = false;
