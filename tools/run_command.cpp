@@ -329,11 +329,13 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "1 until\n"
                    "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with "
                    "squares).\n"
-                   "Writes into --out: surface.obj and tiling_placed.obj (when remeshing), "
-                   "base_mesh_remeshed.obj,\n"
-                   "base_mesh_optimized.obj and optimize_mesh.json (unless --no-optimize), the "
-                   "build outputs of\n"
-                   "the final structure, merge.json (when merged) and run.json. See docs/run.md.");
+                   "Writes into --out: surface.obj, tiling_placed.obj and tiling_fate.csv (when "
+                   "remeshing),\n"
+                   "base_mesh_remeshed.obj, base_mesh_optimized.obj and optimize_mesh.json "
+                   "(unless --no-optimize),\n"
+                   "the build outputs of the final structure, merge.json (when merged), run.json "
+                   "and report.html\n"
+                   "(unless --no-report). See docs/run.md.");
   if (!demo) add_input_and_stage_options(*cmd, *args);
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
   cmd->add_option("--gltf", args->gltf,
