@@ -40,6 +40,7 @@
 #include "voussoir/optimize/surface_projector.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/progress.h"
+#include "voussoir/remesh/holes.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
 #include "voussoir/remesh/surfaces.h"
