@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <tuple>
 
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
@@ -49,11 +50,7 @@ TemplateSheetRow sheet_row(const TemplateShape& t, const FabricationUnits& units
   TemplateSheetRow row;
   row.id = t.id, row.count = t.count;
   row.volume = t.volume * units.scale() * units.scale() * units.scale();
-  row.lo = row.hi = m.vertices.at(0);
-  for (const Vec3& v : m.vertices) {
-    row.lo = {std::min(row.lo.x, v.x), std::min(row.lo.y, v.y), std::min(row.lo.z, v.z)};
-    row.hi = {std::max(row.hi.x, v.x), std::max(row.hi.y, v.y), std::max(row.hi.z, v.z)};
-  }
+  std::tie(row.lo, row.hi) = bounding_box(m.vertices);
   std::vector<Vec3> normals;
   int bottom = 0, top = 0;
   for (const auto& f : m.faces) {

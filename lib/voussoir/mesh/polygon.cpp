@@ -31,6 +31,15 @@ Vec3 vertex_centroid(std::span<const Vec3> loop) {
   return loop.empty() ? c : c / static_cast<double>(loop.size());
 }
 
+std::pair<Vec3, Vec3> bounding_box(std::span<const Vec3> points) {
+  Vec3 lo = points[0], hi = points[0];
+  for (const Vec3& p : points) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  return {lo, hi};
+}
+
 FittedPlane best_fit_plane(std::span<const Vec3> loop) {
   const Vec3 c = vertex_centroid(loop);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <span>
+#include <utility>
 
 #include "voussoir/geometry/vec3.h"
 
@@ -16,6 +17,10 @@ Vec3 newell_normal(std::span<const Vec3> loop);
 
 /// Average of the loop's vertices.
 Vec3 vertex_centroid(std::span<const Vec3> loop);
+
+/// The axis-aligned bounding box of the points, (lowest, highest) corner; the points must not
+/// be empty.
+std::pair<Vec3, Vec3> bounding_box(std::span<const Vec3> points);
 
 /// The least-squares plane of a point set: its centroid and the unit normal of smallest
 /// variance, oriented to agree with the Newell normal of the points taken as a loop.

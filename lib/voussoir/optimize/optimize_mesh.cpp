@@ -73,11 +73,8 @@ Problem make_problem(const PolyMesh& base, const PolyMesh& surface) {
     pb.neighbours[v] = pb.on_boundary[v] ? along_boundary[v] : all[v];
   }
   pb.surface = std::make_unique<SurfaceProjector>(surface);
-  Vec3 lo = surface.vertices.at(0), hi = lo;
-  for (Vec3 p : surface.vertices) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
+  if (surface.vertices.empty()) throw std::out_of_range("the surface has no vertices");
+  const auto [lo, hi] = bounding_box(surface.vertices);
   pb.length_scale = norm(hi - lo);
   if (!(pb.length_scale > 0)) throw std::invalid_argument("the surface has zero extent");
   bool any_boundary = false;

@@ -14,6 +14,7 @@
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/optimize/mesh_report.h"
@@ -43,11 +44,7 @@ void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::stri
 /// The tiling moved so that its bounding box is centred on the origin.
 PolyMesh centred(PolyMesh tiling) {
   if (tiling.vertices.empty()) throw std::invalid_argument("the tiling has no vertices");
-  Vec3 lo = tiling.vertices[0], hi = lo;
-  for (const Vec3& p : tiling.vertices) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), 0};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), 0};
-  }
+  const auto [lo, hi] = bounding_box(tiling.vertices);
   const Vec3 c = 0.5 * (lo + hi);
   for (Vec3& p : tiling.vertices) p = {p.x - c.x, p.y - c.y, 0};
   return tiling;

@@ -19,6 +19,7 @@
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/mesh/polygon.h"
 #include "voussoir/mesh/topology.h"
 
 namespace voussoir {
@@ -787,10 +788,9 @@ int welded_vertex(PolyMesh& out, std::map<std::pair<long long, long long>, std::
 
 /// The bounding box of the vertices in the xy plane: {x0, x1, y0, y1}.
 std::array<double, 4> xy_box(const PolyMesh& m) {
-  std::array<double, 4> b{INFINITY, -INFINITY, INFINITY, -INFINITY};
-  for (const Vec3& p : m.vertices)
-    b = {std::min(b[0], p.x), std::max(b[1], p.x), std::min(b[2], p.y), std::max(b[3], p.y)};
-  return b;
+  if (m.vertices.empty()) return {INFINITY, -INFINITY, INFINITY, -INFINITY};
+  const auto [lo, hi] = bounding_box(m.vertices);
+  return {lo.x, hi.x, lo.y, hi.y};
 }
 
 /// The cell's largest extent.

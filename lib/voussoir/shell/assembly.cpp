@@ -37,11 +37,7 @@ struct FaceInfo {
 };
 
 Box3 grown_box(const std::vector<Vec3>& loop, double by) {
-  Vec3 lo = loop[0], hi = loop[0];
-  for (const Vec3& p : loop) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
+  const auto [lo, hi] = bounding_box(loop);
   return {Point3(lo.x - by, lo.y - by, lo.z - by), Point3(hi.x + by, hi.y + by, hi.z + by)};
 }
 

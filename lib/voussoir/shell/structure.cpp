@@ -153,11 +153,7 @@ std::pair<std::vector<int>, std::vector<Vec3>> component_vertices(
 
 /// The diagonal of the points' bounding box.
 double bounding_diameter(const std::vector<Vec3>& pts) {
-  Vec3 lo = pts[0], hi = pts[0];
-  for (const Vec3& p : pts) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
+  const auto [lo, hi] = bounding_box(pts);
   return norm(hi - lo);
 }
 
