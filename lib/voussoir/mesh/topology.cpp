@@ -70,4 +70,18 @@ MeshTopology build_topology(const PolyMesh& mesh) {
   return topology;
 }
 
+std::vector<std::vector<int>> boundary_loops(const PolyMesh& m, const MeshTopology& topo) {
+  std::vector<int> next(m.vertices.size(), -1);
+  for (const MeshEdge& e : topo.edges)
+    if (e.is_boundary()) next[e.v[0]] = e.v[1];
+  std::vector<char> seen(m.vertices.size(), 0);
+  std::vector<std::vector<int>> loops;
+  for (int v = 0; v < static_cast<int>(next.size()); ++v) {
+    if (next[v] < 0 || seen[v]) continue;
+    loops.emplace_back();
+    for (int w = v; w >= 0 && !seen[w]; w = next[w]) seen[w] = 1, loops.back().push_back(w);
+  }
+  return loops;
+}
+
 }  // namespace voussoir

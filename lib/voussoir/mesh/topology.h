@@ -30,4 +30,10 @@ struct MeshTopology {
 /// faces when an edge is shared by more than two faces (non-manifold edge).
 MeshTopology build_topology(const PolyMesh& mesh);
 
+/// The boundary loops of `mesh` (`topology` its edges) as vertex cycles, in the direction
+/// their faces traverse them, each from its lowest vertex, in order of that vertex. Meant for
+/// manifold, consistently oriented meshes, where every boundary vertex has one outgoing
+/// boundary edge.
+std::vector<std::vector<int>> boundary_loops(const PolyMesh& mesh, const MeshTopology& topology);
+
 }  // namespace voussoir

@@ -12,21 +12,6 @@ namespace voussoir {
 
 namespace {
 
-/// The boundary loops as vertex cycles, in the direction their faces traverse them.
-std::vector<std::vector<int>> boundary_loops(const PolyMesh& m, const MeshTopology& topo) {
-  std::vector<int> next(m.vertices.size(), -1);
-  for (const MeshEdge& e : topo.edges)
-    if (e.is_boundary()) next[e.v[0]] = e.v[1];
-  std::vector<char> seen(m.vertices.size(), 0);
-  std::vector<std::vector<int>> loops;
-  for (int v = 0; v < static_cast<int>(next.size()); ++v) {
-    if (next[v] < 0 || seen[v]) continue;
-    loops.emplace_back();
-    for (int w = v; w >= 0 && !seen[w]; w = next[w]) seen[w] = 1, loops.back().push_back(w);
-  }
-  return loops;
-}
-
 /// The connected components and the vertices used by faces.
 std::pair<int, int> components_and_used_vertices(const PolyMesh& m) {
   DisjointSets sets(m.vertices.size());

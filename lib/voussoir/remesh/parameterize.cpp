@@ -104,17 +104,7 @@ SurfaceTopology count_topology(const PolyMesh& mesh) {
   t.edges = static_cast<int>(topo.edges.size());
   t.faces = nf;
   for (int f = 0; f < nf; ++f) t.components += faces.find(f) == f;
-  // Boundary loops: every boundary vertex of a manifold, oriented mesh has one outgoing
-  // boundary edge (as its single face traverses it).
-  std::vector<int> next(nv, -1);
-  for (const MeshEdge& e : topo.edges)
-    if (e.is_boundary()) next[e.v[0]] = e.v[1];
-  std::vector<char> seen(nv, 0);
-  for (int v = 0; v < nv; ++v) {
-    if (next[v] < 0 || seen[v]) continue;
-    ++t.boundary_loops;
-    for (int w = v; !seen[w]; w = next[w]) seen[w] = 1;
-  }
+  t.boundary_loops = static_cast<int>(boundary_loops(mesh, topo).size());
   t.euler_characteristic = t.vertices - t.edges + t.faces;
   if (t.components == 1) t.genus = (2 - t.euler_characteristic - t.boundary_loops) / 2;
   return t;
@@ -185,14 +175,7 @@ std::vector<ArapTriangle> arap_triangles(const PolyMesh& mesh) {
 /// The boundary loop of a disk, in the surface's orientation (interior on the left), from its
 /// lowest vertex index.
 std::vector<int> boundary_loop(const PolyMesh& mesh) {
-  std::vector<int> next(mesh.vertices.size(), -1);
-  for (const MeshEdge& e : build_topology(mesh).edges)
-    if (e.is_boundary()) next[e.v[0]] = e.v[1];
-  const int start = static_cast<int>(
-      std::find_if(next.begin(), next.end(), [](int n) { return n >= 0; }) - next.begin());
-  std::vector<int> loop;
-  for (int v = start; loop.empty() || v != start; v = next[v]) loop.push_back(v);
-  return loop;
+  return boundary_loops(mesh, build_topology(mesh)).at(0);
 }
 
 /// tan(theta / 2) of the angle theta between a and b, without an angle: |a x b| / (|a||b| + a.b).
