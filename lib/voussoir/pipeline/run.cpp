@@ -105,6 +105,14 @@ PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement)
   return placed;
 }
 
+/// The width, in tiling units, of a square about the tiling's centre that covers the parameter
+/// domain [lo, hi] at any rotation and offset shift.
+double tiling_reach(const RunOptions& o, double scale, Uv lo, Uv hi) {
+  const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
+  return (diagonal + 2 * shift) / scale;
+}
+
 /// The unit cell o.tiling repeated to cover the parameter domain [lo, hi] at any rotation and
 /// offset shift (in tiling units, about the cell's centre).
 PolyMesh repeated_cell(const RunOptions& o, double scale, Uv lo, Uv hi) {
@@ -114,9 +122,7 @@ PolyMesh repeated_cell(const RunOptions& o, double scale, Uv lo, Uv hi) {
                      "the tiling file is not periodic by its bounding box (its tiles do not fill "
                      "it, or four copies side by side do not fit together); give its two "
                      "translations as --repeat X1,Y1,X2,Y2");
-  const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-  const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
-  const double half = 0.5 * (diagonal + 2 * shift) / scale;
+  const double half = 0.5 * tiling_reach(o, scale, lo, hi);
   const PolyMesh c = centred(o.tiling);
   return repeat_tiling(c, *p, {-half, half, -half, half}, "--repeat");
 }
@@ -139,10 +145,7 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
                       o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
   PolyMesh tiling = o.tiling;
   if (!o.tiling_name.empty()) {
-    // Large enough for the domain at any rotation and offset shift.
-    const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-    const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
-    const double size = (diagonal + 2 * shift) / placement.scale + 4;
+    const double size = tiling_reach(o, placement.scale, lo, hi) + 4;
     tiling = archimedean_tiling(o.tiling_name, size, size);
   } else if (o.repeat_tiling) {
     tiling = repeated_cell(o, placement.scale, lo, hi);
