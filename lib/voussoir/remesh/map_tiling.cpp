@@ -17,6 +17,7 @@
 
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/disjoint_sets.h"
+#include "voussoir/remesh/detail/uv_rings.h"
 
 namespace voussoir {
 
@@ -144,9 +145,9 @@ class HoleTest {
   HoleTest(const PolyMesh& surface, const std::vector<Uv>& uv, const std::vector<int>& holes) {
     std::vector<TreeValue> boxes;
     for (int t : holes) {
-      Ring r;
-      for (int k : {0, 2, 1, 0}) r.push_back(point(uv[surface.faces.at(t)[k]]));
-      bg::correct(r);
+      const auto& f = surface.faces.at(t);
+      const std::array<Uv, 3> corners = {uv[f[0]], uv[f[2]], uv[f[1]]};
+      const Ring r = detail::uv_ring(corners);
       boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(rings_.size()));
       rings_.push_back(std::move(r));
     }
@@ -155,27 +156,18 @@ class HoleTest {
 
   bool overlaps_a_hole(const std::vector<Uv>& polygon) const {
     if (rings_.empty()) return false;
-    Ring p;
-    for (const Uv& q : polygon) p.push_back(point(q));
-    p.push_back(p.front());
-    bg::correct(p);
+    const Ring p = detail::uv_ring(polygon);
     const double area = bg::area(p);
     std::vector<TreeValue> hits;
     tree_.query(bgi::intersects(bg::return_envelope<Box>(p)), std::back_inserter(hits));
-    for (const TreeValue& h : hits) {
-      std::vector<Ring> common;
-      bg::intersection(p, rings_[h.second], common);
-      double a = 0;
-      for (const Ring& c : common) a += bg::area(c);
-      if (a > 1e-9 * area) return true;
-    }
+    for (const TreeValue& h : hits)
+      if (detail::shared_area(p, rings_[h.second]) > 1e-9 * area) return true;
     return false;
   }
 
  private:
-  using Ring = bg::model::ring<BoxPoint>;
+  using Ring = detail::UvRing;
   using Tree = bgi::rtree<TreeValue, bgi::quadratic<16>>;
-  static BoxPoint point(Uv q) { return BoxPoint(q[0], q[1]); }
   std::vector<Ring> rings_;
   Tree tree_;
 };
@@ -185,14 +177,12 @@ class HoleTest {
 double uncovered_fraction(const PolyMesh& surface, const std::vector<Uv>& uv,
                           const std::vector<int>& skip, const PolyMesh& tiling,
                           const std::vector<Uv>& placed) {
-  using Ring = bg::model::ring<BoxPoint>;
-  std::vector<Ring> tiles;
+  std::vector<detail::UvRing> tiles;
   std::vector<TreeValue> boxes;
   for (const auto& f : tiling.faces) {
-    Ring r;
-    for (int v : f) r.push_back(BoxPoint(placed[v][0], placed[v][1]));
-    r.push_back(r.front());
-    bg::correct(r);
+    std::vector<Uv> corners;
+    for (int v : f) corners.push_back(placed[v]);
+    detail::UvRing r = detail::uv_ring(corners);
     boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(tiles.size()));
     tiles.push_back(std::move(r));
   }

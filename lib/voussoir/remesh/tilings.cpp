@@ -21,6 +21,7 @@
 #include "voussoir/io/obj.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/mesh/topology.h"
+#include "voussoir/remesh/detail/uv_rings.h"
 
 namespace voussoir {
 
@@ -723,17 +724,14 @@ void check_convex_faces(const TilingFile& t) {
 void check_no_overlaps(const TilingFile& t) {
   namespace bg = boost::geometry;
   namespace bgi = boost::geometry::index;
-  using Point = bg::model::point<double, 2, bg::cs::cartesian>;
-  using Ring = bg::model::ring<Point>;
-  using Box = bg::model::box<Point>;
+  using Box = detail::UvBox;
   const auto& faces = t.data.mesh.faces;
-  std::vector<Ring> rings;
+  std::vector<detail::UvRing> rings;
   std::vector<std::pair<Box, int>> boxes;
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    Ring r;
-    for (int v : faces[f]) r.push_back(Point(t.xy(v).x, t.xy(v).y));
-    r.push_back(r.front());
-    bg::correct(r);
+    std::vector<Uv> corners;
+    for (int v : faces[f]) corners.push_back({t.xy(v).x, t.xy(v).y});
+    detail::UvRing r = detail::uv_ring(corners);
     boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(f));
     rings.push_back(std::move(r));
   }
@@ -745,10 +743,7 @@ void check_no_overlaps(const TilingFile& t) {
     const double area = bg::area(rings[f]);
     for (const auto& [box, g] : hits) {
       if (g <= static_cast<int>(f) || !bg::intersects(rings[f], rings[g])) continue;
-      std::vector<Ring> common;
-      bg::intersection(rings[f], rings[g], common);
-      double a = 0;
-      for (const Ring& c : common) a += bg::area(c);
+      const double a = detail::shared_area(rings[f], rings[g]);
       if (a > 1e-6 * std::min(area, bg::area(rings[g])))
         throw InputError(t.name, t.data.face_lines[g],
                          fmt::format("faces {} (line {}) and {} overlap (by {:.3g} of the smaller "
