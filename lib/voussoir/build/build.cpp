@@ -83,7 +83,7 @@ BuildResult build_shell(const PolyMesh& base_mesh, const BuildOptions& options) 
   r.seconds.emplace_back("structure M", clock.lap());
 
   r.replacement = replace_by_templates(r.planes, r.classes);
-  r.replaced = make_structure(r.replacement.structure, r.base.mesh, "M'", "base mesh");
+  r.replaced = replaced_structure(r.base, r.replacement, r.classes);
   r.seconds.emplace_back("templates and M'", clock.lap());
 
   if (options.evaluate) {

@@ -149,8 +149,6 @@ class ShapeMerger {
   }
 
  private:
-  std::vector<Vec3> corresponding(int f) const { return corresponding_corners(raw_[f], shift_[f]); }
-
   void start_from_classes() {
     const ElementClasses& c = build_.classes;
     group_of_ = c.cls;
@@ -184,7 +182,7 @@ class ShapeMerger {
         const std::vector<std::vector<Vec3>> corners{corresponding_corners(raw_[f], 0)};
         g.tmpl = class_template(corners, {0});
         const RigidTransform t = best_rigid_transform(g.tmpl.corners, corners[0]);
-        structure_.elements[f] = element_from_mesh(placed_template(g.tmpl, t), build_.base.mesh, f);
+        structure_.elements[f] = placed_element(g.tmpl, t, 0, f);
       } catch (...) {
         errors[f] = std::current_exception();
       }
@@ -278,14 +276,12 @@ class ShapeMerger {
     for (int f : moved.members) j.shifts.push_back(mod(shift_[f] + rotation, L));
     // Corners in the joined member order; class_template takes indices into them.
     std::vector<std::vector<Vec3>> corners(j.members.size());
-    std::vector<int> index(j.members.size());
+    std::vector<int> index(j.members.size()), shift(j.members.size());
     for (std::size_t i = 0, k = 0, m = 0; i < j.members.size(); ++i) {
       index[i] = static_cast<int>(i);
       const int f = j.members[i];
-      if (k < keep.members.size() && keep.members[k] == f)
-        corners[i] = corresponding(f), ++k;
-      else
-        corners[i] = corresponding_corners(raw_[f], j.shifts[m++]);
+      shift[i] = k < keep.members.size() && keep.members[k] == f ? (++k, shift_[f]) : j.shifts[m++];
+      corners[i] = corresponding_corners(raw_[f], shift[i]);
     }
     try {
       j.tmpl = class_template(corners, index);
@@ -299,8 +295,7 @@ class ShapeMerger {
       const int f = j.members[i];
       try {
         j.placement[i] = best_rigid_transform(j.tmpl.corners, corners[i]);
-        j.elements[i] =
-            element_from_mesh(placed_template(j.tmpl, j.placement[i]), build_.base.mesh, f);
+        j.elements[i] = placed_element(j.tmpl, j.placement[i], shift[i], f);
       } catch (const std::exception&) {
         ok[i] = 0;
       }
@@ -389,7 +384,7 @@ void update_build(BuildResult& build, const ShapeMerger& merger) {
   for (int c = 0; c < build.classes.size(); ++c)
     if (build.replacement.templates[c].corners != incremental[c]->corners)
       throw std::logic_error("merge by shape: the rebuilt templates differ from the incremental");
-  build.replaced = make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
+  build.replaced = replaced_structure(build.base, build.replacement, build.classes);
   build.metrics = merger.metrics();
 }
 

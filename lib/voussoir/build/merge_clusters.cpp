@@ -467,8 +467,7 @@ struct MergeState::Impl {
       const int f = cl.members[i];
       try {
         placement[f] = best_rigid_transform(cl.tmpl.corners, corr_corners[f]);
-        structure.elements[f] =
-            element_from_mesh(placed_template(cl.tmpl, placement[f]), base.mesh, f);
+        structure.elements[f] = placed_element(cl.tmpl, placement[f], shift_in_cluster(f), f);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -1061,8 +1060,7 @@ class MergeLoop {
     build.seamless = seamless_structure(build.base, build.planes);
     build.classes = cluster_elements(build.base, build.polygons, build.angles);
     build.replacement = replace_by_templates(build.planes, build.classes);
-    build.replaced =
-        make_structure(build.replacement.structure, build.base.mesh, "M'", "base mesh");
+    build.replaced = replaced_structure(build.base, build.replacement, build.classes);
     build.metrics = incremental;
     if (build.classes.size() != state_.template_count())
       throw std::logic_error(

@@ -55,9 +55,11 @@ struct Naming {
 };
 
 /// Merges adjacent coplanar faces (vertex loops as index cycles, outward oriented) and
-/// returns the merged loops as index cycles.
+/// returns the merged loops as index cycles; `merged_into` (optional) receives, for each
+/// input face, the index of the loop that holds it.
 std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std::vector<int>> faces,
-                                             double tolerance) {
+                                             double tolerance,
+                                             std::vector<int>* merged_into = nullptr) {
   const int n = static_cast<int>(faces.size());
   DisjointSets sets(n);
   std::unordered_map<std::uint64_t, int> owner;  // directed edge -> face
@@ -86,6 +88,10 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
       }
     }
   }
+  if (merged_into) {
+    merged_into->resize(n);
+    std::iota(merged_into->begin(), merged_into->end(), 0);
+  }
   if (!any) return faces;
   std::vector<std::vector<int>> groups;
   std::unordered_map<int, int> group_of_root;
@@ -97,6 +103,7 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
   std::vector<std::vector<int>> out;
   for (const std::vector<int>& members : groups) {
     if (members.size() == 1) {
+      if (merged_into) (*merged_into)[members[0]] = static_cast<int>(out.size());
       out.push_back(faces[members[0]]);
       continue;
     }
@@ -131,9 +138,14 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
       if (loop.size() != next.size()) simple = false;
     }
     if (simple) {
+      if (merged_into)
+        for (int mf : members) (*merged_into)[mf] = static_cast<int>(out.size());
       out.push_back(std::move(loop));
     } else {
-      for (int mf : members) out.push_back(faces[mf]);  // leave them unmerged
+      for (int mf : members) {  // leave them unmerged
+        if (merged_into) (*merged_into)[mf] = static_cast<int>(out.size());
+        out.push_back(faces[mf]);
+      }
     }
   }
   return out;
@@ -263,10 +275,12 @@ Element read_solid(const PolyMesh& m, const std::vector<int>& comp_faces, int co
 }
 
 /// The element of one component, or nothing when it is to be read as a solid (which
-/// read_solid does, one at a time).
+/// read_solid does, one at a time); `face_of` (optional) receives, for each of comp_faces,
+/// the element face that holds it.
 std::optional<Element> build_element(const PolyMesh& m, const std::vector<int>& comp_faces,
                                      int comp, const Naming& naming,
-                                     const StructureReadOptions& options, bool solids_here) {
+                                     const StructureReadOptions& options, bool solids_here,
+                                     std::vector<int>* face_of = nullptr) {
   ConvexReading r = read_convex(m, comp_faces, comp, naming, options);
   const bool solid = options.elements == ElementReading::kNef ||
                      (r.not_convex && options.elements == ElementReading::kAuto);
@@ -275,7 +289,7 @@ std::optional<Element> build_element(const PolyMesh& m, const std::vector<int>& 
   const double tolerance = options.coplanar_tolerance * r.diameter;
   std::vector<std::vector<int>> loops = r.loops;
   Element e = solid ? read_solid(m, comp_faces, comp, naming, std::move(r)) : std::move(r.element);
-  for (auto& l : merge_coplanar(m, std::move(loops), tolerance))
+  for (auto& l : merge_coplanar(m, std::move(loops), tolerance, face_of))
     e.faces.push_back({face_points(m, l)});
   return e;
 }
@@ -542,6 +556,31 @@ Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base, in
   std::iota(all.begin(), all.end(), 0);
   Element e = *build_element(element_mesh, all, f, naming, options, true);
   assign_caps_and_sides(e, base, f, name, 0, f);
+  return e;
+}
+
+Element element_with_roles(const PolyMesh& element_mesh, const FaceRoles& roles,
+                           const std::string& name, int f) {
+  const std::vector<int> no_lines;
+  const Naming naming{name, no_lines};
+  std::vector<int> all(element_mesh.faces.size()), face_of;
+  std::iota(all.begin(), all.end(), 0);
+  StructureReadOptions convex;
+  convex.elements = ElementReading::kConvex;
+  Element e = *build_element(element_mesh, all, f, naming, convex, true, &face_of);
+  auto face_for = [&](int mesh_face, const std::string& what) {
+    if (mesh_face < 0 || mesh_face >= static_cast<int>(face_of.size()))
+      throw InputError(
+          name, 0,
+          fmt::format("element {} has no {} (its planes leave no face there)", f + 1, what));
+    return face_of[mesh_face];
+  };
+  e.top = face_for(roles.top, "top cap");
+  e.bottom = face_for(roles.bottom, "bottom cap");
+  for (std::size_t k = 0; k < roles.side.size(); ++k)
+    e.side_of_edge.push_back(face_for(roles.side[k], fmt::format("side face {}", k + 1)));
+  if (e.top == e.bottom)
+    throw InputError(name, 0, fmt::format("element {} has one face for both caps", f + 1));
   return e;
 }
 

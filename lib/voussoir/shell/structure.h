@@ -135,6 +135,22 @@ std::vector<Element> mesh_elements(const PolyMesh& structure_mesh, const std::st
 Element element_from_mesh(const PolyMesh& element_mesh, const PolyMesh& base_mesh, int f,
                           const StructureReadOptions& options = {});
 
+/// The faces of an element mesh that are its caps and the side face of each side of its base
+/// face (side k from vertex k to k+1), as mesh face indices (-1: it has none).
+struct FaceRoles {
+  int top = -1;
+  int bottom = -1;
+  std::vector<int> side;
+};
+
+/// The element of base face f from a mesh of that one element whose faces' roles are known by
+/// construction (a placed template): read as make_structure reads an element (the exact convex
+/// hull of its vertices, coplanar pieces merged), its caps and sides the faces holding the
+/// mesh faces of `roles`, never found by their geometry. Throws InputError naming `name` for a
+/// role without a face, both caps in one face or an element that is not convex.
+Element element_with_roles(const PolyMesh& element_mesh, const FaceRoles& roles,
+                           const std::string& name, int f);
+
 /// Reads a structure (any format of read_blocks, one element per connected component) and
 /// its base-mesh OBJ (which must be manifold) and calls make_structure.
 Structure read_structure(const std::filesystem::path& structure_file,

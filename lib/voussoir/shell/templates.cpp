@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <map>
+#include <numeric>
 #include <stdexcept>
 
 #include "voussoir/mesh/polygon.h"
@@ -90,6 +91,9 @@ Template make_template(const std::vector<Vec3>& averaged) {
   Template t;
   t.body = polytope_from_halfspaces(hs);
   t.corners = element_corners(planes);
+  t.faces.top = face_of_halfspace(t.body, planes.top);
+  t.faces.bottom = face_of_halfspace(t.body, planes.bottom);
+  for (const Halfspace& h : planes.side) t.faces.side.push_back(face_of_halfspace(t.body, h));
   // Canonical frame: corner centroid at the origin, top normal +z, first side along +x.
   const Vec3 origin = vertex_centroid(t.corners), z = planes.top.normal;
   Vec3 x = t.corners[1] - t.corners[0];
@@ -125,6 +129,39 @@ PolyMesh placed_template(const Template& t, const RigidTransform& placement) {
     m.faces.emplace_back(face.begin(), face.end());
   }
   return m;
+}
+
+Element placed_element(const Template& t, const RigidTransform& placement, int shift, int f,
+                       const std::string& name) {
+  FaceRoles roles = t.faces;
+  const std::size_t L = roles.side.size();
+  for (std::size_t k = 0; k < L; ++k) roles.side[(shift + k) % L] = t.faces.side[k];
+  return element_with_roles(placed_template(t, placement), roles, name, f);
+}
+
+Structure replaced_structure(const BaseMesh& base, const Replacement& replacement,
+                             const ElementClasses& classes) {
+  const std::size_t n = base.mesh.faces.size();
+  Structure s;
+  s.base_mesh = base.mesh;
+  s.base_edge_count = static_cast<int>(base.topology.edges.size());
+  s.elements.resize(n);
+  s.source_component.resize(n);
+  std::iota(s.source_component.begin(), s.source_component.end(), 0);
+  std::vector<std::exception_ptr> errors(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
+    try {
+      s.elements[f] =
+          placed_element(replacement.templates[classes.cls[f]], replacement.placement[f],
+                         classes.shift[f], static_cast<int>(f));
+    } catch (...) {
+      errors[f] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  s.contacts = structure_contacts(base.mesh, base.topology, s.elements);
+  return s;
 }
 
 Replacement replace_by_templates(const std::vector<ElementPlanes>& planes,

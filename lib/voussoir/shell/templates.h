@@ -12,6 +12,7 @@
 #include "voussoir/mesh/base_mesh.h"
 #include "voussoir/shell/augmented_angles.h"
 #include "voussoir/shell/seamless.h"
+#include "voussoir/shell/structure.h"
 
 namespace voussoir {
 
@@ -55,6 +56,9 @@ struct Template {
   ConvexPolytope body;
   /// Its 2L corners in reference order (tops then bottoms), where its refit planes meet.
   std::vector<Vec3> corners;
+  /// The faces of `body` in the refit planes of its caps and sides (side k of the reference
+  /// polygon), -1 for a plane that bounds no face.
+  FaceRoles faces;
   /// The canonical frame in which template files are written: `to_canonical` maps the
   /// reference frame to one with the corner centroid at the origin, the top cap normal along
   /// +z and the first base side along +x.
@@ -86,6 +90,20 @@ Template class_template(const std::vector<std::vector<Vec3>>& corners,
 /// A template placed by `placement`: one connected component, the template's faces with its
 /// vertices moved (rounded to doubles), as written to structure files.
 PolyMesh placed_template(const Template& t, const RigidTransform& placement);
+
+/// The element of base face f in M' (named `name` in messages): template t placed by
+/// `placement` and read as a structure file's element is (element_with_roles), its caps and
+/// sides those of the template's planes — f's side (shift + k) mod L is the template's side k,
+/// for f's vertex `shift` that corresponds to the reference's vertex 0. Tied to f by
+/// construction, so never matched by proximity. Throws InputError when a plane of the template
+/// bounds no face.
+Element placed_element(const Template& t, const RigidTransform& placement, int shift, int f,
+                       const std::string& name = "M'");
+
+/// M' as a structure: every element placed_element() of its class's template, elements and
+/// contacts indexed like the base mesh's faces and edges.
+Structure replaced_structure(const BaseMesh& base, const Replacement& replacement,
+                             const ElementClasses& classes);
 
 /// Builds one template per class — members aligned rigidly to the reference (no reflection,
 /// vertex correspondence from the class's shift), corners averaged, every face refit by its
