@@ -244,6 +244,11 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
                100 * (1 - r.remeshed->uncovered_fraction));
   for (std::size_t k = 0; k < r.attempts.size(); ++k) {
     const RunAttempt& a = r.attempts[k];
+    if (!a.failure.empty()) {
+      fmt::print("attempt {}: K_E {} K_D {}  cannot be built, skipped: {}  ({:.1f} s)\n", k + 1,
+                 a.edge_clusters, a.dihedral_clusters, a.failure, a.seconds);
+      continue;
+    }
     fmt::print(
         "attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  "
         "({:.1f} s)\n",
@@ -251,16 +256,19 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
         errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
         a.close_to_surface ? "" : " (too far)", a.seconds);
   }
+  const RunAttempt& result = r.attempts.at(r.result_attempt);
+  if (r.result_attempt + 1 < static_cast<int>(r.attempts.size()))
+    fmt::print("the result is attempt {}, the best that was built\n", r.result_attempt + 1);
   if (r.merge)
     fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
   else
     fmt::print("M' {}", metrics_table(r.build.metrics));
-  if (!r.attempts.empty() && !r.attempts.back().close_to_surface)
+  if (!result.close_to_surface)
     fmt::print(
         "the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): "
         "raise "
         "--max-attempts or --max-surface-distance\n",
-        r.attempts.back().surface_distance, o.max_surface_distance);
+        result.surface_distance, o.max_surface_distance);
   if (!r.build.metrics.errors.eq3)
     fmt::print(
         "Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller "

@@ -125,6 +125,23 @@ std::string thresholds_table(const ShellFiles& s) {
          row("overlap O (/V̄)", e.o_avg, e.o_max, t.o_avg, t.o_max, p.o_avg, p.o_max) + "</table>";
 }
 
+/// Text with &, < and > escaped for HTML (by hand: a three-character replacement).
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') {
+      out += "&amp;";
+    } else if (c == '<') {
+      out += "&lt;";
+    } else if (c == '>') {
+      out += "&gt;";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 /// `run`'s attempts (run.json), one row each; "" when the directory has no run.json.
 std::string attempts_table(const std::filesystem::path& dir) {
   std::ifstream in(dir / "run.json");
@@ -135,16 +152,27 @@ std::string attempts_table(const std::filesystem::path& dir) {
   const auto shown = [](const std::string& key) {
     return key.find("seconds") == std::string::npos;
   };
+  // Columns: every key of any attempt, in order of first appearance (an attempt that could
+  // not be built has only K_E, K_D and its failure).
+  std::vector<std::string> keys;
+  for (const auto& a : j["attempts"])
+    for (const auto& [key, value] : a.items())
+      if (shown(key) && std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
   std::string s = "<h2>Attempts of <code>voussoir run</code></h2><table><tr>";
-  for (const auto& [key, value] : j["attempts"][0].items())
-    if (shown(key)) s += fmt::format("<th>{}</th>", key);
+  for (const std::string& key : keys) s += fmt::format("<th>{}</th>", key);
   s += "</tr>";
   for (const auto& a : j["attempts"]) {
     s += "<tr>";
-    for (const auto& [key, value] : a.items())
-      if (shown(key))
-        s += value.is_number_float() ? fmt::format("<td>{:.4g}</td>", value.get<double>())
-                                     : fmt::format("<td>{}</td>", value.dump());
+    for (const std::string& key : keys) {
+      if (!a.contains(key)) {
+        s += "<td></td>";
+        continue;
+      }
+      const auto& value = a[key];
+      s += value.is_number_float() ? fmt::format("<td>{:.4g}</td>", value.get<double>())
+           : value.is_string() ? fmt::format("<td>{}</td>", html_escape(value.get<std::string>()))
+                               : fmt::format("<td>{}</td>", value.dump());
+    }
     s += "</tr>";
   }
   return s + "</table>";

@@ -165,14 +165,19 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
                      r.parameterization->flipped_triangles.size()));
 }
 
+/// What one attempt of the outer loop made.
+struct AttemptStages {
+  std::optional<MeshOptimizationResult> optimized;
+  BuildResult build;
+};
+
 /// One attempt of the outer loop with (K_E, K_D): optimise the base mesh (unless asked not
-/// to) and build; r.optimized and r.build describe it afterwards.
-RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd, RunResult& r,
-                   Clock::time_point start, Progress* progress) {
+/// to) and build, into `made`; r collects the times and whether the budget stopped it.
+/// Throws what the stages throw.
+RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, RunResult& r,
+                   AttemptStages& made, Clock::time_point start, Progress* progress) {
   const auto t = Clock::now();
-  RunAttempt a;
-  a.edge_clusters = ke;
-  a.dihedral_clusters = kd;
+  const int ke = a.edge_clusters, kd = a.dihedral_clusters;
   PolyMesh base = r.base_mesh;
   if (o.optimize_mesh) {
     const auto t1 = Clock::now();
@@ -182,10 +187,10 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd,
     mo.max_surface_distance = o.max_surface_distance;  // enforced by the solver, then checked
     if (std::isfinite(o.time_budget_seconds))          // what is left of it, a little at least
       mo.time_budget_seconds = std::max(o.time_budget_seconds - since(start), 1e-3);
-    r.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
-    r.stopped_by_budget = r.stopped_by_budget || r.optimized->stopped_by_time_budget;
-    base = r.optimized->mesh;
-    const MeshQuality& q = r.optimized->after;
+    made.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
+    r.stopped_by_budget = r.stopped_by_budget || made.optimized->stopped_by_time_budget;
+    base = made.optimized->mesh;
+    const MeshQuality& q = made.optimized->after;
     a.surface_distance =
         std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
     a.close_to_surface = a.surface_distance <= o.max_surface_distance;
@@ -196,13 +201,61 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, int ke, int kd,
   bo.thickness = o.thickness;
   bo.edge_clusters = ke;
   bo.dihedral_clusters = kd;
-  r.build = build_shell(base, bo);
+  made.build = build_shell(base, bo);
   add_seconds(r.seconds, "build", since(t2));
-  a.polygon_clusters = r.build.polygons.count;
-  a.templates = r.build.classes.size();
-  a.errors = r.build.metrics.errors;
+  a.polygon_clusters = made.build.polygons.count;
+  a.templates = made.build.classes.size();
+  a.errors = made.build.metrics.errors;
   a.seconds = since(t);
   return a;
+}
+
+/// An attempt that stops the loop: Eq. 3 met close to the surface.
+bool accepted(const RunAttempt& a) {
+  return a.failure.empty() && a.errors.eq3 && a.close_to_surface;
+}
+
+/// Ranks built attempts for the result when none is accepted: Eq. 3 first, then closeness.
+int rank(const RunAttempt& a) { return (a.errors.eq3 ? 2 : 0) + (a.close_to_surface ? 1 : 0); }
+
+/// Runs attempt k of the outer loop; one that cannot be built (the stages throw
+/// std::invalid_argument or InputError on the mesh it made) gets its reason and is skipped.
+/// Keeps its stages in r when it is the best so far.
+void run_attempt(const RunOptions& o, const PolyMesh& surface, int k, RunResult& r,
+                 Clock::time_point start, Progress* progress) {
+  const bool fixed = o.edge_clusters > 0;
+  RunAttempt a;
+  std::tie(a.edge_clusters, a.dihedral_clusters) =
+      fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
+  AttemptStages made;
+  const auto t = Clock::now();
+  try {
+    a = attempt(o, surface, a, r, made, start, progress);
+  } catch (const std::invalid_argument& e) {
+    a.failure = e.what();
+  } catch (const InputError& e) {
+    a.failure = e.what();
+  }
+  if (!a.failure.empty()) {
+    a.seconds = since(t);
+    r.attempts.push_back(a);
+    report(progress, "run",
+           fmt::format("attempt {}: K_E {} K_D {}: cannot be built, skipped: {}", k + 1,
+                       a.edge_clusters, a.dihedral_clusters, a.failure));
+    return;
+  }
+  report(progress, "run",
+         fmt::format(
+             "attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
+             k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
+             errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
+             a.close_to_surface ? "" : " (too far)"));
+  r.attempts.push_back(a);
+  if (r.result_attempt < 0 || rank(a) >= rank(r.attempts[r.result_attempt])) {
+    r.result_attempt = static_cast<int>(r.attempts.size()) - 1;
+    r.optimized = std::move(made.optimized);
+    r.build = std::move(made.build);
+  }
 }
 
 }  // namespace
@@ -231,18 +284,15 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
       r.stopped_by_budget = true;
       break;
     }
-    const auto [ke, kd] =
-        fixed ? std::make_pair(o.edge_clusters, o.dihedral_clusters) : outer_loop_clusters(k);
-    const RunAttempt& a = r.attempts.emplace_back(attempt(o, *surface, ke, kd, r, start, progress));
-    report(
-        progress, "run",
-        fmt::format(
-            "attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
-            k + 1, ke, kd, a.polygon_clusters, a.templates, errors_text(a.errors),
-            a.errors.eq3 ? "holds" : "fails", a.surface_distance,
-            a.close_to_surface ? "" : " (too far)"));
-    if (a.errors.eq3 && a.close_to_surface) break;
+    run_attempt(o, *surface, k, r, start, progress);
+    if (accepted(r.attempts.back())) break;
   }
+  if (r.result_attempt < 0)
+    throw std::invalid_argument(
+        r.attempts.size() == 1
+            ? r.attempts.back().failure
+            : fmt::format("none of the {} attempts of the outer loop could be built; the last: {}",
+                          r.attempts.size(), r.attempts.back().failure));
 
   // 3. Merge (§5.2) when Eq. 3 holds (a merge keeps it) or K_E, K_D were given.
   if (o.merge_clusters && (r.build.metrics.errors.eq3 || fixed)) {
@@ -334,13 +384,18 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                       {"K_D", a.dihedral_clusters},
                       {"K_F", a.polygon_clusters},
                       {"K_S", a.templates}};
-    x.update(detail::error_json(a.errors));
-    x["surface_distance_h"] = a.surface_distance;
-    x["close_to_surface"] = a.close_to_surface;
+    if (a.failure.empty()) {
+      x.update(detail::error_json(a.errors));
+      x["surface_distance_h"] = a.surface_distance;
+      x["close_to_surface"] = a.close_to_surface;
+    } else {
+      x = {{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"failure", a.failure}};
+    }
     x["seconds"] = a.seconds;
     attempts.push_back(std::move(x));
   }
   j["attempts"] = std::move(attempts);
+  j["result_attempt"] = r.result_attempt + 1;
   const Metrics& m = r.build.metrics;
   const int n = static_cast<int>(r.build.base.mesh.faces.size());
   j["result"] = {{"N", n},

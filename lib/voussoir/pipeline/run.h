@@ -68,6 +68,10 @@ struct RunAttempt {
   double surface_distance = 0;
   bool close_to_surface = true;
   double seconds = 0;
+  /// Why the attempt could not be built (its mesh optimisation or build threw on the mesh it
+  /// made, e.g. a face too small for the thickness); empty when it was built. A failed attempt
+  /// is skipped: the loop goes on.
+  std::string failure;
 };
 
 struct RunResult {
@@ -79,7 +83,10 @@ struct RunResult {
   PolyMesh tiling_placed;                  ///< the tiling in the uv plane, when remeshed
   PolyMesh base_mesh;                      ///< the base mesh the attempts start from
   std::vector<RunAttempt> attempts;
-  /// The last attempt's (the first that met Eq. 3, or the last tried) stages.
+  /// The attempt whose stages follow (index into attempts): the first that met Eq. 3 close to
+  /// the surface; otherwise the best built one (run_pipeline).
+  int result_attempt = -1;
+  /// That attempt's stages.
   std::optional<MeshOptimizationResult> optimized;
   BuildResult build;  ///< merged when a merge ran; build.metrics.errors.eq3: the final verdict
   std::optional<MergeResult> merge;
@@ -92,8 +99,11 @@ struct RunResult {
 /// Runs the pipeline. With edge_clusters = dihedral_clusters = 0 the outer loop tries (K_E,
 /// K_D) = (1, 1), (1, 2), (2, 2), (2, 3), (2, 4), (3, 4), ... (K_D raised twice as often as
 /// K_E) until the built M' meets Eq. 3 with the optimised mesh close to the surface (see
-/// max_surface_distance), then merges; otherwise one attempt with the given values. Throws
-/// std::invalid_argument for bad options or unusable inputs.
+/// max_surface_distance), then merges; otherwise one attempt with the given values. An attempt
+/// that cannot be built is recorded (RunAttempt::failure) and skipped. When no attempt meets
+/// Eq. 3 close to the surface, the result is the best built one: Eq. 3 before closeness, the
+/// later attempt among equals. Throws std::invalid_argument for bad options or unusable
+/// inputs, and when no attempt could be built (with the last one's reason).
 RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
 
 /// Writes everything into `dir`: surface.obj (when remeshed), tiling_placed.obj (the tiling in
