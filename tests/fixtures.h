@@ -317,14 +317,17 @@ inline PolyMesh sphere_cap(int rings, int segments, double r, double cap_deg) {
 
 /// A strip of unit squares folded along lines parallel to y: the profile in the xz plane
 /// starts along +x and turns by turns_deg[k] (positive = upward, toward the normal) after
-/// square k, so the dihedral angle of fold k is 180° + turns_deg[k]. Width `width` along y.
-inline PolyMesh folded_strip(const std::vector<double>& turns_deg, double width = 1) {
+/// square k, so the dihedral angle of fold k is 180° + turns_deg[k]. Width `width` along y;
+/// `lengths` (optional) gives each face's length along the profile instead of 1.
+inline PolyMesh folded_strip(const std::vector<double>& turns_deg, double width = 1,
+                             const std::vector<double>& lengths = {}) {
   PolyMesh b;
   Vec3 p{0, 0, 0};
   double psi = 0;
   std::vector<Vec3> profile{p};
   for (std::size_t k = 0; k <= turns_deg.size(); ++k) {
-    p = p + Vec3{dmath::cos(psi), 0, dmath::sin(psi)};
+    const double l = k < lengths.size() ? lengths[k] : 1;
+    p = p + l * Vec3{dmath::cos(psi), 0, dmath::sin(psi)};
     profile.push_back(p);
     if (k < turns_deg.size()) psi += turns_deg[k] * std::numbers::pi / 180;
   }

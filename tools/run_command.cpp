@@ -14,6 +14,7 @@
 #include "terminal_progress.h"
 #include "voussoir/build/merge_report.h"
 #include "voussoir/export/report.h"
+#include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
@@ -280,16 +281,17 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
 /// Above this uncovered fraction of the surface's parameter domain, run warns.
 constexpr double kUncoveredWarning = 0.02;
 
-/// Writes OUT/report.html, or says on stderr why it cannot (a build without three.js).
-void write_run_report(const std::filesystem::path& out, bool quiet) {
+/// Writes DIR/report.html and returns true, or says on stderr why it cannot (a build without
+/// three.js).
+bool write_run_report(const std::filesystem::path& dir) {
   if (!report_available()) {
     fmt::print(stderr,
                "voussoir: note: no report.html: built without three.js (run "
                "scripts/setup, which installs it with npm, and rebuild)\n");
-    return;
+    return false;
   }
-  const auto path = write_report(out);
-  if (!quiet) fmt::print("  wrote {}\n", path.string());
+  write_report(dir);
+  return true;
 }
 
 /// Runs the pipeline as the arguments say, writes its outputs and prints its report.
@@ -310,15 +312,25 @@ int run_command(const RunArgs& args) {
                              : (!args.base_mesh.empty() ? args.base_mesh : args.surface).string(),
                      0, e.what());
   }
-  write_run_outputs(o, r, args.out);
+  // Everything in --out is replaced in one step: a run killed at any moment leaves the
+  // previous complete result or this one, never a mix.
+  std::string gltf_line;
+  bool reported = false;
+  write_directory_atomically(args.out, [&](const std::filesystem::path& stage) {
+    write_run_outputs(o, r, stage);
+    if (const auto to = staged(args.gltf, args.out, stage); !to.empty())
+      gltf_line = write_gltf_export(stage, args.gltf, to);
+    if (!args.no_report) reported = write_run_report(stage);
+  });
   if (!args.quiet) print_run_report(o, r, builtin, args.out);
   if (r.remeshed && r.remeshed->uncovered_fraction > kUncoveredWarning)
     fmt::print(stderr,
                "voussoir: warning: the placed tiling leaves {:.1f}% of the surface uncovered (of "
                "its parameter domain); use a larger tiling patch, or a larger --scale\n",
                100 * r.remeshed->uncovered_fraction);
-  write_requested_exports(args.out, args.gltf, args.quiet);
-  if (!args.no_report) write_run_report(args.out, args.quiet);
+  if (gltf_line.empty()) gltf_line = write_gltf_export(args.out, args.gltf);
+  if (!args.quiet) fmt::print("{}", gltf_line);
+  if (reported && !args.quiet) fmt::print("  wrote {}\n", (args.out / "report.html").string());
   fmt::print("{}\n", run_summary_line(r));
   return kOk;
 }
@@ -335,7 +347,9 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "(§5.2) and\n"
                    "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from "
                    "1 until\n"
-                   "Eq. 3 holds. Without an input it runs the built-in default (a dome tiled with "
+                   "Eq. 3 holds (an attempt that cannot be built is listed and skipped; the best "
+                   "built one is\n"
+                   "the result). Without an input it runs the built-in default (a dome tiled with "
                    "squares).\n"
                    "Writes into --out: surface.obj, tiling_placed.obj and tiling_fate.csv (when "
                    "remeshing),\n"

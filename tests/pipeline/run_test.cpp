@@ -240,6 +240,43 @@ TEST(RunPipeline, StopsAtMaxAttemptsWhenEq3CannotHold) {
   EXPECT_FALSE(b.merge.has_value());
 }
 
+/// A folded strip whose first face (0.05 long, thickness 1) keeps its bottom cap only with
+/// the exact partition plane of its one interior edge: with K_D = 1 that flat edge and the
+/// 144° folds share one cluster, whose bisector tilts the plane by 9° (within β), and the
+/// element loses its bottom cap; with K_D = 2 the plane is exact.
+RunOptions strip_with_a_sliver() {
+  RunOptions o;
+  o.base_mesh = testing::folded_strip({0, 0, -36, -36}, 1, {0.05, 3, 3, 3, 3});
+  o.thickness = 1;
+  o.optimize_mesh = false;  // the loop, not the optimisation, is under test
+  return o;
+}
+
+TEST(RunPipeline, AnAttemptThatCannotBeBuiltIsRecordedAndSkipped) {
+  const RunResult r = run_pipeline(strip_with_a_sliver());
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].failure,
+            "the element of base face 1 has no bottom cap (the thickness is too large for it)");
+  EXPECT_TRUE(r.attempts[1].failure.empty());
+  EXPECT_TRUE(r.attempts[1].errors.eq3);
+  EXPECT_EQ(r.result_attempt, 1);
+  EXPECT_EQ(r.build.options.dihedral_clusters, 2);
+  EXPECT_EQ(r.build.metrics.element_count, 5);
+}
+
+TEST(RunPipeline, NoAttemptBuiltIsAnErrorWithTheLastReason) {
+  RunOptions o = strip_with_a_sliver();
+  o.thickness = 10;  // every element loses a cap in every attempt
+  o.max_attempts = 3;
+  const std::string e = error_of([&] { run_pipeline(o); });
+  EXPECT_EQ(e.find("none of the 3 attempts of the outer loop could be built; the last: the "
+                   "element of base face "),
+            0u)
+      << e;
+  o.edge_clusters = o.dihedral_clusters = 2;  // one attempt: its own reason
+  EXPECT_EQ(error_of([&] { run_pipeline(o); }).find("the element of "), 0u);
+}
+
 TEST(RunPipeline, BadOptionsThrow) {
   const auto fails = [](RunOptions o) { return error_of([&] { run_pipeline(o); }); };
   const double inf = std::numeric_limits<double>::infinity(),

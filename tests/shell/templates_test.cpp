@@ -15,7 +15,9 @@
 #include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/build/build.h"
+#include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/mesh/polygon.h"
 
 namespace voussoir {
 namespace {
@@ -166,6 +168,35 @@ void expect_valid_replacement(const BuildResult& r) {
   for (int f = 0; f < n; ++f)
     EXPECT_EQ(mp.source_component[f], f) << "M' components in base-face order";
   EXPECT_EQ(r.replaced.elements.size(), std::size_t(n));
+}
+
+TEST(Templates, ElementsOfMPrimeAreTiedToTheirBaseFacesAndPlanesByConstruction) {
+  // A fold whose dihedral angle is 50°: each element's side face at the fold leans 65° from
+  // the outward direction of its base side, too far for a reader that finds side faces by
+  // their normals (it refuses M' read back from its mesh), while M' built from the templates
+  // knows which face lies in which plane.
+  const PolyMesh strip = testing::folded_strip({-130, 0});
+  const BuildResult r = build(strip, 0.1, 1, 2);
+  std::string e;
+  try {
+    make_structure(r.replacement.structure, r.base.mesh, "M'", "base mesh");
+  } catch (const InputError& x) {
+    e = x.what();
+  }
+  EXPECT_NE(e.find("has no side face for the base edge"), std::string::npos) << e;
+  ASSERT_EQ(r.replaced.elements.size(), 3u);
+  for (int f = 0; f < 3; ++f) {
+    const Element& mp = r.replaced.elements[f];
+    const Element& m = r.seamless.elements[f];
+    ASSERT_EQ(mp.side_of_edge.size(), m.side_of_edge.size());
+    auto normal = [](const Element& x, int face) { return newell_normal(x.faces[face].loop); };
+    for (std::size_t k = 0; k < m.side_of_edge.size(); ++k)
+      EXPECT_GT(dot(normal(mp, mp.side_of_edge[k]), normal(m, m.side_of_edge[k])), 0.9999)
+          << "element " << f << ", side " << k << " is in the plane of M's side";
+    EXPECT_GT(dot(normal(mp, mp.top), normal(m, m.top)), 0.9999);
+    EXPECT_GT(dot(normal(mp, mp.bottom), normal(m, m.bottom)), 0.9999);
+  }
+  EXPECT_LT(r.metrics.errors.c_max, 1e-6) << "the contacts compare the faces that meet";
 }
 
 /// The largest distance between an element's corners (in class order) and its placed

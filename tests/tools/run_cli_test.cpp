@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_fixtures.h"
+#include "fixtures.h"
 #include "test_data.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/remesh/surfaces.h"
@@ -197,6 +198,32 @@ TEST(RunCli, RunsFromAModelRemeshedBaseMesh) {
   EXPECT_FALSE(fs::exists(out / "tiling_placed.obj")) << "not remeshed";
   EXPECT_EQ(read_obj(out / "base_mesh_remeshed.obj").mesh.faces.size(), 45u)
       << "the input base mesh";
+}
+
+TEST(RunCli, AnAttemptThatCannotBeBuiltIsListedAndSkipped) {
+  // The first face is 0.05 long: with K_D = 1 its element loses its bottom cap at thickness 1
+  // (see RunPipeline.AnAttemptThatCannotBeBuiltIsRecordedAndSkipped); with K_D = 2 it is built.
+  TempDir tmp{"voussoir_run_cli_test"};
+  const fs::path base = tmp / "strip.obj", out = tmp / "out";
+  write_obj(base, testing::folded_strip({0, 0, -36, -36}, 1, {0.05, 3, 3, 3, 3}));
+  const RunResult r = testing::run_cli(
+      tmp, "run --base-mesh " + quote(base) + " --no-optimize --thickness 1 --out " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("attempt 1: K_E 1 K_D 1  cannot be built, skipped: the element of base "
+                       "face 1 has no bottom cap"),
+            std::string::npos)
+      << r.out;
+  const json run = json::parse(read_text(out / "run.json"));
+  ASSERT_EQ(run.at("attempts").size(), 2u);
+  EXPECT_EQ(run["attempts"][0].at("failure").get<std::string>().find("the element of base face 1"),
+            0u);
+  EXPECT_FALSE(run["attempts"][0].contains("K_S"));
+  EXPECT_FALSE(run["attempts"][1].contains("failure"));
+  EXPECT_EQ(run.at("result_attempt").get<int>(), 2);
+  EXPECT_EQ(run.at("result").at("K_D").get<int>(), 2);
+  const std::string report = read_text(out / "report.html");
+  EXPECT_NE(report.find("<th>failure</th>"), std::string::npos);
+  EXPECT_NE(report.find("<td>the element of base face 1 has no bottom cap"), std::string::npos);
 }
 
 TEST(RunCli, RunsFromAModelSurfaceAndATilePattern) {
