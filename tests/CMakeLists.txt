@@ -85,3 +85,12 @@ add_test(NAME ReportBrowser COMMAND ${Python3_EXECUTABLE}
                                     ${CMAKE_CURRENT_SOURCE_DIR}/web/report_browser_test.py
                                     $<TARGET_FILE:voussoir_cli>)
 set_tests_properties(ReportBrowser PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 400)
+
+# `voussoir run` killed with SIGKILL at 24 random moments (half of them while it writes) leaves
+# its output directory as the previous complete result or the new one, never a mix; a run
+# after a kill completes (tests/tools/crash_safe_test.py).
+add_test(NAME CrashSafeOutputs COMMAND ${Python3_EXECUTABLE}
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/tools/crash_safe_test.py
+                                       $<TARGET_FILE:voussoir_cli>
+                                       ${PROJECT_SOURCE_DIR}/scripts/compare-outputs)
+set_tests_properties(CrashSafeOutputs PROPERTIES LABELS default TIMEOUT 300)

@@ -10,6 +10,7 @@
 #include "voussoir/build/build.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
+#include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
@@ -96,15 +97,22 @@ int run_build(const BuildArgs& args) {
     }
     r.seconds.emplace_back("merge", merged->stats.seconds);
   }
-  write_build_outputs(r, args.out);
-  if (merged) {
-    write_merge_report(args.out, *merged, args.merge_options, r.metrics);
-  } else {
-    std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
-    std::filesystem::remove(args.out / "merge.json", ec);
-  }
+  // Everything in --out is replaced in one step (a kill leaves the old result or the new).
+  std::string gltf_line;
+  write_directory_atomically(args.out, [&](const std::filesystem::path& stage) {
+    write_build_outputs(r, stage);
+    if (merged) {
+      write_merge_report(stage, *merged, args.merge_options, r.metrics);
+    } else {
+      std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
+      std::filesystem::remove(stage / "merge.json", ec);
+    }
+    if (const auto to = staged(args.gltf, args.out, stage); !to.empty())
+      gltf_line = write_gltf_export(stage, args.gltf, to);
+  });
   if (!args.quiet) print_build_report(args, r, merged);
-  write_requested_exports(args.out, args.gltf, args.quiet);
+  if (gltf_line.empty()) gltf_line = write_gltf_export(args.out, args.gltf);
+  if (!args.quiet) fmt::print("{}", gltf_line);
   fmt::print("{}\n", build_summary_line(r));
   return kOk;
 }

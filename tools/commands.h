@@ -56,10 +56,16 @@ Runner add_export_command(CLI::App& app);
 /// Adds `report` (DIR/report.html of a build directory) to the app.
 Runner add_report_command(CLI::App& app);
 
-/// Writes the exports asked for of the shell in `dir` (nothing when `gltf` is empty); for
-/// `export` and the --gltf options of `build` and `run`.
-void write_requested_exports(const std::filesystem::path& dir, const std::filesystem::path& gltf,
-                             bool quiet);
+/// Writes M' of the shell in `dir` as glTF to `gltf` (or, when given, to `write_to`, e.g. its
+/// place in a staging directory); returns the line that says so ("" when `gltf` is empty).
+std::string write_gltf_export(const std::filesystem::path& dir, const std::filesystem::path& gltf,
+                              const std::filesystem::path& write_to = {});
+
+/// Where `file` goes in the staging directory `stage` of `out` (write_directory_atomically)
+/// when it lies inside `out`, so that it is replaced with the rest; empty when it lies
+/// elsewhere.
+std::filesystem::path staged(const std::filesystem::path& file, const std::filesystem::path& out,
+                             const std::filesystem::path& stage);
 
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).

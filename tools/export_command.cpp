@@ -24,16 +24,24 @@ struct ExportArgs {
 
 }  // namespace
 
-void write_requested_exports(const std::filesystem::path& dir, const std::filesystem::path& gltf,
-                             bool quiet) {
-  if (gltf.empty()) return;
+std::string write_gltf_export(const std::filesystem::path& dir, const std::filesystem::path& gltf,
+                              const std::filesystem::path& write_to) {
+  if (gltf.empty()) return "";
   const ShellFiles shell = read_shell_files(dir);
-  write_gltf(shell, gltf);
-  if (!quiet)
-    fmt::print(
-        "wrote {} ({} elements, {} templates; scenes by template and by worst contact "
-        "error)\n",
-        gltf.string(), shell.elements.size(), shell.templates.size());
+  write_gltf(shell, write_to.empty() ? gltf : write_to);
+  return fmt::format(
+      "wrote {} ({} elements, {} templates; scenes by template and by worst contact error)\n",
+      gltf.string(), shell.elements.size(), shell.templates.size());
+}
+
+std::filesystem::path staged(const std::filesystem::path& file, const std::filesystem::path& out,
+                             const std::filesystem::path& stage) {
+  namespace fs = std::filesystem;
+  if (file.empty()) return {};
+  const fs::path rel = fs::absolute(file).lexically_normal().lexically_relative(
+      fs::absolute(out).lexically_normal());
+  if (rel.empty() || *rel.begin() == "..") return {};
+  return stage / rel;
 }
 
 Runner add_export_command(CLI::App& app) {
@@ -59,7 +67,8 @@ Runner add_export_command(CLI::App& app) {
   return [args]() -> int {
     if (args->gltf.empty() && args->fabrication.empty())
       throw InputError("export", 0, "nothing to export: give --gltf FILE or --fabrication DIR");
-    write_requested_exports(args->dir, args->gltf, args->quiet);
+    const std::string line = write_gltf_export(args->dir, args->gltf);
+    if (!args->quiet) fmt::print("{}", line);
     if (!args->fabrication.empty()) {
       const FabricationUnits units{args->units == "mm", args->mm_per_unit};
       const auto files = write_fabrication(read_shell_files(args->dir), args->fabrication, units);

@@ -1,8 +1,10 @@
-// Tests for OBJ reading and writing, InputError and write_file_atomically.
+// Tests for OBJ reading and writing, InputError, write_file_atomically and
+// write_directory_atomically.
 #include "voussoir/io/obj.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fixtures.h"
 #include "voussoir/geometry/dmath.h"
@@ -427,6 +430,52 @@ TEST(AtomicFile, ParentIsAFile) {
   TempDir dir("voussoir_obj_test");
   { std::ofstream(dir.path() / "plain") << "x"; }
   EXPECT_THROW(write_file_atomically(dir.path() / "plain" / "out.txt", "data"), InputError);
+}
+
+/// The names in a directory, sorted.
+std::vector<std::string> entries_of(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(AtomicDirectory, ReplacesTheDirectoryKeepingFilesTheWriterDoesNotTouch) {
+  TempDir tmp("voussoir_obj_test");
+  const fs::path out = tmp / "out";
+  write_directory_atomically(out, [](const fs::path& stage) {
+    write_file_atomically(stage / "a.txt", "first a\n");
+    write_file_atomically(stage / "sub" / "b.txt", "first b\n");
+  });
+  EXPECT_EQ(read_text(out / "a.txt"), "first a\n");
+  EXPECT_EQ(read_text(out / "sub" / "b.txt"), "first b\n");
+  fs::create_directories(tmp / ".out.staging" / "junk");  // as a killed run leaves it
+  write_directory_atomically(out / "", [&](const fs::path& stage) {
+    EXPECT_NE(stage, out);
+    EXPECT_EQ(read_text(stage / "sub" / "b.txt"), "first b\n") << "starts as a copy";
+    EXPECT_FALSE(fs::exists(stage / "junk")) << "a stale staging directory is discarded";
+    EXPECT_EQ(read_text(out / "a.txt"), "first a\n") << "unchanged while writing";
+    write_file_atomically(stage / "a.txt", "second a\n");
+  });
+  EXPECT_EQ(read_text(out / "a.txt"), "second a\n");
+  EXPECT_EQ(read_text(out / "sub" / "b.txt"), "first b\n");
+  EXPECT_EQ(entries_of(tmp.path()), (std::vector<std::string>{"out"})) << "no staging left";
+}
+
+TEST(AtomicDirectory, AWriterThatThrowsLeavesTheDirectoryAsItWas) {
+  TempDir tmp("voussoir_obj_test");
+  const fs::path out = tmp / "out";
+  write_file_atomically(out / "a.txt", "old\n");
+  EXPECT_THROW(write_directory_atomically(out,
+                                          [](const fs::path& stage) {
+                                            write_file_atomically(stage / "a.txt", "new\n");
+                                            throw InputError("x", 0, "failed midway");
+                                          }),
+               InputError);
+  EXPECT_EQ(read_text(out / "a.txt"), "old\n");
+  EXPECT_EQ(entries_of(tmp.path()), (std::vector<std::string>{"out"}));
+  { std::ofstream(tmp / "plain") << "x"; }
+  EXPECT_THROW(write_directory_atomically(tmp / "plain", [](const fs::path&) {}), InputError);
 }
 
 // --- Speed --------------------------------------------------------------------------------

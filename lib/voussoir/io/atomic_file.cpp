@@ -1,6 +1,7 @@
 #include "voussoir/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
 #include <unistd.h>
 
 #include <cerrno>
@@ -122,6 +123,80 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   fs::rename(temp, path, ec);
   if (ec) throw InputError(name, 0, "cannot write: " + ec.message());
   remove_temp.dismiss();
+}
+
+namespace {
+
+/// The directory as an absolute path without a trailing separator (so that it has a name and
+/// a parent).
+fs::path normalized_directory(const fs::path& dir) {
+  fs::path d = fs::absolute(dir).lexically_normal();
+  if (d.filename().empty()) d = d.parent_path();
+  return d;
+}
+
+/// True if `path` is `dir` or lies inside it (both absolute and normalized).
+bool within(const fs::path& path, const fs::path& dir) {
+  const fs::path rel = path.lexically_relative(dir);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+/// Exchanges two existing paths atomically, or moves `from` to the absent `to`. Returns 0 or
+/// the errno of the failure.
+int exchange_or_move(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  if (!fs::exists(to, ec)) return ::rename(from.c_str(), to.c_str()) == 0 ? 0 : errno;
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) == 0) return 0;
+  if (errno != EINVAL && errno != ENOSYS) return errno;
+  // A file system without the exchange: two renames, with a moment between them in which
+  // `to` is absent (its old contents then wait at `from`'s name + ".old").
+  const fs::path old = from.string() + ".old";
+  fs::remove_all(old, ec);
+  if (::rename(to.c_str(), old.c_str()) != 0) return errno;
+  if (::rename(from.c_str(), to.c_str()) != 0) return errno;
+  return ::rename(old.c_str(), from.c_str()) == 0 ? 0 : errno;
+}
+
+}  // namespace
+
+void write_directory_atomically(const fs::path& dir,
+                                const std::function<void(const fs::path&)>& write) {
+  const fs::path target = normalized_directory(dir);
+  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".staging");
+  std::error_code ec;
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
+    throw InputError(dir.string(), 0, "cannot write: it exists and is not a directory");
+  fs::remove_all(staging, ec);  // left by a killed run: never a complete result
+  if (ec)
+    throw InputError(staging.string(), 0, "cannot remove the staging directory: " + ec.message());
+  fs::create_directories(target.parent_path(), ec);
+  fs::create_directory(staging, ec);
+  const fs::path cwd = fs::current_path(ec);
+  if (ec || within(cwd, target)) {
+    // No room beside it (a parent we may not write), or it holds the working directory,
+    // which must not move: written in place, file by file.
+    fs::remove_all(staging, ec);
+    fs::create_directories(target, ec);
+    write(target);
+    return;
+  }
+  if (fs::exists(target, ec))
+    fs::copy(target, staging,
+             fs::copy_options::recursive | fs::copy_options::copy_symlinks |
+                 fs::copy_options::overwrite_existing,
+             ec);
+  if (ec) throw InputError(dir.string(), 0, "cannot prepare its new contents: " + ec.message());
+  try {
+    write(staging);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  if (int error = exchange_or_move(staging, target); error != 0)
+    throw InputError(dir.string(), 0,
+                     "cannot replace it with its new contents (left in " + staging.string() +
+                         "): " + errno_message(error));
+  fs::remove_all(staging, ec);  // now the old contents
 }
 
 }  // namespace voussoir
