@@ -94,3 +94,14 @@ add_test(NAME CrashSafeOutputs COMMAND ${Python3_EXECUTABLE}
                                        $<TARGET_FILE:voussoir_cli>
                                        ${PROJECT_SOURCE_DIR}/scripts/compare-outputs)
 set_tests_properties(CrashSafeOutputs PROPERTIES LABELS default TIMEOUT 300)
+
+# The Nef agreement families (tests/geometry/nef_agreement_test.cpp) at 43 times their default
+# pair counts, 101 050 pairs in all, one test per family so that ctest -j runs them side by
+# side (label long; scripts/nef-agreement runs the same).
+foreach(family GenericHulls HalfspacePolytopes TouchingFaces SharedEdges SharedVertices Nested
+               IntegerGrid)
+  add_test(NAME NefAgreementLong.${family}
+           COMMAND voussoir_tests --gtest_filter=NefAgreement.${family})
+  set_tests_properties(NefAgreementLong.${family} PROPERTIES LABELS long TIMEOUT 7200
+                       ENVIRONMENT VOUSSOIR_NEF_PAIRS_SCALE=43)
+endforeach()

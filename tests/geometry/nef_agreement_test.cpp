@@ -11,6 +11,7 @@
 // same points as Epeck points, halfspace_intersection_3 of Epeck planes with the same
 // double coefficients, or (for degenerate integer halfspaces) exact vertex enumeration.
 // Each family prints its pair count and the histogram of intersection dimensions.
+// VOUSSOIR_NEF_PAIRS_SCALE=K runs K times as many pairs (the long suite: ~10^5 in all).
 #include <CGAL/Convex_hull_3/dual/halfspace_intersection_3.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Nef_polyhedron_3.h>
@@ -24,6 +25,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -561,12 +563,20 @@ TEST(NefAgreement, ReferenceSanity) {
 
 // ---- the families ---------------------------------------------------------------------
 
+/// n, times VOUSSOIR_NEF_PAIRS_SCALE when set (the long suite's NefAgreementLong and
+/// scripts/nef-agreement run ~10^5 pairs this way; the first n pairs are the default's).
+int scaled(int n) {
+  const char* s = std::getenv("VOUSSOIR_NEF_PAIRS_SCALE");
+  const int factor = s ? std::atoi(s) : 1;
+  return n * std::max(factor, 1);
+}
+
 // (a) Hulls of 6-20 random points in balls with random centre offsets: partial overlaps,
 // some disjoint pairs.
 TEST(NefAgreement, GenericHulls) {
   Rng g(0x5eed0001);
   Stats st;
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < scaled(300); ++i) {
     // Mostly unit scale near the origin; every third pair at a random scale, every fourth
     // far from the origin (coordinates ~1e4 with unit-size polytopes: coarse doubles, so the
     // floating-point filters fail more often and exact fallbacks run).
@@ -592,7 +602,7 @@ TEST(NefAgreement, GenericHulls) {
 TEST(NefAgreement, HalfspacePolytopes) {
   Rng g(0x5eed0002);
   Stats st;
-  for (int i = 0; i < 250; ++i) {
+  for (int i = 0; i < scaled(250); ++i) {
     const double scale = i % 3 == 2 ? log_uniform(g, 1e-3, 1e3) : 1.0;
     const double ra = scale * uniform(g, 0.5, 1.5), rb = scale * uniform(g, 0.5, 1.5);
     const Vec3 ca = (i % 4 == 3 ? 1e3 * scale : 4.0 * scale) * in_unit_ball(g);
@@ -616,7 +626,7 @@ TEST(NefAgreement, TouchingFaces) {
   Rng g(0x5eed0003);
   Stats st;
   int pair = 0;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < scaled(100); ++i) {
     const Operand p = random_p(g, i);
     check_operand(p, st, label("touching-face", pair));
     const FacePlanes planes(p.poly);
@@ -665,7 +675,7 @@ TEST(NefAgreement, SharedEdges) {
   Rng g(0x5eed0004);
   Stats st;
   int pair = 0;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < scaled(100); ++i) {
     const Operand p = random_p(g, i);
     check_operand(p, st, label("shared-edge", pair));
     const FacePlanes planes(p.poly);
@@ -701,7 +711,7 @@ TEST(NefAgreement, SharedVertices) {
   Rng g(0x5eed0005);
   Stats st;
   int pair = 0;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < scaled(100); ++i) {
     const Operand p = random_p(g, i);
     check_operand(p, st, label("shared-vertex", pair));
     const FacePlanes planes(p.poly);
@@ -735,7 +745,7 @@ TEST(NefAgreement, Nested) {
   Rng g(0x5eed0006);
   Stats st;
   int pair = 0;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < scaled(100); ++i) {
     const Operand p = random_p(g, i);
     check_operand(p, st, label("nested", pair));
     const FacePlanes planes(p.poly);
@@ -871,7 +881,7 @@ TEST(NefAgreement, IntegerGrid) {
   Stats st;
   int identical = 0, from_halfspaces = 0;
   std::array<int, 5> operand_dims{};
-  for (int i = 0; i < 600; ++i) {
+  for (int i = 0; i < scaled(600); ++i) {
     const Operand p = grid_operand(g);
     const bool same = uniform_int(g, 0, 9) == 0;
     const Operand q = same ? shuffled_copy(g, p) : grid_operand(g);
