@@ -105,3 +105,10 @@ foreach(family GenericHulls HalfspacePolytopes TouchingFaces SharedEdges SharedV
   set_tests_properties(NefAgreementLong.${family} PROPERTIES LABELS long TIMEOUT 7200
                        ENVIRONMENT VOUSSOIR_NEF_PAIRS_SCALE=43)
 endforeach()
+
+# The outer loop on two domes that used to stop on an attempt that could not be built
+# (tests/tools/outer_loop_long_test.py; several minutes, label long).
+add_test(NAME OuterLoopSkipsUnbuildableAttempts
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/outer_loop_long_test.py
+                 $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(OuterLoopSkipsUnbuildableAttempts PROPERTIES LABELS long TIMEOUT 3600)

@@ -20,6 +20,8 @@
 #include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -27,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -288,6 +291,7 @@ struct Stats {
   std::array<int, 5> dims{};  // dimension -1..3
   int failures = 0;
   int bad_operands = 0;
+  int reference_crashes = 0;  // pairs on which CGAL's Nef intersection crashed (left out)
 };
 
 Operand hull_operand(const std::vector<Vec3>& pts) {
@@ -316,8 +320,70 @@ void check_operand(const Operand& o, Stats& st, const std::string& label) {
 
 /// Compares intersect(a, b) and intersect(b, a) with Nef(a) * Nef(b). Returns the
 /// reference dimension.
+/// Facts as text: dim, faces, volume, then the vertices' coordinates (exact rationals).
+std::string facts_text(const Facts& f) {
+  std::ostringstream s;
+  s << f.dim << ' ' << f.faces << ' ' << f.volume.get_str() << ' ' << f.vertices.size();
+  for (const QPoint& v : f.vertices)
+    for (const Rational& c : v) s << ' ' << c.get_str();
+  return s.str();
+}
+
+Facts facts_of_text(const std::string& text) {
+  std::istringstream s(text);
+  Facts f;
+  std::string q;
+  std::size_t n = 0;
+  s >> f.dim >> f.faces >> q >> n;
+  f.volume = Rational(q);
+  f.vertices.resize(n);
+  for (QPoint& v : f.vertices)
+    for (Rational& c : v) s >> q, c = Rational(q), c.canonicalize();
+  return f;
+}
+
+/// nef_facts(a.nef * b.nef) computed in a child process, or nothing when the child dies:
+/// CGAL's Nef overlay crashes (SIGSEGV in SNC_SM_overlayer::simplify) on rare degenerate
+/// pairs of the integer-grid family (one in about 10^4 at the long suite's scale), and a
+/// reference that crashes must not take the suite down.
+std::optional<Facts> reference_in_child(const Operand& a, const Operand& b) {
+  int fds[2];
+  if (::pipe(fds) != 0) return nef_facts(a.nef * b.nef);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    const std::string text = facts_text(nef_facts(a.nef * b.nef));
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t w = ::write(fds[1], text.data() + done, text.size() - done);
+      if (w <= 0) ::_exit(2);
+      done += static_cast<std::size_t>(w);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string text;
+  char buffer[4096];
+  for (ssize_t r; (r = ::read(fds[0], buffer, sizeof buffer)) > 0;) text.append(buffer, r);
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return facts_of_text(text);
+}
+
 int check_pair(const Operand& a, const Operand& b, Stats& st, const std::string& label) {
-  const Facts want = nef_facts(a.nef * b.nef);
+  // The long suite (VOUSSOIR_NEF_PAIRS_SCALE) runs the reference in a child process.
+  const bool isolated = std::getenv("VOUSSOIR_NEF_PAIRS_SCALE") != nullptr;
+  const std::optional<Facts> reference =
+      isolated ? reference_in_child(a, b) : std::optional<Facts>(nef_facts(a.nef * b.nef));
+  if (!reference) {
+    ++st.reference_crashes;
+    std::cout << "[NefAgreement] " << label << ": CGAL's Nef intersection crashed; pair left out"
+              << "\n  P = " << a.desc << "\n  Q = " << b.desc << std::endl;
+    return -2;
+  }
+  const Facts& want = *reference;
   std::string bad;
   try {
     bad += compare(intersect(a.poly, b.poly), want, "intersect(P,Q)");
@@ -342,6 +408,7 @@ void report(const char* family, const Stats& st) {
   s << "[NefAgreement] " << family << ": " << st.pairs << " pairs; dimension -1: " << st.dims[0]
     << ", 0: " << st.dims[1] << ", 1: " << st.dims[2] << ", 2: " << st.dims[3]
     << ", 3: " << st.dims[4] << "; disagreements: " << st.failures;
+  if (st.reference_crashes) s << "; reference crashes (left out): " << st.reference_crashes;
   std::cout << s.str() << std::endl;
   ::testing::Test::RecordProperty("pairs", st.pairs);
   const char* names[] = {"dim_empty", "dim0", "dim1", "dim2", "dim3"};
