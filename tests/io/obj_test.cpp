@@ -257,11 +257,43 @@ TEST(ObjRead, RepeatedFaceVertex) {
 }
 
 TEST(ObjRead, EmptyFile) {
-  expect_error("", 0, "empty file: no vertices");
-  expect_error("# only a comment\n\nvt 0 0\n", 0, "empty file: no vertices");
+  expect_error("", 0, "empty file: no vertices (give an OBJ mesh");
+  expect_error("# only a comment\n\n", 0, "empty file: no vertices");
+  expect_error("# only texture coordinates\nvt 0 0\n", 0,
+               "no vertices: the file has no `v x y z` lines");
 }
 
-TEST(ObjRead, NoFaces) { expect_error(kSquare, 0, "no faces"); }
+TEST(ObjRead, NotAnObjFile) {
+  expect_error("\n{\"blocks\": []}\n", 2,
+               "'{\"blocks\":' is not an OBJ statement and the file has no vertices: not an OBJ "
+               "file?");
+}
+
+TEST(ObjRead, BinaryData) {
+  expect_error("v 0 0 0\nv 1 0\x01 0\n", 2,
+               "not a text OBJ file: binary data (byte 0x01 at column 6)");
+  expect_error(std::string("v 0 0 0\n# \0\n", 12), 2, "byte 0x00 at column 3");
+  expect_error(
+      "\x7f"
+      "ELF",
+      1, "byte 0x7f at column 1");
+  // Tabs, carriage returns, form feeds and bytes above 0x7f (Latin-1, UTF-8) are text.
+  const ObjData d =
+      parse_obj("# Gew\xc3\xb6lbe \xf6\r\nv\t0 0 0\f\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "t.obj");
+  EXPECT_EQ(d.mesh.faces.size(), 1u);
+}
+
+TEST(ObjRead, CoordinateTooLarge) {
+  expect_error("v 0 0 0\nv 0 -1e31 0\n", 2,
+               "coordinate '-1e31' is too large for the geometry: |x|, |y| and |z| must be at "
+               "most 1e+30");
+  expect_error("v 0 0 1e300\n", 1, "scale the model down");
+  // The limit itself, and extra values (w, colours) beyond it, are accepted.
+  const ObjData d = parse_obj("v 1e30 -1e30 0 1e300\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "t.obj");
+  EXPECT_EQ(d.mesh.vertices[0].x, kMaxCoordinate);
+}
+
+TEST(ObjRead, NoFaces) { expect_error(kSquare, 0, "no faces: the file has vertices but no `f"); }
 
 TEST(ObjRead, NonManifoldEdgeRejectedWhenRequired) {
   const std::string text =

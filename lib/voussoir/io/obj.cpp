@@ -152,6 +152,7 @@ class Parser {
 
   /// Parses all of `text` and runs the whole-file checks.
   ObjData run(std::string_view text) {
+    check_is_text(text);
     int line_number = 0;
     while (!text.empty()) {
       ++line_number;
@@ -168,6 +169,8 @@ class Parser {
         parse_face(tokens, line_number);
       else if (keyword == "o" || keyword == "g")
         parse_group(tokens);
+      else if (!keyword.empty() && first_statement_line_ == 0)
+        remember_first_statement(keyword, line_number);
       // Everything else (vt, vn, vp, s, usemtl, mtllib, l, p, ...) is ignored.
     }
     finish();
@@ -177,6 +180,52 @@ class Parser {
  private:
   [[noreturn]] void fail(int line, std::string problem) const {
     throw InputError(name_, line, std::move(problem));
+  }
+
+  /// Throws at the first byte that no text file holds (a control character other than
+  /// whitespace): binary data, or text in UTF-16, are not an OBJ file.
+  void check_is_text(std::string_view text) const {
+    const auto binary = std::find_if(text.begin(), text.end(), [](char c) {
+      const auto u = static_cast<unsigned char>(c);
+      return (u < 0x20 && c != '\n' && !is_space(c)) || u == 0x7f;
+    });
+    if (binary == text.end()) return;
+    const std::string_view before = text.substr(0, binary - text.begin());
+    const std::size_t line_start = before.rfind('\n');
+    const std::size_t column =
+        before.size() - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+    fail(1 + static_cast<int>(std::count(before.begin(), before.end(), '\n')),
+         fmt::format("not a text OBJ file: binary data (byte 0x{:02x} at column {}); give a "
+                     "Wavefront OBJ text file (ASCII or UTF-8)",
+                     static_cast<unsigned char>(*binary), column));
+  }
+
+  /// Notes the first statement other than `v`, `f`, `o` and `g`, for the message of a file
+  /// without vertices (which may not be an OBJ file at all).
+  void remember_first_statement(std::string_view keyword, int line) {
+    static constexpr std::string_view kObjKeywords[] = {
+        "vt",     "vn",         "vp",        "l",        "p",        "s",    "usemtl",
+        "mtllib", "cstype",     "deg",       "bmat",     "step",     "curv", "curv2",
+        "surf",   "parm",       "trim",      "hole",     "scrv",     "sp",   "end",
+        "con",    "mg",         "bevel",     "c_interp", "d_interp", "lod",  "usemap",
+        "maplib", "shadow_obj", "trace_obj", "ctech",    "stech"};
+    first_statement_line_ = line;
+    first_statement_known_ = std::find(std::begin(kObjKeywords), std::end(kObjKeywords), keyword) !=
+                             std::end(kObjKeywords);
+    first_statement_ = std::string(keyword.substr(0, 20));
+  }
+
+  /// Throws for a file without vertices: empty, or not an OBJ mesh.
+  [[noreturn]] void fail_without_vertices() const {
+    constexpr const char* kHint = "give an OBJ mesh: `v x y z` lines and `f i j k` faces";
+    if (first_statement_line_ == 0 && data_.mesh.faces.empty())
+      fail(0, fmt::format("empty file: no vertices ({})", kHint));
+    if (first_statement_line_ != 0 && !first_statement_known_)
+      fail(first_statement_line_,
+           fmt::format("'{}' is not an OBJ statement and the file has no vertices: not an OBJ "
+                       "file? ({})",
+                       first_statement_, kHint));
+    fail(0, fmt::format("no vertices: the file has no `v x y z` lines ({})", kHint));
   }
 
   /// `o NAME` or `g NAME ...`: a group starts at the next face (the names joined by spaces).
@@ -207,7 +256,14 @@ class Parser {
         case NumberStatus::not_finite:
           fail(line, fmt::format("{} '{}' is not finite", what, token));
       }
-      if (count < 3) xyz[count] = value;
+      if (count < 3) {
+        if (std::fabs(value) > kMaxCoordinate)
+          fail(line, fmt::format("coordinate '{}' is too large for the geometry: |x|, |y| and |z| "
+                                 "must be at most {:g} (the exact kernel evaluates polynomials "
+                                 "of degree 9 in them in double precision); scale the model down",
+                                 token, kMaxCoordinate));
+        xyz[count] = value;
+      }
       ++count;
     }
     if (count < 3)
@@ -285,14 +341,15 @@ class Parser {
   /// required), manifold edges (if required).
   void finish() {
     const auto& mesh = data_.mesh;
-    if (mesh.vertices.empty()) fail(0, "empty file: no vertices");
+    if (mesh.vertices.empty()) fail_without_vertices();
     const auto vertex_count = static_cast<int>(mesh.vertices.size());
     for (std::size_t f = 0; f < mesh.faces.size(); ++f)
       for (int v : mesh.faces[f])
         if (v >= vertex_count)
           fail(data_.face_lines[f], fmt::format("face index {} out of range (file has {})", v + 1,
                                                 count_vertices(vertex_count)));
-    if (mesh.faces.empty() && options_.require_faces) fail(0, "no faces");
+    if (mesh.faces.empty() && options_.require_faces)
+      fail(0, "no faces: the file has vertices but no `f i j k` lines (give a polygon mesh)");
     if (options_.require_manifold) check_manifold();
   }
 
@@ -326,6 +383,9 @@ class Parser {
   const std::string& name_;
   const ObjReadOptions& options_;
   ObjData data_;
+  int first_statement_line_ = 0;  // the first statement other than v, f, o, g (0: none)
+  bool first_statement_known_ = false;
+  std::string first_statement_;
   std::vector<int> face_;    // scratch: the face being parsed
   std::vector<int> sorted_;  // scratch: sorted copy for the distinctness check
 };

@@ -11,6 +11,12 @@
 
 namespace voussoir {
 
+/// The largest magnitude of a coordinate that the readers accept. The exact kernel's filters
+/// evaluate polynomials of degree up to 9 in the coordinates in double precision (the side of
+/// a vertex where three planes through input points meet, against a fourth such plane), and
+/// (2 * 1e30)^9 ~ 5e272 leaves room for their sums below the largest double, 1.8e308.
+inline constexpr double kMaxCoordinate = 1e30;
+
 /// What a reader requires of the mesh beyond well-formed OBJ.
 struct ObjReadOptions {
   /// Every undirected edge must belong to at most two faces (base meshes).
@@ -33,8 +39,9 @@ struct ObjData {
 /// Reads an OBJ file. Accepts `v x y z [w | r g b]`, `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn`
 /// and negative (relative) indices; records `o` and `g` groups; ignores comments, blank
 /// lines, `vt`, `vn`, `s`, `usemtl`, `mtllib`, `l` and other keywords. Throws InputError
-/// naming the file, the line and the problem for: a missing or unreadable file, an empty file
-/// (no vertices), a non-numeric, missing, NaN or infinite coordinate, a face index that is 0
+/// naming the file, the line and the problem for: a missing or unreadable file, binary data
+/// (a control character), no vertices, a non-numeric, missing, NaN or infinite coordinate, one
+/// above kMaxCoordinate in magnitude, a face index that is 0
 /// or out of range, a face with fewer than 3 vertices, a vertex repeated within a face, no
 /// faces (if required) and a non-manifold edge (if required).
 ObjData read_obj(const std::filesystem::path& path, const ObjReadOptions& options = {});
