@@ -23,6 +23,7 @@ add_library(voussoir
   io/atomic_file.cpp
   io/blocks.cpp
   io/input_error.cpp
+  io/json_file.cpp
   io/obj.cpp
   mesh/base_mesh.cpp
   mesh/polygon.cpp

@@ -132,7 +132,14 @@ TEST(Blocks, BadFilesAreNamedWithTheProblem) {
   };
   expect_error("a.xyz", "1 2 3\n", BlocksBy::kComponent, "unknown format '.xyz'");
   expect_error("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", BlocksBy::kComponent, "not a valid off");
-  expect_error("a.json", "{\"blocks\": [", BlocksBy::kComponent, "not valid JSON");
+  expect_error("a.json", "{\"blocks\": [", BlocksBy::kComponent, "a.json:1: not valid JSON (");
+  expect_error("s.json", "{\"blocks\": [\n  {\"vertices\": [1,]}\n]}", BlocksBy::kComponent,
+               "s.json:2: not valid JSON (syntax error while parsing value");
+  expect_error("h.json",
+               "{\"blocks\": [{\"vertices\": [[0,0,0],[1e31,0,0],[0,1,0]], \"faces\": "
+               "[[0,1,2]]}]}",
+               BlocksBy::kComponent,
+               "block 1: vertex 1 has the coordinate 1e+31, too large for the geometry");
   expect_error("b.json", "{\"stones\": []}", BlocksBy::kComponent, "expected {\"blocks\"");
   expect_error("c.json",
                "{\"blocks\": [{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,3]]}]}",

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <system_error>
 
+#include "voussoir/io/detail/json_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
@@ -17,14 +19,18 @@ namespace {
 
 using nlohmann::json;
 
-json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, "file not found (run voussoir build or run first)");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path.string(), 0, fmt::format("not valid JSON: {}", e.what()));
-  }
+/// Throws InputError unless `dir` is an existing directory.
+void check_shell_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto type = std::filesystem::status(dir, ec).type();
+  if (type == std::filesystem::file_type::not_found)
+    throw InputError(dir.string(), 0,
+                     "no such directory (give the output directory of `voussoir build` or "
+                     "`voussoir run`)");
+  if (type != std::filesystem::file_type::directory)
+    throw InputError(dir.string(), 0,
+                     "not a directory (give the output directory of `voussoir build` or "
+                     "`voussoir run`)");
 }
 
 std::vector<TemplateShape> read_templates(const json& j, const std::filesystem::path& dir) {
@@ -90,8 +96,9 @@ std::vector<double> worst_ratios(const ShellFiles& s) {
 }  // namespace
 
 ShellFiles read_shell_files(const std::filesystem::path& dir) {
+  check_shell_directory(dir);
   const std::filesystem::path file = dir / "build.json";
-  const json j = read_json(file);
+  const json j = detail::read_json_file(file, "run voussoir build or run first");
   ShellFiles s;
   s.dir = dir;
   try {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "voussoir/io/detail/json_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 
@@ -25,16 +26,28 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+/// Why vertex `v` (counted from 1) cannot be used, or "" when its coordinates are finite and
+/// at most kMaxCoordinate in magnitude.
+std::string coordinate_problem(Vec3 p, std::size_t v) {
+  for (double x : {p.x, p.y, p.z}) {
+    if (!std::isfinite(x)) return fmt::format("vertex {} has a coordinate that is not finite", v);
+    if (std::fabs(x) > kMaxCoordinate)
+      return fmt::format(
+          "vertex {} has the coordinate {:g}, too large for the geometry: coordinates must be "
+          "at most {:g} in magnitude (see voussoir/io/obj.h); scale the model down",
+          v, x, kMaxCoordinate);
+  }
+  return "";
+}
+
 /// Checks what every format must give: faces of at least 3 distinct in-range vertices and
 /// finite coordinates. `where(f)` names face f's place in the file.
 template <class Where>
 void check_mesh(const PolyMesh& m, const std::string& name, Where where) {
   if (m.faces.empty()) throw InputError(name, 0, "no faces");
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    const Vec3 p = m.vertices[v];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InputError(name, 0, fmt::format("vertex {} has a coordinate that is not finite", v));
-  }
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (const std::string problem = coordinate_problem(m.vertices[v], v); !problem.empty())
+      throw InputError(name, 0, problem);
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const auto& face = m.faces[f];
     if (face.size() < 3)
@@ -128,14 +141,7 @@ void append_json_block(BlockFile& out, const nlohmann::json& block) {
 /// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
 BlockFile read_json_blocks(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::ifstream in(path);
-  if (!in) throw InputError(name, 0, "cannot be opened");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
-  }
+  const nlohmann::json j = detail::read_json_file(path);
   if (!j.is_object() || !j.contains("blocks") || !j["blocks"].is_array() || j["blocks"].empty())
     throw InputError(name, 0,
                      "expected {\"blocks\": [ {\"vertices\": ..., \"faces\": ...}, ... ]}");
@@ -159,10 +165,8 @@ void append_block(BlockFile& file, const std::vector<Vec3>& vertices,
                   const std::vector<std::vector<long long>>& faces, std::string name) {
   const std::string where = fmt::format("block {}", file.blocks.size() + 1);
   for (std::size_t v = 0; v < vertices.size(); ++v)
-    if (!std::isfinite(vertices[v].x) || !std::isfinite(vertices[v].y) ||
-        !std::isfinite(vertices[v].z))
-      throw std::invalid_argument(
-          fmt::format("{}: vertex {} has a coordinate that is not finite", where, v));
+    if (const std::string problem = coordinate_problem(vertices[v], v); !problem.empty())
+      throw std::invalid_argument(fmt::format("{}: {}", where, problem));
   if (faces.empty()) throw std::invalid_argument(where + ": no faces");
   const int first = static_cast<int>(file.mesh.vertices.size());
   std::vector<int> block;
