@@ -351,18 +351,77 @@ TEST(BaseMesh, DegenerateFacesThrow) {
   mesh.vertices.push_back({1, 2, 0});
   mesh.faces.push_back({6, 7, 8});
   std::string message = analysis_error(mesh);
-  EXPECT_NE(message.find("face 2"), std::string::npos) << message;
-  EXPECT_NE(message.find("degenerate"), std::string::npos) << message;
+  EXPECT_NE(message.find("face 3 is degenerate"), std::string::npos) << message;  // from 1
+  try {
+    analyze_base_mesh(mesh);
+  } catch (const BaseMeshError& e) {
+    EXPECT_EQ(e.face(), 2);  // from 0
+  }
 
   // A quad whose four vertices are collinear, and bad indices.
   PolyMesh line;
   line.vertices = {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}};
   line.faces = {{0, 1, 3, 2}};
-  EXPECT_NE(analysis_error(line).find("face 0"), std::string::npos);
+  EXPECT_NE(analysis_error(line).find("face 1 is degenerate"), std::string::npos);
   line.faces = {{0, 1, 4}};
   EXPECT_NE(analysis_error(line).find("out of range"), std::string::npos);
   line.faces = {{0, 1}};
   EXPECT_NE(analysis_error(line).find("fewer than 3"), std::string::npos);
+}
+
+/// The message of the BaseMeshError that check_faces_do_not_overlap throws for `mesh`, and
+/// the face it names ("" and -1 if none is thrown).
+std::pair<std::string, int> overlap_error(const PolyMesh& mesh) {
+  try {
+    check_faces_do_not_overlap(analyze_base_mesh(mesh));
+  } catch (const BaseMeshError& e) {
+    return {e.what(), e.face()};
+  }
+  return {"", -1};
+}
+
+TEST(BaseMesh, FoldedFacesAreRefused) {
+  // The second quad is folded back over the first across their edge (vertices 2 and 3).
+  PolyMesh folded;
+  folded.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0, 0}, {0.5, 1, 0}};
+  folded.faces = {{0, 1, 2, 3}, {1, 4, 5, 2}};
+  const auto [message, face] = overlap_error(folded);
+  EXPECT_NE(message.find("face 1 and face 2 are folded back onto each other across the edge "
+                         "between vertices 2 and 3"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(face, 1);
+  // Folded only 10° short of flat on the other side: a sharp crease, not a fold.
+  PolyMesh crease = folded;
+  crease.vertices[4] = {1 - 0.5 * dmath::cos(10 * kPi / 180), 0, 0.5 * dmath::sin(10 * kPi / 180)};
+  crease.vertices[5] = {crease.vertices[4].x, 1, crease.vertices[4].z};
+  EXPECT_EQ(overlap_error(crease).first, "");
+}
+
+TEST(BaseMesh, CoplanarOverlapsAreRefused) {
+  // Two triangles of a square and, as a component of its own, a third one lying over the first.
+  PolyMesh mesh;
+  mesh.vertices = {{0, 0, 0},     {2, 0, 0},   {0, 2, 0},  {2, 2, 0},
+                   {0.2, 0.2, 0}, {1, 0.2, 0}, {0.2, 1, 0}};
+  mesh.faces = {{0, 1, 2}, {1, 3, 2}, {4, 5, 6}};
+  const auto [message, face] = overlap_error(mesh);
+  EXPECT_NE(message.find("face 1 and face 3 lie in one plane and overlap (by 1 of the smaller"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(face, 2);
+  // Lifted out of the plane by a tenth of an edge it no longer overlaps.
+  for (int v : {4, 5, 6}) mesh.vertices[v].z = 0.1;
+  EXPECT_EQ(overlap_error(mesh).first, "");
+}
+
+TEST(BaseMesh, EdgeToEdgeFacesDoNotOverlap) {
+  EXPECT_EQ(overlap_error(grid(4, 3)).first, "");
+  EXPECT_EQ(overlap_error(grid(3, 3, {1e5, -2e5, 3e5})).first, "");
+  // A non-convex L-shaped face and the square in its notch, in one plane: they share two edges.
+  PolyMesh notch;
+  notch.vertices = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {2, 2, 0}};
+  notch.faces = {{0, 1, 2, 3, 4, 5}, {3, 2, 6, 4}};
+  EXPECT_EQ(overlap_error(notch).first, "");
 }
 
 TEST(BaseMesh, PlanarityOfTwistedQuads) {

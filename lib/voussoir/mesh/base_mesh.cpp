@@ -1,6 +1,9 @@
 #include "voussoir/mesh/base_mesh.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <deque>
@@ -20,7 +23,8 @@ namespace {
 /// degenerate (a square has 1/8, a sliver triangle of height 1e-6 × base still ~2.5e-7).
 constexpr double kDegenerateAreaRatio = 1e-12;
 
-std::string face_name(int f) { return "face " + std::to_string(f); }
+/// "face N", counted from 1 as in an OBJ file.
+std::string face_name(int f) { return "face " + std::to_string(f + 1); }
 
 /// Rejects faces with fewer than three vertices, an out-of-range vertex index or a vertex
 /// used twice (the topology would not be meaningful for them).
@@ -29,16 +33,16 @@ void check_indices(const PolyMesh& mesh) {
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& face = mesh.faces[f];
     if (face.size() < 3)
-      throw std::invalid_argument("base mesh: " + face_name(int(f)) + " has fewer than 3 vertices");
+      throw BaseMeshError(int(f), "base mesh: " + face_name(int(f)) + " has fewer than 3 vertices");
     for (std::size_t k = 0; k < face.size(); ++k) {
       if (face[k] < 0 || face[k] >= vertex_count)
-        throw std::invalid_argument("base mesh: " + face_name(int(f)) + " uses vertex index " +
-                                    std::to_string(face[k]) + ", out of range [0, " +
-                                    std::to_string(vertex_count) + ")");
+        throw BaseMeshError(int(f), "base mesh: " + face_name(int(f)) + " uses vertex index " +
+                                        std::to_string(face[k]) + ", out of range [0, " +
+                                        std::to_string(vertex_count) + ")");
       for (std::size_t m = 0; m < k; ++m)
         if (face[m] == face[k])
-          throw std::invalid_argument("base mesh: " + face_name(int(f)) + " uses vertex " +
-                                      std::to_string(face[k]) + " twice");
+          throw BaseMeshError(int(f), "base mesh: " + face_name(int(f)) + " uses vertex " +
+                                          std::to_string(face[k] + 1) + " twice");
     }
   }
 }
@@ -58,7 +62,9 @@ void check_area(const PolyMesh& mesh) {
     for (std::size_t k = 0; k < p.size(); ++k) perimeter += norm(p[(k + 1) % p.size()] - p[k]);
     const double area2 = norm(centred_area2(p, vertex_centroid(p)));
     if (!(area2 > kDegenerateAreaRatio * perimeter * perimeter))
-      throw std::invalid_argument("base mesh: " + face_name(int(f)) + " is degenerate (zero area)");
+      throw BaseMeshError(int(f), "base mesh: " + face_name(int(f)) +
+                                      " is degenerate (zero area: its vertices are on one line); "
+                                      "remove it or move its vertices apart");
   }
 }
 
@@ -92,11 +98,12 @@ std::vector<char> orientation_flips(const PolyMesh& mesh, const MeshTopology& to
           flip[g] = want;
           queue.push_back(g);
         } else if (flip[g] != want) {
-          throw std::invalid_argument(
-              "base mesh is not orientable (Moebius-like component): " + face_name(g) +
-              " conflicts with " + face_name(f) + " across the edge between vertices " +
-              std::to_string(e.v[0]) + " and " + std::to_string(e.v[1]) + " (component of " +
-              face_name(int(root)) + ")");
+          throw BaseMeshError(
+              g, "base mesh is not orientable (Moebius-like component): " + face_name(g) +
+                     " conflicts with " + face_name(f) + " across the edge between vertices " +
+                     std::to_string(e.v[0] + 1) + " and " + std::to_string(e.v[1] + 1) +
+                     " (component of " + face_name(int(root)) +
+                     "); a shell needs a consistent inside and outside: cut the strip open");
         }
       }
     }
@@ -217,6 +224,177 @@ BaseMesh analyze_base_mesh(const PolyMesh& input) {
   }
   b.mean_edge_length = edge_count > 0 ? total_length / static_cast<double>(edge_count) : 0.0;
   return b;
+}
+
+namespace {
+
+/// Adjacent faces whose dihedral angle is within this of 0° or 360° are folded onto each other.
+constexpr double kFoldDeg = 1.0;
+/// Two faces are in one plane when their normals are within this angle of parallel (or
+/// opposite) and every vertex of each lies within kPlaneDistance mean edge lengths of the
+/// other's plane.
+constexpr double kCoplanarDeg = 1.0;
+constexpr double kPlaneDistance = 1e-3;
+/// Coplanar faces overlap when they share more than this fraction of the smaller one's area.
+constexpr double kOverlapFraction = 1e-6;
+
+struct P2 {
+  double x, y;
+};
+
+/// Twice the signed area of the triangle (a, b, c): positive when counter-clockwise.
+double cross2(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+/// Area of a convex polygon given counter-clockwise.
+double convex_area(const std::vector<P2>& p) {
+  double a = 0;
+  for (std::size_t k = 2; k < p.size(); ++k) a += cross2(p[0], p[k - 1], p[k]);
+  return 0.5 * a;
+}
+
+/// The part of the convex polygon `p` on the left of the directed line (a, b).
+std::vector<P2> clip_left(const std::vector<P2>& p, P2 a, P2 b) {
+  std::vector<P2> out;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const P2 u = p[k], w = p[(k + 1) % p.size()];
+    const double su = cross2(a, b, u), sw = cross2(a, b, w);
+    if (su >= 0) out.push_back(u);
+    if ((su < 0) != (sw < 0)) {
+      const double t = su / (su - sw);
+      out.push_back({u.x + t * (w.x - u.x), u.y + t * (w.y - u.y)});
+    }
+  }
+  return out;
+}
+
+/// Area of the intersection of two counter-clockwise triangles.
+double triangle_overlap(const std::array<P2, 3>& s, const std::array<P2, 3>& t) {
+  std::vector<P2> p(s.begin(), s.end());
+  for (int k = 0; k < 3 && p.size() >= 3; ++k) p = clip_left(p, t[k], t[(k + 1) % 3]);
+  return p.size() >= 3 ? convex_area(p) : 0.0;
+}
+
+/// The fan triangles of a polygon from its first vertex, each counter-clockwise, with the
+/// sign of its orientation: their signed sum is the polygon's indicator function, convex or
+/// not.
+std::vector<std::pair<std::array<P2, 3>, double>> signed_fan(const std::vector<P2>& p) {
+  std::vector<std::pair<std::array<P2, 3>, double>> fan;
+  for (std::size_t k = 2; k < p.size(); ++k) {
+    const double turn = cross2(p[0], p[k - 1], p[k]);
+    if (turn > 0) fan.push_back({{p[0], p[k - 1], p[k]}, 1.0});
+    if (turn < 0) fan.push_back({{p[0], p[k], p[k - 1]}, -1.0});
+  }
+  return fan;
+}
+
+/// Area of the intersection of two simple polygons in the plane.
+double polygon_overlap(const std::vector<P2>& p, const std::vector<P2>& q) {
+  double area = 0;
+  for (const auto& [s, sign_s] : signed_fan(p))
+    for (const auto& [t, sign_t] : signed_fan(q)) area += sign_s * sign_t * triangle_overlap(s, t);
+  return area;
+}
+
+/// The face's vertices in the 2-D frame (origin c, axes u and v) of a plane.
+std::vector<P2> in_plane(const BaseMesh& b, int f, Vec3 c, Vec3 u, Vec3 v) {
+  std::vector<P2> out;
+  for (int k : b.mesh.faces[f]) {
+    const Vec3 d = b.mesh.vertices[k] - c;
+    out.push_back({dot(d, u), dot(d, v)});
+  }
+  return out;
+}
+
+/// Whether every vertex of face g lies within `tol` of face f's plane.
+bool on_plane_of(const BaseMesh& b, int f, int g, double tol) {
+  for (int k : b.mesh.faces[g])
+    if (!(std::fabs(dot(b.mesh.vertices[k] - b.centroid[f], b.normal[f])) <= tol)) return false;
+  return true;
+}
+
+/// The area that faces f and g share, when they lie in one plane; 0 otherwise.
+double coplanar_overlap(const BaseMesh& b, int f, int g) {
+  const Vec3 n = b.normal[f];
+  const double tol = kPlaneDistance * b.mean_edge_length;
+  if (!(std::fabs(dot(n, b.normal[g])) >= dmath::sincos_deg(kCoplanarDeg).cos) ||
+      !on_plane_of(b, f, g, tol) || !on_plane_of(b, g, f, tol))
+    return 0.0;
+  const Vec3 helper = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 u = normalized(cross(n, helper)), v = cross(n, u);
+  const Vec3 c = b.centroid[f];
+  return polygon_overlap(in_plane(b, f, c, u, v), in_plane(b, g, c, u, v));
+}
+
+/// Throws for an interior edge whose faces are folded back onto each other.
+void check_no_folds(const BaseMesh& b) {
+  for (std::size_t e = 0; e < b.topology.edges.size(); ++e) {
+    const double alpha = b.dihedral_deg[e];
+    if (!(alpha < kFoldDeg || alpha > 360 - kFoldDeg)) continue;  // NaN: a boundary edge
+    const MeshEdge& edge = b.topology.edges[e];
+    throw BaseMeshError(
+        edge.face[1],
+        "base mesh: " + face_name(edge.face[0]) + " and " + face_name(edge.face[1]) +
+            " are folded back onto each other across the edge between vertices " +
+            std::to_string(edge.v[0] + 1) + " and " + std::to_string(edge.v[1] + 1) +
+            fmt::format(" (dihedral angle {:.3g}°, 180° is flat): the base mesh overlaps "
+                        "itself; unfold or remove one of them",
+                        alpha));
+  }
+}
+
+/// The faces in order of their lowest x, with their bounding boxes, for a sweep.
+struct FaceBoxes {
+  std::vector<std::pair<Vec3, Vec3>> box;
+  std::vector<int> by_x;
+};
+
+FaceBoxes face_boxes(const BaseMesh& b) {
+  FaceBoxes out;
+  for (std::size_t f = 0; f < b.mesh.faces.size(); ++f)
+    out.box.push_back(bounding_box(face_points(b.mesh, b.mesh.faces[f])));
+  out.by_x.resize(out.box.size());
+  for (std::size_t f = 0; f < out.by_x.size(); ++f) out.by_x[f] = static_cast<int>(f);
+  std::sort(out.by_x.begin(), out.by_x.end(),
+            [&](int f, int g) { return out.box[f].first.x < out.box[g].first.x; });
+  return out;
+}
+
+/// Whether two boxes overlap in y and z, each widened by `slack`.
+bool boxes_meet_yz(const std::pair<Vec3, Vec3>& a, const std::pair<Vec3, Vec3>& c, double slack) {
+  return a.first.y <= c.second.y + slack && c.first.y <= a.second.y + slack &&
+         a.first.z <= c.second.z + slack && c.first.z <= a.second.z + slack;
+}
+
+/// Throws for two faces in one plane that overlap (a sweep over the faces' boxes along x).
+void check_no_coplanar_overlaps(const BaseMesh& b) {
+  const FaceBoxes boxes = face_boxes(b);
+  const double slack = kPlaneDistance * b.mean_edge_length;
+  for (std::size_t i = 0; i < boxes.by_x.size(); ++i) {
+    const int f = boxes.by_x[i];
+    for (std::size_t k = i + 1; k < boxes.by_x.size(); ++k) {
+      const int g = boxes.by_x[k];
+      if (boxes.box[g].first.x > boxes.box[f].second.x + slack) break;
+      if (!boxes_meet_yz(boxes.box[f], boxes.box[g], slack)) continue;
+      const double shared = coplanar_overlap(b, f, g);
+      const double smaller =
+          0.5 * std::min(norm(vector_area2(face_points(b.mesh, b.mesh.faces[f]))),
+                         norm(vector_area2(face_points(b.mesh, b.mesh.faces[g]))));
+      if (!(shared > kOverlapFraction * smaller)) continue;
+      const int first = std::min(f, g), second = std::max(f, g);
+      throw BaseMeshError(second, "base mesh: " + face_name(first) + " and " + face_name(second) +
+                                      " lie in one plane and overlap (by " +
+                                      fmt::format("{:.3g}", shared / smaller) +
+                                      " of the smaller one's area): the base mesh overlaps "
+                                      "itself; faces may only meet along their edges");
+    }
+  }
+}
+
+}  // namespace
+
+void check_faces_do_not_overlap(const BaseMesh& b) {
+  check_no_folds(b);
+  check_no_coplanar_overlaps(b);
 }
 
 std::vector<double> fan_diagonals(const PolyMesh& mesh, int f, int start) {

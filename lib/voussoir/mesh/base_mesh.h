@@ -2,6 +2,8 @@
 // planarity and convexity of its polygons.
 #pragma once
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "voussoir/mesh/poly_mesh.h"
@@ -45,10 +47,30 @@ struct BaseMesh {
   int least_convex_face = -1;
 };
 
-/// Analyses a polygon mesh as a base mesh. Throws std::invalid_argument (with the faces
-/// concerned) for a non-manifold edge, a non-orientable component, or a degenerate face
-/// (zero area).
+/// What analyze_base_mesh and check_faces_do_not_overlap throw for a bad base mesh: a
+/// std::invalid_argument whose message names the faces and vertices counted from 1 (as in an
+/// OBJ file), and the first face concerned, for callers that know where it came from.
+class BaseMeshError : public std::invalid_argument {
+ public:
+  BaseMeshError(int face, const std::string& message)
+      : std::invalid_argument(message), face_(face) {}
+  /// The face concerned, counted from 0.
+  int face() const { return face_; }
+
+ private:
+  int face_;
+};
+
+/// Analyses a polygon mesh as a base mesh. Throws BaseMeshError (with the faces concerned)
+/// for a face of fewer than 3 vertices or with a bad vertex index, a non-orientable component
+/// or a degenerate face (zero area); a non-manifold edge throws std::invalid_argument.
 BaseMesh analyze_base_mesh(const PolyMesh& mesh);
+
+/// Throws BaseMeshError for faces of `b` that overlap, which no shell can be built on: two
+/// adjacent faces folded back onto each other (a dihedral angle within 1° of 0° or 360°;
+/// 180° is flat), or two faces in one plane whose polygons overlap (by more than 1e-6 of
+/// the smaller one's area). For readers of base meshes; analyze_base_mesh does not check it.
+void check_faces_do_not_overlap(const BaseMesh& b);
 
 /// Lengths of the L - 3 fan diagonals of face f from its vertex `start`: to the vertices
 /// start+2, ..., start+L-2 (indices modulo L), in that order. Empty for triangles.
