@@ -33,9 +33,9 @@ struct BuildArgs {
 
 // The base mesh read, and built with the options of `args`.
 BuildResult build_from_args(const BuildArgs& args) {
-  ObjReadOptions read;
-  read.require_manifold = true;
-  const ObjData base = read_obj(args.base_mesh, read);
+  const ObjData base = read_base_mesh(args.base_mesh);
+  check_thickness(args.thickness, base.mesh, "base mesh");
+  check_cluster_counts(base.mesh, args.ke, args.kd);
   BuildOptions options;
   options.thickness = args.thickness;
   options.edge_clusters = args.ke;
@@ -83,6 +83,8 @@ void print_build_report(const BuildArgs& args, const BuildResult& r,
 // `voussoir build`: build, merge with --merge, write the outputs, report.
 int run_build(const BuildArgs& args) {
   const auto limit = limit_threads(args.threads);
+  check_output_directory(args.out, "--out");
+  if (!args.gltf.empty()) check_output_file(args.gltf, "--gltf");
   BuildResult r = build_from_args(args);
   ensure_not_an_input(args.out / "base_mesh.obj", {args.base_mesh});
   std::optional<MergeResult> merged;
@@ -128,14 +130,14 @@ Runner add_build_command(CLI::App& app) {
       ->required()
       ->check(positive_number());
   cmd->add_option("--ke", args->ke, "number of edge-length clusters K_E (default 1)")
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--kd", args->kd, "number of dihedral-angle clusters K_D (default 1)")
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--out", args->out,
                   "output directory (default voussoir-out); existing files are "
                   "replaced only when the whole build succeeded");
   cmd->add_option("--beta", args->beta, "β of Eq. 2 in degrees (default 10)")
-      ->check(positive_number());
+      ->check(number_in(0, 180, true, true));
   add_polygon_tolerance_option(
       *cmd, args->polygon_tolerance,
       "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "

@@ -6,12 +6,17 @@
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "voussoir/io/obj.h"
 
 namespace voussoir::cli {
 
@@ -79,10 +84,78 @@ inline CLI::Validator positive_number() {
       "POSITIVE");
 }
 
+/// The number `text` holds, whole (std::stod must use all of it), or nullopt.
+inline std::optional<double> whole_text_number(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+/// A validator for finite numbers >= 0 (CLI11's NonNegativeNumber lets NaN through and prints
+/// the whole range of double).
+inline CLI::Validator non_negative_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto v = whole_text_number(text);
+        return v && *v >= 0 && std::isfinite(*v) ? "" : "must be a number >= 0, got '" + text + "'";
+      },
+      "NONNEGATIVE");
+}
+
+/// A validator for finite numbers (CLI11 takes nan and inf for a double).
+inline CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto v = whole_text_number(text);
+        return v && std::isfinite(*v) ? "" : "must be a finite number, got '" + text + "'";
+      },
+      "NUMBER");
+}
+
+/// A validator for numbers in the interval from `low` to `high`, each end open or closed
+/// (CLI11's Range prints six decimals and no open ends).
+inline CLI::Validator number_in(double low, double high, bool low_open, bool high_open) {
+  const auto shortest = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return std::string(text);
+  };
+  const std::string interval =
+      (low_open ? "(" : "[") + shortest(low) + ", " + shortest(high) + (high_open ? ")" : "]");
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const auto v = whole_text_number(text);
+        const bool ok =
+            v && (low_open ? *v > low : *v >= low) && (high_open ? *v < high : *v <= high);
+        return ok ? "" : "must be a number in " + interval + ", got '" + text + "'";
+      },
+      interval);
+}
+
+/// A validator for whole numbers from `low` to 10^9; `what` completes "must be a whole
+/// number ..." in the message.
+inline CLI::Validator whole_number_at_least(int low, std::string what) {
+  return CLI::Validator(
+      [low, what](std::string& text) -> std::string {
+        long long v = 0;
+        const char* end = text.data() + text.size();
+        const auto [p, ec] = std::from_chars(text.data(), end, v);
+        if (ec != std::errc() || p != end || v < low)
+          return "must be a whole number " + what + ", got '" + text + "'";
+        if (v > 1'000'000'000) return "must be a whole number up to 1000000000, got '" + text + "'";
+        return "";
+      },
+      low == 0 ? "COUNT" : "POSITIVE");
+}
+
 /// --threads N: worker threads (0 or absent: all cores); see limit_threads().
 inline CLI::Option* add_threads_option(CLI::App& cmd, int& threads) {
   return cmd.add_option("--threads", threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_at_least(0, ">= 0 (0 = all cores)"));
 }
 
 /// --quiet, with the command's own words for what it still prints.
@@ -129,5 +202,30 @@ inline std::unique_ptr<tbb::global_control> limit_threads(int threads) {
 /// overwritten).
 void ensure_not_an_input(const std::filesystem::path& output,
                          const std::vector<std::filesystem::path>& inputs);
+
+/// The base mesh in `path`, read as every command reads one: an OBJ file of manifold edges
+/// that analyze_base_mesh accepts, without overlapping faces (check_faces_do_not_overlap).
+/// Throws InputError naming the file and the line of the face concerned.
+ObjData read_base_mesh(const std::filesystem::path& path);
+
+/// Throws InputError naming --ke or --kd when there are more clusters than values to cluster:
+/// K_E above the number of edges of `mesh`, K_D above the number of its interior edges.
+void check_cluster_counts(const PolyMesh& mesh, int edge_clusters, int dihedral_clusters);
+
+/// Throws InputError naming --thickness when `thickness` is more than the size of `mesh`
+/// (the diagonal of its bounding box); `what` names the mesh ("base mesh", "surface").
+void check_thickness(double thickness, const PolyMesh& mesh, const std::string& what);
+
+/// The message for a first argument that names no command ("" when it is an option or a
+/// command).
+std::string unknown_command(CLI::App& app, int argc, char** argv);
+
+/// Throws InputError naming `option` when the output directory `dir` cannot be made: it, or
+/// the nearest of its parents that exists, is not a directory. For a check before any work.
+void check_output_directory(const std::filesystem::path& dir, const std::string& option);
+
+/// Throws InputError naming `option` when the output file `file` cannot be written: it is a
+/// directory, or the nearest of its parents that exists is not one.
+void check_output_file(const std::filesystem::path& file, const std::string& option);
 
 }  // namespace voussoir::cli

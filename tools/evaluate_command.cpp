@@ -121,19 +121,19 @@ Runner add_evaluate_command(CLI::App& app) {
                   fmt::format("without --base-mesh: two faces are a contact when their outward "
                               "normals are within this many degrees of opposite (default {:g})",
                               defaults.max_angle_deg))
-      ->check(CLI::Range(0.0, 89.999))
+      ->check(number_in(0, 90, false, true))
       ->excludes(base);
   cmd->add_option("--contact-distance", args->contacts.max_distance,
                   fmt::format("... and every vertex of each lies within this fraction of the "
                               "smaller element's diameter from the other's plane (default {:g})",
                               defaults.max_distance))
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->excludes(base);
   cmd->add_option("--contact-overlap", args->contacts.min_overlap,
                   fmt::format("... and, projected, they share at least this fraction of the "
                               "smaller face's area (default {:g})",
                               defaults.min_overlap))
-      ->check(CLI::Range(1e-12, 1.0))
+      ->check(number_in(0, 1, true, false))
       ->excludes(base);
   add_definition_option(
       *cmd, args->definition,
@@ -156,12 +156,12 @@ Runner add_evaluate_command(CLI::App& app) {
                   "how far an element may be from convex, as a fraction of its size (a vertex "
                   "outside a face's plane or inside the hull), and still be read as its convex "
                   "hull; default 0.001")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--worst", args->worst,
                   "print the N worst contacts of each metric: elements, file components, faces, "
                   "base edge and position")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_at_least(0, ">= 0"));
   cmd->add_flag("--check", args->check, "exit with status 1 if any threshold fails");
   add_quiet_flag(*cmd, args->quiet, "print nothing on success");
   add_threads_option(*cmd, args->threads);
@@ -169,8 +169,11 @@ Runner add_evaluate_command(CLI::App& app) {
     const auto limit = limit_threads(args->threads);
     std::vector<std::filesystem::path> inputs{args->structure};
     if (!args->base_mesh.empty()) inputs.push_back(args->base_mesh);
-    for (const auto* out : {&args->json, &args->csv})
-      if (!out->empty()) ensure_not_an_input(*out, inputs);
+    for (const auto& [out, option] : {std::pair{&args->json, "--json"}, {&args->csv, "--csv"}})
+      if (!out->empty()) {
+        ensure_not_an_input(*out, inputs);
+        check_output_file(*out, option);
+      }
     MetricOptions options;
     options.definition = *parse_metric_definition(args->definition);
     options.thresholds = parse_thresholds(args->thresholds);

@@ -59,6 +59,8 @@ Runner add_export_command(CLI::App& app) {
   return [args]() -> int {
     if (args->gltf.empty() && args->fabrication.empty())
       throw InputError("export", 0, "nothing to export: give --gltf FILE or --fabrication DIR");
+    if (!args->gltf.empty()) check_output_file(args->gltf, "--gltf");
+    if (!args->fabrication.empty()) check_output_directory(args->fabrication, "--fabrication");
     write_requested_exports(args->dir, args->gltf, args->quiet);
     if (!args->fabrication.empty()) {
       const FabricationUnits units{args->units == "mm", args->mm_per_unit};

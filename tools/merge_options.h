@@ -4,7 +4,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <charconv>
 #include <string>
 
 #include "commands.h"
@@ -13,21 +12,6 @@
 #include "voussoir/io/input_error.h"
 
 namespace voussoir::cli {
-
-/// A validator for whole numbers of at least `low`; `what` completes "must be a whole number
-/// ..." in the message.
-inline CLI::Validator whole_number_at_least(int low, std::string what) {
-  return CLI::Validator(
-      [low, what](std::string& text) -> std::string {
-        long long v = 0;
-        const char* end = text.data() + text.size();
-        const auto [p, ec] = std::from_chars(text.data(), end, v);
-        if (ec != std::errc() || p != end || v < low || v > 1'000'000'000)
-          return "must be a whole number " + what + ", got '" + text + "'";
-        return "";
-      },
-      low == 0 ? "COUNT" : "POSITIVE");
-}
 
 /// Registers the merge options on `cmd`, in their own group of the help, storing into
 /// `options` (which must outlive parsing):

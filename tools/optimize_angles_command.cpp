@@ -2,10 +2,7 @@
 // `voussoir build` (rebuilt from its base_mesh.obj and the parameters in its build.json).
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,6 +16,7 @@
 #include "voussoir/build/build.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/build/merge_report.h"
+#include "voussoir/io/detail/json_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
@@ -45,32 +43,6 @@ struct BuildRecord {
   int faces = 0;      ///< counts.N
   int templates = 0;  ///< counts.K_S
 };
-
-/// The file's text parsed as JSON; a syntax error names the file and line.
-json parse_json_file(const fs::path& path) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (status.type() == fs::file_type::not_found)
-    throw InputError(path.string(), 0,
-                     "file not found (--build takes an output directory of `voussoir build`)");
-  if (status.type() == fs::file_type::directory)
-    throw InputError(path.string(), 0, "is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot read file");
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError(path.string(), 0, "cannot read file");
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based position of the offending character.
-    const std::size_t end = std::min(text.size(), e.byte > 0 ? e.byte - 1 : 0);
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
-    std::string what = e.what();
-    if (const auto colon = what.find(": "); colon != std::string::npos)
-      what = what.substr(colon + 2);
-    throw InputError(path.string(), line, "not valid JSON (" + what + ")");
-  }
-}
 
 /// Reads the named members of a build.json, with messages that name the file and member.
 class BuildJson {
@@ -136,7 +108,8 @@ class BuildJson {
 };
 
 BuildRecord read_build_record(const fs::path& path) {
-  const BuildJson j(parse_json_file(path), path);
+  const BuildJson j(
+      detail::read_json_file(path, "--build takes an output directory of `voussoir build`"), path);
   BuildRecord r;
   BuildOptions& o = r.options;
   o.thickness = j.number("parameters", "thickness", true);
@@ -169,7 +142,8 @@ void check_build_directory(const fs::path& dir) {
   std::error_code ec;
   const fs::file_status status = fs::status(dir, ec);
   if (status.type() == fs::file_type::not_found)
-    throw InputError(dir.string(), 0, "no such directory");
+    throw InputError(dir.string(), 0,
+                     "no such directory (--build takes an output directory of `voussoir build`)");
   if (status.type() != fs::file_type::directory)
     throw InputError(dir.string(), 0,
                      "not a directory (--build takes an output directory of `voussoir build`)");
@@ -179,9 +153,7 @@ void check_build_directory(const fs::path& dir) {
 // checked against the recorded N and K_S.
 BuildResult rebuild_recorded(const fs::path& dir, const BuildRecord& record) {
   const fs::path json_path = dir / "build.json", base_path = dir / "base_mesh.obj";
-  ObjReadOptions read;
-  read.require_manifold = true;
-  const ObjData base = read_obj(base_path, read);
+  const ObjData base = read_base_mesh(base_path);
   if (static_cast<int>(base.mesh.faces.size()) != record.faces)
     throw InputError(json_path.string(), 0,
                      fmt::format("records N {} but {} has {} faces: the build directory was "
@@ -221,6 +193,7 @@ int run_optimize_angles(const OptimizeAnglesArgs& args) {
   if (!args.definition.empty())
     record.options.metrics.definition = *parse_metric_definition(args.definition);
   const fs::path out = args.out.empty() ? dir / "merged" : args.out;
+  check_output_directory(out, "--out");
   ensure_not_an_input(out / "build.json", {json_path});
   ensure_not_an_input(out / "base_mesh.obj", {base_path});
 

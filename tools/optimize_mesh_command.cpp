@@ -42,9 +42,9 @@ MeshOptimizationOptions options_from_args(const OptimizeMeshArgs& args) {
 int run_optimize_mesh(const OptimizeMeshArgs& args) {
   const auto limit = limit_threads(args.threads);
   const MeshOptimizationOptions options = options_from_args(args);
-  ObjReadOptions read;
-  read.require_manifold = true;
-  const ObjData base = read_obj(args.base_mesh, read);
+  check_output_directory(args.out, "--out");
+  const ObjData base = read_base_mesh(args.base_mesh);
+  check_cluster_counts(base.mesh, options.edge_clusters, options.dihedral_clusters);
   const ObjData surface = args.surface.empty() ? base : read_obj(args.surface);
   TerminalProgress progress(args.quiet);
   MeshOptimizationResult r;
@@ -91,10 +91,10 @@ Runner add_optimize_mesh_command(CLI::App& app) {
                   "surface OBJ the vertices stay on (default: the base mesh itself)");
   cmd->add_option("--ke", o.edge_clusters, "number of edge-length clusters K_E")
       ->required()
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--kd", o.dihedral_clusters, "number of dihedral-angle clusters K_D")
       ->required()
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");
   cmd->add_option("--lambda", args->lambda,
                   "the six weights λ1..λ6: edge, dihedral, planarity, surface, smoothness, polygon "
@@ -103,27 +103,27 @@ Runner add_optimize_mesh_command(CLI::App& app) {
   cmd->add_option(
          "--tolerance", o.relative_tolerance,
          "stop a solve when the energy decreases by less than this fraction (default 1e-6)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--max-iterations", o.max_iterations, "iteration cap of each solve (default 500)")
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--max-rounds", o.max_rounds,
                   "re-clustering rounds per stage at most (default 10)")
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--max-surface-distance", o.max_surface_distance,
                   "bound on every vertex's distance to the surface (boundary vertices: to the "
                   "boundary), in mean edge lengths, enforced by the solver with adaptive "
                   "closeness weights (default: none; `voussoir run` gives 0.5)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->type_name("H");
   cmd->add_option("--time-budget", o.time_budget_seconds,
                   "stop optimising after this many seconds and return the best valid mesh so "
                   "far (the planarizing solve still runs); results then depend on the machine "
                   "(default: no limit)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->type_name("SECONDS");
   cmd->add_option("--planarize", o.planarize_factor,
                   "planarity weight factor of the final solve (default 1e4; 1 skips it)")
-      ->check(CLI::Range(1.0, 1e12));
+      ->check(number_in(1, 1e12, false, false));
   add_polygon_tolerance_option(
       *cmd, o.polygons.tolerance,
       "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "

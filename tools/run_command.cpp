@@ -82,15 +82,16 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
          "model units per tiling unit: the edge length for a --tiling (unit edges), a factor on a "
          "--tiling-file's coordinates (default 1.2 for the built-in input, else 1)")
       ->check(positive_number());
-  cmd.add_option("--rotate", args.rotate, "rotation of the tiling in degrees (counter-clockwise)");
+  cmd.add_option("--rotate", args.rotate, "rotation of the tiling in degrees (counter-clockwise)")
+      ->check(finite_number());
   cmd.add_option("--offset", args.offset,
                  "shift of the tiling in the parameter domain, X,Y (model units)");
   cmd.add_option("--thickness", args.thickness,
                  "shell thickness τ (required with an input; default 0.5 for the built-in one)")
       ->check(positive_number());
   cmd.add_option("--ke", args.ke, "K_E (give with --kd; default: the outer loop chooses)")
-      ->check(positive_number());
-  cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
+  cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(whole_number_at_least(1, ">= 1"));
   cmd.add_option("--max-surface-distance", args.max_surface_distance,
                  "the mesh optimization keeps every vertex within this many mean edge lengths of "
                  "the surface (adaptive weights), and the outer loop accepts an attempt only if it "
@@ -98,7 +99,7 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
       ->check(positive_number());
   cmd.add_option("--max-attempts", args.max_attempts,
                  "outer loop: at most this many (K_E, K_D) (default 12)")
-      ->check(positive_number());
+      ->check(whole_number_at_least(1, ">= 1"));
   cmd.add_option("--loop-time-budget", args.time_budget,
                  "outer loop: start no new attempt after this many seconds; each mesh optimization "
                  "gets what is left of them (results then depend on the machine)")
@@ -147,6 +148,7 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
     o.tiling_name = kDefaultTiling;
     o.placement.scale = args.scale > 0 ? args.scale : kDefaultScale;
     o.thickness = args.thickness > 0 ? args.thickness : kDefaultThickness;
+    check_thickness(o.thickness, o.surface, "built-in dome");
     return;
   }
   if (!(args.thickness > 0))
@@ -158,11 +160,11 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
     inputs.push_back(args.surface);
   }
   if (!args.base_mesh.empty()) {
-    ObjReadOptions read;
-    read.require_manifold = true;
-    o.base_mesh = read_obj(args.base_mesh, read).mesh;
+    o.base_mesh = read_base_mesh(args.base_mesh).mesh;
     inputs.push_back(args.base_mesh);
+    check_thickness(o.thickness, *o.base_mesh, "base mesh");
   } else if (!args.tiling_file.empty()) {
+    check_thickness(o.thickness, o.surface, "surface");
     o.tiling = read_tiling(args.tiling_file);
     inputs.push_back(args.tiling_file);
     if (!args.repeat.empty()) {
@@ -176,6 +178,7 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
       throw InputError("--tiling", 0, e.what());
     }
     o.tiling_name = args.tiling;
+    check_thickness(o.thickness, o.surface, "surface");
   } else {
     throw InputError(
         "--surface", 0,
@@ -295,6 +298,8 @@ void write_run_report(const std::filesystem::path& out, bool quiet) {
 /// Runs the pipeline as the arguments say, writes its outputs and prints its report.
 int run_command(const RunArgs& args) {
   const auto limit = limit_threads(args.threads);
+  check_output_directory(args.out, "--out");
+  if (!args.gltf.empty()) check_output_file(args.gltf, "--gltf");
   RunOptions o;
   const bool builtin = args.surface.empty() && args.base_mesh.empty();
   std::vector<std::filesystem::path> inputs;

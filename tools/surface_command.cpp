@@ -28,6 +28,11 @@ double parse_value(const std::string& option, const std::string& text) {
   const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v))
     throw InputError("--" + option, 0, fmt::format("'{}' is not a number", text));
+  if (std::fabs(v) > kMaxCoordinate)
+    throw InputError("--" + option, 0,
+                     fmt::format("{} is too large: coordinates must be at most {:g} in "
+                                 "magnitude (the readers refuse larger ones); give a smaller one",
+                                 text, kMaxCoordinate));
   return v;
 }
 
@@ -98,6 +103,7 @@ Runner add_surface_command(CLI::App& app) {
     }
     if (args->out.empty())
       throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
+    check_output_file(args->out, "--output");
     PolyMesh mesh;
     try {
       mesh = make_surface(kind->name, parameters);

@@ -72,6 +72,7 @@ Runner add_tiling_command(CLI::App& app) {
       throw InputError("--size", 0, "missing: give the rectangle to cover as W,H");
     if (args->out.empty())
       throw InputError("--output", 0, "missing: give the OBJ file to write with -o");
+    check_output_file(args->out, "--output");
     ArchimedeanTiling tiling;
     try {
       tiling = find_archimedean_tiling(args->name);
