@@ -95,7 +95,8 @@ BlockFile read_soup_blocks(const std::filesystem::path& path) {
   }
   if (!ok)
     throw InputError(name, 0,
-                     fmt::format("not a valid {} file (CGAL's reader rejected it)",
+                     fmt::format("not a valid {} file (CGAL's reader rejected it); check it in a "
+                                 "mesh viewer, or convert it to OBJ, whose reader names the line",
                                  lower_extension(path).substr(1)));
   BlockFile out;
   for (const Point& p : points) out.mesh.vertices.push_back({p.x(), p.y(), p.z()});
