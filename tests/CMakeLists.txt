@@ -64,6 +64,13 @@ add_test(NAME IncludeOrder COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(IncludeOrder PROPERTIES LABELS default)
 
+# The catalogue of bad input (tests/bad_inputs/cases.txt): each case must exit with status 2
+# and a one-line message that names the file and line, or the option, and what to do.
+add_test(NAME BadInputs COMMAND ${Python3_EXECUTABLE}
+                                ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
+                                $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(BadInputs PROPERTIES LABELS default TIMEOUT 120)
+
 # The installed package: cmake --install, then examples/evaluate built as a separate project
 # against it with find_package(voussoir), and run (scripts/check-install).
 add_test(NAME InstalledPackage COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-install ${CMAKE_BINARY_DIR})
