@@ -393,7 +393,7 @@ TEST(ObjWrite, RoundTripIsBitExact) {
   PolyMesh mesh;
   mesh.vertices = {{0.1, 1e-300, -0.0},
                    {123456789.123456789, 5e-324, -5e-324},
-                   {1.0 / 3.0, -2.2250738585072014e-308, 1.7976931348623157e308},
+                   {1.0 / 3.0, -2.2250738585072014e-308, kMaxCoordinate},  // the largest read
                    {0.30000000000000004, 1e22, -123.456e-7}};
   mesh.faces = {{0, 1, 2, 3}};
   TempDir dir("voussoir_obj_test");

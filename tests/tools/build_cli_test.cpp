@@ -192,10 +192,20 @@ TEST(BuildCli, NonManifoldBaseMeshIsBadInput) {
 
 TEST(BuildCli, ThicknessTooLargeIsBadInputNamingTheFace) {
   TempDir tmp{"voussoir_build_cli_test"};
-  const RunResult r = testing::run_cli(tmp, build_args(vault(), "100", tmp / "out"));
+  // 2 is below the vault's size (a bounding box diagonal of 2.8) but too thick for a face.
+  const RunResult r = testing::run_cli(tmp, build_args(vault(), "2", tmp / "out"));
   expect_bad_input(r, "base face ");
   EXPECT_NE(r.err.find("base_mesh.obj"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thickness is too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST(BuildCli, ThicknessAboveTheMeshSizeIsRefusedBeforeTheBuild) {
+  TempDir tmp{"voussoir_build_cli_test"};
+  const RunResult r = testing::run_cli(tmp, build_args(vault(), "100", tmp / "out"));
+  expect_bad_input(r,
+                   "--thickness: 100 is more than the size of the base mesh (its bounding box "
+                   "diagonal is 2.822)");
   EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
