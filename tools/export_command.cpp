@@ -67,6 +67,8 @@ Runner add_export_command(CLI::App& app) {
   return [args]() -> int {
     if (args->gltf.empty() && args->fabrication.empty())
       throw InputError("export", 0, "nothing to export: give --gltf FILE or --fabrication DIR");
+    if (!args->gltf.empty()) check_output_file(args->gltf, "--gltf");
+    if (!args->fabrication.empty()) check_output_directory(args->fabrication, "--fabrication");
     const std::string line = write_gltf_export(args->dir, args->gltf);
     if (!args->quiet) fmt::print("{}", line);
     if (!args->fabrication.empty()) {
