@@ -146,5 +146,23 @@ TEST(Blocks, BadFilesAreNamedWithTheProblem) {
   EXPECT_THROW(read_blocks(dir.path() / "missing.ply"), InputError);
 }
 
+TEST(Blocks, JsonTextParsesAsTheFileReads) {
+  testing::TempDir dir{"voussoir_blocks_test"};
+  write(dir.path() / "a.json", as_json());
+  const BlockFile file = read_blocks(dir.path() / "a.json");
+  const BlockFile text = parse_json_blocks(as_json(), "a.json");
+  EXPECT_EQ(text.mesh.faces, file.mesh.faces);
+  EXPECT_EQ(text.mesh.vertices, file.mesh.vertices);
+  EXPECT_EQ(text.blocks, file.blocks);
+  EXPECT_EQ(text.names, file.names);
+  EXPECT_EQ(text.face_lines, file.face_lines);
+  try {
+    parse_json_blocks("{\"blocks\": [", "t.json");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: not valid JSON"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace voussoir

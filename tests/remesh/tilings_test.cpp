@@ -419,6 +419,17 @@ TEST(ReadTiling, OrientsFacesCounterClockwiseAndDropsUnusedVertices) {
   for (const Vec3& p : m.vertices) EXPECT_EQ(p.z, 0.0);
 }
 
+TEST(ReadTiling, TextParsesAsTheFileReads) {
+  TempDir tmp{"voussoir_tilings_test"};
+  const std::string text = format_obj(archimedean_tiling("3.6.3.6", 5, 4));
+  write_text(tmp / "t.obj", text);
+  const PolyMesh file = read_tiling(tmp / "t.obj");
+  const PolyMesh parsed = parse_tiling(text, "t.obj");
+  EXPECT_EQ(parsed.faces, file.faces);
+  EXPECT_EQ(parsed.vertices, file.vertices);
+  EXPECT_THROW(parse_tiling("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "t.obj"), InputError);
+}
+
 /// read_tiling throws InputError naming the file and holding `fragment`.
 void expect_rejected(const TempDir& tmp, const std::string& file, const std::string& text,
                      const std::string& fragment) {

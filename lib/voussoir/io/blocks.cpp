@@ -125,17 +125,8 @@ void append_json_block(BlockFile& out, const nlohmann::json& block) {
   append_block(out, vertices, faces, named ? block["name"].get<std::string>() : where);
 }
 
-/// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
-BlockFile read_json_blocks(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::ifstream in(path);
-  if (!in) throw InputError(name, 0, "cannot be opened");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
-  }
+/// The blocks of a parsed JSON block file.
+BlockFile json_blocks(const nlohmann::json& j, const std::string& name) {
   if (!j.is_object() || !j.contains("blocks") || !j["blocks"].is_array() || j["blocks"].empty())
     throw InputError(name, 0,
                      "expected {\"blocks\": [ {\"vertices\": ..., \"faces\": ...}, ... ]}");
@@ -151,6 +142,20 @@ BlockFile read_json_blocks(const std::filesystem::path& path) {
   }
   if (!named) out.names.clear();
   return out;
+}
+
+/// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
+BlockFile read_json_blocks(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::ifstream in(path);
+  if (!in) throw InputError(name, 0, "cannot be opened");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
+  }
+  return json_blocks(j, name);
 }
 
 }  // namespace
@@ -195,6 +200,16 @@ BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by) {
   if (ext == ".json") return read_json_blocks(path);
   throw InputError(path.string(), 0,
                    fmt::format("unknown format '{}': use .obj, .off, .ply, .stl or .json", ext));
+}
+
+BlockFile parse_json_blocks(std::string_view text, const std::string& name) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
+  }
+  return json_blocks(j, name);
 }
 
 }  // namespace voussoir

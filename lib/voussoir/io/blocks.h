@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "voussoir/mesh/poly_mesh.h"
@@ -41,5 +42,9 @@ void append_block(BlockFile& file, const std::vector<Vec3>& vertices,
 /// of range, faces of fewer than 3 vertices, no faces, and `by` kGroup on a file without
 /// groups or with faces outside every group.
 BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by = BlocksBy::kComponent);
+
+/// Parses the text of a JSON block file as read_blocks() reads a .json file; `name` stands
+/// for the file name in error messages.
+BlockFile parse_json_blocks(std::string_view text, const std::string& name);
 
 }  // namespace voussoir

@@ -877,10 +877,10 @@ PolyMesh repeat_tiling(const PolyMesh& cell, const TilingPeriods& p,
       name);
 }
 
-PolyMesh read_tiling(const std::filesystem::path& obj) {
-  ObjReadOptions options;
-  options.require_manifold = true;
-  TilingFile t{obj.string(), read_obj(obj, options), {}};
+namespace {
+
+// read_tiling()'s checks on a parsed OBJ.
+PolyMesh checked_tiling(TilingFile& t) {
   t.used.assign(t.mesh().vertices.size(), 0);
   for (const auto& f : t.mesh().faces)
     for (int v : f) t.used[v] = 1;
@@ -888,6 +888,25 @@ PolyMesh read_tiling(const std::filesystem::path& obj) {
   orient_faces(t);
   check_tiling(t);
   return without_unused_vertices(t);
+}
+
+// A tiling's OBJ options: base-mesh-like, so manifold.
+ObjReadOptions tiling_obj_options() {
+  ObjReadOptions options;
+  options.require_manifold = true;
+  return options;
+}
+
+}  // namespace
+
+PolyMesh read_tiling(const std::filesystem::path& obj) {
+  TilingFile t{obj.string(), read_obj(obj, tiling_obj_options()), {}};
+  return checked_tiling(t);
+}
+
+PolyMesh parse_tiling(std::string_view text, const std::string& name) {
+  TilingFile t{name, parse_obj(text, name, tiling_obj_options()), {}};
+  return checked_tiling(t);
 }
 
 }  // namespace voussoir

@@ -76,6 +76,10 @@ PolyMesh archimedean_tiling(std::string_view name, double width, double height);
 /// ("FILE:LINE: problem") otherwise, and for everything read_obj rejects.
 PolyMesh read_tiling(const std::filesystem::path& obj);
 
+/// Parses tiling OBJ text as read_tiling() reads a file; `name` stands for the file name in
+/// error messages.
+PolyMesh parse_tiling(std::string_view text, const std::string& name);
+
 /// The two translations of a periodic unit cell of a tiling.
 struct TilingPeriods {
   std::array<double, 2> t1{}, t2{};
