@@ -134,6 +134,9 @@ TEST(Blocks, BadFilesAreNamedWithTheProblem) {
   expect_error("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", BlocksBy::kComponent, "not a valid off");
   expect_error("a.json", "{\"blocks\": [", BlocksBy::kComponent, "not valid JSON");
   expect_error("b.json", "{\"stones\": []}", BlocksBy::kComponent, "expected {\"blocks\"");
+  // nlohmann::json reports a number too large for a double as out_of_range, not parse_error.
+  expect_error("o.json", "{\"blocks\": [{\"vertices\": [[1e999, 0, 0]], \"faces\": []}]}",
+               BlocksBy::kComponent, "not valid JSON");
   expect_error("c.json",
                "{\"blocks\": [{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,3]]}]}",
                BlocksBy::kComponent, "block 1: face index 3 is not one of its 3 vertices");

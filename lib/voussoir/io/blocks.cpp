@@ -152,7 +152,7 @@ BlockFile read_json_blocks(const std::filesystem::path& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
   }
   return json_blocks(j, name);
@@ -206,7 +206,7 @@ BlockFile parse_json_blocks(std::string_view text, const std::string& name) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
   }
   return json_blocks(j, name);
