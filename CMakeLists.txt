@@ -14,6 +14,9 @@ endif()
 
 option(VOUSSOIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOUSSOIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer targets (tests/fuzz, run by scripts/fuzz): needs clang; everything is then built
+# with coverage instrumentation, ASan and UBSan (a UBSan report stops the run).
+option(VOUSSOIR_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 # Debian's Python, whose pytest-3 and numpy the tests use (not another python3 on PATH).
 if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
@@ -29,6 +32,14 @@ endif()
 # The certified double-double arithmetic in geometry/ relies on every floating-point
 # operation being rounded as written: no contraction into fused multiply-adds.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(VOUSSOIR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOUSSOIR_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -55,6 +66,9 @@ if(VOUSSOIR_BUILD_TESTS)
 endif()
 if(VOUSSOIR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(VOUSSOIR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # The Python module, when pybind11 and the Python headers are there (scripts/setup installs

@@ -8,6 +8,7 @@ add_executable(voussoir_tests
   cluster/kmeans1d_test.cpp
   cluster/polygon_clusters_test.cpp
   export/export_test.cpp
+  fuzz/regressions_test.cpp
   geometry/certified_test.cpp
   geometry/convex_polytope_test.cpp
   geometry/dmath_test.cpp

@@ -1,0 +1,13 @@
+// libFuzzer target: the JSON block-file reader (parse_json_blocks, what read_blocks does
+// with a .json file). See fuzz_targets.h.
+#include <tbb/global_control.h>
+
+#include <cstddef>
+
+#include "fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
+  // One input at a time: TBB's threads would only cost.
+  static tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  return voussoir::fuzz::run(voussoir::fuzz::blocks_json, data, size);
+}
