@@ -211,6 +211,11 @@ TEST(ObjRead, OverflowingCoordinate) {
   expect_error("v 1e999 0 0\n", 1, "coordinate '1e999' is not finite");
   expect_error("v 0 -1.8e308 0\n", 1, "coordinate '-1.8e308' is not finite");
   expect_error("v 0 0 1000e306\n", 1, "coordinate '1000e306' is not finite");
+  // Exponents near the limit of long long (a signed overflow, shown by the obj fuzz build).
+  expect_error("v 11e9223372036854775807 0 0\n", 1, "is not finite");
+  const ObjData tiny = parse_obj("v 0.01e-9223372036854775807 0 0\nv 1 0 0\nv 0 1 0\n", "t.obj",
+                                 {.require_faces = false});
+  EXPECT_EQ(tiny.mesh.vertices[0].x, 0.0);
 }
 
 TEST(ObjRead, FaceIndexZero) {

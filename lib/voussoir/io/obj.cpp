@@ -83,6 +83,9 @@ bool overflows(std::string_view token) {
     auto [ptr, ec] = std::from_chars(token.data() + i, token.data() + token.size(), exponent);
     (void)ptr;
     if (ec == std::errc::result_out_of_range) return !negative;
+    // |order| is at most the token's length: capping the exponent keeps order + exponent from
+    // overflowing and does not change its sign.
+    exponent = std::min(exponent, LLONG_MAX / 4);
     if (negative) exponent = -exponent;
   }
   return order + exponent >= 0;
