@@ -122,8 +122,10 @@ std::vector<std::vector<int>> merge_coplanar(const PolyMesh& m, std::vector<std:
         next[a] = b;
       }
     }
+    // Faces whose edges all cancel (their union is closed) have no boundary to merge into.
+    if (next.empty()) simple = false;
     std::vector<int> loop;
-    if (simple && !next.empty()) {
+    if (simple) {
       int v = next.begin()->first;
       for (std::size_t s = 0; s <= next.size(); ++s) {
         loop.push_back(v);
