@@ -141,6 +141,9 @@ TEST(Blocks, BadFilesAreNamedWithTheProblem) {
                BlocksBy::kComponent,
                "block 1: vertex 1 has the coordinate 1e+31, too large for the geometry");
   expect_error("b.json", "{\"stones\": []}", BlocksBy::kComponent, "expected {\"blocks\"");
+  // nlohmann::json reports a number too large for a double as out_of_range, not parse_error.
+  expect_error("o.json", "{\"blocks\": [{\"vertices\": [[1e999, 0, 0]], \"faces\": []}]}",
+               BlocksBy::kComponent, "not valid JSON");
   expect_error("c.json",
                "{\"blocks\": [{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,3]]}]}",
                BlocksBy::kComponent, "block 1: face index 3 is not one of its 3 vertices");
@@ -151,6 +154,24 @@ TEST(Blocks, BadFilesAreNamedWithTheProblem) {
   expect_error("n.obj", as_obj(false), BlocksBy::kGroup, "has no `o` or `g` lines");
   expect_error("n.off", as_off(), BlocksBy::kGroup, "blocks by group need an OBJ file");
   EXPECT_THROW(read_blocks(dir.path() / "missing.ply"), InputError);
+}
+
+TEST(Blocks, JsonTextParsesAsTheFileReads) {
+  testing::TempDir dir{"voussoir_blocks_test"};
+  write(dir.path() / "a.json", as_json());
+  const BlockFile file = read_blocks(dir.path() / "a.json");
+  const BlockFile text = parse_json_blocks(as_json(), "a.json");
+  EXPECT_EQ(text.mesh.faces, file.mesh.faces);
+  EXPECT_EQ(text.mesh.vertices, file.mesh.vertices);
+  EXPECT_EQ(text.blocks, file.blocks);
+  EXPECT_EQ(text.names, file.names);
+  EXPECT_EQ(text.face_lines, file.face_lines);
+  try {
+    parse_json_blocks("{\"blocks\": [", "t.json");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: not valid JSON"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -139,10 +139,8 @@ void append_json_block(BlockFile& out, const nlohmann::json& block) {
   append_block(out, vertices, faces, named ? block["name"].get<std::string>() : where);
 }
 
-/// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
-BlockFile read_json_blocks(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  const nlohmann::json j = detail::read_json_file(path);
+/// The blocks of a parsed JSON block file.
+BlockFile json_blocks(const nlohmann::json& j, const std::string& name) {
   if (!j.is_object() || !j.contains("blocks") || !j["blocks"].is_array() || j["blocks"].empty())
     throw InputError(name, 0,
                      "expected {\"blocks\": [ {\"vertices\": ..., \"faces\": ...}, ... ]}");
@@ -158,6 +156,11 @@ BlockFile read_json_blocks(const std::filesystem::path& path) {
   }
   if (!named) out.names.clear();
   return out;
+}
+
+/// {"blocks": [{"name", "vertices", "faces"}, ...]}: each block's faces index its vertices.
+BlockFile read_json_blocks(const std::filesystem::path& path) {
+  return json_blocks(detail::read_json_file(path), path.string());
 }
 
 }  // namespace
@@ -200,6 +203,10 @@ BlockFile read_blocks(const std::filesystem::path& path, BlocksBy by) {
   if (ext == ".json") return read_json_blocks(path);
   throw InputError(path.string(), 0,
                    fmt::format("unknown format '{}': use .obj, .off, .ply, .stl or .json", ext));
+}
+
+BlockFile parse_json_blocks(std::string_view text, const std::string& name) {
+  return json_blocks(detail::parse_json_text(text, name), name);
 }
 
 }  // namespace voussoir

@@ -41,10 +41,16 @@ nlohmann::json read_json_file(const fs::path& path, const std::string& missing_h
   if (ec || !in) throw InputError(name, 0, "cannot read file");
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw InputError(name, 0, "cannot read file");
+  return parse_json_text(text, name);
+}
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& name) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw syntax_error(name, text, e);
+    throw syntax_error(name, std::string(text), e);
+  } catch (const nlohmann::json::exception& e) {  // out_of_range for a number like 1e999
+    throw InputError(name, 0, fmt::format("not valid JSON: {}", e.what()));
   }
 }
 

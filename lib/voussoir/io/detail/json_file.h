@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -13,5 +14,9 @@ namespace voussoir::detail {
 /// unreadable file, and naming the file and line for a syntax error.
 nlohmann::json read_json_file(const std::filesystem::path& path,
                               const std::string& missing_hint = "");
+
+/// `text` parsed as JSON; throws InputError naming `name` and the line for a syntax error, and
+/// for a number too large for a double.
+nlohmann::json parse_json_text(std::string_view text, const std::string& name);
 
 }  // namespace voussoir::detail
