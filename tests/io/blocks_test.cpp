@@ -170,7 +170,8 @@ TEST(Blocks, JsonTextParsesAsTheFileReads) {
     parse_json_blocks("{\"blocks\": [", "t.json");
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("t.json: not valid JSON"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("t.json:1: not valid JSON ("), std::string::npos)
+        << e.what();
   }
 }
 
