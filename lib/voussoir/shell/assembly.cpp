@@ -71,6 +71,52 @@ double farthest(const std::vector<Vec3>& loop, Vec3 n, Vec3 c) {
   return out;
 }
 
+/// The contact between faces a and b, when they are one.
+std::optional<Contact> contact_between(const std::vector<Element>& elements, const FaceInfo& a,
+                                       const FaceInfo& b, const ContactSearchOptions& o,
+                                       double min_cos) {
+  if (dot(a.normal, b.normal) > -min_cos) return std::nullopt;
+  const double reach = o.max_distance * std::min(a.diameter, b.diameter);
+  const std::vector<Vec3>& la = elements[a.element].faces[a.face].loop;
+  const std::vector<Vec3>& lb = elements[b.element].faces[b.face].loop;
+  if (farthest(lb, a.normal, a.centroid) > reach || farthest(la, b.normal, b.centroid) > reach)
+    return std::nullopt;
+  SharedArea shared;
+  try {
+    shared = shared_area(la, a.normal, lb, b.normal);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format(
+        "contacts: the faces {} of element {} and {} of element {} cannot be intersected in "
+        "projection ({})",
+        a.face + 1, a.element + 1, b.face + 1, b.element + 1, e.what()));
+  }
+  const double area = shared.area;
+  if (!(area >= o.min_overlap * std::min(shared.area_a, shared.area_b)) || area <= 0)
+    return std::nullopt;
+  Contact c;
+  c.element = {a.element, b.element};
+  c.face = {a.face, b.face};
+  c.ends = {shared.centroid, shared.centroid};
+  return c;
+}
+
+void check_search_options(const ContactSearchOptions& o) {
+  if (!(o.max_angle_deg >= 0 && o.max_angle_deg < 90))
+    throw std::invalid_argument(
+        fmt::format("contacts: the largest angle must be at least 0 and below 90 degrees, got {}",
+                    o.max_angle_deg));
+  if (!(o.max_distance >= 0 && std::isfinite(o.max_distance)))
+    throw std::invalid_argument(fmt::format(
+        "contacts: the largest distance must be a non-negative number, got {}", o.max_distance));
+  if (!(o.min_overlap > 0 && o.min_overlap <= 1))
+    throw std::invalid_argument(fmt::format(
+        "contacts: the smallest overlap must be above 0 and at most 1, got {}", o.min_overlap));
+}
+
+}  // namespace
+
+namespace {
+
 /// A plane frame: unit normal m and two unit axes u, v with u x v = m.
 struct Frame {
   Vec3 m, u, v;
@@ -89,55 +135,33 @@ struct Frame {
   }
 };
 
-/// The contact between faces a and b, when they are one.
-std::optional<Contact> contact_between(const std::vector<Element>& elements, const FaceInfo& a,
-                                       const FaceInfo& b, const ContactSearchOptions& o,
-                                       double min_cos) {
-  if (dot(a.normal, b.normal) > -min_cos) return std::nullopt;
-  const double reach = o.max_distance * std::min(a.diameter, b.diameter);
-  const std::vector<Vec3>& la = elements[a.element].faces[a.face].loop;
-  const std::vector<Vec3>& lb = elements[b.element].faces[b.face].loop;
-  if (farthest(lb, a.normal, a.centroid) > reach || farthest(la, b.normal, b.centroid) > reach)
-    return std::nullopt;
-  const Frame frame(a.normal - b.normal);
-  const Polygon2 pa = frame.project(la), pb = frame.project(lb);
+}  // namespace
+
+SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vector<Vec3>& b,
+                       Vec3 normal_b) {
+  const Frame frame(normal_a - normal_b);
+  const Polygon2 pa = frame.project(a), pb = frame.project(b);
   MultiPolygon2 shared;
-  try {
-    bg::intersection(pa, pb, shared);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format(
-        "contacts: the faces {} of element {} and {} of element {} cannot be intersected in "
-        "projection ({})",
-        a.face + 1, a.element + 1, b.face + 1, b.element + 1, e.what()));
-  }
-  const double area = bg::area(shared);
-  if (!(area >= o.min_overlap * std::min(bg::area(pa), bg::area(pb))) || area <= 0)
-    return std::nullopt;
+  bg::intersection(pa, pb, shared);
+  SharedArea out;
+  out.normal = frame.m;
+  out.area = bg::area(shared);
+  out.area_a = bg::area(pa);
+  out.area_b = bg::area(pb);
+  if (!(out.area > 0)) return out;
   Point2 c2(0.0, 0.0);
   bg::centroid(shared, c2);
-  const double height = (dot(a.centroid, frame.m) + dot(b.centroid, frame.m)) / 2;
-  const Vec3 centre = c2.x() * frame.u + c2.y() * frame.v + height * frame.m;
-  Contact c;
-  c.element = {a.element, b.element};
-  c.face = {a.face, b.face};
-  c.ends = {centre, centre};
-  return c;
+  const double height = (dot(vertex_centroid(a), frame.m) + dot(vertex_centroid(b), frame.m)) / 2;
+  const auto lift = [&](const Point2& p) {
+    return p.x() * frame.u + p.y() * frame.v + height * frame.m;
+  };
+  out.centroid = lift(c2);
+  for (const Polygon2& piece : shared) {
+    std::vector<Vec3>& loop = out.pieces.emplace_back();
+    for (const Point2& p : piece.outer()) loop.push_back(lift(p));
+  }
+  return out;
 }
-
-void check_search_options(const ContactSearchOptions& o) {
-  if (!(o.max_angle_deg >= 0 && o.max_angle_deg < 90))
-    throw std::invalid_argument(
-        fmt::format("contacts: the largest angle must be at least 0 and below 90 degrees, got {}",
-                    o.max_angle_deg));
-  if (!(o.max_distance >= 0 && std::isfinite(o.max_distance)))
-    throw std::invalid_argument(fmt::format(
-        "contacts: the largest distance must be a non-negative number, got {}", o.max_distance));
-  if (!(o.min_overlap > 0 && o.min_overlap <= 1))
-    throw std::invalid_argument(fmt::format(
-        "contacts: the smallest overlap must be above 0 and at most 1, got {}", o.min_overlap));
-}
-
-}  // namespace
 
 std::vector<Contact> find_contacts(const std::vector<Element>& elements,
                                    const ContactSearchOptions& options) {

@@ -23,6 +23,25 @@ struct ContactSearchOptions {
   double min_overlap = 0.2;
 };
 
+/// The area two facing faces share. Both loops are projected onto the plane between them
+/// (normal along normal_a - normal_b, at the mean height of the two vertex centroids) and
+/// intersected there (Boost.Geometry).
+struct SharedArea {
+  /// The plane's unit normal, pointing out of face a (into b's element).
+  Vec3 normal;
+  /// The shared polygons on that plane (one for convex faces), open loops.
+  std::vector<std::vector<Vec3>> pieces;
+  double area = 0;    ///< their total area (0: the faces do not overlap)
+  Vec3 centroid;      ///< the centroid of the shared area
+  double area_a = 0;  ///< the area of face a projected onto the plane
+  double area_b = 0;  ///< the same for face b
+};
+
+/// The area shared by face loops a and b with unit outward normals normal_a and normal_b
+/// (nearly opposite). Throws what Boost.Geometry throws for loops it cannot intersect.
+SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vector<Vec3>& b,
+                       Vec3 normal_b);
+
 /// Every pair of faces of different elements that face each other as the options say, as
 /// contacts sorted by (element i < element j, face of i, face of j); a pair of elements may
 /// touch through several interfaces. Contact::base_edge is -1 and both Contact::ends are the
