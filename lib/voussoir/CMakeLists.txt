@@ -1,5 +1,10 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
+  analysis/analyze.cpp
+  analysis/equilibrium.cpp
+  analysis/linear_program.cpp
+  analysis/sequence.cpp
+  analysis/supports.cpp
   build/build.cpp
   build/merge_by_shape.cpp
   build/merge_clusters.cpp
@@ -63,10 +68,10 @@ target_include_directories(voussoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 # users link them too.
 target_link_libraries(voussoir
   PUBLIC gmpxx gmp Eigen3::Eigen
-  PRIVATE fmt::fmt TBB::tbb mpfr sleef
+  PRIVATE fmt::fmt TBB::tbb mpfr sleef Clp CoinUtils
           $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:Boost::headers>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR})
+target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR} ${CLP_INCLUDE_DIR})
 # certified.h's inline double-double arithmetic needs every operation rounded as written, in
 # the library and wherever its headers are compiled.
 target_compile_options(voussoir PUBLIC -ffp-contract=off)

@@ -1,0 +1,205 @@
+#include "voussoir/analysis/analyze.h"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <exception>
+
+#include "voussoir/analysis/detail/analysis_json.h"
+
+namespace voussoir {
+
+namespace {
+
+nlohmann::ordered_json vec_json(Vec3 v) { return {v.x, v.y, v.z}; }
+
+nlohmann::ordered_json resultant_json(const Analysis& a, const InterfaceResultant& r) {
+  const Interface& in = a.model.interfaces[r.interface];
+  nlohmann::ordered_json j;
+  j["elements"] = {in.element[0], in.element[1]};
+  j["contact"] = in.contact;
+  j["area"] = in.area;
+  j["centroid"] = vec_json(in.centroid);
+  j["normal"] = vec_json(in.normal);
+  j["force"] = vec_json(r.force);
+  j["normal_force"] = r.normal_force;
+  j["shear_force"] = r.shear_force;
+  j["centre"] = vec_json(r.centre);
+  j["torsion"] = r.torsion;
+  j["eccentricity"] = r.eccentricity;
+  j["eccentricity_ratio"] = r.eccentricity_ratio;
+  return j;
+}
+
+nlohmann::ordered_json sequence_json(const AssemblySequence& s) {
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < s.steps.size(); ++k) {
+    nlohmann::ordered_json j;
+    j["step"] = k + 1;
+    j["placed"] = s.steps[k].placed;
+    j["falsework"] = s.steps[k].falsework.blocks;
+    j["falsework_force"] = s.steps[k].falsework.force;
+    steps.push_back(j);
+  }
+  nlohmann::ordered_json j;
+  j["steps"] = steps;
+  j["self_supporting_from"] =
+      s.self_supporting_from > 0 ? nlohmann::ordered_json(s.self_supporting_from) : nullptr;
+  return j;
+}
+
+/// The interface with the largest eccentricity ratio, and the one with the largest shear over
+/// normal force (-1 when there is none).
+std::pair<int, int> extreme_resultants(const EquilibriumState& state) {
+  int eccentric = -1, sliding = -1;
+  double e = -1, s = -1;
+  for (int k = 0; k < static_cast<int>(state.resultants.size()); ++k) {
+    const InterfaceResultant& r = state.resultants[k];
+    if (r.eccentricity_ratio > e) e = r.eccentricity_ratio, eccentric = k;
+    const double ratio = r.normal_force > 0 ? r.shear_force / r.normal_force : 0;
+    if (ratio > s) s = ratio, sliding = k;
+  }
+  return {eccentric, sliding};
+}
+
+std::string sequence_summary(const AssemblySequence& s) {
+  int first = 0, last = 0;
+  std::size_t most = 0;
+  double force = 0;
+  for (std::size_t k = 0; k < s.steps.size(); ++k) {
+    const Falsework& f = s.steps[k].falsework;
+    if (f.blocks.empty()) continue;
+    if (first == 0) first = static_cast<int>(k) + 1;
+    last = static_cast<int>(k) + 1;
+    most = std::max(most, f.blocks.size());
+    force = std::max(force, f.force);
+  }
+  std::string out = fmt::format("  assembly: {} courses from the supports", s.steps.size());
+  if (first == 0) return out + "; every partial structure stands without falsework\n";
+  out += fmt::format("; falsework at steps {}{}, under at most {} elements ({:.4g} kN)", first,
+                     last > first ? fmt::format("–{}", last) : "", most, force / 1000);
+  if (s.self_supporting_from > 0)
+    return out + fmt::format("; self-supporting from step {}\n", s.self_supporting_from);
+  return out + "; never self-supporting\n";
+}
+
+}  // namespace
+
+const std::array<Vec3, 4>& load_directions() {
+  static const std::array<Vec3, 4> d{Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}};
+  return d;
+}
+
+const std::array<const char*, 4>& load_direction_names() {
+  static const std::array<const char*, 4> n{"+x", "-x", "+y", "-y"};
+  return n;
+}
+
+std::pair<double, int> margin(const Analysis& a) {
+  const auto it = std::min_element(a.load_factors.begin(), a.load_factors.end());
+  return {*it, static_cast<int>(it - a.load_factors.begin())};
+}
+
+Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
+  check_options(options.equilibrium);
+  Analysis a;
+  a.options = options;
+  a.model = equilibrium_model(structure, choose_supports(structure, options.supports));
+  std::array<std::exception_ptr, 5> errors;
+  tbb::parallel_for(0, 5, [&](int k) {
+    try {
+      if (k == 0)
+        a.state = solve_equilibrium(a.model, options.equilibrium);
+      else
+        a.load_factors[k - 1] =
+            largest_load_factor(a.model, options.equilibrium, load_directions()[k - 1]);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  if (options.sequence) a.sequence = assembly_sequence(a.model, options.equilibrium);
+  return a;
+}
+
+namespace detail {
+
+nlohmann::ordered_json analysis_json(const Analysis& a,
+                                     const std::vector<std::string>& element_names) {
+  const EquilibriumOptions& o = a.options.equilibrium;
+  nlohmann::ordered_json j;
+  j["options"] = {{"density", o.density},
+                  {"gravity", o.gravity},
+                  {"friction", o.friction},
+                  {"cone_sides", o.cone_sides},
+                  {"supports", describe(a.options.supports)}};
+  j["elements"] = a.model.blocks.size();
+  std::vector<int> supports;
+  for (int b = 0; b < static_cast<int>(a.model.support.size()); ++b)
+    if (a.model.support[b]) supports.push_back(b);
+  j["supports"] = supports;
+  j["interfaces"] = a.model.interfaces.size();
+  j["stands"] = a.state.stands;
+  const auto [least, direction] = margin(a);
+  nlohmann::ordered_json factors;
+  if (least >= 0) {
+    factors["least"] = least;
+    factors["direction"] = load_direction_names()[direction];
+    for (int k = 0; k < 4; ++k) factors[load_direction_names()[k]] = a.load_factors[k];
+  }
+  j["load_factor"] = least >= 0 ? factors : nullptr;
+  nlohmann::ordered_json resultants = nlohmann::ordered_json::array();
+  for (const InterfaceResultant& r : a.state.resultants) resultants.push_back(resultant_json(a, r));
+  j["resultants"] = resultants;
+  if (a.options.sequence) j["sequence"] = sequence_json(a.sequence);
+  if (!element_names.empty()) j["element_names"] = element_names;
+  return j;
+}
+
+}  // namespace detail
+
+std::string analysis_to_json(const Analysis& a, const std::vector<std::string>& element_names) {
+  return detail::analysis_json(a, element_names).dump(2) + "\n";
+}
+
+std::string analysis_summary(const Analysis& a) {
+  const EquilibriumOptions& o = a.options.equilibrium;
+  const int supports =
+      static_cast<int>(std::count(a.model.support.begin(), a.model.support.end(), 1));
+  std::string out = fmt::format(
+      "equilibrium under self-weight: {} elements, {} supports ({}), {} interfaces; μ {:g}, "
+      "{}-sided friction pyramids, {:g} kg/m^3\n",
+      a.model.blocks.size(), supports, describe(a.options.supports), a.model.interfaces.size(),
+      o.friction, o.cone_sides, o.density);
+  if (!a.state.stands) {
+    out +=
+        "  stands: no (no equilibrium with compressive contact forces within the friction "
+        "cones)\n";
+  } else {
+    const auto [least, direction] = margin(a);
+    out += fmt::format(
+        "  stands: yes; horizontal load factor {:.4g} ({}; +x {:.4g}, -x {:.4g}, "
+        "+y {:.4g}, -y {:.4g})\n",
+        least, load_direction_names()[direction], a.load_factors[0], a.load_factors[1],
+        a.load_factors[2], a.load_factors[3]);
+    const auto [eccentric, sliding] = extreme_resultants(a.state);
+    if (eccentric >= 0) {
+      const InterfaceResultant& e = a.state.resultants[eccentric];
+      const InterfaceResultant& s = a.state.resultants[sliding];
+      const Interface& ie = a.model.interfaces[e.interface];
+      const Interface& is = a.model.interfaces[s.interface];
+      out += fmt::format(
+          "  largest eccentricity ratio {:.3f} (elements {} and {}); largest shear / normal "
+          "force {:.3f} (elements {} and {})\n",
+          e.eccentricity_ratio, ie.element[0] + 1, ie.element[1] + 1,
+          s.normal_force > 0 ? s.shear_force / s.normal_force : 0.0, is.element[0] + 1,
+          is.element[1] + 1);
+    }
+  }
+  if (a.options.sequence) out += sequence_summary(a.sequence);
+  return out;
+}
+
+}  // namespace voussoir

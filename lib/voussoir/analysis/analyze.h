@@ -1,0 +1,54 @@
+// `voussoir analyze`: will it stand, and can it be built — the equilibrium of a structure
+// under self-weight, its margin against horizontal load and an assembly sequence with
+// falsework (docs/analysis.md).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "voussoir/analysis/equilibrium.h"
+#include "voussoir/analysis/sequence.h"
+#include "voussoir/analysis/supports.h"
+
+namespace voussoir {
+
+struct AnalysisOptions {
+  EquilibriumOptions equilibrium;
+  SupportChoice supports;
+  bool sequence = true;  ///< also the assembly sequence
+};
+
+/// The four horizontal directions the margin is measured in: +x, -x, +y, -y.
+const std::array<Vec3, 4>& load_directions();
+/// "+x", "-x", "+y", "-y".
+const std::array<const char*, 4>& load_direction_names();
+
+struct Analysis {
+  AnalysisOptions options;
+  EquilibriumModel model;
+  EquilibriumState state;  ///< under self-weight
+  /// The largest horizontal load factor along each of load_directions() (-1: it does not
+  /// stand under self-weight).
+  std::array<double, 4> load_factors{-1, -1, -1, -1};
+  AssemblySequence sequence;  ///< when options.sequence
+};
+
+/// The margin: the least of the load factors, and its direction's index.
+std::pair<double, int> margin(const Analysis& analysis);
+
+/// Chooses the supports, builds the model and solves it (the LPs in parallel; the result does
+/// not depend on the number of threads). Throws InputError for a support choice that does not
+/// fit the structure, std::invalid_argument for options out of range.
+Analysis analyze(const Structure& structure, const AnalysisOptions& options);
+
+/// JSON: options, counts, supports, the verdict, the load factors, every interface's
+/// resultant and the assembly sequence. Elements are numbered from 0, as in the metrics' JSON;
+/// lengths in the structure's units, forces in N.
+std::string analysis_to_json(const Analysis& analysis,
+                             const std::vector<std::string>& element_names = {});
+
+/// A readable summary (several lines, each ending with a newline); elements numbered from 1.
+std::string analysis_summary(const Analysis& analysis);
+
+}  // namespace voussoir

@@ -1,0 +1,39 @@
+// A linear program in column form and its solution by CLP (COIN-OR), kept behind this small
+// interface so that CLP's headers stay in one .cpp file (linear_program.cpp).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+namespace voussoir::detail {
+
+/// minimise cost·x subject to row_lower <= A x <= row_upper, column_lower <= x <= column_upper.
+struct LinearProgram {
+  std::vector<double> row_lower, row_upper;
+  /// Columns of A in compressed form: column c holds entries start[c] .. start[c + 1] - 1.
+  std::vector<int> start{0}, row;
+  std::vector<double> value;
+  std::vector<double> column_lower, column_upper, cost;
+
+  /// Adds a row with these bounds; returns its index.
+  int add_row(double lower, double upper);
+  /// Adds a column (entries as (row, value), zeros skipped); returns its index.
+  int add_column(double lower, double upper, double cost,
+                 const std::vector<std::pair<int, double>>& entries);
+  int columns() const { return static_cast<int>(cost.size()); }
+};
+
+enum class LpStatus { kOptimal, kInfeasible, kUnbounded, kFailed };
+
+struct LpSolution {
+  LpStatus status = LpStatus::kFailed;
+  std::vector<double> x;  ///< the columns' values (when optimal)
+  double objective = 0;
+};
+
+/// Solves the program with CLP's dual simplex. Deterministic: no time limit, and CLP's
+/// scaling and perturbation off, so that no CPU-dispatched libm function is on its path
+/// (measured by interposing them: no call of pow, exp, log, log10, sin, cos or atan).
+LpSolution solve(const LinearProgram& lp);
+
+}  // namespace voussoir::detail

@@ -1,0 +1,348 @@
+#include "voussoir/analysis/equilibrium.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "voussoir/analysis/detail/linear_program.h"
+#include "voussoir/geometry/dmath.h"
+#include "voussoir/mesh/polygon.h"
+#include "voussoir/shell/assembly.h"
+
+namespace voussoir {
+
+namespace {
+
+using detail::LinearProgram;
+using detail::LpSolution;
+using detail::LpStatus;
+
+/// A falsework wrench below this (in units of the block's weight and size) is none: CLP's
+/// feasibility tolerance is 1e-7 on the scaled rows.
+constexpr double kFalseworkTolerance = 1e-6;
+
+/// An interface's force points and the edges of its friction pyramid (unit normal part).
+struct InterfaceCone {
+  std::vector<Vec3> points;
+  std::vector<Vec3> generators;
+};
+
+/// The first tangent axis of a friction pyramid: the steepest descent on the interface plane
+/// (where a block slides under its weight), or the x axis on it for a level interface.
+Vec3 descent_axis(Vec3 n) {
+  const Vec3 down{0, 0, -1};
+  const Vec3 t = down - dot(down, n) * n;
+  if (norm(t) > 1e-6) return normalized(t);
+  const Vec3 x{1, 0, 0};
+  const Vec3 tx = x - dot(x, n) * n;
+  return normalized(norm(tx) > 1e-6 ? tx : Vec3{0, 1, 0} - n.y * n);
+}
+
+/// The corners of a polygon without those closer than `spacing` to the last one kept (the
+/// short edges where two nearly equal faces' outlines cross): fewer forces, and a polygon
+/// inside the original one, so the equilibrium stays on the safe side.
+std::vector<Vec3> force_points(const std::vector<Vec3>& polygon, double spacing) {
+  std::vector<Vec3> out;
+  for (const Vec3& p : polygon)
+    if (out.empty() || norm(p - out.back()) >= spacing) out.push_back(p);
+  while (out.size() > 3 && norm(out.back() - out.front()) < spacing) out.pop_back();
+  return out.size() >= 3 ? out : polygon;
+}
+
+double polygon_diameter(const std::vector<Vec3>& polygon) {
+  double d = 0;
+  for (const Vec3& a : polygon)
+    for (const Vec3& b : polygon) d = std::max(d, norm(a - b));
+  return d;
+}
+
+InterfaceCone interface_cone(const Interface& in, const EquilibriumOptions& o) {
+  InterfaceCone cone;
+  for (const auto& polygon : in.polygons) {
+    const std::vector<Vec3> points =
+        force_points(polygon, o.point_spacing * polygon_diameter(polygon));
+    cone.points.insert(cone.points.end(), points.begin(), points.end());
+  }
+  const Vec3 t1 = descent_axis(in.normal), t2 = cross(in.normal, t1);
+  for (int k = 0; k < o.cone_sides; ++k) {
+    const dmath::SinCos sc = dmath::sincos(2 * std::numbers::pi * k / o.cone_sides);
+    cone.generators.push_back(in.normal + o.friction * (sc.cos * t1 + sc.sin * t2));
+  }
+  return cone;
+}
+
+/// The equilibrium rows of the placed free blocks and their columns: six rows per block (force
+/// / reference weight, moment about its centroid / (reference weight x reference size)); one
+/// column per interface point and pyramid edge (its normal force in reference weights); per
+/// block twelve falsework columns (the six components of a wrench on it, positive and negative
+/// parts, in units of its weight and size); and the load factor λ of a horizontal load along
+/// `direction` (fixed at 0 until released).
+struct EquilibriumLp {
+  LinearProgram lp;
+  std::vector<int> first_row;  ///< per block: its first row, -1 when it has no equations
+  /// per interface: its first column, -1 when it is not in the program
+  std::vector<int> first_column;
+  std::vector<InterfaceCone> cones;
+  std::vector<std::pair<int, int>> falsework;  ///< (block, its first falsework column)
+  int lambda = -1;                             ///< the load factor's column
+  double weight = 1, size = 1;                 ///< the reference weight and size
+};
+
+double block_weight(const BlockMass& b, const EquilibriumOptions& o) {
+  return o.density * o.gravity * b.volume;
+}
+
+bool is_placed(const std::vector<char>& placed, int b) { return placed.empty() || placed[b]; }
+
+void add_interface_columns(EquilibriumLp& e, const EquilibriumModel& m, int i) {
+  const Interface& in = m.interfaces[i];
+  e.first_column[i] = e.lp.columns();
+  for (const Vec3& p : e.cones[i].points)
+    for (const Vec3& d : e.cones[i].generators) {
+      std::vector<std::pair<int, double>> entries;
+      for (int side = 0; side < 2; ++side) {
+        const int b = in.element[side], r = e.first_row[b];
+        if (r < 0) continue;
+        const double s = side == 1 ? 1.0 : -1.0;
+        const Vec3 f = s * d, mo = cross(p - m.blocks[b].centroid, f) / e.size;
+        for (int k = 0; k < 3; ++k) entries.emplace_back(r + k, f[k]);
+        for (int k = 0; k < 3; ++k) entries.emplace_back(r + 3 + k, mo[k]);
+      }
+      e.lp.add_column(0, std::numeric_limits<double>::infinity(), 0, entries);
+    }
+}
+
+void add_block_rows(EquilibriumLp& e, const EquilibriumModel& m, const EquilibriumOptions& o,
+                    const std::vector<char>& placed, Vec3 load) {
+  const int n = static_cast<int>(m.blocks.size());
+  double weight = 0, size = 0;
+  for (const BlockMass& b : m.blocks) weight += block_weight(b, o), size += b.size;
+  e.weight = n > 0 && weight > 0 ? weight / n : 1;
+  e.size = n > 0 && size > 0 ? size / n : 1;
+  e.first_row.assign(n, -1);
+  for (int b = 0; b < n; ++b) {
+    if (m.support[b] || !is_placed(placed, b)) continue;
+    e.first_row[b] = static_cast<int>(e.lp.row_lower.size());
+    const double w = block_weight(m.blocks[b], o) / e.weight;
+    const Vec3 rhs = w * (Vec3{0, 0, 1} - load);
+    for (int k = 0; k < 3; ++k) e.lp.add_row(rhs[k], rhs[k]);
+    for (int k = 0; k < 3; ++k) e.lp.add_row(0, 0);
+  }
+}
+
+void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
+                                    const EquilibriumOptions& o, Vec3 direction,
+                                    bool with_falsework) {
+  std::vector<std::pair<int, double>> lambda;
+  for (int b = 0; b < static_cast<int>(m.blocks.size()); ++b) {
+    const int r = e.first_row[b];
+    if (r < 0) continue;
+    const double w = block_weight(m.blocks[b], o) / e.weight;
+    const double moment_unit = w * m.blocks[b].size / e.size;
+    for (int k = 0; k < 3; ++k) lambda.emplace_back(r + k, w * direction[k]);
+    if (!with_falsework) continue;
+    e.falsework.emplace_back(b, e.lp.columns());
+    for (int k = 0; k < 6; ++k)
+      for (double sign : {1.0, -1.0})
+        e.lp.add_column(0, std::numeric_limits<double>::infinity(), 1,
+                        {{r + k, sign * (k < 3 ? w : moment_unit)}});
+  }
+  e.lambda = e.lp.add_column(0, 0, 0, lambda);
+}
+
+/// The program for the placed blocks under self-weight plus load·weight; its objective is the
+/// falsework's (the sum of its wrench components).
+EquilibriumLp equilibrium_lp(const EquilibriumModel& m, const EquilibriumOptions& o,
+                             const std::vector<char>& placed, Vec3 load, Vec3 direction,
+                             bool with_falsework) {
+  EquilibriumLp e;
+  add_block_rows(e, m, o, placed, load);
+  e.first_column.assign(m.interfaces.size(), -1);
+  e.cones.resize(m.interfaces.size());
+  for (int i = 0; i < static_cast<int>(m.interfaces.size()); ++i) {
+    const auto [a, b] = m.interfaces[i].element;
+    if (!is_placed(placed, a) || !is_placed(placed, b) || (m.support[a] && m.support[b])) continue;
+    e.cones[i] = interface_cone(m.interfaces[i], o);
+    add_interface_columns(e, m, i);
+  }
+  add_falsework_and_load_columns(e, m, o, direction, with_falsework);
+  return e;
+}
+
+LpSolution solved(LpSolution s) {
+  if (s.status != LpStatus::kOptimal)
+    throw std::runtime_error("equilibrium: the linear program could not be solved (CLP)");
+  return s;
+}
+
+/// The blocks whose falsework wrench is not zero in solution s, and the falsework's force.
+Falsework needed_falsework(const EquilibriumLp& e, const EquilibriumModel& m,
+                           const EquilibriumOptions& o, const LpSolution& s) {
+  Falsework out;
+  for (const auto& [b, c] : e.falsework) {
+    std::array<double, 6> v{};
+    double total = 0;
+    for (int k = 0; k < 6; ++k) v[k] = s.x[c + 2 * k] - s.x[c + 2 * k + 1], total += std::abs(v[k]);
+    if (total <= kFalseworkTolerance) continue;
+    out.blocks.push_back(b);
+    out.force += norm(block_weight(m.blocks[b], o) * Vec3{v[0], v[1], v[2]});
+  }
+  return out;
+}
+
+/// Distance from c along unit u (in the polygons' plane) to the nearest polygon edge.
+double distance_to_edge(const Interface& in, Vec3 c, Vec3 u) {
+  double best = std::numeric_limits<double>::infinity();
+  const Vec3 w = cross(in.normal, u);
+  for (const auto& polygon : in.polygons)
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const Vec3 a = polygon[k] - c, b = polygon[(k + 1) % polygon.size()] - c;
+      const double wa = dot(a, w), wb = dot(b, w);
+      if ((wa > 0) == (wb > 0) || wa == wb) continue;
+      const double t = wa / (wa - wb), along = dot(a + t * (b - a), u);
+      if (along > 0) best = std::min(best, along);
+    }
+  return best;
+}
+
+InterfaceResultant resultant(const EquilibriumLp& e, const EquilibriumModel& m,
+                             const std::vector<double>& x, int i) {
+  const Interface& in = m.interfaces[i];
+  const InterfaceCone& cone = e.cones[i];
+  InterfaceResultant r;
+  r.interface = i;
+  Vec3 moment_point{0, 0, 0};
+  int column = e.first_column[i];
+  for (const Vec3& p : cone.points) {
+    double normal = 0;
+    for (const Vec3& d : cone.generators) {
+      const double alpha = std::max(0.0, x[column++]) * e.weight;
+      r.force = r.force + alpha * d;
+      normal += alpha;
+    }
+    r.normal_force += normal;
+    moment_point = moment_point + normal * (p - in.centroid);
+  }
+  r.shear_force = norm(r.force - r.normal_force * in.normal);
+  r.centre = in.centroid;
+  if (r.normal_force > 0) r.centre = in.centroid + moment_point / r.normal_force;
+  column = e.first_column[i];
+  for (const Vec3& p : cone.points)
+    for (const Vec3& d : cone.generators)
+      r.torsion += dot(cross(p - r.centre, std::max(0.0, x[column++]) * e.weight * d), in.normal);
+  const Vec3 offset = r.centre - in.centroid;
+  r.eccentricity = norm(offset);
+  if (r.eccentricity > 0) {
+    const double reach = distance_to_edge(in, in.centroid, offset / r.eccentricity);
+    r.eccentricity_ratio = std::isfinite(reach) ? r.eccentricity / reach : 1;
+  }
+  return r;
+}
+
+}  // namespace
+
+BlockMass block_mass(const Element& element) {
+  BlockMass out;
+  Vec3 ref{0, 0, 0};
+  std::size_t count = 0;
+  std::vector<Vec3> all;
+  for (const ElementFace& f : element.faces)
+    for (const Vec3& p : f.loop) ref = ref + p, ++count, all.push_back(p);
+  if (count == 0) return out;
+  ref = ref / static_cast<double>(count);
+  Vec3 moment{0, 0, 0};
+  for (const ElementFace& f : element.faces)
+    for (std::size_t k = 1; k + 1 < f.loop.size(); ++k) {
+      const Vec3 a = f.loop[0] - ref, b = f.loop[k] - ref, c = f.loop[k + 1] - ref;
+      const double v = dot(a, cross(b, c)) / 6;
+      out.volume += v;
+      moment = moment + (v / 4) * (a + b + c);
+    }
+  out.centroid = out.volume > 0 ? ref + moment / out.volume : ref;
+  const auto [lo, hi] = bounding_box(all);
+  out.size = norm(hi - lo);
+  return out;
+}
+
+std::vector<Interface> structure_interfaces(const Structure& structure) {
+  std::vector<Interface> out;
+  for (int c = 0; c < static_cast<int>(structure.contacts.size()); ++c) {
+    const Contact& contact = structure.contacts[c];
+    const std::vector<Vec3>& a = structure.elements[contact.element[0]].faces[contact.face[0]].loop;
+    const std::vector<Vec3>& b = structure.elements[contact.element[1]].faces[contact.face[1]].loop;
+    SharedArea shared = shared_area(a, newell_normal(a), b, newell_normal(b));
+    if (!(shared.area > 0)) continue;
+    Interface in;
+    in.element = contact.element;
+    in.contact = c;
+    in.normal = shared.normal;
+    in.polygons = std::move(shared.pieces);
+    in.centroid = shared.centroid;
+    in.area = shared.area;
+    out.push_back(std::move(in));
+  }
+  return out;
+}
+
+EquilibriumModel equilibrium_model(const Structure& structure, const std::vector<char>& support) {
+  if (support.size() != structure.elements.size())
+    throw std::invalid_argument(fmt::format("equilibrium: {} support flags for {} elements",
+                                            support.size(), structure.elements.size()));
+  EquilibriumModel m;
+  for (const Element& e : structure.elements) m.blocks.push_back(block_mass(e));
+  m.interfaces = structure_interfaces(structure);
+  m.support = support;
+  return m;
+}
+
+void check_options(const EquilibriumOptions& o) {
+  if (!(o.density > 0 && std::isfinite(o.density)))
+    throw std::invalid_argument(
+        fmt::format("equilibrium: the density must be a positive number, got {}", o.density));
+  if (!(o.gravity > 0 && std::isfinite(o.gravity)))
+    throw std::invalid_argument(
+        fmt::format("equilibrium: gravity must be a positive number, got {}", o.gravity));
+  if (!(o.friction >= 0 && std::isfinite(o.friction)))
+    throw std::invalid_argument(fmt::format(
+        "equilibrium: the friction coefficient must be a non-negative number, got {}", o.friction));
+  if (o.cone_sides < 3 || o.cone_sides > 64)
+    throw std::invalid_argument(
+        fmt::format("equilibrium: the friction pyramid needs 3 to 64 sides, got {}", o.cone_sides));
+}
+
+EquilibriumState solve_equilibrium(const EquilibriumModel& model, const EquilibriumOptions& options,
+                                   Vec3 load, const std::vector<char>& placed) {
+  check_options(options);
+  const EquilibriumLp e = equilibrium_lp(model, options, placed, load, {}, true);
+  const LpSolution s = solved(detail::solve(e.lp));
+  EquilibriumState state;
+  state.stands = needed_falsework(e, model, options, s).blocks.empty();
+  if (!state.stands) return state;
+  for (int i = 0; i < static_cast<int>(model.interfaces.size()); ++i)
+    if (e.first_column[i] >= 0) state.resultants.push_back(resultant(e, model, s.x, i));
+  return state;
+}
+
+double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
+                           Vec3 direction, double cap) {
+  check_options(options);
+  EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, false);
+  e.lp.column_upper[e.lambda] = cap;
+  e.lp.cost[e.lambda] = -1;
+  const LpSolution s = detail::solve(e.lp);
+  if (s.status == LpStatus::kInfeasible) return -1;
+  return std::min(cap, std::max(0.0, solved(s).x[e.lambda]));
+}
+
+Falsework least_falsework(const EquilibriumModel& model, const EquilibriumOptions& options,
+                          const std::vector<char>& placed) {
+  check_options(options);
+  const EquilibriumLp e = equilibrium_lp(model, options, placed, {}, {}, true);
+  return needed_falsework(e, model, options, solved(detail::solve(e.lp)));
+}
+
+}  // namespace voussoir

@@ -1,0 +1,67 @@
+#include "voussoir/analysis/sequence.h"
+
+#include <tbb/parallel_for.h>
+
+#include <exception>
+#include <mutex>
+
+namespace voussoir {
+
+std::vector<std::vector<int>> courses(const EquilibriumModel& model) {
+  const int n = static_cast<int>(model.blocks.size());
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Interface& in : model.interfaces) {
+    neighbours[in.element[0]].push_back(in.element[1]);
+    neighbours[in.element[1]].push_back(in.element[0]);
+  }
+  std::vector<int> distance(n, -1), frontier;
+  for (int b = 0; b < n; ++b)
+    if (model.support[b]) distance[b] = 0, frontier.push_back(b);
+  std::vector<std::vector<int>> out;
+  while (!frontier.empty()) {
+    std::vector<int> next;
+    for (int b : frontier)
+      for (int c : neighbours[b])
+        if (distance[c] < 0) distance[c] = distance[b] + 1, next.push_back(c);
+    std::sort(next.begin(), next.end());
+    if (!next.empty()) out.push_back(next);
+    frontier = std::move(next);
+  }
+  std::vector<int> unreached;
+  for (int b = 0; b < n; ++b)
+    if (distance[b] < 0) unreached.push_back(b);
+  if (!unreached.empty()) out.push_back(unreached);
+  return out;
+}
+
+AssemblySequence assembly_sequence(const EquilibriumModel& model,
+                                   const EquilibriumOptions& options) {
+  const std::vector<std::vector<int>> order = courses(model);
+  AssemblySequence out;
+  out.steps.resize(order.size());
+  std::vector<std::vector<char>> placed(order.size());
+  std::vector<char> so_far = model.support;
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    for (int b : order[s]) so_far[b] = 1;
+    placed[s] = so_far;
+    out.steps[s].placed = order[s];
+  }
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t s) {
+    try {
+      out.steps[s].falsework = least_falsework(model, options, placed[s]);
+    } catch (...) {
+      const std::lock_guard lock(error_mutex);
+      if (!first_error) first_error = std::current_exception();
+    }
+  });
+  if (first_error) std::rethrow_exception(first_error);
+  for (int s = static_cast<int>(out.steps.size()); s > 0; --s) {
+    if (!out.steps[s - 1].falsework.blocks.empty()) break;
+    out.self_supporting_from = s;
+  }
+  return out;
+}
+
+}  // namespace voussoir

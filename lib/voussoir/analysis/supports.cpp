@@ -1,0 +1,107 @@
+#include "voussoir/analysis/supports.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <limits>
+
+#include "voussoir/io/input_error.h"
+#include "voussoir/mesh/topology.h"
+
+namespace voussoir {
+
+namespace {
+
+std::vector<char> boundary_elements(const Structure& s) {
+  if (s.base_mesh.faces.empty())
+    throw InputError("--supports", 0,
+                     "'boundary' needs the base mesh (--base-mesh); without one give "
+                     "'z-below H' or a file of element numbers");
+  const MeshTopology topology = build_topology(s.base_mesh);
+  std::vector<char> out(s.elements.size(), 0);
+  for (const MeshEdge& e : topology.edges)
+    if (e.is_boundary()) out[e.face[0]] = 1;
+  return out;
+}
+
+std::vector<char> elements_below(const Structure& s, double height) {
+  std::vector<char> out(s.elements.size(), 0);
+  for (std::size_t e = 0; e < s.elements.size(); ++e)
+    for (const ElementFace& f : s.elements[e].faces)
+      for (const Vec3& p : f.loop)
+        if (p.z <= height) out[e] = 1;
+  return out;
+}
+
+std::vector<char> listed_elements(const Structure& s, const SupportChoice& c) {
+  std::vector<char> out(s.elements.size(), 0);
+  for (int n : c.elements) {
+    if (n < 1 || n > static_cast<int>(s.elements.size()))
+      throw InputError(c.source, 0,
+                       fmt::format("support {} is not an element: the structure has elements 1 "
+                                   "to {}",
+                                   n, s.elements.size()));
+    out[n - 1] = 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<char> choose_supports(const Structure& structure, const SupportChoice& choice) {
+  std::vector<char> out = choice.rule == SupportRule::kBoundary ? boundary_elements(structure)
+                          : choice.rule == SupportRule::kBelow
+                              ? elements_below(structure, choice.height)
+                              : listed_elements(structure, choice);
+  if (std::find(out.begin(), out.end(), 1) == out.end())
+    throw InputError(choice.rule == SupportRule::kList ? choice.source : "--supports", 0,
+                     fmt::format("{} makes no element a support; the structure would float "
+                                 "(choose supports on the ground)",
+                                 describe(choice)));
+  return out;
+}
+
+SupportChoice read_support_list(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, "cannot open the supports file");
+  SupportChoice c;
+  c.rule = SupportRule::kList;
+  c.source = path.string();
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::size_t pos = 0;
+    while ((pos = line.find_first_not_of(" \t\r", pos)) != std::string::npos) {
+      const std::size_t end = std::min(line.find_first_of(" \t\r", pos), line.size());
+      int v = 0;
+      const auto [p, ec] = std::from_chars(line.data() + pos, line.data() + end, v);
+      if (ec != std::errc() || p != line.data() + end)
+        throw InputError(path.string(), number,
+                         fmt::format("'{}' is not an element number; list element numbers "
+                                     "(from 1) separated by spaces or commas",
+                                     line.substr(pos, end - pos)));
+      c.elements.push_back(v);
+      pos = end;
+    }
+  }
+  if (c.elements.empty())
+    throw InputError(path.string(), 0, "lists no element; list the supports' element numbers");
+  return c;
+}
+
+std::string describe(const SupportChoice& choice) {
+  switch (choice.rule) {
+    case SupportRule::kBoundary:
+      return "boundary";
+    case SupportRule::kBelow:
+      return fmt::format("z-below {:g}", choice.height);
+    case SupportRule::kList:
+      return fmt::format("file {}", choice.source);
+  }
+  return "";
+}
+
+}  // namespace voussoir

@@ -1,0 +1,272 @@
+// Rigid-block equilibrium against closed forms: the minimum thickness of a semicircular arch
+// (Milankovitch), a block sliding on an incline at tan φ = μ, a two-block tower tipping under
+// horizontal load; equilibrium of the reported forces, compression only, supports, the
+// assembly sequence, and clear errors.
+#include "voussoir/analysis/equilibrium.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fixtures.h"
+#include "voussoir/analysis/analyze.h"
+#include "voussoir/analysis/sequence.h"
+#include "voussoir/geometry/dmath.h"
+#include "voussoir/io/input_error.h"
+#include "voussoir/shell/assembly.h"
+
+namespace voussoir {
+namespace {
+
+using testing::add_box;
+using testing::add_hexahedron;
+using testing::box_corners;
+
+/// A block [lo, hi] in the frame (u, v, w) at the origin: corner i is
+/// (bit 0 ? hi.x : lo.x) u + (bit 1 ? hi.y : lo.y) v + (bit 2 ? hi.z : lo.z) w.
+std::array<Vec3, 8> framed_box(Vec3 lo, Vec3 hi, Vec3 u, Vec3 v, Vec3 w) {
+  std::array<Vec3, 8> out;
+  const std::array<Vec3, 8> c = box_corners(lo, hi);
+  for (int i = 0; i < 8; ++i) out[i] = c[i].x * u + c[i].y * v + c[i].z * w;
+  return out;
+}
+
+/// The structure of the blocks of `mesh` (contacts from the geometry), the listed ones fixed.
+EquilibriumModel model_of(const PolyMesh& mesh, const std::vector<int>& supports) {
+  const Structure s = make_assembly(mesh, "test");
+  std::vector<char> fixed(s.elements.size(), 0);
+  for (int b : supports) fixed.at(b) = 1;
+  return equilibrium_model(s, fixed);
+}
+
+/// A semicircular arch of n voussoirs (centre-line radius 1, thickness t, depth 0.2, radial
+/// joints, symmetric to the bit) on two abutments (blocks 0 and 1, below the springings).
+PolyMesh semicircular_arch(int n, double t) {
+  PolyMesh m;
+  const double d = 0.1, inner = 1 - t / 2, outer = 1 + t / 2;
+  add_box(m, {inner - 0.2, -d, -0.3}, {outer + 0.2, d, 0});
+  add_box(m, {-outer - 0.2, -d, -0.3}, {-inner + 0.2, d, 0});
+  const auto joint = [&](int k) {  // cos and sin of joint k's angle, mirrored exactly
+    if (2 * k > n) {
+      const dmath::SinCos sc = dmath::sincos(std::numbers::pi * (n - k) / n);
+      return dmath::SinCos{sc.sin, -sc.cos};
+    }
+    return dmath::sincos(std::numbers::pi * k / n);
+  };
+  for (int k = 0; k < n; ++k) {
+    const dmath::SinCos a = joint(k), b = joint(k + 1);
+    std::array<Vec3, 8> c;
+    for (int i = 0; i < 8; ++i) {
+      const dmath::SinCos& s = (i & 1) ? b : a;
+      const double r = (i & 4) ? outer : inner, y = (i & 2) ? -d : d;
+      c[i] = {r * s.cos, y, r * s.sin};
+    }
+    add_hexahedron(m, c);
+  }
+  return m;
+}
+
+bool arch_stands(int n, double t, const EquilibriumOptions& o) {
+  return solve_equilibrium(model_of(semicircular_arch(n, t), {0, 1}), o).stands;
+}
+
+/// The least t at which the arch stands, by bisection to 1e-4.
+double minimum_thickness(int n, const EquilibriumOptions& o) {
+  double lo = 0.05, hi = 0.2;
+  while (hi - lo > 1e-4) {
+    const double mid = (lo + hi) / 2;
+    (arch_stands(n, mid, o) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+TEST(Equilibrium, SemicircularArchStandsAboveMilankovitchsMinimumThicknessAndFailsBelow) {
+  // Milankovitch's minimum for a semicircular arch of radial joints under self-weight is
+  // t/R = 0.1075 (Heyman's 0.106 approximates the weight's distribution), without sliding.
+  // With 60 voussoirs the hinges can form only at joints, which lowers the minimum by less
+  // than the bisection's 1e-4 (10 voussoirs: 0.1071); the margin 5e-4 covers both and the
+  // LP's feasibility tolerance.
+  EquilibriumOptions o;
+  o.friction = 1.0;
+  const double t = minimum_thickness(60, o);
+  EXPECT_NEAR(t, 0.1075, 5e-4);
+  EXPECT_LE(minimum_thickness(10, o), t);  // fewer joints, fewer places for hinges
+  EXPECT_TRUE(arch_stands(60, 0.11, o));
+  EXPECT_FALSE(arch_stands(60, 0.104, o));
+}
+
+TEST(Equilibrium, ArchThrustHingesAtTheMinimumThickness) {
+  // Just above the minimum the line of thrust touches the intrados and extrados: some joint's
+  // resultant lies on its edge (eccentricity ratio 1); well above it, none needs to.
+  EquilibriumOptions o;
+  o.friction = 1.0;
+  const EquilibriumState at = solve_equilibrium(model_of(semicircular_arch(60, 0.108), {0, 1}), o);
+  ASSERT_TRUE(at.stands);
+  double most = 0;
+  for (const InterfaceResultant& r : at.resultants) most = std::max(most, r.eccentricity_ratio);
+  EXPECT_NEAR(most, 1.0, 1e-6);
+}
+
+/// A 0.4 x 0.4 x 0.3 block on a fixed slab inclined at tan φ = 3/4.
+PolyMesh block_on_incline() {
+  const Vec3 u{0.8, 0, 0.6}, v{0, 1, 0}, w{-0.6, 0, 0.8};
+  PolyMesh m;
+  add_hexahedron(m, framed_box({-1, -0.5, -0.2}, {1, 0.5, 0}, u, v, w));
+  add_hexahedron(m, framed_box({-0.2, -0.2, 0}, {0.2, 0.2, 0.3}, u, v, w));
+  return m;
+}
+
+TEST(Equilibrium, BlockOnAnInclineSlidesAtTanPhiEqualsMu) {
+  const EquilibriumModel m = model_of(block_on_incline(), {0});
+  EquilibriumOptions o;
+  for (double mu : {0.7501, 0.76, 1.0}) {
+    o.friction = mu;
+    EXPECT_TRUE(solve_equilibrium(m, o).stands) << "μ " << mu;
+  }
+  for (double mu : {0.7499, 0.74, 0.3}) {
+    o.friction = mu;
+    EXPECT_FALSE(solve_equilibrium(m, o).stands) << "μ " << mu;
+  }
+  o.friction = 0.76;  // the contact carries the weight, in the cone, along the slope
+  const EquilibriumState s = solve_equilibrium(m, o);
+  ASSERT_EQ(s.resultants.size(), 1u);
+  const double weight = o.density * o.gravity * 0.4 * 0.4 * 0.3;
+  EXPECT_NEAR(s.resultants[0].force.z, weight, 1e-6 * weight);
+  EXPECT_NEAR(s.resultants[0].normal_force, 0.8 * weight, 1e-6 * weight);
+  EXPECT_NEAR(s.resultants[0].shear_force, 0.6 * weight, 1e-6 * weight);
+}
+
+/// Two blocks stacked on a fixed ground slab (block 0): b1 x b1 x h1, then b2 x b2 x h2.
+PolyMesh tower(double b1, double h1, double b2, double h2) {
+  PolyMesh m;
+  add_box(m, {-2, -2, -0.5}, {2, 2, 0});
+  add_box(m, {-b1 / 2, -b1 / 2, 0}, {b1 / 2, b1 / 2, h1});
+  add_box(m, {-b2 / 2, -b2 / 2, h1}, {b2 / 2, b2 / 2, h1 + h2});
+  return m;
+}
+
+TEST(Equilibrium, TwoBlockTowerTipsAtItsClosedFormLoadFactor) {
+  EquilibriumOptions o;
+  o.friction = 1.0;  // no sliding below λ = 1
+  // Equal blocks b x b x h tip as one about the ground edge: λ (W h/2 + W 3h/2) = 2W b/2,
+  // λ = b / (2h). A slender top block tips alone first: λ W2 h2/2 = W2 b2/2, λ = b2/h2.
+  struct Case {
+    double b1, h1, b2, h2, tipping;
+  };
+  for (const Case& c : {Case{0.5, 1, 0.5, 1, 0.25}, Case{1, 0.5, 0.3, 1, 0.3}}) {
+    const EquilibriumModel m = model_of(tower(c.b1, c.h1, c.b2, c.h2), {0});
+    for (const Vec3& d : {Vec3{1, 0, 0}, Vec3{0, -1, 0}})
+      EXPECT_NEAR(largest_load_factor(m, o, d), c.tipping, 1e-6 * c.tipping);
+    EXPECT_TRUE(solve_equilibrium(m, o, {0.99 * c.tipping, 0, 0}).stands);
+    EXPECT_FALSE(solve_equilibrium(m, o, {1.01 * c.tipping, 0, 0}).stands);
+  }
+}
+
+TEST(Equilibrium, ReportedForcesBalanceEveryBlocksWeightAndAreCompressive) {
+  EquilibriumOptions o;
+  const EquilibriumModel m = model_of(semicircular_arch(12, 0.2), {0, 1});
+  const EquilibriumState s = solve_equilibrium(m, o);
+  ASSERT_TRUE(s.stands);
+  std::vector<Vec3> force(m.blocks.size(), Vec3{0, 0, 0}), moment = force;
+  for (const InterfaceResultant& r : s.resultants) {
+    const Interface& in = m.interfaces[r.interface];
+    EXPECT_GE(r.normal_force, 0);
+    EXPECT_LE(r.shear_force, o.friction * r.normal_force * (1 + 1e-9));
+    EXPECT_LE(r.eccentricity_ratio, 1 + 1e-9);
+    // The force at `centre` and the torsion about the normal are the interface's wrench.
+    for (int side = 0; side < 2; ++side) {
+      const int b = in.element[side];
+      const double sign = side == 1 ? 1.0 : -1.0;
+      force[b] = force[b] + sign * r.force;
+      moment[b] = moment[b] +
+                  sign * (cross(r.centre - m.blocks[b].centroid, r.force) + r.torsion * in.normal);
+    }
+  }
+  for (std::size_t b = 2; b < m.blocks.size(); ++b) {
+    const double w = o.density * o.gravity * m.blocks[b].volume;
+    EXPECT_NEAR(force[b].x, 0, 1e-6 * w);
+    EXPECT_NEAR(force[b].y, 0, 1e-6 * w);
+    EXPECT_NEAR(force[b].z, w, 1e-6 * w);
+    EXPECT_NEAR(norm(moment[b]), 0, 1e-6 * w * m.blocks[b].size);
+  }
+}
+
+TEST(Equilibrium, ABlockHangingUnderItsSupportFallsForContactsCarryNoTension) {
+  PolyMesh m;
+  add_box(m, {0, 0, 0}, {1, 1, 1});
+  add_box(m, {0, 0, -1}, {1, 1, 0});
+  const EquilibriumModel model = model_of(m, {0});
+  EXPECT_FALSE(solve_equilibrium(model, {}).stands);
+  EXPECT_LT(largest_load_factor(model, {}, {1, 0, 0}), 0);
+  EXPECT_EQ(least_falsework(model, {}, {}).blocks, std::vector<int>{1});
+  const EquilibriumModel on_top = model_of(m, {1});  // the same pair the other way up stands
+  EXPECT_TRUE(solve_equilibrium(on_top, {}).stands);
+}
+
+TEST(Equilibrium, BlockMassIsExactOnABox) {
+  PolyMesh m;
+  add_box(m, {1, 2, 3}, {2, 4, 7});
+  const Structure s = make_assembly(m, "box");
+  const BlockMass b = block_mass(s.elements[0]);
+  EXPECT_DOUBLE_EQ(b.volume, 8);
+  EXPECT_DOUBLE_EQ(b.centroid.x, 1.5);
+  EXPECT_DOUBLE_EQ(b.centroid.y, 3);
+  EXPECT_DOUBLE_EQ(b.centroid.z, 5);
+}
+
+TEST(AssemblySequence, ArchNeedsFalseworkUntilItsKeystoneIsPlaced) {
+  const EquilibriumModel m = model_of(semicircular_arch(10, 0.15), {0, 1});
+  EquilibriumOptions o;
+  const AssemblySequence s = assembly_sequence(m, o);
+  ASSERT_EQ(s.steps.size(), 5u);  // pairs of voussoirs from the springings up
+  for (const AssemblyStep& step : s.steps) EXPECT_EQ(step.placed.size(), 2u);
+  EXPECT_TRUE(s.steps.back().falsework.blocks.empty());
+  EXPECT_EQ(s.self_supporting_from, 5);
+  EXPECT_FALSE(s.steps[3].falsework.blocks.empty());  // two half arches of four cantilever
+  EXPECT_GT(s.steps[3].falsework.force, 0);
+  std::vector<char> placed = m.support;
+  for (int k = 0; k < 4; ++k)
+    for (int b : s.steps[k].placed) placed[b] = 1;
+  for (int b : s.steps[3].falsework.blocks) EXPECT_TRUE(placed[b]) << b;
+}
+
+TEST(AssemblySequence, TowerStandsAtEveryStep) {
+  const EquilibriumModel m = model_of(tower(0.5, 1, 0.5, 1), {0});
+  const AssemblySequence s = assembly_sequence(m, {});
+  ASSERT_EQ(s.steps.size(), 2u);
+  EXPECT_EQ(s.steps[0].placed, std::vector<int>{1});
+  EXPECT_EQ(s.self_supporting_from, 1);
+}
+
+TEST(Equilibrium, OptionsOutOfRangeAreRefused) {
+  const EquilibriumModel m = model_of(tower(0.5, 1, 0.5, 1), {0});
+  for (auto set : {+[](EquilibriumOptions& o) { o.friction = -1; },
+                   +[](EquilibriumOptions& o) { o.density = 0; },
+                   +[](EquilibriumOptions& o) { o.cone_sides = 2; },
+                   +[](EquilibriumOptions& o) { o.gravity = NAN; }}) {
+    EquilibriumOptions o;
+    set(o);
+    EXPECT_THROW(solve_equilibrium(m, o), std::invalid_argument);
+  }
+}
+
+TEST(Supports, BoundaryNeedsABaseMeshAndEveryRuleMustPickAnElement) {
+  const Structure s = make_assembly(tower(0.5, 1, 0.5, 1), "tower");
+  EXPECT_THROW(choose_supports(s, {}), InputError);
+  SupportChoice below;
+  below.rule = SupportRule::kBelow;
+  below.height = -0.5;
+  EXPECT_EQ(choose_supports(s, below), (std::vector<char>{1, 0, 0}));
+  below.height = -1;
+  EXPECT_THROW(choose_supports(s, below), InputError);
+  SupportChoice list;
+  list.rule = SupportRule::kList;
+  list.elements = {4};
+  EXPECT_THROW(choose_supports(s, list), InputError);
+  list.elements = {1, 2};
+  EXPECT_EQ(choose_supports(s, list), (std::vector<char>{1, 1, 0}));
+}
+
+}  // namespace
+}  // namespace voussoir
