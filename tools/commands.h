@@ -61,6 +61,9 @@ Runner add_export_command(CLI::App& app);
 /// Adds `report` (DIR/report.html of a build directory) to the app.
 Runner add_report_command(CLI::App& app);
 
+/// Adds `analyze` (equilibrium, margin and assembly sequence of a structure) to the app.
+Runner add_analyze_command(CLI::App& app);
+
 /// Writes M' of the shell in `dir` as glTF to `gltf` (or, when given, to `write_to`, e.g. its
 /// place in a staging directory); returns the line that says so ("" when `gltf` is empty).
 std::string write_gltf_export(const std::filesystem::path& dir, const std::filesystem::path& gltf,

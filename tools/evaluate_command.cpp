@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "structure_input.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/metrics/metrics.h"
@@ -19,17 +20,14 @@ namespace voussoir::cli {
 namespace {
 
 struct EvaluateArgs {
-  std::filesystem::path structure, base_mesh, json, csv;
+  StructureInput input;
+  std::filesystem::path json, csv;
   std::string definition = "rigorous";
   std::string thresholds;
   bool check = false;
   int worst = 0;
   bool quiet = false;
   int threads = 0;
-  double max_concavity = StructureReadOptions{}.max_concavity;
-  std::string elements = "auto";
-  ContactSearchOptions contacts;
-  std::string blocks_by = "component";
 };
 
 double parse_number(std::string_view s, const std::string& what) {
@@ -81,16 +79,6 @@ Thresholds parse_thresholds(const std::string& text) {
   return t;
 }
 
-/// The structure (any block format, one element per connected component) matched to the
-/// base mesh's faces.
-Structure read_with_base_mesh(const EvaluateArgs& args, const StructureReadOptions& options) {
-  if (args.blocks_by == "group")
-    throw InputError("--blocks-by", 0,
-                     "with --base-mesh the elements are the connected components (they are "
-                     "matched to base faces); leave out --blocks-by group");
-  return read_structure(args.structure, args.base_mesh, options);
-}
-
 }  // namespace
 
 Runner add_evaluate_command(CLI::App& app) {
@@ -103,38 +91,7 @@ Runner add_evaluate_command(CLI::App& app) {
       "are the base mesh's interior edges; without it they are found from the geometry: faces\n"
       "of two elements that face each other and overlap (--contact-* options; rigorous\n"
       "definition only). See docs/metrics.md.");
-  // Files are checked when read, so that errors name the file (and line) in one format.
-  cmd->add_option("--structure", args->structure,
-                  "structure file: OBJ, OFF, PLY, STL (one element per connected component, or "
-                  "per OBJ group with --blocks-by group) or a JSON list of blocks")
-      ->required();
-  cmd->add_option("--blocks-by", args->blocks_by,
-                  "OBJ without --base-mesh: one element per connected component (default) or "
-                  "per `o`/`g` group")
-      ->check(CLI::IsMember({"component", "group"}));
-  CLI::Option* base =
-      cmd->add_option("--base-mesh", args->base_mesh,
-                      "base mesh OBJ (manifold polygon mesh); without it the contacts are found "
-                      "from the geometry");
-  const ContactSearchOptions defaults;
-  cmd->add_option("--contact-angle", args->contacts.max_angle_deg,
-                  fmt::format("without --base-mesh: two faces are a contact when their outward "
-                              "normals are within this many degrees of opposite (default {:g})",
-                              defaults.max_angle_deg))
-      ->check(number_in(0, 90, false, true))
-      ->excludes(base);
-  cmd->add_option("--contact-distance", args->contacts.max_distance,
-                  fmt::format("... and every vertex of each lies within this fraction of the "
-                              "smaller element's diameter from the other's plane (default {:g})",
-                              defaults.max_distance))
-      ->check(non_negative_number())
-      ->excludes(base);
-  cmd->add_option("--contact-overlap", args->contacts.min_overlap,
-                  fmt::format("... and, projected, they share at least this fraction of the "
-                              "smaller face's area (default {:g})",
-                              defaults.min_overlap))
-      ->check(number_in(0, 1, true, false))
-      ->excludes(base);
+  add_structure_options(*cmd, args->input);
   add_definition_option(
       *cmd, args->definition,
       "rigorous (default): facing faces, gap = hull of the facing faces minus both "
@@ -146,17 +103,7 @@ Runner add_evaluate_command(CLI::App& app) {
                   "pairs such as c_max=5,g_avg=0.01");
   cmd->add_option("--json", args->json, "write the summary and every contact as JSON");
   cmd->add_option("--csv", args->csv, "write one row per contact as CSV");
-  cmd->add_option("--elements", args->elements,
-                  "auto (default): an element convex within --max-concavity is the exact convex "
-                  "hull of its vertices (fast), any other the solid its faces bound (CGAL Nef "
-                  "polyhedra, exact, slow); convex: hulls only, refusing the others; nef: every "
-                  "element as the solid its faces bound")
-      ->check(CLI::IsMember({"auto", "convex", "nef"}));
-  cmd->add_option("--max-concavity", args->max_concavity,
-                  "how far an element may be from convex, as a fraction of its size (a vertex "
-                  "outside a face's plane or inside the hull), and still be read as its convex "
-                  "hull; default 0.001")
-      ->check(non_negative_number());
+  add_element_options(*cmd, args->input);
   cmd->add_option("--worst", args->worst,
                   "print the N worst contacts of each metric: elements, file components, faces, "
                   "base edge and position")
@@ -167,8 +114,8 @@ Runner add_evaluate_command(CLI::App& app) {
   add_threads_option(*cmd, args->threads);
   return [args]() -> int {
     const auto limit = limit_threads(args->threads);
-    std::vector<std::filesystem::path> inputs{args->structure};
-    if (!args->base_mesh.empty()) inputs.push_back(args->base_mesh);
+    std::vector<std::filesystem::path> inputs{args->input.structure};
+    if (!args->input.base_mesh.empty()) inputs.push_back(args->input.base_mesh);
     for (const auto& [out, option] : {std::pair{&args->json, "--json"}, {&args->csv, "--csv"}})
       if (!out->empty()) {
         ensure_not_an_input(*out, inputs);
@@ -178,17 +125,11 @@ Runner add_evaluate_command(CLI::App& app) {
     options.definition = *parse_metric_definition(args->definition);
     options.thresholds = parse_thresholds(args->thresholds);
     const auto t0 = std::chrono::steady_clock::now();
-    StructureReadOptions read_options;
-    read_options.max_concavity = args->max_concavity;
-    read_options.elements = *parse_element_reading(args->elements);
-    if (args->base_mesh.empty() && options.definition == MetricDefinition::kUpstream)
+    if (args->input.base_mesh.empty() && options.definition == MetricDefinition::kUpstream)
       throw InputError("--definition", 0,
                        "the upstream definition needs --base-mesh (it uses each element's caps "
                        "and the base edges); without a base mesh use the rigorous one");
-    const BlocksBy by = args->blocks_by == "group" ? BlocksBy::kGroup : BlocksBy::kComponent;
-    const Structure s = args->base_mesh.empty()
-                            ? read_assembly(args->structure, by, read_options, args->contacts)
-                            : read_with_base_mesh(*args, read_options);
+    const Structure s = read_structure_input(args->input);
     const auto t1 = std::chrono::steady_clock::now();
     const Metrics m = evaluate(s, options);
     const auto t2 = std::chrono::steady_clock::now();
@@ -196,12 +137,12 @@ Runner add_evaluate_command(CLI::App& app) {
     if (!args->csv.empty()) write_file_atomically(args->csv, contacts_to_csv(m));
     if (!args->quiet) {
       fmt::print("{}", metrics_table(m));
-      if (args->base_mesh.empty() && s.contacts.empty() && s.elements.size() > 1)
+      if (args->input.base_mesh.empty() && s.contacts.empty() && s.elements.size() > 1)
         fmt::print(
             "  no two of the {} elements touch as --contact-angle {:g}, --contact-distance {:g} "
             "and --contact-overlap {:g} ask; loosen them if they should\n",
-            s.elements.size(), args->contacts.max_angle_deg, args->contacts.max_distance,
-            args->contacts.min_overlap);
+            s.elements.size(), args->input.contacts.max_angle_deg,
+            args->input.contacts.max_distance, args->input.contacts.min_overlap);
       if (args->worst > 0) fmt::print("{}", worst_contacts_table(m, args->worst, s.element_names));
       fmt::print("  time: read {:.3f} s, evaluate {:.3f} s\n",
                  std::chrono::duration<double>(t1 - t0).count(),

@@ -141,10 +141,11 @@ int main(int argc, char** argv) {
       "3 internal error.\nRun 'voussoir SUBCOMMAND --help' for the options of a subcommand.");
   app.require_subcommand(1);
   std::map<CLI::App*, cli::Runner> runners;
-  for (auto add : {&cli::add_run_command, &cli::add_demo_command, &cli::add_evaluate_command,
-                   &cli::add_optimize_mesh_command, &cli::add_build_command,
-                   &cli::add_optimize_angles_command, &cli::add_tiling_command,
-                   &cli::add_surface_command, &cli::add_export_command, &cli::add_report_command}) {
+  for (auto add :
+       {&cli::add_run_command, &cli::add_demo_command, &cli::add_evaluate_command,
+        &cli::add_optimize_mesh_command, &cli::add_build_command, &cli::add_optimize_angles_command,
+        &cli::add_tiling_command, &cli::add_surface_command, &cli::add_export_command,
+        &cli::add_report_command, &cli::add_analyze_command}) {
     const cli::Runner r = add(app);
     runners[app.get_subcommands({}).back()] = r;
   }
