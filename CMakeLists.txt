@@ -52,9 +52,9 @@ find_package(fmt REQUIRED)
 # geometry/dmath.h.
 find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
 find_library(SLEEF_LIBRARY sleef REQUIRED)
-# CLP (Debian coinor-libclp-dev) solves the equilibrium LPs of analysis/; no CMake package either.
+# CLP (Debian coinor-libclp-dev) solves the equilibrium LPs of analysis/; no CMake package
+# either. Its objects are built into libvoussoir.a (cmake/deterministic_clp.cmake).
 find_path(CLP_INCLUDE_DIR ClpSimplex.hpp PATH_SUFFIXES coin REQUIRED)
-find_library(CLP_LIBRARY Clp REQUIRED)
 
 add_subdirectory(lib/voussoir)
 add_subdirectory(tools)

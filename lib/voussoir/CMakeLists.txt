@@ -1,6 +1,7 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
   analysis/analyze.cpp
+  analysis/clp_math.cpp
   analysis/equilibrium.cpp
   analysis/linear_program.cpp
   analysis/sequence.cpp
@@ -55,6 +56,10 @@ add_library(voussoir
   solver/local_global.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
+include(${PROJECT_SOURCE_DIR}/cmake/deterministic_clp.cmake)
+voussoir_deterministic_clp(clp_objects)
+target_sources(voussoir PRIVATE ${clp_objects})
+set_source_files_properties(${clp_objects} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
 # The report's JavaScript: three.js from web/node_modules (scripts/setup runs npm ci) and
 # export/report_viewer.js, embedded as strings (cmake/embed_web_sources.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/embed_web_sources.cmake)
@@ -68,7 +73,7 @@ target_include_directories(voussoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 # users link them too.
 target_link_libraries(voussoir
   PUBLIC gmpxx gmp Eigen3::Eigen
-  PRIVATE fmt::fmt TBB::tbb mpfr sleef Clp CoinUtils
+  PRIVATE fmt::fmt TBB::tbb mpfr sleef lapack blas bz2 z
           $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:Boost::headers>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR} ${CLP_INCLUDE_DIR})

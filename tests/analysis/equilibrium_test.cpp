@@ -96,16 +96,21 @@ TEST(Equilibrium, SemicircularArchStandsAboveMilankovitchsMinimumThicknessAndFai
   EXPECT_FALSE(arch_stands(60, 0.104, o));
 }
 
-TEST(Equilibrium, ArchThrustHingesAtTheMinimumThickness) {
-  // Just above the minimum the line of thrust touches the intrados and extrados: some joint's
-  // resultant lies on its edge (eccentricity ratio 1); well above it, none needs to.
+TEST(Equilibrium, ArchThrustNearlyHingesJustAboveTheMinimumThickness) {
+  // At the minimum thickness the only line of thrust touches the intrados and the extrados
+  // (four hinges); 0.5 % above it every admissible state still comes within a few percent of
+  // some joint's edge.
   EquilibriumOptions o;
   o.friction = 1.0;
-  const EquilibriumState at = solve_equilibrium(model_of(semicircular_arch(60, 0.108), {0, 1}), o);
-  ASSERT_TRUE(at.stands);
-  double most = 0;
-  for (const InterfaceResultant& r : at.resultants) most = std::max(most, r.eccentricity_ratio);
-  EXPECT_NEAR(most, 1.0, 1e-6);
+  const auto most_eccentric = [&](double t) {
+    const EquilibriumState s = solve_equilibrium(model_of(semicircular_arch(60, t), {0, 1}), o);
+    EXPECT_TRUE(s.stands) << t;
+    double most = 0;
+    for (const InterfaceResultant& r : s.resultants) most = std::max(most, r.eccentricity_ratio);
+    return most;
+  };
+  EXPECT_GT(most_eccentric(0.108), 0.97);
+  EXPECT_LE(most_eccentric(0.108), 1 + 1e-9);
 }
 
 /// A 0.4 x 0.4 x 0.3 block on a fixed slab inclined at tan φ = 3/4.

@@ -106,21 +106,23 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
   Analysis a;
   a.options = options;
   a.model = equilibrium_model(structure, choose_supports(structure, options.supports));
-  std::array<std::exception_ptr, 5> errors;
-  tbb::parallel_for(0, 5, [&](int k) {
+  // Six independent parts; TBB balances them (and the sequence's own steps) over the threads.
+  std::array<std::exception_ptr, 6> errors;
+  tbb::parallel_for(0, 6, [&](int k) {
     try {
       if (k == 0)
         a.state = solve_equilibrium(a.model, options.equilibrium);
-      else
+      else if (k < 5)
         a.load_factors[k - 1] =
             largest_load_factor(a.model, options.equilibrium, load_directions()[k - 1]);
+      else if (options.sequence)
+        a.sequence = assembly_sequence(a.model, options.equilibrium);
     } catch (...) {
       errors[k] = std::current_exception();
     }
   });
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  if (options.sequence) a.sequence = assembly_sequence(a.model, options.equilibrium);
   return a;
 }
 

@@ -102,7 +102,8 @@ void add_interface_columns(EquilibriumLp& e, const EquilibriumModel& m, int i) {
   const Interface& in = m.interfaces[i];
   e.first_column[i] = e.lp.columns();
   for (const Vec3& p : e.cones[i].points)
-    for (const Vec3& d : e.cones[i].generators) {
+    for (std::size_t g = 0; g < e.cones[i].generators.size(); ++g) {
+      const Vec3 d = e.cones[i].generators[g];
       std::vector<std::pair<int, double>> entries;
       for (int side = 0; side < 2; ++side) {
         const int b = in.element[side], r = e.first_row[b];
@@ -112,7 +113,7 @@ void add_interface_columns(EquilibriumLp& e, const EquilibriumModel& m, int i) {
         for (int k = 0; k < 3; ++k) entries.emplace_back(r + k, f[k]);
         for (int k = 0; k < 3; ++k) entries.emplace_back(r + 3 + k, mo[k]);
       }
-      e.lp.add_column(0, std::numeric_limits<double>::infinity(), 0, entries);
+      e.lp.add_column(0, std::numeric_limits<double>::infinity(), 0, entries, g % 2 == 1);
     }
 }
 
@@ -136,7 +137,7 @@ void add_block_rows(EquilibriumLp& e, const EquilibriumModel& m, const Equilibri
 
 void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
                                     const EquilibriumOptions& o, Vec3 direction,
-                                    bool with_falsework) {
+                                    double falsework_cost) {
   std::vector<std::pair<int, double>> lambda;
   for (int b = 0; b < static_cast<int>(m.blocks.size()); ++b) {
     const int r = e.first_row[b];
@@ -144,11 +145,10 @@ void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
     const double w = block_weight(m.blocks[b], o) / e.weight;
     const double moment_unit = w * m.blocks[b].size / e.size;
     for (int k = 0; k < 3; ++k) lambda.emplace_back(r + k, w * direction[k]);
-    if (!with_falsework) continue;
     e.falsework.emplace_back(b, e.lp.columns());
     for (int k = 0; k < 6; ++k)
       for (double sign : {1.0, -1.0})
-        e.lp.add_column(0, std::numeric_limits<double>::infinity(), 1,
+        e.lp.add_column(0, std::numeric_limits<double>::infinity(), falsework_cost,
                         {{r + k, sign * (k < 3 ? w : moment_unit)}});
   }
   e.lambda = e.lp.add_column(0, 0, 0, lambda);
@@ -158,7 +158,7 @@ void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
 /// falsework's (the sum of its wrench components).
 EquilibriumLp equilibrium_lp(const EquilibriumModel& m, const EquilibriumOptions& o,
                              const std::vector<char>& placed, Vec3 load, Vec3 direction,
-                             bool with_falsework) {
+                             double falsework_cost) {
   EquilibriumLp e;
   add_block_rows(e, m, o, placed, load);
   e.first_column.assign(m.interfaces.size(), -1);
@@ -169,7 +169,7 @@ EquilibriumLp equilibrium_lp(const EquilibriumModel& m, const EquilibriumOptions
     e.cones[i] = interface_cone(m.interfaces[i], o);
     add_interface_columns(e, m, i);
   }
-  add_falsework_and_load_columns(e, m, o, direction, with_falsework);
+  add_falsework_and_load_columns(e, m, o, direction, falsework_cost);
   return e;
 }
 
@@ -317,7 +317,7 @@ void check_options(const EquilibriumOptions& o) {
 EquilibriumState solve_equilibrium(const EquilibriumModel& model, const EquilibriumOptions& options,
                                    Vec3 load, const std::vector<char>& placed) {
   check_options(options);
-  const EquilibriumLp e = equilibrium_lp(model, options, placed, load, {}, true);
+  const EquilibriumLp e = equilibrium_lp(model, options, placed, load, {}, 1);
   const LpSolution s = solved(detail::solve(e.lp));
   EquilibriumState state;
   state.stands = needed_falsework(e, model, options, s).blocks.empty();
@@ -330,18 +330,24 @@ EquilibriumState solve_equilibrium(const EquilibriumModel& model, const Equilibr
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
                            Vec3 direction, double cap) {
   check_options(options);
-  EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, false);
-  e.lp.column_upper[e.lambda] = cap;
-  e.lp.cost[e.lambda] = -1;
-  const LpSolution s = detail::solve(e.lp);
-  if (s.status == LpStatus::kInfeasible) return -1;
-  return std::min(cap, std::max(0.0, solved(s).x[e.lambda]));
+  // max λ less a penalty on falsework (which keeps every program of the column generation
+  // feasible): exact once the penalty outweighs what falsework would gain in λ, which the
+  // loop checks. Falsework at the largest penalty: it does not stand under self-weight.
+  for (double penalty = 1e3; penalty <= 1e12; penalty *= 1e3) {
+    EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, penalty);
+    e.lp.column_upper[e.lambda] = cap;
+    e.lp.cost[e.lambda] = -1;
+    const LpSolution s = solved(detail::solve(e.lp));
+    if (needed_falsework(e, model, options, s).blocks.empty())
+      return std::min(cap, std::max(0.0, s.x[e.lambda]));
+  }
+  return -1;
 }
 
 Falsework least_falsework(const EquilibriumModel& model, const EquilibriumOptions& options,
                           const std::vector<char>& placed) {
   check_options(options);
-  const EquilibriumLp e = equilibrium_lp(model, options, placed, {}, {}, true);
+  const EquilibriumLp e = equilibrium_lp(model, options, placed, {}, {}, 1);
   return needed_falsework(e, model, options, solved(detail::solve(e.lp)));
 }
 

@@ -3,6 +3,10 @@
 #include <ClpSimplex.hpp>
 #include <CoinMessageHandler.hpp>
 
+#include <ClpSolve.hpp>
+#include <algorithm>
+#include <string>
+
 namespace voussoir::detail {
 
 int LinearProgram::add_row(double lower, double upper) {
@@ -12,7 +16,9 @@ int LinearProgram::add_row(double lower, double upper) {
 }
 
 int LinearProgram::add_column(double lower, double upper, double c,
-                              const std::vector<std::pair<int, double>>& entries) {
+                              const std::vector<std::pair<int, double>>& entries, bool defer) {
+  if (defer && deferred.empty()) deferred.assign(cost.size(), 0);
+  if (!deferred.empty()) deferred.push_back(defer ? 1 : 0);
   for (const auto& [r, v] : entries)
     if (v != 0) row.push_back(r), value.push_back(v);
   start.push_back(static_cast<int>(row.size()));
@@ -41,19 +47,96 @@ LpSolution solution_of(const ClpSimplex& model) {
 
 }  // namespace
 
-LpSolution solve(const LinearProgram& lp) {
-  ClpSimplex m;
+namespace {
+
+/// The program's columns `columns` (in that order), in CLP's compressed form.
+struct ColumnBlock {
+  std::vector<int> start{0}, row;
+  std::vector<double> value, lower, upper, cost;
+  ColumnBlock(const LinearProgram& lp, const std::vector<int>& columns) {
+    for (int c : columns) {
+      for (int k = lp.start[c]; k < lp.start[c + 1]; ++k)
+        row.push_back(lp.row[k]), value.push_back(lp.value[k]);
+      start.push_back(static_cast<int>(row.size()));
+      lower.push_back(lp.column_lower[c]);
+      upper.push_back(lp.column_upper[c]);
+      cost.push_back(lp.cost[c]);
+    }
+  }
+};
+
+/// Loads the program's rows and its columns `columns` into m.
+void load(ClpSimplex& m, const LinearProgram& lp, const std::vector<int>& columns) {
   m.setLogLevel(0);
   m.messageHandler()->setLogLevel(0);
-  m.loadProblem(lp.columns(), static_cast<int>(lp.row_lower.size()), lp.start.data(), lp.row.data(),
-                lp.value.data(), lp.column_lower.data(), lp.column_upper.data(), lp.cost.data(),
-                lp.row_lower.data(), lp.row_upper.data());
+  const ColumnBlock b(lp, columns);
+  m.loadProblem(static_cast<int>(columns.size()), static_cast<int>(lp.row_lower.size()),
+                b.start.data(), b.row.data(), b.value.data(), b.lower.data(), b.upper.data(),
+                b.cost.data(), lp.row_lower.data(), lp.row_upper.data());
   // CLP's scaling and perturbation call glibc's pow, whose last bits depend on the CPU; the
   // callers scale their rows instead.
   m.scaling(0);
   m.setPerturbation(100);
-  m.dual();
-  return solution_of(m);
+}
+
+/// Appends the program's columns `columns` to m (the basis kept: they start at their lower
+/// bounds).
+void add_columns(ClpSimplex& m, const LinearProgram& lp, const std::vector<int>& columns) {
+  const ColumnBlock b(lp, columns);
+  m.addColumns(static_cast<int>(columns.size()), b.lower.data(), b.upper.data(), b.cost.data(),
+               b.start.data(), b.row.data(), b.value.data());
+}
+
+/// The deferred columns not yet in, whose reduced cost under the duals of m is below
+/// -tolerance: the most negative first (ties by index), at most `limit`.
+std::vector<int> priced_out(const ClpSimplex& m, const LinearProgram& lp,
+                            const std::vector<char>& in, std::size_t limit) {
+  const double* y = m.getRowPrice();
+  std::vector<std::pair<double, int>> found;
+  for (int c = 0; c < lp.columns(); ++c) {
+    if (in[c]) continue;
+    double d = lp.cost[c];
+    for (int k = lp.start[c]; k < lp.start[c + 1]; ++k) d -= y[lp.row[k]] * lp.value[k];
+    if (d < -1e-7) found.emplace_back(d, c);
+  }
+  std::sort(found.begin(), found.end());
+  if (found.size() > limit) found.resize(limit);
+  std::vector<int> out;
+  for (const auto& [d, c] : found) out.push_back(c);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+LpSolution solve(const LinearProgram& lp) {
+  std::vector<int> columns;  // the program's columns in the model, in model order
+  std::vector<char> in(lp.columns(), 0);
+  for (int c = 0; c < lp.columns(); ++c)
+    if (lp.deferred.empty() || !lp.deferred[c]) columns.push_back(c), in[c] = 1;
+  ClpSimplex m;
+  load(m, lp, columns);
+  // Presolve, then the barrier with a crossover to a basis: several times faster here than
+  // the simplex methods on these programs of many columns (the supports' and the falsework's
+  // columns are singletons, which presolve removes).
+  ClpSolve how;
+  how.setPresolveType(ClpSolve::presolveOn);
+  how.setSolveType(ClpSolve::useBarrier);
+  m.initialSolve(how);
+  const std::size_t limit = std::max<std::size_t>(100, lp.row_lower.size());
+  while (m.isProvenOptimal()) {
+    const std::vector<int> more = priced_out(m, lp, in, limit);
+    if (more.empty()) break;
+    for (int c : more) in[c] = 1, columns.push_back(c);
+    add_columns(m, lp, more);
+    m.primal();
+  }
+  LpSolution out = solution_of(m);
+  if (out.status != LpStatus::kOptimal) return out;
+  std::vector<double> x(lp.columns(), 0.0);
+  for (std::size_t k = 0; k < columns.size(); ++k) x[columns[k]] = out.x[k];
+  out.x = std::move(x);
+  return out;
 }
 
 }  // namespace voussoir::detail

@@ -14,12 +14,16 @@ struct LinearProgram {
   std::vector<int> start{0}, row;
   std::vector<double> value;
   std::vector<double> column_lower, column_upper, cost;
+  /// Optional, per column: 1 = left out at first and added only when its reduced cost says it
+  /// would improve the solution (column generation; for programs with many columns of which
+  /// few are ever used). The rest must make the program feasible.
+  std::vector<char> deferred;
 
   /// Adds a row with these bounds; returns its index.
   int add_row(double lower, double upper);
   /// Adds a column (entries as (row, value), zeros skipped); returns its index.
   int add_column(double lower, double upper, double cost,
-                 const std::vector<std::pair<int, double>>& entries);
+                 const std::vector<std::pair<int, double>>& entries, bool deferred = false);
   int columns() const { return static_cast<int>(cost.size()); }
 };
 
@@ -31,9 +35,11 @@ struct LpSolution {
   double objective = 0;
 };
 
-/// Solves the program with CLP's dual simplex. Deterministic: no time limit, and CLP's
-/// scaling and perturbation off, so that no CPU-dispatched libm function is on its path
-/// (measured by interposing them: no call of pow, exp, log, log10, sin, cos or atan).
+/// Solves the program with CLP: presolve and the barrier with a crossover on the columns not
+/// deferred, then, while a deferred column has a negative reduced cost, adds the most negative
+/// ones and re-solves with the primal simplex from the last basis. Deterministic: no time
+/// limit, CLP's scaling and perturbation off, and CLP's calls of libm's transcendental
+/// functions renamed to dmath's (cmake/deterministic_clp.cmake).
 LpSolution solve(const LinearProgram& lp);
 
 }  // namespace voussoir::detail

@@ -1,0 +1,40 @@
+# CLP (coinor-libclp-dev) solves the equilibrium LPs of analysis/. Its static archives, and
+# those of CoinUtils, are unpacked here and their calls of glibc's transcendental functions
+# (pow, exp, log, log10, sin, cos, atan: glibc picks FMA or plain versions at run time, whose
+# last bits differ) renamed to voussoir_clp_* (analysis/clp_math.cpp, which calls
+# geometry/dmath.h). The objects go into libvoussoir.a, so that every program and the Python
+# module get the same LP results on every CPU (tests/tools/determinism_test.cpp checks the
+# archive's imports).
+function(voussoir_deterministic_clp out_var)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/clp-objects)
+  set(renames ${dir}/renames.txt)
+  set(names pow exp log log10 sin cos atan)
+  file(MAKE_DIRECTORY ${dir})
+  set(text "")
+  foreach(n ${names})
+    string(APPEND text "${n} voussoir_clp_${n}\n")
+  endforeach()
+  file(WRITE ${renames} "${text}")
+  set(objects "")
+  foreach(lib Clp CoinUtils)
+    find_library(VOUSSOIR_${lib}_ARCHIVE NAMES lib${lib}.a REQUIRED)
+    set(sub ${dir}/${lib})
+    file(REMOVE_RECURSE ${sub})
+    file(MAKE_DIRECTORY ${sub})
+    execute_process(COMMAND ${CMAKE_AR} x ${VOUSSOIR_${lib}_ARCHIVE} WORKING_DIRECTORY ${sub}
+                    RESULT_VARIABLE failed)
+    if(failed)
+      message(FATAL_ERROR "cannot unpack ${VOUSSOIR_${lib}_ARCHIVE}")
+    endif()
+    file(GLOB members ${sub}/*.o)
+    foreach(o ${members})
+      execute_process(COMMAND ${CMAKE_OBJCOPY} --redefine-syms=${renames} ${o}
+                      RESULT_VARIABLE failed)
+      if(failed)
+        message(FATAL_ERROR "cannot rename the libm calls of ${o}")
+      endif()
+    endforeach()
+    list(APPEND objects ${members})
+  endforeach()
+  set(${out_var} ${objects} PARENT_SCOPE)
+endfunction()
