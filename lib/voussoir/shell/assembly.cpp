@@ -140,19 +140,33 @@ struct Frame {
 SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vector<Vec3>& b,
                        Vec3 normal_b) {
   const Frame frame(normal_a - normal_b);
-  const Polygon2 pa = frame.project(a), pb = frame.project(b);
+  Polygon2 pa = frame.project(a), pb = frame.project(b);
+  // Boost.Geometry's robust integer arithmetic takes coordinates unscaled when their extent is
+  // 1e7 or more, and its 64-bit determinants overflow: such faces are intersected in units of
+  // their extent (faces below 1e6 as they are, so that their results keep every bit).
+  const auto box = bg::return_envelope<bg::model::box<Point2>>(MultiPolygon2{pa, pb});
+  const double extent = std::max(box.max_corner().x() - box.min_corner().x(),
+                                 box.max_corner().y() - box.min_corner().y());
+  const bool scaled = extent >= 1e6;
+  const Point2 origin = scaled ? box.min_corner() : Point2(0.0, 0.0);
+  const double unit = scaled ? extent : 1;
+  if (scaled)
+    for (Polygon2* poly : {&pa, &pb})
+      for (Point2& p : poly->outer())
+        p = Point2((p.x() - origin.x()) / unit, (p.y() - origin.y()) / unit);
   MultiPolygon2 shared;
   bg::intersection(pa, pb, shared);
   SharedArea out;
   out.normal = frame.m;
-  out.area = bg::area(shared);
-  out.area_a = bg::area(pa);
-  out.area_b = bg::area(pb);
+  out.area = bg::area(shared) * unit * unit;
+  out.area_a = bg::area(pa) * unit * unit;
+  out.area_b = bg::area(pb) * unit * unit;
   if (!(out.area > 0)) return out;
   Point2 c2(0.0, 0.0);
   bg::centroid(shared, c2);
   const double height = (dot(vertex_centroid(a), frame.m) + dot(vertex_centroid(b), frame.m)) / 2;
-  const auto lift = [&](const Point2& p) {
+  const auto lift = [&](const Point2& q) {
+    const Point2 p = scaled ? Point2(origin.x() + q.x() * unit, origin.y() + q.y() * unit) : q;
     return p.x() * frame.u + p.y() * frame.v + height * frame.m;
   };
   out.centroid = lift(c2);
