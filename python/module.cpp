@@ -171,6 +171,9 @@ py::dict run_py(double thickness, std::optional<std::string> surface,
                 std::optional<std::string> tiling, std::optional<std::string> base_mesh,
                 double scale, int ke, int kd, std::optional<std::string> out) {
   RunOptions o;
+  // The equilibrium analysis needs CLP built in with its libm calls renamed (deterministic),
+  // which only programs can link (lib/voussoir/CMakeLists.txt); use `voussoir analyze`.
+  o.analyze = false;
   o.thickness = thickness;
   if (surface) o.surface = read_obj(*surface).mesh;
   if (base_mesh) {

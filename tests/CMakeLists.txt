@@ -50,7 +50,8 @@ add_executable(voussoir_tests
 target_include_directories(voussoir_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VOUSSOIR_CLI="$<TARGET_FILE:voussoir_cli>" VOUSSOIR_MAKE_DATASETS="$<TARGET_FILE:make_datasets>")
-target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_LIBRARY="$<TARGET_FILE:voussoir>")
+target_compile_definitions(voussoir_tests PRIVATE VOUSSOIR_LIBRARY="$<TARGET_FILE:voussoir>"
+  VOUSSOIR_CLP_LIBRARY="$<TARGET_FILE:voussoir_clp>")
 add_dependencies(voussoir_tests voussoir_cli make_datasets)
 if(VOUSSOIR_BUILD_BENCHMARKS)
   # tools/determinism_test.cpp runs one Table 1 row and checks the program's imports.

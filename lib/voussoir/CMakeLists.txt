@@ -1,7 +1,6 @@
 # The voussoir library: one folder per pipeline stage (see docs/architecture.md).
 add_library(voussoir
   analysis/analyze.cpp
-  analysis/clp_math.cpp
   analysis/equilibrium.cpp
   analysis/linear_program.cpp
   analysis/sequence.cpp
@@ -56,10 +55,15 @@ add_library(voussoir
   solver/local_global.cpp
 )
 add_library(voussoir::voussoir ALIAS voussoir)
+# CLP with its libm calls renamed (cmake/deterministic_clp.cmake), as its own static library.
+# Debian's archives are not position-independent, so a shared object (the Python module) links
+# Debian's shared CLP instead, and does not run the equilibrium analysis (python/module.cpp).
 include(${PROJECT_SOURCE_DIR}/cmake/deterministic_clp.cmake)
 voussoir_deterministic_clp(clp_objects)
-target_sources(voussoir PRIVATE ${clp_objects})
+add_library(voussoir_clp STATIC analysis/clp_math.cpp ${clp_objects})
 set_source_files_properties(${clp_objects} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+# (clp_math.cpp calls dmath in libvoussoir: the two archives depend on each other.)
+target_link_libraries(voussoir_clp PUBLIC voussoir INTERFACE lapack blas bz2 z)
 # The report's JavaScript: three.js from web/node_modules (scripts/setup runs npm ci) and
 # export/report_viewer.js, embedded as strings (cmake/embed_web_sources.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/embed_web_sources.cmake)
@@ -73,7 +77,8 @@ target_include_directories(voussoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 # users link them too.
 target_link_libraries(voussoir
   PUBLIC gmpxx gmp Eigen3::Eigen
-  PRIVATE fmt::fmt TBB::tbb mpfr sleef lapack blas bz2 z
+  PRIVATE fmt::fmt TBB::tbb mpfr sleef
+          $<IF:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>,$<BUILD_INTERFACE:voussoir_clp>$<INSTALL_INTERFACE:voussoir::voussoir_clp>,Clp$<SEMICOLON>CoinUtils>
           $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:Boost::headers>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(voussoir PRIVATE ${SLEEF_INCLUDE_DIR} ${CLP_INCLUDE_DIR})
@@ -85,7 +90,7 @@ target_compile_options(voussoir PUBLIC -ffp-contract=off)
 # (find_package(voussoir) -> voussoir::voussoir) under the prefix.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS voussoir EXPORT voussoirTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS voussoir voussoir_clp EXPORT voussoirTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/voussoir
         FILES_MATCHING PATTERN "*.h" PATTERN "detail" EXCLUDE)
 install(EXPORT voussoirTargets NAMESPACE voussoir:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voussoir)

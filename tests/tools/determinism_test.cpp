@@ -148,7 +148,8 @@ std::vector<std::string> program_objects(const std::filesystem::path& program,
 
 TEST(Determinism, NoProgramOrLibraryObjectCallsGlibcTranscendentals) {
   // Every such call goes through geometry/dmath.h; a new std::sin, or a header-only library
-  // that calls one (CGAL's parameterizers did), shows up here as an import.
+  // that calls one (CGAL's parameterizers did), or a CLP object whose call was not renamed
+  // (cmake/deterministic_clp.cmake), shows up here as an import.
   TempDir dir("voussoir-imports");
   struct Binary {
     std::string path;
@@ -157,7 +158,9 @@ TEST(Determinism, NoProgramOrLibraryObjectCallsGlibcTranscendentals) {
   };
   std::vector<Binary> binaries = {{VOUSSOIR_CLI, true, true, "voussoir_cli"},
                                   {VOUSSOIR_MAKE_DATASETS, true, true, "make_datasets"},
-                                  {VOUSSOIR_LIBRARY, false, false, ""}};
+                                  {VOUSSOIR_LIBRARY, false, false, ""},
+                                  // CLP and CoinUtils, their libm calls renamed to dmath's
+                                  {VOUSSOIR_CLP_LIBRARY, false, false, ""}};
 #ifdef VOUSSOIR_TABLE1
   binaries.push_back({VOUSSOIR_TABLE1, true, true, "voussoir_table1"});
 #endif

@@ -17,7 +17,8 @@ nlohmann::ordered_json vec_json(Vec3 v) { return {v.x, v.y, v.z}; }
 nlohmann::ordered_json resultant_json(const Analysis& a, const InterfaceResultant& r) {
   const Interface& in = a.model.interfaces[r.interface];
   nlohmann::ordered_json j;
-  j["elements"] = {in.element[0], in.element[1]};
+  const auto number = [&](int b) { return b == a.abutment ? -1 : b; };
+  j["elements"] = {number(in.element[0]), number(in.element[1])};
   j["contact"] = in.contact;
   j["area"] = in.area;
   j["centroid"] = vec_json(in.centroid);
@@ -84,16 +85,17 @@ std::string sequence_summary(const AssemblySequence& s) {
   return out + "; never self-supporting\n";
 }
 
-}  // namespace
-
-const std::array<Vec3, 4>& load_directions() {
-  static const std::array<Vec3, 4> d{Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}};
-  return d;
+int element_count(const Analysis& a) {
+  return static_cast<int>(a.model.blocks.size()) - (a.abutment >= 0 ? 1 : 0);
 }
 
-const std::array<const char*, 4>& load_direction_names() {
-  static const std::array<const char*, 4> n{"+x", "-x", "+y", "-y"};
-  return n;
+}  // namespace
+
+std::array<Vec3, 4> load_directions(Vec3 up) {
+  std::vector<Vec3> axes;
+  for (const Vec3 a : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}})
+    if (dot(a, up) == 0) axes.push_back(a);
+  return {axes.at(0), -axes.at(0), axes.at(1), -axes.at(1)};
 }
 
 std::pair<double, int> margin(const Analysis& a) {
@@ -105,7 +107,11 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
   check_options(options.equilibrium);
   Analysis a;
   a.options = options;
-  a.model = equilibrium_model(structure, choose_supports(structure, options.supports));
+  a.model = equilibrium_model(structure,
+                              choose_supports(structure, options.supports, options.equilibrium.up));
+  if (options.supports.rule == SupportRule::kAbutment)
+    a.abutment = add_abutment(a.model, structure);
+  const std::array<Vec3, 4> directions = load_directions(options.equilibrium.up);
   // Six independent parts; TBB balances them (and the sequence's own steps) over the threads.
   std::array<std::exception_ptr, 6> errors;
   tbb::parallel_for(0, 6, [&](int k) {
@@ -114,7 +120,7 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
         a.state = solve_equilibrium(a.model, options.equilibrium);
       else if (k < 5)
         a.load_factors[k - 1] =
-            largest_load_factor(a.model, options.equilibrium, load_directions()[k - 1]);
+            largest_load_factor(a.model, options.equilibrium, directions[k - 1]);
       else if (options.sequence)
         a.sequence = assembly_sequence(a.model, options.equilibrium);
     } catch (...) {
@@ -132,24 +138,27 @@ nlohmann::ordered_json analysis_json(const Analysis& a,
                                      const std::vector<std::string>& element_names) {
   const EquilibriumOptions& o = a.options.equilibrium;
   nlohmann::ordered_json j;
-  j["options"] = {{"density", o.density},
-                  {"gravity", o.gravity},
-                  {"friction", o.friction},
-                  {"cone_sides", o.cone_sides},
-                  {"supports", describe(a.options.supports)}};
-  j["elements"] = a.model.blocks.size();
+  j["options"] = {{"density", o.density},   {"gravity", o.gravity},
+                  {"friction", o.friction}, {"cone_sides", o.cone_sides},
+                  {"up", axis_name(o.up)},  {"supports", describe(a.options.supports)}};
+  j["elements"] = element_count(a);
   std::vector<int> supports;
   for (int b = 0; b < static_cast<int>(a.model.support.size()); ++b)
-    if (a.model.support[b]) supports.push_back(b);
+    if (a.model.support[b] && b != a.abutment) supports.push_back(b);
   j["supports"] = supports;
+  if (a.abutment >= 0)
+    j["abutment_sides"] =
+        std::count_if(a.model.interfaces.begin(), a.model.interfaces.end(),
+                      [&](const Interface& in) { return in.element[0] == a.abutment; });
   j["interfaces"] = a.model.interfaces.size();
   j["stands"] = a.state.stands;
   const auto [least, direction] = margin(a);
   nlohmann::ordered_json factors;
+  const std::array<Vec3, 4> directions = load_directions(o.up);
   if (least >= 0) {
     factors["least"] = least;
-    factors["direction"] = load_direction_names()[direction];
-    for (int k = 0; k < 4; ++k) factors[load_direction_names()[k]] = a.load_factors[k];
+    factors["direction"] = axis_name(directions[direction]);
+    for (int k = 0; k < 4; ++k) factors[axis_name(directions[k])] = a.load_factors[k];
   }
   j["load_factor"] = least >= 0 ? factors : nullptr;
   nlohmann::ordered_json resultants = nlohmann::ordered_json::array();
@@ -169,35 +178,47 @@ std::string analysis_to_json(const Analysis& a, const std::vector<std::string>& 
 std::string analysis_summary(const Analysis& a) {
   const EquilibriumOptions& o = a.options.equilibrium;
   const int supports =
-      static_cast<int>(std::count(a.model.support.begin(), a.model.support.end(), 1));
+      static_cast<int>(std::count(a.model.support.begin(), a.model.support.end(), 1)) -
+      (a.abutment >= 0 ? 1 : 0);
+  const std::string held =
+      a.abutment >= 0
+          ? fmt::format(
+                "{} boundary sides on an abutment",
+                std::count_if(a.model.interfaces.begin(), a.model.interfaces.end(),
+                              [&](const Interface& in) { return in.element[0] == a.abutment; }))
+          : fmt::format("{} supports ({})", supports, describe(a.options.supports));
   std::string out = fmt::format(
-      "equilibrium under self-weight: {} elements, {} supports ({}), {} interfaces; μ {:g}, "
-      "{}-sided friction pyramids, {:g} kg/m^3\n",
-      a.model.blocks.size(), supports, describe(a.options.supports), a.model.interfaces.size(),
-      o.friction, o.cone_sides, o.density);
+      "equilibrium under self-weight: {} elements, {}, {} interfaces; μ {:g}, "
+      "{}-sided friction pyramids, {:g} kg/m^3, up {}\n",
+      element_count(a), held, a.model.interfaces.size(), o.friction, o.cone_sides, o.density,
+      axis_name(o.up));
   if (!a.state.stands) {
     out +=
         "  stands: no (no equilibrium with compressive contact forces within the friction "
         "cones)\n";
   } else {
     const auto [least, direction] = margin(a);
+    const std::array<Vec3, 4> d = load_directions(o.up);
     out += fmt::format(
-        "  stands: yes; horizontal load factor {:.4g} ({}; +x {:.4g}, -x {:.4g}, "
-        "+y {:.4g}, -y {:.4g})\n",
-        least, load_direction_names()[direction], a.load_factors[0], a.load_factors[1],
-        a.load_factors[2], a.load_factors[3]);
+        "  stands: yes; horizontal load factor {:.4g} ({}; {} {:.4g}, {} {:.4g}, {} {:.4g}, {} "
+        "{:.4g})\n",
+        least, axis_name(d[direction]), axis_name(d[0]), a.load_factors[0], axis_name(d[1]),
+        a.load_factors[1], axis_name(d[2]), a.load_factors[2], axis_name(d[3]), a.load_factors[3]);
     const auto [eccentric, sliding] = extreme_resultants(a.state);
     if (eccentric >= 0) {
       const InterfaceResultant& e = a.state.resultants[eccentric];
       const InterfaceResultant& s = a.state.resultants[sliding];
       const Interface& ie = a.model.interfaces[e.interface];
       const Interface& is = a.model.interfaces[s.interface];
+      const auto pair = [&](const Interface& in) {
+        return in.element[0] == a.abutment
+                   ? fmt::format("the abutment and element {}", in.element[1] + 1)
+                   : fmt::format("elements {} and {}", in.element[0] + 1, in.element[1] + 1);
+      };
       out += fmt::format(
-          "  largest eccentricity ratio {:.3f} (elements {} and {}); largest shear / normal "
-          "force {:.3f} (elements {} and {})\n",
-          e.eccentricity_ratio, ie.element[0] + 1, ie.element[1] + 1,
-          s.normal_force > 0 ? s.shear_force / s.normal_force : 0.0, is.element[0] + 1,
-          is.element[1] + 1);
+          "  largest eccentricity ratio {:.3f} ({}); largest shear / normal force {:.3f} ({})\n",
+          e.eccentricity_ratio, pair(ie), s.normal_force > 0 ? s.shear_force / s.normal_force : 0.0,
+          pair(is));
     }
   }
   if (a.options.sequence) out += sequence_summary(a.sequence);

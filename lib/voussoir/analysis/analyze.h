@@ -19,16 +19,18 @@ struct AnalysisOptions {
   bool sequence = true;  ///< also the assembly sequence
 };
 
-/// The four horizontal directions the margin is measured in: +x, -x, +y, -y.
-const std::array<Vec3, 4>& load_directions();
-/// "+x", "-x", "+y", "-y".
-const std::array<const char*, 4>& load_direction_names();
+/// The four horizontal directions the margin is measured in: plus and minus the two
+/// coordinate axes perpendicular to up (+x, -x, +y, -y for +z up).
+std::array<Vec3, 4> load_directions(Vec3 up);
 
 struct Analysis {
   AnalysisOptions options;
   EquilibriumModel model;
+  /// The abutment's block in the model (SupportRule::kAbutment), -1 without one; it is the
+  /// last block, after the structure's elements.
+  int abutment = -1;
   EquilibriumState state;  ///< under self-weight
-  /// The largest horizontal load factor along each of load_directions() (-1: it does not
+  /// The largest horizontal load factor along each of load_directions(up) (-1: it does not
   /// stand under self-weight).
   std::array<double, 4> load_factors{-1, -1, -1, -1};
   AssemblySequence sequence;  ///< when options.sequence
@@ -43,8 +45,8 @@ std::pair<double, int> margin(const Analysis& analysis);
 Analysis analyze(const Structure& structure, const AnalysisOptions& options);
 
 /// JSON: options, counts, supports, the verdict, the load factors, every interface's
-/// resultant and the assembly sequence. Elements are numbered from 0, as in the metrics' JSON;
-/// lengths in the structure's units, forces in N.
+/// resultant and the assembly sequence. Elements are numbered from 0, as in the metrics' JSON,
+/// the abutment -1; lengths in the structure's units, forces in N.
 std::string analysis_to_json(const Analysis& analysis,
                              const std::vector<std::string>& element_names = {});
 

@@ -33,13 +33,15 @@ struct InterfaceCone {
 
 /// The first tangent axis of a friction pyramid: the steepest descent on the interface plane
 /// (where a block slides under its weight), or the x axis on it for a level interface.
-Vec3 descent_axis(Vec3 n) {
-  const Vec3 down{0, 0, -1};
+Vec3 descent_axis(Vec3 n, Vec3 up) {
+  const Vec3 down = -1.0 * up;
   const Vec3 t = down - dot(down, n) * n;
   if (norm(t) > 1e-6) return normalized(t);
-  const Vec3 x{1, 0, 0};
-  const Vec3 tx = x - dot(x, n) * n;
-  return normalized(norm(tx) > 1e-6 ? tx : Vec3{0, 1, 0} - n.y * n);
+  for (const Vec3 x : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
+    const Vec3 tx = x - dot(x, n) * n;
+    if (norm(tx) > 1e-6) return normalized(tx);
+  }
+  return {1, 0, 0};
 }
 
 /// The corners of a polygon without those closer than `spacing` to the last one kept (the
@@ -67,7 +69,7 @@ InterfaceCone interface_cone(const Interface& in, const EquilibriumOptions& o) {
         force_points(polygon, o.point_spacing * polygon_diameter(polygon));
     cone.points.insert(cone.points.end(), points.begin(), points.end());
   }
-  const Vec3 t1 = descent_axis(in.normal), t2 = cross(in.normal, t1);
+  const Vec3 t1 = descent_axis(in.normal, o.up), t2 = cross(in.normal, t1);
   for (int k = 0; k < o.cone_sides; ++k) {
     const dmath::SinCos sc = dmath::sincos(2 * std::numbers::pi * k / o.cone_sides);
     cone.generators.push_back(in.normal + o.friction * (sc.cos * t1 + sc.sin * t2));
@@ -129,7 +131,7 @@ void add_block_rows(EquilibriumLp& e, const EquilibriumModel& m, const Equilibri
     if (m.support[b] || !is_placed(placed, b)) continue;
     e.first_row[b] = static_cast<int>(e.lp.row_lower.size());
     const double w = block_weight(m.blocks[b], o) / e.weight;
-    const Vec3 rhs = w * (Vec3{0, 0, 1} - load);
+    const Vec3 rhs = w * (o.up - load);
     for (int k = 0; k < 3; ++k) e.lp.add_row(rhs[k], rhs[k]);
     for (int k = 0; k < 3; ++k) e.lp.add_row(0, 0);
   }
@@ -288,6 +290,23 @@ std::vector<Interface> structure_interfaces(const Structure& structure) {
   return out;
 }
 
+std::string axis_name(Vec3 a) {
+  const double c[3] = {a.x, a.y, a.z};
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(c[k]) == 1 && c[(k + 1) % 3] == 0 && c[(k + 2) % 3] == 0)
+      return std::string(c[k] > 0 ? "+" : "-") + "xyz"[k];
+  return "";
+}
+
+std::optional<Vec3> parse_axis(std::string_view text) {
+  for (const Vec3 a : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}})
+    for (const double sign : {1.0, -1.0}) {
+      const std::string name = axis_name(sign * a);
+      if (text == name || (sign > 0 && text == name.substr(1))) return sign * a;
+    }
+  return std::nullopt;
+}
+
 EquilibriumModel equilibrium_model(const Structure& structure, const std::vector<char>& support) {
   if (support.size() != structure.elements.size())
     throw std::invalid_argument(fmt::format("equilibrium: {} support flags for {} elements",
@@ -309,6 +328,8 @@ void check_options(const EquilibriumOptions& o) {
   if (!(o.friction >= 0 && std::isfinite(o.friction)))
     throw std::invalid_argument(fmt::format(
         "equilibrium: the friction coefficient must be a non-negative number, got {}", o.friction));
+  if (axis_name(o.up).empty())
+    throw std::invalid_argument("equilibrium: up must be a coordinate axis (+x, -y, +z, ...)");
   if (o.cone_sides < 3 || o.cone_sides > 64)
     throw std::invalid_argument(
         fmt::format("equilibrium: the friction pyramid needs 3 to 64 sides, got {}", o.cone_sides));

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "voussoir/geometry/vec3.h"
@@ -51,7 +54,9 @@ EquilibriumModel equilibrium_model(const Structure& structure, const std::vector
 
 struct EquilibriumOptions {
   double density = 2400;  ///< kg/m^3 (stone, concrete)
-  double gravity = 9.81;  ///< m/s^2, along -z
+  double gravity = 9.81;  ///< m/s^2, along -up
+  /// The vertical: a coordinate axis (+z by default; the authors' models are mostly +y up).
+  Vec3 up{0, 0, 1};
   double friction = 0.6;  ///< Coulomb coefficient μ
   /// Sides of the pyramid that linearizes the friction cone, inscribed in it (so it never
   /// allows more friction than μ), one edge along the interface's steepest descent.
@@ -61,8 +66,14 @@ struct EquilibriumOptions {
   double point_spacing = 0.05;
 };
 
-/// Throws std::invalid_argument for options out of range.
+/// Throws std::invalid_argument for options out of range (and an up that is not a
+/// coordinate axis).
 void check_options(const EquilibriumOptions& options);
+
+/// "+x", "-x", "+y", "-y", "+z" or "-z" for a coordinate axis.
+std::string axis_name(Vec3 axis);
+/// The axis of axis_name(); nullopt for any other text.
+std::optional<Vec3> parse_axis(std::string_view text);
 
 /// The force one interface transmits, on element[1] (element[0] gets its opposite).
 struct InterfaceResultant {
@@ -88,15 +99,15 @@ struct EquilibriumState {
   std::vector<InterfaceResultant> resultants;
 };
 
-/// Whether the blocks stand under self-weight plus, when load is given, a horizontal load of
-/// load·(its weight) on every block at its centroid. `placed` (optional, one flag per block)
-/// leaves out the blocks not placed yet.
+/// Whether the blocks stand under self-weight plus, when load is given, a load of
+/// load·(its weight) on every block at its centroid (horizontal: perpendicular to up). `placed`
+/// (optional, one flag per block) leaves out the blocks not placed yet.
 EquilibriumState solve_equilibrium(const EquilibriumModel& model, const EquilibriumOptions& options,
                                    Vec3 load = {}, const std::vector<char>& placed = {});
 
 /// The largest factor λ for which the blocks stand under self-weight plus λ·weight horizontally
-/// along `direction` (a unit vector with z = 0); -1 when they do not stand under self-weight,
-/// `cap` when they stand at λ = cap.
+/// along `direction` (a unit vector perpendicular to up); -1 when they do not stand under
+/// self-weight, `cap` when they stand at λ = cap.
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
                            Vec3 direction, double cap = 100);
 

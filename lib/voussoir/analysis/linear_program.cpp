@@ -107,6 +107,16 @@ std::vector<int> priced_out(const ClpSimplex& m, const LinearProgram& lp,
   return out;
 }
 
+/// The dual simplex on every column, from the slack basis: the slow, sure way.
+LpSolution solve_whole(const LinearProgram& lp) {
+  std::vector<int> all(lp.columns());
+  for (int c = 0; c < lp.columns(); ++c) all[c] = c;
+  ClpSimplex m;
+  load(m, lp, all);
+  m.dual();
+  return solution_of(m);
+}
+
 }  // namespace
 
 LpSolution solve(const LinearProgram& lp) {
@@ -117,8 +127,7 @@ LpSolution solve(const LinearProgram& lp) {
   ClpSimplex m;
   load(m, lp, columns);
   // Presolve, then the barrier with a crossover to a basis: several times faster here than
-  // the simplex methods on these programs of many columns (the supports' and the falsework's
-  // columns are singletons, which presolve removes).
+  // the simplex methods on these programs of many columns.
   ClpSolve how;
   how.setPresolveType(ClpSolve::presolveOn);
   how.setSolveType(ClpSolve::useBarrier);
@@ -131,6 +140,8 @@ LpSolution solve(const LinearProgram& lp) {
     add_columns(m, lp, more);
     m.primal();
   }
+  // Numerical trouble in the barrier or a re-solve (CLP stops without a proof either way).
+  if (!m.isProvenOptimal() && !m.isProvenPrimalInfeasible()) return solve_whole(lp);
   LpSolution out = solution_of(m);
   if (out.status != LpStatus::kOptimal) return out;
   std::vector<double> x(lp.columns(), 0.0);

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "voussoir/io/input_error.h"
+#include "voussoir/mesh/polygon.h"
 #include "voussoir/mesh/topology.h"
 
 namespace voussoir {
@@ -18,7 +19,7 @@ std::vector<char> boundary_elements(const Structure& s) {
   if (s.base_mesh.faces.empty())
     throw InputError("--supports", 0,
                      "'boundary' needs the base mesh (--base-mesh); without one give "
-                     "'z-below H' or a file of element numbers");
+                     "'ground', 'z-below H' or a file of element numbers");
   const MeshTopology topology = build_topology(s.base_mesh);
   std::vector<char> out(s.elements.size(), 0);
   for (const MeshEdge& e : topology.edges)
@@ -26,13 +27,22 @@ std::vector<char> boundary_elements(const Structure& s) {
   return out;
 }
 
-std::vector<char> elements_below(const Structure& s, double height) {
+std::vector<char> elements_below(const Structure& s, double height, Vec3 up) {
   std::vector<char> out(s.elements.size(), 0);
   for (std::size_t e = 0; e < s.elements.size(); ++e)
     for (const ElementFace& f : s.elements[e].faces)
       for (const Vec3& p : f.loop)
-        if (p.z <= height) out[e] = 1;
+        if (dot(p, up) <= height) out[e] = 1;
   return out;
+}
+
+/// The elements on the ground: a vertex within 2 % of the structure's height of its lowest.
+std::vector<char> ground_elements(const Structure& s, Vec3 up) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Element& e : s.elements)
+    for (const ElementFace& f : e.faces)
+      for (const Vec3& p : f.loop) lo = std::min(lo, dot(p, up)), hi = std::max(hi, dot(p, up));
+  return elements_below(s, lo + 0.02 * (hi - lo), up);
 }
 
 std::vector<char> listed_elements(const Structure& s, const SupportChoice& c) {
@@ -50,11 +60,14 @@ std::vector<char> listed_elements(const Structure& s, const SupportChoice& c) {
 
 }  // namespace
 
-std::vector<char> choose_supports(const Structure& structure, const SupportChoice& choice) {
-  std::vector<char> out = choice.rule == SupportRule::kBoundary ? boundary_elements(structure)
-                          : choice.rule == SupportRule::kBelow
-                              ? elements_below(structure, choice.height)
-                              : listed_elements(structure, choice);
+std::vector<char> choose_supports(const Structure& structure, const SupportChoice& choice,
+                                  Vec3 up) {
+  if (choice.rule == SupportRule::kAbutment) return std::vector<char>(structure.elements.size(), 0);
+  std::vector<char> out =
+      choice.rule == SupportRule::kBoundary ? boundary_elements(structure)
+      : choice.rule == SupportRule::kBelow  ? elements_below(structure, choice.height, up)
+      : choice.rule == SupportRule::kGround ? ground_elements(structure, up)
+                                            : listed_elements(structure, choice);
   if (std::find(out.begin(), out.end(), 1) == out.end())
     throw InputError(choice.rule == SupportRule::kList ? choice.source : "--supports", 0,
                      fmt::format("{} makes no element a support; the structure would float "
@@ -63,9 +76,43 @@ std::vector<char> choose_supports(const Structure& structure, const SupportChoic
   return out;
 }
 
+int add_abutment(EquilibriumModel& model, const Structure& s) {
+  if (s.base_mesh.faces.empty())
+    throw InputError("--supports", 0,
+                     "'abutment' needs the base mesh (--base-mesh): its boundary sides rest on "
+                     "the abutment");
+  const int abutment = static_cast<int>(model.blocks.size());
+  const MeshTopology topology = build_topology(s.base_mesh);
+  for (const MeshEdge& e : topology.edges) {
+    if (!e.is_boundary()) continue;
+    const Element& element = s.elements[e.face[0]];
+    const int face = element.side_of_edge.at(e.side[0]);
+    if (face < 0) continue;
+    const std::vector<Vec3>& loop = element.faces[face].loop;
+    Interface in;
+    in.element = {abutment, e.face[0]};
+    in.contact = -1;
+    in.normal = -1.0 * newell_normal(loop);  // out of the abutment, into the element
+    in.polygons = {loop};
+    in.centroid = vertex_centroid(loop);
+    in.area = norm(vector_area2(loop)) / 2;
+    model.interfaces.push_back(std::move(in));
+  }
+  if (static_cast<int>(model.interfaces.size()) == 0 ||
+      model.interfaces.back().element[0] != abutment)
+    throw InputError("--supports", 0,
+                     "'abutment': the base mesh has no boundary to rest on; choose supports");
+  model.blocks.push_back({});
+  model.support.push_back(1);
+  return abutment;
+}
+
 SupportChoice read_support_list(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, "cannot open the supports file");
+  if (!in)
+    throw InputError(path.string(), 0,
+                     "cannot open the supports file (a --supports that is not 'boundary', "
+                     "'abutment', 'ground' or 'z-below H' names a file of element numbers)");
   SupportChoice c;
   c.rule = SupportRule::kList;
   c.source = path.string();
@@ -98,6 +145,10 @@ std::string describe(const SupportChoice& choice) {
       return "boundary";
     case SupportRule::kBelow:
       return fmt::format("z-below {:g}", choice.height);
+    case SupportRule::kGround:
+      return "ground";
+    case SupportRule::kAbutment:
+      return "abutment";
     case SupportRule::kList:
       return fmt::format("file {}", choice.source);
   }

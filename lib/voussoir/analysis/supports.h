@@ -5,19 +5,25 @@
 #include <string>
 #include <vector>
 
+#include "voussoir/analysis/equilibrium.h"
 #include "voussoir/shell/structure.h"
 
 namespace voussoir {
 
 enum class SupportRule {
   kBoundary,  ///< the elements of base faces on the base mesh's boundary
-  kBelow,     ///< the elements with a vertex at or below a height
+  kBelow,     ///< the elements with a vertex at or below a height (along up)
+  kGround,    ///< the elements with a vertex within 2 % of the structure's height of its lowest
   kList,      ///< the elements listed (numbered from 1)
+  /// No element is fixed: the side faces on the base mesh's boundary rest on a fixed abutment
+  /// (as the paper's prototypes stand in "a large boundary part"), through contacts that
+  /// carry compression and friction only.
+  kAbutment,
 };
 
 struct SupportChoice {
   SupportRule rule = SupportRule::kBoundary;
-  double height = 0;          ///< kBelow: z at or below which an element is a support
+  double height = 0;          ///< kBelow: the height (along up) at or below which
   std::vector<int> elements;  ///< kList: element numbers, from 1
   std::string source;         ///< kList: the file they came from, for messages
 };
@@ -25,13 +31,21 @@ struct SupportChoice {
 /// One flag per element: 1 for a support. Throws InputError (naming "--supports", or the
 /// list's file) when the rule needs a base mesh the structure has not, when it picks no
 /// element, or for a listed number that is not an element's.
-std::vector<char> choose_supports(const Structure& structure, const SupportChoice& choice);
+/// Heights are along `up`.
+std::vector<char> choose_supports(const Structure& structure, const SupportChoice& choice,
+                                  Vec3 up = {0, 0, 1});
 
 /// Reads a supports file: element numbers (from 1) separated by white space or commas; `#`
 /// starts a comment. Throws InputError with the file and line for anything else.
 SupportChoice read_support_list(const std::filesystem::path& path);
 
-/// "boundary", "z-below H" or "file F".
+/// The abutment of SupportRule::kAbutment added to a model of `structure`'s elements: a fixed
+/// block (index model.blocks.size() before the call, no volume) and an interface on each side
+/// face that lies on the base mesh's boundary. Throws InputError when the structure has no
+/// base mesh or no boundary. Returns the abutment's index.
+int add_abutment(EquilibriumModel& model, const Structure& structure);
+
+/// "boundary", "z-below H", "ground", "abutment" or "file F".
 std::string describe(const SupportChoice& choice);
 
 }  // namespace voussoir
