@@ -1,11 +1,11 @@
 // `voussoir analyze`: rigid-block equilibrium of a structure under self-weight, its margin
 // against horizontal load and an assembly sequence with falsework.
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <chrono>
 #include <memory>
 
+#include "analysis_options.h"
 #include "commands.h"
 #include "structure_input.h"
 #include "voussoir/analysis/analyze.h"
@@ -29,31 +29,6 @@ struct AnalyzeArgs {
 
 }  // namespace
 
-SupportChoice parse_support_choice(const std::vector<std::string>& words, bool have_base_mesh) {
-  SupportChoice c;
-  if (words.empty()) {
-    if (have_base_mesh) return c;
-    throw InputError("--supports", 0,
-                     "without --base-mesh say which elements are supports: 'z-below H' (a vertex "
-                     "at or below height H) or a file of element numbers");
-  }
-  if (words[0] == "boundary" && words.size() == 1) return c;
-  if (words[0] == "z-below") {
-    const auto h = words.size() == 2 ? whole_text_number(words[1]) : std::nullopt;
-    if (!h || !std::isfinite(*h))
-      throw InputError("--supports", 0,
-                       "'z-below' needs one finite height, as in --supports z-below 0.05");
-    c.rule = SupportRule::kBelow;
-    c.height = *h;
-    return c;
-  }
-  if (words.size() != 1)
-    throw InputError(
-        "--supports", 0,
-        fmt::format("expected 'boundary', 'z-below H' or a file, got '{}'", fmt::join(words, " ")));
-  return read_support_list(words[0]);
-}
-
 Runner add_analyze_command(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -66,19 +41,7 @@ Runner add_analyze_command(CLI::App& app) {
       "the supports with the falsework each step needs. See docs/analysis.md.");
   add_structure_options(*cmd, args->input);
   add_element_options(*cmd, args->input);
-  EquilibriumOptions& eq = args->analysis.equilibrium;
-  cmd->add_option("--supports", args->supports,
-                  "boundary (default with --base-mesh): elements of base faces on its boundary; "
-                  "z-below H: elements with a vertex at or below height H; or FILE: element "
-                  "numbers from 1")
-      ->expected(1, 2)
-      ->type_name("RULE");
-  cmd->add_option("--density", eq.density, "kg/m^3 (default 2400)")->check(positive_number());
-  cmd->add_option("--friction", eq.friction, "Coulomb friction coefficient μ (default 0.6)")
-      ->check(non_negative_number());
-  cmd->add_option("--cone-sides", eq.cone_sides,
-                  "sides of the pyramid inscribed in each friction cone (default 8)")
-      ->check(whole_number_at_least(3, ">= 3") & CLI::Range(3, 64));
+  add_equilibrium_options(*cmd, args->analysis.equilibrium, args->supports, "");
   cmd->add_flag("--no-sequence", args->no_sequence, "leave out the assembly sequence");
   cmd->add_option("--json", args->json, "write the verdict, margins, forces and sequence as JSON");
   cmd->add_flag("--check", args->check, "exit with status 1 if it does not stand");

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "analysis_options.h"
 #include "commands.h"
 #include "merge_options.h"
 #include "terminal_progress.h"
@@ -46,6 +47,9 @@ struct RunArgs {
   bool no_optimize = false, no_merge = false, no_report = false, quiet = false;
   int threads = 0;
   MergeOptions merge;
+  bool no_analyze = false;
+  EquilibriumOptions equilibrium;
+  std::vector<std::string> supports;
 };
 
 std::array<double, 2> parse_offset(const std::string& text) {
@@ -114,6 +118,9 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
                "build on the remeshed base mesh without optimizing it");
   cmd.add_flag("--no-merge", args.no_merge, "do not merge element clusters");
   add_merge_options(cmd, args.merge, "Merge options");
+  cmd.add_flag("--no-analyze", args.no_analyze,
+               "do not analyse M' for equilibrium (analysis.json; see voussoir analyze)");
+  add_equilibrium_options(cmd, args.equilibrium, args.supports, "Equilibrium of M'");
 }
 
 /// The input of the run: the built-in dome, or the files named (read and checked here), which
@@ -204,6 +211,9 @@ void set_stage_options(const RunArgs& args, RunOptions& o) {
   o.optimize_mesh = !args.no_optimize;
   o.merge_clusters = !args.no_merge;
   o.merge = args.merge;
+  o.analyze = !args.no_analyze;
+  o.analysis.equilibrium = args.equilibrium;
+  if (o.analyze) o.analysis.supports = parse_support_choice(args.supports, true);
 }
 
 /// Every file the run writes, checked against the inputs before anything runs (a re-run from
@@ -213,7 +223,7 @@ void check_outputs_are_not_inputs(const std::filesystem::path& out,
   for (const char* name :
        {"surface.obj", "tiling_placed.obj", "base_mesh_remeshed.obj", "base_mesh_optimized.obj",
         "optimize_mesh.json", "base_mesh.obj", "structure_M.obj", "structure_M_prime.obj",
-        "build.json", "merge.json", "run.json"})
+        "build.json", "merge.json", "analysis.json", "run.json"})
     ensure_not_an_input(out / name, inputs);
   for (const auto& in : inputs) {
     std::error_code ec;
@@ -267,6 +277,10 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
     fmt::print("{}", merge_summary_table(*r.merge, r.build.metrics));
   else
     fmt::print("M' {}", metrics_table(r.build.metrics));
+  if (r.analysis)
+    fmt::print("M' {}", analysis_summary(*r.analysis));
+  else if (!r.analysis_failure.empty())
+    fmt::print("M' could not be analysed for equilibrium: {}\n", r.analysis_failure);
   if (!result.close_to_surface)
     fmt::print(
         "the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): "
@@ -349,8 +363,9 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                  : "The whole pipeline from one command: remesh a surface with a tiling (ARAP "
                    "parameterization,\n"
                    "§3), optimize the base mesh (§5.1), build the shell, merge element clusters "
-                   "(§5.2) and\n"
-                   "evaluate it exactly. Without --ke/--kd the outer loop raises K_E and K_D from "
+                   "(§5.2),\n"
+                   "evaluate it exactly and analyse its equilibrium (voussoir analyze). Without "
+                   "--ke/--kd the outer loop raises K_E and K_D from "
                    "1 until\n"
                    "Eq. 3 holds (an attempt that cannot be built is listed and skipped; the best "
                    "built one is\n"
@@ -360,8 +375,9 @@ Runner add_run(CLI::App& app, const char* name, bool demo) {
                    "remeshing),\n"
                    "base_mesh_remeshed.obj, base_mesh_optimized.obj and optimize_mesh.json "
                    "(unless --no-optimize),\n"
-                   "the build outputs of the final structure, merge.json (when merged), run.json "
-                   "and report.html\n"
+                   "the build outputs of the final structure, merge.json (when merged), "
+                   "analysis.json (unless\n"
+                   "--no-analyze), run.json and report.html\n"
                    "(unless --no-report). See docs/run.md.");
   if (!demo) add_input_and_stage_options(*cmd, *args);
   cmd->add_option("--out", args->out, "output directory (default voussoir-out)");

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "voussoir/analysis/supports.h"
 #include "voussoir/shell/assembly.h"
 #include "voussoir/shell/structure.h"
 
@@ -32,9 +31,5 @@ void add_element_options(CLI::App& cmd, StructureInput& in);
 /// Reads the structure: matched to the base mesh's faces when one is given, else an assembly
 /// whose contacts are found from the geometry. Throws InputError for bad files or options.
 Structure read_structure_input(const StructureInput& in);
-
-/// The supports that the words of --supports ask for ("boundary", "z-below H" or a file of
-/// element numbers); none given: boundary with a base mesh. Throws InputError otherwise.
-SupportChoice parse_support_choice(const std::vector<std::string>& words, bool have_base_mesh);
 
 }  // namespace voussoir::cli

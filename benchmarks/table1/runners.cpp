@@ -114,6 +114,7 @@ VariantResult run_ours(const PaperRow& row, const Options& o, voussoir::Progress
   const fs::path input = o.data_dir / row.input;
   v.input = row.input;
   voussoir::RunOptions ro;
+  ro.analyze = false;  // Table 1 measures the pipeline of the paper
   ro.base_mesh = read_base_mesh(input);
   ro.thickness = row.tau;
   ro.edge_clusters = row.ke;

@@ -178,6 +178,48 @@ std::string attempts_table(const std::filesystem::path& dir) {
   return s + "</table>";
 }
 
+/// The equilibrium of M' (analysis.json of `run` or `analyze`): the verdict, the load factors
+/// and the assembly sequence; "" when the directory has none.
+std::string equilibrium_section(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "analysis.json");
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("stands")) return "";
+  const auto& o = j["options"];
+  std::string s = fmt::format(
+      "<h2>Will it stand</h2><p>Rigid-block equilibrium under self-weight ({} kg/m³, friction "
+      "μ {}, {}-sided friction pyramids) with {} supports ({}) and {} interfaces: <b>{}</b>.",
+      o["density"].get<double>(), o["friction"].get<double>(), o["cone_sides"].get<int>(),
+      j["supports"].size(), html_escape(o["supports"].get<std::string>()),
+      j["interfaces"].get<int>(),
+      j["stands"].get<bool>() ? "it stands"
+                              : "it does not stand (no compressive equilibrium within the "
+                                "friction cones)");
+  if (j["load_factor"].is_object()) {
+    const auto& f = j["load_factor"];
+    s += fmt::format(
+        " It carries a horizontal load of {:.4g} times its weight in its weakest "
+        "direction ({}; +x {:.4g}, -x {:.4g}, +y {:.4g}, -y {:.4g}).",
+        f["least"].get<double>(), f["direction"].get<std::string>(), f["+x"].get<double>(),
+        f["-x"].get<double>(), f["+y"].get<double>(), f["-y"].get<double>());
+  }
+  s += "</p>";
+  if (!j.contains("sequence")) return s;
+  const auto& q = j["sequence"];
+  s += "<h2>Assembly sequence</h2><p>Course by course from the supports; at each step the "
+       "structure built so far is checked, and the elements it cannot hold get falsework. ";
+  s += q["self_supporting_from"].is_number()
+           ? fmt::format("Self-supporting from step {}.</p>", q["self_supporting_from"].get<int>())
+           : std::string("It is never self-supporting.</p>");
+  s += "<table><tr><th>step</th><th>elements placed</th><th>elements on falsework</th>"
+       "<th>falsework force (kN)</th></tr>";
+  for (const auto& step : q["steps"])
+    s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.4g}</td></tr>",
+                     step["step"].get<int>(), step["placed"].size(), step["falsework"].size(),
+                     step["falsework_force"].get<double>() / 1000);
+  return s + "</table>";
+}
+
 /// Where `run`'s tiling was dropped: its placed tiles in the uv plane (tiling_placed.obj),
 /// filled by what became of them (tiling_fate.csv); tiles outside the domain only near it.
 /// "" when the directory has no remeshing.
@@ -319,10 +361,12 @@ std::string report_html(const ShellFiles& s) {
       "<h2>Per-contact errors</h2>{6}",
       fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
       table1_line(s), thresholds_table(s), legends(s), error_box_plots_svg(s));
+  h += equilibrium_section(s.dir);
   h += tiling_plan_svg(s.dir);
   h += attempts_table(s.dir);
   h += fmt::format(
-      "<p><small>Written by voussoir from build.json and templates/ of a build directory (the "
+      "<p><small>Written by voussoir from build.json, templates/ (and analysis.json, run.json) "
+      "of a build directory (the "
       "page says nothing of where, so that it is the same wherever it is made). three.js {} (MIT "
       "licence, © three.js authors) is inlined below; the page needs no network.</small></p>",
       detail::three_version());

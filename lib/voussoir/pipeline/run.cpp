@@ -260,6 +260,24 @@ void run_attempt(const RunOptions& o, const PolyMesh& surface, int k, RunResult&
 
 }  // namespace
 
+/// 4. The equilibrium of the final M' (a failure, e.g. supports that pick no element, is
+/// recorded: the shell is still the run's result).
+void analyze_result(const RunOptions& o, RunResult& r, Progress* progress) {
+  const auto t = Clock::now();
+  report(progress, "analyze", "equilibrium of M' and its assembly sequence", false);
+  try {
+    r.analysis = analyze(r.build.replaced, o.analysis);
+  } catch (const std::invalid_argument& e) {
+    r.analysis_failure = e.what();
+  } catch (const InputError& e) {
+    r.analysis_failure = e.what();
+  }
+  add_seconds(r.seconds, "analyze", since(t));
+  report(progress, "analyze",
+         r.analysis ? (r.analysis->state.stands ? "stands" : "does not stand")
+                    : "could not be analysed");
+}
+
 RunResult run_pipeline(const RunOptions& o, Progress* progress) {
   const auto start = Clock::now();
   check_run_options(o);
@@ -300,6 +318,7 @@ RunResult run_pipeline(const RunOptions& o, Progress* progress) {
     r.merge = merge_clusters(r.build, o.merge, progress);
     add_seconds(r.seconds, "merge", since(t));
   }
+  if (o.analyze) analyze_result(o, r, progress);
   return r;
 }
 
@@ -351,6 +370,10 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   if (!r.merge) std::filesystem::remove(dir / "merge.json", ec);
   if (!r.remeshed) std::filesystem::remove(dir / "tiling_placed.obj", ec);
   if (!r.remeshed) std::filesystem::remove(dir / "tiling_fate.csv", ec);
+  if (r.analysis)
+    write_file_atomically(dir / "analysis.json", analysis_to_json(*r.analysis));
+  else
+    std::filesystem::remove(dir / "analysis.json", ec);
 
   ordered_json j;
   j["thickness"] = o.thickness;
@@ -406,6 +429,26 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                  {"N_over_K_S", static_cast<double>(n) / r.build.classes.size()},
                  {"definition", std::string(to_string(m.definition))}};
   j["result"].update(detail::error_json(m.errors));
+  if (r.analysis) {
+    const auto [least, direction] = margin(*r.analysis);
+    int falsework_steps = 0;
+    for (const AssemblyStep& s : r.analysis->sequence.steps)
+      falsework_steps += s.falsework.blocks.empty() ? 0 : 1;
+    j["equilibrium"] = {
+        {"supports", describe(o.analysis.supports)},
+        {"stands", r.analysis->state.stands},
+        {"load_factor", least >= 0 ? ordered_json(least) : ordered_json(nullptr)},
+        {"load_direction",
+         least >= 0 ? ordered_json(axis_name(load_directions(o.analysis.equilibrium.up)[direction]))
+                    : ordered_json(nullptr)},
+        {"courses", r.analysis->sequence.steps.size()},
+        {"steps_with_falsework", falsework_steps},
+        {"self_supporting_from", r.analysis->sequence.self_supporting_from > 0
+                                     ? ordered_json(r.analysis->sequence.self_supporting_from)
+                                     : ordered_json(nullptr)}};
+  } else if (!r.analysis_failure.empty()) {
+    j["equilibrium"] = {{"failure", r.analysis_failure}};
+  }
   ordered_json seconds;
   for (const auto& [stage, s] : r.seconds) seconds[stage] = s;
   j["seconds"] = std::move(seconds);

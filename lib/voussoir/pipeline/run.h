@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "voussoir/analysis/analyze.h"
 #include "voussoir/build/build.h"
 #include "voussoir/build/merge_clusters.h"
 #include "voussoir/mesh/poly_mesh.h"
@@ -56,6 +57,10 @@ struct RunOptions {
   MergeOptions merge;
   bool optimize_mesh = true;  ///< false: build on the remeshed base mesh directly
   bool merge_clusters = true;
+  /// The equilibrium of the final M' (analysis/analyze.h), supports by default on the base
+  /// mesh's boundary.
+  bool analyze = true;
+  AnalysisOptions analysis;
 };
 
 /// One (K_E, K_D) tried by the outer loop.
@@ -90,9 +95,14 @@ struct RunResult {
   std::optional<MeshOptimizationResult> optimized;
   BuildResult build;  ///< merged when a merge ran; build.metrics.errors.eq3: the final verdict
   std::optional<MergeResult> merge;
+  /// The equilibrium of the final M', when RunOptions::analyze; or why it could not be
+  /// analysed (e.g. supports the options pick none of), which does not fail the run.
+  std::optional<Analysis> analysis;
+  std::string analysis_failure;
   /// The outer loop or a mesh optimisation stopped at time_budget_seconds.
   bool stopped_by_budget = false;
-  /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge.
+  /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge,
+  /// analyze.
   std::vector<std::pair<std::string, double>> seconds;
 };
 
@@ -109,8 +119,9 @@ RunResult run_pipeline(const RunOptions& options, Progress* progress = nullptr);
 /// Writes everything into `dir`: surface.obj (when remeshed), tiling_placed.obj (the tiling in
 /// the parameter domain), base_mesh_remeshed.obj, the optimisation outputs
 /// (base_mesh_optimized.obj, optimize_mesh.json), the build outputs of the final structure
-/// (see write_build_outputs), merge.json and run.json (options, attempts, the final row in
-/// the shape of Table 1 and the time of each stage).
+/// (see write_build_outputs), merge.json, analysis.json (the equilibrium) and run.json
+/// (options, attempts, the final row in the shape of Table 1, the equilibrium's verdict and
+/// the time of each stage).
 void write_run_outputs(const RunOptions& options, const RunResult& result,
                        const std::filesystem::path& dir);
 
