@@ -24,6 +24,11 @@ target_compile_definitions(voussoir_merge_bench PRIVATE VOUSSOIR_SOURCE_DIR="${P
 target_link_libraries(voussoir_merge_bench PRIVATE
   voussoir voussoir_support benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)
 
+# The equilibrium analysis on generated domes of 250 to 1000 voussoirs and the authors' Cylinder,
+# against the exact evaluation of the same shell (scripts/bench analysis).
+add_executable(voussoir_analysis_bench analysis_bench.cpp)
+target_link_libraries(voussoir_analysis_bench PRIVATE voussoir voussoir_support benchmark::benchmark)
+
 # Table 1 reproduction harness (a plain program, not a Google Benchmark): every row of
 # datasets/paper/table1.csv with an input in the authors' data, the authors' result shell, our
 # whole pipeline and build + merge on their optimized mesh; CSV + Markdown (scripts/bench table1).
