@@ -42,6 +42,7 @@ const char* const kRunFiles[] = {"base_mesh_remeshed.obj",
                                  "structure_M_prime.obj",
                                  "build.json",
                                  "merge.json",
+                                 "analysis.json",
                                  "run.json",
                                  "templates/template_001.obj"};
 
@@ -129,6 +130,58 @@ TEST(RunCli, DefaultMeetsEq3AndWritesEveryOutput) {
   EXPECT_NE(last_line(d.result.out).find("K_S " + std::to_string(ks) + "  "), std::string::npos)
       << d.result.out;
   EXPECT_NE(last_line(d.result.out).find("Eq. 3 satisfied"), std::string::npos) << d.result.out;
+}
+
+TEST(RunCli, DefaultAnalysesMPrimeAndAnalyzeReproducesIt) {
+  const DefaultRun& d = default_run();
+  ASSERT_EQ(d.result.status, 0) << d.result.err;
+  const json run = json::parse(read_text(d.out / "run.json"));
+  const json a = json::parse(read_text(d.out / "analysis.json"));
+  const json& eq = run.at("equilibrium");
+  EXPECT_TRUE(eq.at("stands").get<bool>());
+  EXPECT_EQ(eq.at("supports").get<std::string>(), "boundary");
+  EXPECT_GT(eq.at("load_factor").get<double>(), 0);
+  EXPECT_EQ(eq.at("load_factor"), a.at("load_factor").at("least"));
+  EXPECT_EQ(eq.at("courses").get<std::size_t>(), a.at("sequence").at("steps").size());
+  EXPECT_TRUE(run.at("seconds").contains("analyze"));
+  EXPECT_EQ(a.at("elements"), run.at("result").at("N"));
+  // One resultant per interface with a free element (two supports exchange no known force).
+  EXPECT_GT(a.at("resultants").size(), 0u);
+  EXPECT_LT(a.at("resultants").size(), a.at("interfaces").get<std::size_t>());
+  int placed = static_cast<int>(a.at("supports").size());
+  for (const json& step : a.at("sequence").at("steps")) placed += step.at("placed").size();
+  EXPECT_EQ(placed, a.at("elements").get<int>());  // every element placed once
+  EXPECT_NE(d.result.out.find("M' equilibrium under self-weight"), std::string::npos);
+  EXPECT_NE(read_text(d.out / "report.html").find("Will it stand"), std::string::npos);
+
+  // `voussoir analyze` on the written M' gives the same analysis, to the byte.
+  const TempDir tmp("voussoir_analyze_cli_test");
+  const std::string structure = "--structure " + quote(d.out / "structure_M_prime.obj") +
+                                " --base-mesh " + quote(d.out / "base_mesh.obj");
+  const RunResult again =
+      testing::run_cli(tmp, "analyze " + structure + " --json " + quote(tmp / "a.json"));
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(read_text(tmp / "a.json"), read_text(d.out / "analysis.json"));
+
+  // Upside down (gravity along +z) the dome would hang from its supports: no tension, so it
+  // does not stand, and --check says so.
+  const RunResult hanging = testing::run_cli(tmp, "analyze " + structure + " --up -z --check");
+  EXPECT_EQ(hanging.status, 1) << hanging.err;
+  EXPECT_NE(hanging.out.find("stands: no"), std::string::npos) << hanging.out;
+  EXPECT_NE(hanging.out.find("never self-supporting"), std::string::npos) << hanging.out;
+
+  // On an abutment, the boundary sides carry it; the abutment is element -1 in the JSON.
+  const RunResult abut =
+      testing::run_cli(tmp, "analyze " + structure + " --supports abutment --no-sequence --json " +
+                                quote(tmp / "b.json"));
+  ASSERT_EQ(abut.status, 0) << abut.err;
+  const json b = json::parse(read_text(tmp / "b.json"));
+  EXPECT_TRUE(b.at("supports").empty());
+  EXPECT_GT(b.at("abutment_sides").get<int>(), 0);
+  EXPECT_FALSE(b.contains("sequence"));
+  int on_abutment = 0;
+  for (const json& r : b.at("resultants")) on_abutment += r.at("elements")[0].get<int>() == -1;
+  EXPECT_EQ(on_abutment, b.at("abutment_sides").get<int>());
 }
 
 TEST(RunCli, EvaluateReproducesTheMetrics) {

@@ -356,6 +356,7 @@ double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptio
   // loop checks. Falsework at the largest penalty: it does not stand under self-weight.
   for (double penalty = 1e3; penalty <= 1e12; penalty *= 1e3) {
     EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, penalty);
+    e.lp.basic_solution = false;  // only λ is wanted (and the falsework, to check it is none)
     e.lp.column_upper[e.lambda] = cap;
     e.lp.cost[e.lambda] = -1;
     const LpSolution s = solved(detail::solve(e.lp));

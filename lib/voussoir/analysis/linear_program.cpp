@@ -123,14 +123,15 @@ LpSolution solve(const LinearProgram& lp) {
   std::vector<int> columns;  // the program's columns in the model, in model order
   std::vector<char> in(lp.columns(), 0);
   for (int c = 0; c < lp.columns(); ++c)
-    if (lp.deferred.empty() || !lp.deferred[c]) columns.push_back(c), in[c] = 1;
+    if (lp.deferred.empty() || !lp.deferred[c] || !lp.basic_solution)
+      columns.push_back(c), in[c] = 1;
   ClpSimplex m;
   load(m, lp, columns);
   // Presolve, then the barrier with a crossover to a basis: several times faster here than
   // the simplex methods on these programs of many columns.
   ClpSolve how;
   how.setPresolveType(ClpSolve::presolveOn);
-  how.setSolveType(ClpSolve::useBarrier);
+  how.setSolveType(lp.basic_solution ? ClpSolve::useBarrier : ClpSolve::useBarrierNoCross);
   m.initialSolve(how);
   const std::size_t limit = std::max<std::size_t>(100, lp.row_lower.size());
   while (m.isProvenOptimal()) {

@@ -18,6 +18,9 @@ struct LinearProgram {
   /// would improve the solution (column generation; for programs with many columns of which
   /// few are ever used). The rest must make the program feasible.
   std::vector<char> deferred;
+  /// false: an interior solution is enough (only the objective's value is wanted): the barrier
+  /// without its crossover to a basis, and no deferred columns.
+  bool basic_solution = true;
 
   /// Adds a row with these bounds; returns its index.
   int add_row(double lower, double upper);
