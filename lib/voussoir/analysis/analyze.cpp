@@ -112,16 +112,15 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
   if (options.supports.rule == SupportRule::kAbutment)
     a.abutment = add_abutment(a.model, structure);
   const std::array<Vec3, 4> directions = load_directions(options.equilibrium.up);
-  // Six independent parts; TBB balances them (and the sequence's own steps) over the threads.
-  std::array<std::exception_ptr, 6> errors;
-  tbb::parallel_for(0, 6, [&](int k) {
+  // The verdict first; then the load factors (when it stands) and the sequence, independent
+  // parts that TBB balances (with the sequence's own steps) over the threads.
+  a.state = solve_equilibrium(a.model, options.equilibrium);
+  std::array<std::exception_ptr, 5> errors;
+  tbb::parallel_for(0, 5, [&](int k) {
     try {
-      if (k == 0)
-        a.state = solve_equilibrium(a.model, options.equilibrium);
-      else if (k < 5)
-        a.load_factors[k - 1] =
-            largest_load_factor(a.model, options.equilibrium, directions[k - 1]);
-      else if (options.sequence)
+      if (k < 4 && a.state.stands)
+        a.load_factors[k] = standing_load_factor(a.model, options.equilibrium, directions[k]);
+      else if (k == 4 && options.sequence)
         a.sequence = assembly_sequence(a.model, options.equilibrium);
     } catch (...) {
       errors[k] = std::current_exception();

@@ -139,7 +139,7 @@ void add_block_rows(EquilibriumLp& e, const EquilibriumModel& m, const Equilibri
 
 void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
                                     const EquilibriumOptions& o, Vec3 direction,
-                                    double falsework_cost) {
+                                    std::optional<double> falsework_cost) {
   std::vector<std::pair<int, double>> lambda;
   for (int b = 0; b < static_cast<int>(m.blocks.size()); ++b) {
     const int r = e.first_row[b];
@@ -147,20 +147,21 @@ void add_falsework_and_load_columns(EquilibriumLp& e, const EquilibriumModel& m,
     const double w = block_weight(m.blocks[b], o) / e.weight;
     const double moment_unit = w * m.blocks[b].size / e.size;
     for (int k = 0; k < 3; ++k) lambda.emplace_back(r + k, w * direction[k]);
+    if (!falsework_cost) continue;
     e.falsework.emplace_back(b, e.lp.columns());
     for (int k = 0; k < 6; ++k)
       for (double sign : {1.0, -1.0})
-        e.lp.add_column(0, std::numeric_limits<double>::infinity(), falsework_cost,
+        e.lp.add_column(0, std::numeric_limits<double>::infinity(), *falsework_cost,
                         {{r + k, sign * (k < 3 ? w : moment_unit)}});
   }
   e.lambda = e.lp.add_column(0, 0, 0, lambda);
 }
 
 /// The program for the placed blocks under self-weight plus load·weight; its objective is the
-/// falsework's (the sum of its wrench components).
+/// falsework's (the sum of its wrench components, each at `falsework_cost`; none without).
 EquilibriumLp equilibrium_lp(const EquilibriumModel& m, const EquilibriumOptions& o,
                              const std::vector<char>& placed, Vec3 load, Vec3 direction,
-                             double falsework_cost) {
+                             std::optional<double> falsework_cost) {
   EquilibriumLp e;
   add_block_rows(e, m, o, placed, load);
   e.first_column.assign(m.interfaces.size(), -1);
@@ -348,22 +349,20 @@ EquilibriumState solve_equilibrium(const EquilibriumModel& model, const Equilibr
   return state;
 }
 
+double standing_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
+                            Vec3 direction, double cap) {
+  check_options(options);
+  EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, std::nullopt);
+  e.lp.basic_solution = false;  // only λ is wanted
+  e.lp.column_upper[e.lambda] = cap;
+  e.lp.cost[e.lambda] = -1;
+  return std::min(cap, std::max(0.0, solved(detail::solve(e.lp)).x[e.lambda]));
+}
+
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
                            Vec3 direction, double cap) {
-  check_options(options);
-  // max λ less a penalty on falsework (which keeps every program of the column generation
-  // feasible): exact once the penalty outweighs what falsework would gain in λ, which the
-  // loop checks. Falsework at the largest penalty: it does not stand under self-weight.
-  for (double penalty = 1e3; penalty <= 1e12; penalty *= 1e3) {
-    EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, penalty);
-    e.lp.basic_solution = false;  // only λ is wanted (and the falsework, to check it is none)
-    e.lp.column_upper[e.lambda] = cap;
-    e.lp.cost[e.lambda] = -1;
-    const LpSolution s = solved(detail::solve(e.lp));
-    if (needed_falsework(e, model, options, s).blocks.empty())
-      return std::min(cap, std::max(0.0, s.x[e.lambda]));
-  }
-  return -1;
+  if (!solve_equilibrium(model, options).stands) return -1;
+  return standing_load_factor(model, options, direction, cap);
 }
 
 Falsework least_falsework(const EquilibriumModel& model, const EquilibriumOptions& options,

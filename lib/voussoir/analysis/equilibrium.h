@@ -106,10 +106,16 @@ EquilibriumState solve_equilibrium(const EquilibriumModel& model, const Equilibr
                                    Vec3 load = {}, const std::vector<char>& placed = {});
 
 /// The largest factor λ for which the blocks stand under self-weight plus λ·weight horizontally
-/// along `direction` (a unit vector perpendicular to up); -1 when they do not stand under
+/// along `direction` (a unit vector perpendicular to up), from the barrier's interior solution
+/// (to its tolerance, about 1e-8 relative); -1 when they do not stand under
 /// self-weight, `cap` when they stand at λ = cap.
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
                            Vec3 direction, double cap = 100);
+
+/// largest_load_factor() of blocks known to stand under self-weight (solve_equilibrium), without
+/// checking that again: the barrier without crossover that finds λ does not prove infeasibility.
+double standing_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
+                            Vec3 direction, double cap = 100);
 
 /// The least falsework for the placed blocks: which of them need temporary support so that
 /// the rest stands, from the LP that minimises the falsework's wrenches (each in units of the
