@@ -16,6 +16,7 @@ add_library(voussoir_fuzz_lib STATIC
   ${lib}/metrics/error_summary.cpp ${lib}/metrics/metrics.cpp ${lib}/remesh/tilings.cpp
   ${lib}/shell/assembly.cpp ${lib}/shell/structure.cpp)
 get_target_property(voussoir_links voussoir LINK_LIBRARIES)
+list(FILTER voussoir_links EXCLUDE REGEX "[Cc]lp")  # no analysis/ here, so no CLP
 target_include_directories(voussoir_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/lib
                            PRIVATE ${SLEEF_INCLUDE_DIR})
 target_link_libraries(voussoir_fuzz_lib PUBLIC ${voussoir_links})

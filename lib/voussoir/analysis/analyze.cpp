@@ -78,8 +78,8 @@ std::string sequence_summary(const AssemblySequence& s) {
   }
   std::string out = fmt::format("  assembly: {} courses from the supports", s.steps.size());
   if (first == 0) return out + "; every partial structure stands without falsework\n";
-  out += fmt::format("; falsework at steps {}{}, under at most {} elements ({:.4g} kN)", first,
-                     last > first ? fmt::format("–{}", last) : "", most, force / 1000);
+  out += fmt::format("; falsework at steps {}{} (at most {} elements and {:.4g} kN at a step)",
+                     first, last > first ? fmt::format("–{}", last) : "", most, force / 1000);
   if (s.self_supporting_from > 0)
     return out + fmt::format("; self-supporting from step {}\n", s.self_supporting_from);
   return out + "; never self-supporting\n";
