@@ -36,7 +36,7 @@ Runner add_analyze_command(CLI::App& app) {
       "Will it stand, and can it be built: rigid-block equilibrium under self-weight.\n"
       "At each vertex of each interface (the area facing faces share) a compressive force\n"
       "inside a linearized Coulomb cone; supports are fixed. Reports whether an equilibrium\n"
-      "exists (CLP), the largest horizontal load factor it carries (+x, -x, +y, -y), each\n"
+      "exists (CLP), the largest horizontal load factor it carries (± both horizontal axes), each\n"
       "interface's resultant and eccentricity, and an assembly sequence course by course from\n"
       "the supports with the falsework each step needs. See docs/analysis.md.");
   add_structure_options(*cmd, args->input);

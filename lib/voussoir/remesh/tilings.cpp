@@ -726,23 +726,11 @@ void check_no_overlaps(const TilingFile& t) {
   namespace bgi = boost::geometry::index;
   using Box = detail::UvBox;
   const auto& faces = t.data.mesh.faces;
-  // In units of the tiling's extent, centred: Boost.Geometry's robust integer arithmetic uses
-  // its coordinates unscaled when their extent is 1e7 or more, and its 64-bit determinants
-  // overflow (found by fuzzing, tests/fuzz/regressions/tiling/).
-  double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
-  for (std::size_t v = 0; v < t.data.mesh.vertices.size(); ++v) {
-    const auto p = t.xy(static_cast<int>(v));
-    lo_x = v == 0 ? p.x : std::min(lo_x, p.x), hi_x = v == 0 ? p.x : std::max(hi_x, p.x);
-    lo_y = v == 0 ? p.y : std::min(lo_y, p.y), hi_y = v == 0 ? p.y : std::max(hi_y, p.y);
-  }
-  const double extent = std::max({hi_x - lo_x, hi_y - lo_y, 1e-300});
-  const double cx = lo_x / 2 + hi_x / 2, cy = lo_y / 2 + hi_y / 2;
   std::vector<detail::UvRing> rings;
   std::vector<std::pair<Box, int>> boxes;
   for (std::size_t f = 0; f < faces.size(); ++f) {
     std::vector<Uv> corners;
-    for (int v : faces[f])
-      corners.push_back({(t.xy(v).x - cx) / extent, (t.xy(v).y - cy) / extent});
+    for (int v : faces[f]) corners.push_back({t.xy(v).x, t.xy(v).y});
     detail::UvRing r = detail::uv_ring(corners);
     boxes.emplace_back(bg::return_envelope<Box>(r), static_cast<int>(f));
     rings.push_back(std::move(r));
@@ -754,7 +742,7 @@ void check_no_overlaps(const TilingFile& t) {
     tree.query(bgi::intersects(boxes[f].first), std::back_inserter(hits));
     const double area = bg::area(rings[f]);
     for (const auto& [box, g] : hits) {
-      if (g <= static_cast<int>(f) || !bg::intersects(rings[f], rings[g])) continue;
+      if (g <= static_cast<int>(f)) continue;  // (shared_area: 0 when they are apart)
       const double a = detail::shared_area(rings[f], rings[g]);
       if (a > 1e-6 * std::min(area, bg::area(rings[g])))
         throw InputError(t.name, t.data.face_lines[g],
