@@ -1,12 +1,11 @@
 #include "voussoir/analysis/analyze.h"
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <exception>
 
 #include "voussoir/analysis/detail/analysis_json.h"
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -115,19 +114,12 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
   // The verdict first; then the load factors (when it stands) and the sequence, independent
   // parts that TBB balances (with the sequence's own steps) over the threads.
   a.state = solve_equilibrium(a.model, options.equilibrium);
-  std::array<std::exception_ptr, 5> errors;
-  tbb::parallel_for(0, 5, [&](int k) {
-    try {
-      if (k < 4 && a.state.stands)
-        a.load_factors[k] = standing_load_factor(a.model, options.equilibrium, directions[k]);
-      else if (k == 4 && options.sequence)
-        a.sequence = assembly_sequence(a.model, options.equilibrium);
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
+  parallel_for_each_index(5, [&](std::size_t k) {
+    if (k < 4 && a.state.stands)
+      a.load_factors[k] = standing_load_factor(a.model, options.equilibrium, directions[k]);
+    else if (k == 4 && options.sequence)
+      a.sequence = assembly_sequence(a.model, options.equilibrium);
   });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
   return a;
 }
 

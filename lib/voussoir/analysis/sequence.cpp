@@ -1,9 +1,8 @@
 #include "voussoir/analysis/sequence.h"
 
-#include <tbb/parallel_for.h>
+#include <algorithm>
 
-#include <exception>
-#include <mutex>
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -46,17 +45,9 @@ AssemblySequence assembly_sequence(const EquilibriumModel& model,
     placed[s] = so_far;
     out.steps[s].placed = order[s];
   }
-  std::exception_ptr first_error;
-  std::mutex error_mutex;
-  tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t s) {
-    try {
-      out.steps[s].falsework = least_falsework(model, options, placed[s]);
-    } catch (...) {
-      const std::lock_guard lock(error_mutex);
-      if (!first_error) first_error = std::current_exception();
-    }
+  parallel_for_each_index(order.size(), [&](std::size_t s) {
+    out.steps[s].falsework = least_falsework(model, options, placed[s]);
   });
-  if (first_error) std::rethrow_exception(first_error);
   for (int s = static_cast<int>(out.steps.size()); s > 0; --s) {
     if (!out.steps[s - 1].falsework.blocks.empty()) break;
     out.self_supporting_from = s;

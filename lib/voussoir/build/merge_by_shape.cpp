@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "voussoir/metrics/incremental.h"
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -172,23 +173,17 @@ class ShapeMerger {
     group_of_.resize(nf);
     shift_.assign(nf, 0);
     groups_.resize(nf);
-    std::vector<std::exception_ptr> errors(nf);
-    tbb::parallel_for(0, nf, [&](int f) {
+    parallel_for_each_index(nf, [&](std::size_t i) {
+      const int f = static_cast<int>(i);
       Group& g = groups_[f];
       g.members = {f};
       g.key = c.cls[f];
       g.sides = static_cast<int>(build_.base.mesh.faces[f].size());
-      try {
-        const std::vector<std::vector<Vec3>> corners{corresponding_corners(raw_[f], 0)};
-        g.tmpl = class_template(corners, {0});
-        const RigidTransform t = best_rigid_transform(g.tmpl.corners, corners[0]);
-        structure_.elements[f] = placed_element(g.tmpl, t, 0, f);
-      } catch (...) {
-        errors[f] = std::current_exception();
-      }
+      const std::vector<std::vector<Vec3>> corners{corresponding_corners(raw_[f], 0)};
+      g.tmpl = class_template(corners, {0});
+      const RigidTransform t = best_rigid_transform(g.tmpl.corners, corners[0]);
+      structure_.elements[f] = placed_element(g.tmpl, t, 0, f);
     });
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
     for (int f = 0; f < nf; ++f) group_of_[f] = f;
     for (Contact& k : structure_.contacts) refresh_faces(k);
     alive_ = nf;

@@ -19,6 +19,7 @@
 #include "voussoir/mesh/disjoint_sets.h"
 #include "voussoir/metrics/incremental.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -462,18 +463,11 @@ struct MergeState::Impl {
       corr_corners[f] = corresponding_corners(raw_corners[f], shift_in_cluster(f));
     }
     cl.tmpl = class_template(corr_corners, cl.members);
-    std::vector<std::exception_ptr> errors(cl.members.size());
-    tbb::parallel_for(std::size_t(0), cl.members.size(), [&](std::size_t i) {
+    parallel_for_each_index(cl.members.size(), [&](std::size_t i) {
       const int f = cl.members[i];
-      try {
-        placement[f] = best_rigid_transform(cl.tmpl.corners, corr_corners[f]);
-        structure.elements[f] = placed_element(cl.tmpl, placement[f], shift_in_cluster(f), f);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
+      placement[f] = best_rigid_transform(cl.tmpl.corners, corr_corners[f]);
+      structure.elements[f] = placed_element(cl.tmpl, placement[f], shift_in_cluster(f), f);
     });
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
   }
 
   /// Throws std::invalid_argument unless the candidate names two live clusters whose polygons

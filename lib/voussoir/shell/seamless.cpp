@@ -1,12 +1,12 @@
 #include "voussoir/shell/seamless.h"
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <stdexcept>
 
 #include "voussoir/geometry/dmath.h"
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -73,6 +73,39 @@ std::vector<Vec3> element_corners(const ElementPlanes& p) {
   return corners;
 }
 
+namespace {
+
+/// The element of base face f bounded by its planes, with its faces (caps and sides from the
+/// planes). Throws std::invalid_argument when it is empty or flat or misses a plane's face.
+Element element_from_planes(const ElementPlanes& p, std::size_t f) {
+  std::vector<Halfspace> hs = p.side;
+  hs.push_back(p.top);
+  hs.push_back(p.bottom);
+  Element e;
+  e.body = polytope_from_halfspaces(hs);
+  if (e.body.dimension() < 3)
+    throw std::invalid_argument(fmt::format("the element of base face {} is empty or flat", f + 1));
+  auto face_for = [&](const Halfspace& h, const char* what) {
+    const int pf = face_of_halfspace(e.body, h);
+    if (pf < 0)
+      throw std::invalid_argument(
+          fmt::format("the element of base face {} has no {} (the thickness is too large for it)",
+                      f + 1, what));
+    ElementFace face;
+    face.polytope_face = pf;
+    for (int v : e.body.face(pf)) face.loop.push_back(e.body.vertex(v));
+    e.faces.push_back(std::move(face));
+    return static_cast<int>(e.faces.size()) - 1;
+  };
+  for (std::size_t k = 0; k < p.side.size(); ++k)
+    e.side_of_edge.push_back(face_for(p.side[k], fmt::format("side face {}", k + 1).c_str()));
+  e.top = face_for(p.top, "top cap");
+  e.bottom = face_for(p.bottom, "bottom cap");
+  return e;
+}
+
+}  // namespace
+
 Structure seamless_structure(const BaseMesh& mesh, const std::vector<ElementPlanes>& planes) {
   const std::size_t nf = mesh.mesh.faces.size();
   Structure s;
@@ -80,41 +113,10 @@ Structure seamless_structure(const BaseMesh& mesh, const std::vector<ElementPlan
   s.base_edge_count = static_cast<int>(mesh.topology.edges.size());
   s.elements.resize(nf);
   s.source_component.resize(nf);
-  std::vector<std::exception_ptr> errors(nf);
-  tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
-    try {
-      const ElementPlanes& p = planes[f];
-      std::vector<Halfspace> hs = p.side;
-      hs.push_back(p.top);
-      hs.push_back(p.bottom);
-      Element& e = s.elements[f];
-      e.body = polytope_from_halfspaces(hs);
-      if (e.body.dimension() < 3)
-        throw std::invalid_argument(
-            fmt::format("the element of base face {} is empty or flat", f + 1));
-      auto face_for = [&](const Halfspace& h, const char* what) {
-        const int pf = face_of_halfspace(e.body, h);
-        if (pf < 0)
-          throw std::invalid_argument(fmt::format(
-              "the element of base face {} has no {} (the thickness is too large for it)", f + 1,
-              what));
-        ElementFace face;
-        face.polytope_face = pf;
-        for (int v : e.body.face(pf)) face.loop.push_back(e.body.vertex(v));
-        e.faces.push_back(std::move(face));
-        return static_cast<int>(e.faces.size()) - 1;
-      };
-      for (std::size_t k = 0; k < p.side.size(); ++k)
-        e.side_of_edge.push_back(face_for(p.side[k], fmt::format("side face {}", k + 1).c_str()));
-      e.top = face_for(p.top, "top cap");
-      e.bottom = face_for(p.bottom, "bottom cap");
-      s.source_component[f] = static_cast<int>(f);
-    } catch (...) {
-      errors[f] = std::current_exception();
-    }
+  parallel_for_each_index(nf, [&](std::size_t f) {
+    s.elements[f] = element_from_planes(planes[f], f);
+    s.source_component[f] = static_cast<int>(f);
   });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
   s.contacts = structure_contacts(mesh.mesh, mesh.topology, s.elements);
   return s;
 }

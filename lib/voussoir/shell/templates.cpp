@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "voussoir/mesh/polygon.h"
+#include "voussoir/parallel.h"
 
 namespace voussoir {
 
@@ -148,18 +149,10 @@ Structure replaced_structure(const BaseMesh& base, const Replacement& replacemen
   s.elements.resize(n);
   s.source_component.resize(n);
   std::iota(s.source_component.begin(), s.source_component.end(), 0);
-  std::vector<std::exception_ptr> errors(n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
-    try {
-      s.elements[f] =
-          placed_element(replacement.templates[classes.cls[f]], replacement.placement[f],
-                         classes.shift[f], static_cast<int>(f));
-    } catch (...) {
-      errors[f] = std::current_exception();
-    }
+  parallel_for_each_index(n, [&](std::size_t f) {
+    s.elements[f] = placed_element(replacement.templates[classes.cls[f]], replacement.placement[f],
+                                   classes.shift[f], static_cast<int>(f));
   });
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
   s.contacts = structure_contacts(base.mesh, base.topology, s.elements);
   return s;
 }
