@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "fixtures.h"
 #include "voussoir/analysis/analyze.h"
@@ -168,6 +169,28 @@ TEST(Equilibrium, TwoBlockTowerTipsAtItsClosedFormLoadFactor) {
   }
 }
 
+TEST(Equilibrium, TheVerticalIsAnOption) {
+  // The same tower standing along +y (the authors' models are mostly y-up): the same tipping
+  // load factor along x and z, and upside down it falls.
+  PolyMesh m;
+  add_box(m, {-2, -0.5, -2}, {2, 0, 2});
+  add_box(m, {-0.25, 0, -0.25}, {0.25, 1, 0.25});
+  add_box(m, {-0.25, 1, -0.25}, {0.25, 2, 0.25});
+  const EquilibriumModel model = model_of(m, {0});
+  EquilibriumOptions o;
+  o.friction = 1.0;
+  o.up = {0, 1, 0};
+  for (const Vec3& d : load_directions(o.up))
+    EXPECT_NEAR(largest_load_factor(model, o, d), 0.25, 1e-6);
+  o.up = {0, -1, 0};
+  EXPECT_FALSE(solve_equilibrium(model, o).stands);
+  o.up = {0, 0.6, 0.8};
+  EXPECT_THROW(solve_equilibrium(model, o), std::invalid_argument);
+  EXPECT_EQ(axis_name({0, -1, 0}), "-y");
+  EXPECT_EQ(parse_axis("y"), std::optional<Vec3>(Vec3{0, 1, 0}));
+  EXPECT_FALSE(parse_axis("w"));
+}
+
 TEST(Equilibrium, ReportedForcesBalanceEveryBlocksWeightAndAreCompressive) {
   EquilibriumOptions o;
   const EquilibriumModel m = model_of(semicircular_arch(12, 0.2), {0, 1});
@@ -271,6 +294,15 @@ TEST(Supports, BoundaryNeedsABaseMeshAndEveryRuleMustPickAnElement) {
   EXPECT_THROW(choose_supports(s, list), InputError);
   list.elements = {1, 2};
   EXPECT_EQ(choose_supports(s, list), (std::vector<char>{1, 1, 0}));
+  SupportChoice ground;  // a vertex within 2 % of the height (2.5) of the lowest point (-0.5)
+  ground.rule = SupportRule::kGround;
+  EXPECT_EQ(choose_supports(s, ground), (std::vector<char>{1, 0, 0}));
+  EXPECT_EQ(choose_supports(s, ground, {0, 0, -1}), (std::vector<char>{0, 0, 1}));  // upside down
+  SupportChoice abutment;  // fixes nothing: the boundary sides rest on it (needs a base mesh)
+  abutment.rule = SupportRule::kAbutment;
+  EXPECT_EQ(choose_supports(s, abutment), (std::vector<char>{0, 0, 0}));
+  EquilibriumModel model = equilibrium_model(s, choose_supports(s, abutment));
+  EXPECT_THROW(add_abutment(model, s), InputError);
 }
 
 }  // namespace

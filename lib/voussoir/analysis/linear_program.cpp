@@ -45,10 +45,6 @@ LpSolution solution_of(const ClpSimplex& model) {
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 /// The program's columns `columns` (in that order), in CLP's compressed form.
 struct ColumnBlock {
   std::vector<int> start{0}, row;
@@ -73,8 +69,8 @@ void load(ClpSimplex& m, const LinearProgram& lp, const std::vector<int>& column
   m.loadProblem(static_cast<int>(columns.size()), static_cast<int>(lp.row_lower.size()),
                 b.start.data(), b.row.data(), b.value.data(), b.lower.data(), b.upper.data(),
                 b.cost.data(), lp.row_lower.data(), lp.row_upper.data());
-  // CLP's scaling and perturbation call glibc's pow, whose last bits depend on the CPU; the
-  // callers scale their rows instead.
+  // The callers scale their rows; CLP's own scaling and perturbation stay off (they were
+  // slower here, and before CLP's libm calls were renamed they called glibc's pow).
   m.scaling(0);
   m.setPerturbation(100);
 }
