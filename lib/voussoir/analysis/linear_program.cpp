@@ -128,6 +128,7 @@ LpSolution solve(const LinearProgram& lp) {
   ClpSolve how;
   how.setPresolveType(ClpSolve::presolveOn);
   how.setSolveType(lp.basic_solution ? ClpSolve::useBarrier : ClpSolve::useBarrierNoCross);
+  how.setSpecialOption(2, 1);  // no SIGINT handler: several programs are solved at once
   m.initialSolve(how);
   const std::size_t limit = std::max<std::size_t>(100, lp.row_lower.size());
   while (m.isProvenOptimal()) {
