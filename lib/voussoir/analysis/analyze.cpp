@@ -88,6 +88,12 @@ int element_count(const Analysis& a) {
   return static_cast<int>(a.model.blocks.size()) - (a.abutment >= 0 ? 1 : 0);
 }
 
+/// The interfaces on the abutment (0 without one).
+long abutment_sides(const Analysis& a) {
+  return std::count_if(a.model.interfaces.begin(), a.model.interfaces.end(),
+                       [&](const Interface& in) { return in.element[0] == a.abutment; });
+}
+
 }  // namespace
 
 std::array<Vec3, 4> load_directions(Vec3 up) {
@@ -118,7 +124,7 @@ Analysis analyze(const Structure& structure, const AnalysisOptions& options) {
     if (k < 4 && a.state.stands)
       a.load_factors[k] = standing_load_factor(a.model, options.equilibrium, directions[k]);
     else if (k == 4 && options.sequence)
-      a.sequence = assembly_sequence(a.model, options.equilibrium);
+      a.sequence = assembly_sequence(a.model, options.equilibrium, &a.state.falsework);
   });
   return a;
 }
@@ -137,10 +143,7 @@ nlohmann::ordered_json analysis_json(const Analysis& a,
   for (int b = 0; b < static_cast<int>(a.model.support.size()); ++b)
     if (a.model.support[b] && b != a.abutment) supports.push_back(b);
   j["supports"] = supports;
-  if (a.abutment >= 0)
-    j["abutment_sides"] =
-        std::count_if(a.model.interfaces.begin(), a.model.interfaces.end(),
-                      [&](const Interface& in) { return in.element[0] == a.abutment; });
+  if (a.abutment >= 0) j["abutment_sides"] = abutment_sides(a);
   j["interfaces"] = a.model.interfaces.size();
   j["stands"] = a.state.stands;
   const auto [least, direction] = margin(a);
@@ -172,12 +175,8 @@ std::string analysis_summary(const Analysis& a) {
       static_cast<int>(std::count(a.model.support.begin(), a.model.support.end(), 1)) -
       (a.abutment >= 0 ? 1 : 0);
   const std::string held =
-      a.abutment >= 0
-          ? fmt::format(
-                "{} boundary sides on an abutment",
-                std::count_if(a.model.interfaces.begin(), a.model.interfaces.end(),
-                              [&](const Interface& in) { return in.element[0] == a.abutment; }))
-          : fmt::format("{} supports ({})", supports, describe(a.options.supports));
+      a.abutment >= 0 ? fmt::format("{} boundary sides on an abutment", abutment_sides(a))
+                      : fmt::format("{} supports ({})", supports, describe(a.options.supports));
   std::string out = fmt::format(
       "equilibrium under self-weight: {} elements, {}, {} interfaces; μ {:g}, "
       "{}-sided friction pyramids, {:g} kg/m^3, up {}\n",

@@ -342,7 +342,8 @@ EquilibriumState solve_equilibrium(const EquilibriumModel& model, const Equilibr
   const EquilibriumLp e = equilibrium_lp(model, options, placed, load, {}, 1);
   const LpSolution s = solved(detail::solve(e.lp));
   EquilibriumState state;
-  state.stands = needed_falsework(e, model, options, s).blocks.empty();
+  state.falsework = needed_falsework(e, model, options, s);
+  state.stands = state.falsework.blocks.empty();
   if (!state.stands) return state;
   for (int i = 0; i < static_cast<int>(model.interfaces.size()); ++i)
     if (e.first_column[i] >= 0) state.resultants.push_back(resultant(e, model, s.x, i));

@@ -91,9 +91,19 @@ struct InterfaceResultant {
   double eccentricity_ratio = 0;
 };
 
+/// The least falsework for the placed blocks: which of them need temporary support so that
+/// the rest stands, from the LP that minimises the falsework's wrenches (each in units of the
+/// block's weight and size), and the falsework's total force.
+struct Falsework {
+  std::vector<int> blocks;  ///< ascending
+  double force = 0;         ///< N, the sum of the falsework forces' magnitudes
+};
+
 /// An equilibrium state, when one exists.
 struct EquilibriumState {
   bool stands = false;
+  /// The least falsework the blocks need (least_falsework): none exactly when they stand.
+  Falsework falsework;
   /// An admissible state (the one the LP finds), one resultant per interface in the program
   /// (empty when it does not stand).
   std::vector<InterfaceResultant> resultants;
@@ -116,14 +126,6 @@ double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptio
 /// checking that again: the barrier without crossover that finds λ does not prove infeasibility.
 double standing_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
                             Vec3 direction, double cap = 100);
-
-/// The least falsework for the placed blocks: which of them need temporary support so that
-/// the rest stands, from the LP that minimises the falsework's wrenches (each in units of the
-/// block's weight and size), and the falsework's total force.
-struct Falsework {
-  std::vector<int> blocks;  ///< ascending
-  double force = 0;         ///< N, the sum of the falsework forces' magnitudes
-};
 
 /// The falsework the placed blocks need (none when they stand on their own).
 Falsework least_falsework(const EquilibriumModel& model, const EquilibriumOptions& options,

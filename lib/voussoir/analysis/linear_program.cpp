@@ -36,7 +36,6 @@ LpSolution solution_of(const ClpSimplex& model) {
     out.status = LpStatus::kOptimal;
     const double* x = model.getColSolution();
     out.x.assign(x, x + model.getNumCols());
-    out.objective = model.objectiveValue();
   } else if (model.isProvenPrimalInfeasible()) {
     out.status = LpStatus::kInfeasible;
   } else if (model.isProvenDualInfeasible()) {

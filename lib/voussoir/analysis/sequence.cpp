@@ -33,8 +33,8 @@ std::vector<std::vector<int>> courses(const EquilibriumModel& model) {
   return out;
 }
 
-AssemblySequence assembly_sequence(const EquilibriumModel& model,
-                                   const EquilibriumOptions& options) {
+AssemblySequence assembly_sequence(const EquilibriumModel& model, const EquilibriumOptions& options,
+                                   const Falsework* whole) {
   const std::vector<std::vector<int>> order = courses(model);
   AssemblySequence out;
   out.steps.resize(order.size());
@@ -45,7 +45,9 @@ AssemblySequence assembly_sequence(const EquilibriumModel& model,
     placed[s] = so_far;
     out.steps[s].placed = order[s];
   }
-  parallel_for_each_index(order.size(), [&](std::size_t s) {
+  const std::size_t to_solve = whole && !order.empty() ? order.size() - 1 : order.size();
+  if (to_solve < order.size()) out.steps.back().falsework = *whole;
+  parallel_for_each_index(to_solve, [&](std::size_t s) {
     out.steps[s].falsework = least_falsework(model, options, placed[s]);
   });
   for (int s = static_cast<int>(out.steps.size()); s > 0; --s) {

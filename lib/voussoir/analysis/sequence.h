@@ -28,8 +28,10 @@ struct AssemblySequence {
 std::vector<std::vector<int>> courses(const EquilibriumModel& model);
 
 /// Places the courses one by one and solves each partial structure's least falsework (in
-/// parallel; the result does not depend on the number of threads).
-AssemblySequence assembly_sequence(const EquilibriumModel& model,
-                                   const EquilibriumOptions& options);
+/// parallel; the result does not depend on the number of threads). `whole`, when given, is the
+/// whole structure's least falsework already solved (EquilibriumState::falsework under
+/// self-weight): the last step, which places every block, takes it instead of solving again.
+AssemblySequence assembly_sequence(const EquilibriumModel& model, const EquilibriumOptions& options,
+                                   const Falsework* whole = nullptr);
 
 }  // namespace voussoir

@@ -35,7 +35,6 @@ enum class LpStatus { kOptimal, kInfeasible, kUnbounded, kFailed };
 struct LpSolution {
   LpStatus status = LpStatus::kFailed;
   std::vector<double> x;  ///< the columns' values (when optimal)
-  double objective = 0;
 };
 
 /// Solves the program with CLP: presolve and the barrier with a crossover on the columns not
