@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "voussoir/geometry/detail/overlay_units.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/mesh/polygon.h"
 
@@ -141,16 +142,13 @@ SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vec
                        Vec3 normal_b) {
   const Frame frame(normal_a - normal_b);
   Polygon2 pa = frame.project(a), pb = frame.project(b);
-  // Boost.Geometry's robust rescaling maps the pair's box onto integers: it takes a box of 1e7
-  // or more unscaled (and its 64-bit determinants overflow) and gives a tiny one a factor
-  // beyond 64 bits. Pairs outside [1e-6, 1e6] are intersected in units of their extent; the
-  // others as they are, so that their results keep every bit.
+  // Intersected in the units of geometry/detail/overlay_units.h (Boost.Geometry's rescaling).
   const auto box = bg::return_envelope<bg::model::box<Point2>>(MultiPolygon2{pa, pb});
-  const double extent = std::max(box.max_corner().x() - box.min_corner().x(),
-                                 box.max_corner().y() - box.min_corner().y());
-  const bool scaled = !(extent >= 1e-6 && extent < 1e6) && extent > 0;
-  const Point2 origin = scaled ? box.min_corner() : Point2(0.0, 0.0);
-  const double unit = scaled ? extent : 1;
+  const detail::OverlayUnits units = detail::overlay_units(
+      box.min_corner().x(), box.min_corner().y(), box.max_corner().x(), box.max_corner().y());
+  const bool scaled = units.scaled;
+  const Point2 origin(units.origin_x, units.origin_y);
+  const double unit = units.unit;
   if (scaled)
     for (Polygon2* poly : {&pa, &pb})
       for (Point2& p : poly->outer())

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "voussoir/geometry/detail/overlay_units.h"
 #include "voussoir/remesh/parameterize.h"
 
 namespace voussoir::detail {
@@ -25,33 +26,29 @@ inline UvRing uv_ring(std::span<const Uv> corners) {
   return r;
 }
 
-/// The area the two rings share. Boost.Geometry's robust rescaling maps the pair's box onto
-/// integers: a box of extent 1e7 or more is taken unscaled and its 64-bit determinants
-/// overflow, a tiny one gets a factor beyond 64 bits (both found by fuzzing the tiling reader,
-/// tests/fuzz/regressions/tiling/). Pairs outside [1e-6, 1e6] are therefore intersected in
-/// units of their box; the others as they are, so that their results keep every bit.
+/// The area the two rings share, intersected in the units of detail/overlay_units.h.
 inline double shared_area(const UvRing& a, const UvRing& b) {
   namespace bg = boost::geometry;
   UvBox box = bg::return_envelope<UvBox>(a);
   bg::expand(box, bg::return_envelope<UvBox>(b));
-  const double extent = std::max(bg::get<bg::max_corner, 0>(box) - bg::get<bg::min_corner, 0>(box),
-                                 bg::get<bg::max_corner, 1>(box) - bg::get<bg::min_corner, 1>(box));
-  const bool scaled = !(extent >= 1e-6 && extent < 1e6) && extent > 0;
-  const auto in_box_units = [&](const UvRing& r) {
+  const OverlayUnits units =
+      overlay_units(bg::get<bg::min_corner, 0>(box), bg::get<bg::min_corner, 1>(box),
+                    bg::get<bg::max_corner, 0>(box), bg::get<bg::max_corner, 1>(box));
+  const auto in_units = [&](const UvRing& r) {
     UvRing out;
     for (const UvPoint& p : r)
-      out.push_back(UvPoint((bg::get<0>(p) - bg::get<bg::min_corner, 0>(box)) / extent,
-                            (bg::get<1>(p) - bg::get<bg::min_corner, 1>(box)) / extent));
+      out.push_back(UvPoint((bg::get<0>(p) - units.origin_x) / units.unit,
+                            (bg::get<1>(p) - units.origin_y) / units.unit));
     return out;
   };
   std::vector<UvRing> common;
-  if (scaled)
-    bg::intersection(in_box_units(a), in_box_units(b), common);
+  if (units.scaled)
+    bg::intersection(in_units(a), in_units(b), common);
   else
     bg::intersection(a, b, common);
   double area = 0;
   for (const UvRing& c : common) area += bg::area(c);
-  return scaled ? area * extent * extent : area;
+  return units.scaled ? area * units.unit * units.unit : area;
 }
 
 }  // namespace voussoir::detail
