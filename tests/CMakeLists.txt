@@ -59,7 +59,18 @@ if(VOUSSOIR_BUILD_BENCHMARKS)
   add_dependencies(voussoir_tests voussoir_table1)
 endif()
 target_link_libraries(voussoir_tests PRIVATE voussoir voussoir_support GTest::gtest_main CGAL::CGAL mpfr)
-gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)
+# Label sanitize: the subset that .ci/run runs under ASan and UBSan (scripts/test --sanitize
+# --subset; docs/hardening.md): every gtest but these whole runs of the CLI's pipeline, which
+# take minutes each when instrumented and whose code the other tests reach through the library
+# (and BadInputs through the CLI). scripts/test --sanitize runs them too.
+set(sanitize_skipped "RunCli.*:Determinism.*")
+gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${sanitize_skipped}"
+                     TEST_LIST voussoir_sanitize_tests PROPERTIES LABELS default)
+gtest_discover_tests(voussoir_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${sanitize_skipped}"
+                     PROPERTIES LABELS default)
+# PROPERTIES cannot carry a list of labels, so ctest adds the second one after discovery.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_SOURCE_DIR}/sanitize_labels.cmake)
 
 # The folders of lib/voussoir include only downwards, in the order docs/architecture.md gives.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -72,7 +83,7 @@ set_tests_properties(IncludeOrder PROPERTIES LABELS default)
 add_test(NAME BadInputs COMMAND ${Python3_EXECUTABLE}
                                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
                                 $<TARGET_FILE:voussoir_cli>)
-set_tests_properties(BadInputs PROPERTIES LABELS default TIMEOUT 120)
+set_tests_properties(BadInputs PROPERTIES LABELS "default;sanitize" TIMEOUT 300)
 
 # The installed package: cmake --install, then examples/evaluate built as a separate project
 # against it with find_package(voussoir), and run (scripts/check-install).
