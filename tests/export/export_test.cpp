@@ -177,6 +177,36 @@ TEST(ExportReport, ReportHasEverySectionAndItsData) {
   EXPECT_EQ(data["contacts"].size(), s.contacts.size());
   EXPECT_EQ(data["elements"][0]["template_colour"],
             hex(template_colour(s.elements[0].template_id)));
+  // run's analysis.json: every element placed at its step of the sequence (supports at 0), in
+  // that step's colour, with the steps at which it is on falsework.
+  EXPECT_NE(h.find("name='colour' value='course'"), std::string::npos);
+  std::ifstream in(b.out / "analysis.json");
+  const nlohmann::json steps = nlohmann::json::parse(in)["sequence"]["steps"];
+  ASSERT_GT(steps.size(), 1u);
+  std::vector<int> step(s.elements.size(), 0);
+  std::vector<nlohmann::json> falsework(s.elements.size(), nlohmann::json::array());
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    for (int e : steps[k]["placed"]) step[e] = static_cast<int>(k) + 1;
+    for (int e : steps[k]["falsework"]) falsework[e].push_back(k + 1);
+  }
+  for (const auto& e : data["elements"]) {
+    const int element = e["element"], k = step[element];
+    EXPECT_EQ(e["course"], k);
+    EXPECT_EQ(e["falsework_steps"], falsework[element]);
+    EXPECT_EQ(e["course_colour"],
+              k == 0 ? "#bbbbbb" : hex(sequential_colour(k - 1, static_cast<int>(steps.size()))));
+  }
+}
+
+TEST(ExportReport, StepColoursRunFromDarkToLightAndAreDistinctUpToEight) {
+  for (int n = 1; n <= 8; ++n) {
+    std::set<std::string> seen;
+    for (int k = 0; k < n; ++k) seen.insert(hex(sequential_colour(k, n)));
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(n)) << n;
+  }
+  EXPECT_EQ(hex(sequential_colour(0, 12)), "#440154");   // viridis' darkest
+  EXPECT_EQ(hex(sequential_colour(11, 12)), "#fde725");  // and lightest
+  EXPECT_EQ(hex(sequential_colour(0, 12)), hex(error_colour(0)));
 }
 
 TEST(ExportErrors, DirectoryWithoutABuildIsAClearError) {

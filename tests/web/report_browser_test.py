@@ -2,7 +2,9 @@
 """ctest ReportBrowser: `voussoir run` writes report.html; headless Chromium opens it from
 file:// and must find no errors (the page counts uncaught errors and console errors and
 warnings in data-errors), and its screenshot must show the 3-D view not blank, with at least
-min(K_S, palette size) of the template colours. Exit 77 (skipped) without chromium.
+min(K_S, palette size) of the template colours. Opened as report.html#course, the view must
+show the colour of every assembly step (analysis.json's sequence). Exit 77 (skipped) without
+chromium.
 
     tests/web/report_browser_test.py VOUSSOIR_BINARY
 """
@@ -19,6 +21,14 @@ import numpy as np
 # Paul Tol's "muted" palette, as export/gltf.cpp colours templates.
 PALETTE = ["#cc6677", "#332288", "#ddcc77", "#117733", "#88ccee", "#882255", "#44aa99",
            "#999933", "#aa4499"]
+# viridis in 8 steps, as export/gltf.cpp colours assembly steps (sequential_colour).
+VIRIDIS = ["#440154", "#46337e", "#365c8d", "#277f8e", "#1fa187", "#4ac16d", "#9fda3a",
+           "#fde725"]
+
+
+def step_colours(steps):
+    """The colours of assembly steps 1..steps (sequential_colour(k, steps))."""
+    return sorted({VIRIDIS[0 if steps <= 1 else k * 7 // (steps - 1)] for k in range(steps)})
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "scripts"))
 from report_screenshot import page_state, view_pixels  # noqa: E402
@@ -65,6 +75,14 @@ def main():
               f"{100 * coloured:.1f}% of the view coloured")
         assert coloured > 0.03, "the 3-D view is blank"
         assert len(seen) >= len(wanted), f"only {seen} of {wanted} in the view"
+        with open(os.path.join(out, "analysis.json")) as f:
+            steps = len(json.load(f)["sequence"]["steps"])
+        state = page_state(url + "#course")
+        assert state.get("errors") == "0", f"errors on the page: {state.get('last-error')}"
+        wanted = step_colours(steps)
+        seen, _ = colours_seen(view_pixels(url + "#course", state), wanted)
+        print(f"{steps} assembly steps; their colours seen {len(seen)} of {len(wanted)}: {seen}")
+        assert len(seen) == len(wanted), f"only {seen} of {wanted} in the view by step"
     print("report.html: no errors, view drawn")
     return 0
 

@@ -213,6 +213,10 @@ Rgb error_colour(double ratio) {
   return step == 8 ? kFail : kViridis[step];
 }
 
+Rgb sequential_colour(int k, int n) {
+  return kViridis[n <= 1 ? 0 : std::clamp(k, 0, n - 1) * 7 / (n - 1)];
+}
+
 std::string hex(Rgb c) { return fmt::format("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]); }
 
 void write_gltf(const ShellFiles& shell, const std::filesystem::path& glb) {

@@ -23,6 +23,10 @@ int template_palette_size();
 /// (colour-blind-safe, ordered by lightness) over [0, 1), and red from 1 (fails Eq. 3).
 Rgb error_colour(double ratio);
 
+/// The colour of step k of n (0 <= k < n; an assembly step): viridis from dark (the first) to
+/// light (the last), its 8 colours spread evenly: distinct for n <= 8.
+Rgb sequential_colour(int k, int n);
+
 /// "#rrggbb".
 std::string hex(Rgb colour);
 

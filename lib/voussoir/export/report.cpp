@@ -36,17 +36,70 @@ ordered_json template_json(const TemplateShape& t) {
   return {{"id", t.id}, {"count", t.count}, {"positions", pos}, {"normals", nrm}};
 }
 
-std::string data_json(const ShellFiles& s) {
+/// analysis.json of a build directory (written by `run` or `analyze`); null without one.
+nlohmann::json read_analysis(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "analysis.json");
+  if (!in) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_discarded() || !j.is_object() ? nlohmann::json(nullptr) : j;
+}
+
+/// Per element, from the analysis's assembly sequence: the step that places it (from 1; 0 for
+/// a support) and the steps at which it is on falsework. `steps` is 0 without a sequence.
+struct ElementCourses {
+  int steps = 0;
+  std::vector<int> step;
+  std::vector<std::vector<int>> falsework;
+};
+
+/// (A hand-edited analysis.json: what is not a list of element numbers is skipped.)
+ElementCourses element_courses(const nlohmann::json& analysis, std::size_t n) {
+  ElementCourses c;
+  if (!analysis.is_object() || !analysis.contains("sequence")) return c;
+  const nlohmann::json& sequence = analysis["sequence"];
+  if (!sequence.is_object() || !sequence.contains("steps") || !sequence["steps"].is_array())
+    return c;
+  const nlohmann::json& steps = sequence["steps"];
+  c.steps = static_cast<int>(steps.size());
+  c.step.assign(n, 0);
+  c.falsework.resize(n);
+  const auto elements = [n](const nlohmann::json& step, const char* key) {
+    std::vector<std::size_t> out;
+    if (step.is_object() && step.contains(key) && step[key].is_array())
+      for (const auto& v : step[key])
+        if (v.is_number_unsigned() && v.get<std::size_t>() < n) out.push_back(v.get<std::size_t>());
+    return out;
+  };
+  for (int k = 0; k < c.steps; ++k) {
+    for (std::size_t e : elements(steps[k], "placed")) c.step[e] = k + 1;
+    for (std::size_t e : elements(steps[k], "falsework")) c.falsework[e].push_back(k + 1);
+  }
+  return c;
+}
+
+/// The grey of supports when the view is coloured by assembly step.
+constexpr Rgb kSupportGrey = {0xBB, 0xBB, 0xBB};
+
+std::string data_json(const ShellFiles& s, const ElementCourses& courses) {
   ordered_json templates = ordered_json::array(), elements = ordered_json::array(),
                contacts = ordered_json::array();
   for (const TemplateShape& t : s.templates) templates.push_back(template_json(t));
-  for (const PlacedElement& e : s.elements)
-    elements.push_back({{"element", e.element},
-                        {"template", e.template_id},
-                        {"transform", e.transform},
-                        {"worst_ratio", s.worst_ratio[e.element]},
-                        {"template_colour", hex(template_colour(e.template_id))},
-                        {"error_colour", hex(error_colour(s.worst_ratio[e.element]))}});
+  for (const PlacedElement& e : s.elements) {
+    ordered_json j = {{"element", e.element},
+                      {"template", e.template_id},
+                      {"transform", e.transform},
+                      {"worst_ratio", s.worst_ratio[e.element]},
+                      {"template_colour", hex(template_colour(e.template_id))},
+                      {"error_colour", hex(error_colour(s.worst_ratio[e.element]))}};
+    if (courses.steps > 0) {
+      const int step = courses.step[e.element];
+      j["course"] = step;
+      j["course_colour"] =
+          hex(step > 0 ? sequential_colour(step - 1, courses.steps) : kSupportGrey);
+      j["falsework_steps"] = courses.falsework[e.element];
+    }
+    elements.push_back(std::move(j));
+  }
   for (const ContactMetrics& c : s.contacts)
     contacts.push_back(
         {{"elements", c.element}, {"C", c.contact_deg}, {"G", c.gap}, {"O", c.overlap}});
@@ -179,12 +232,9 @@ std::string attempts_table(const std::filesystem::path& dir) {
 }
 
 /// The equilibrium of M' (analysis.json of `run` or `analyze`): the verdict, the load factors
-/// and the assembly sequence; "" when the directory has none.
-std::string equilibrium_section(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "analysis.json");
-  if (!in) return "";
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("stands")) return "";
+/// and the assembly sequence; "" without one.
+std::string equilibrium_section(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("stands")) return "";
   const auto& o = j["options"];
   std::string s = fmt::format(
       "<h2>Will it stand</h2><p>Rigid-block equilibrium under self-weight ({} kg/m³, friction "
@@ -277,7 +327,7 @@ std::string tiling_plan_svg(const std::filesystem::path& dir) {
          legend + "</p>" + s + "</svg>";
 }
 
-std::string legends(const ShellFiles& s) {
+std::string legends(const ShellFiles& s, const ElementCourses& courses) {
   std::string t = "<div data-legend='template'>";
   for (const TemplateShape& x : s.templates)
     t += fmt::format("<span class='swatch' style='background:{}'></span>template {} ({}) ",
@@ -289,8 +339,16 @@ std::string legends(const ShellFiles& s) {
   for (int k = 0; k < 8; ++k)
     t += fmt::format("<span class='swatch' style='background:{}'></span>{:.3g}–{:.3g} ",
                      hex(error_colour(k / 8.0)), k / 8.0, (k + 1) / 8.0);
-  return t + fmt::format("<span class='swatch' style='background:{}'></span>≥ 1 (fails)</div>",
-                         hex(error_colour(1.0)));
+  t += fmt::format("<span class='swatch' style='background:{}'></span>≥ 1 (fails)</div>",
+                   hex(error_colour(1.0)));
+  if (courses.steps == 0) return t;
+  t += "<div data-legend='course' hidden>the assembly step that places the element (see "
+       "Assembly sequence below; hover an element for its falsework): ";
+  for (int k = 0; k < courses.steps; ++k)
+    t += fmt::format("<span class='swatch' style='background:{}'></span>{} ",
+                     hex(sequential_colour(k, courses.steps)), k + 1);
+  return t + fmt::format("<span class='swatch' style='background:{}'></span>support</div>",
+                         hex(kSupportGrey));
 }
 
 constexpr const char* kStyle =
@@ -350,18 +408,23 @@ std::string report_html(const ShellFiles& s) {
     throw std::runtime_error(
         "this voussoir was built without three.js (web/node_modules); run scripts/setup, which "
         "installs it with npm, and rebuild");
+  const nlohmann::json analysis = read_analysis(s.dir);
+  const ElementCourses courses = element_courses(analysis, s.elements.size());
   std::string h = fmt::format(
       "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>voussoir report: {0}"
       "</title><style>{1}</style></head><body data-ready='no'>{2}<h1>voussoir report: {0}</h1>"
       "<p class='line'>{3}</p>{4}<h2>The shell</h2><p>Drag to turn, scroll to zoom, "
       "right-drag to pan; hover an element for its template and contacts. Colour by "
       "<label><input type='radio' name='colour' value='template' checked> template</label> "
-      "<label><input type='radio' name='colour' value='error'> worst contact error</label></p>"
-      "{5}<div id='view'><div id='tip' hidden></div></div>"
+      "<label><input type='radio' name='colour' value='error'> worst contact error</label>{7}"
+      "</p>{5}<div id='view'><div id='tip' hidden></div></div>"
       "<h2>Per-contact errors</h2>{6}",
       fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
-      table1_line(s), thresholds_table(s), legends(s), error_box_plots_svg(s));
-  h += equilibrium_section(s.dir);
+      table1_line(s), thresholds_table(s), legends(s, courses), error_box_plots_svg(s),
+      courses.steps > 0
+          ? " <label><input type='radio' name='colour' value='course'> assembly step</label>"
+          : "");
+  h += equilibrium_section(analysis);
   h += tiling_plan_svg(s.dir);
   h += attempts_table(s.dir);
   h += fmt::format(
@@ -370,7 +433,7 @@ std::string report_html(const ShellFiles& s) {
       "page says nothing of where, so that it is the same wherever it is made). three.js {} (MIT "
       "licence, © three.js authors) is inlined below; the page needs no network.</small></p>",
       detail::three_version());
-  h += "<script type='application/json' id='voussoir-data'>" + data_json(s) + "</script>";
+  h += "<script type='application/json' id='voussoir-data'>" + data_json(s, courses) + "</script>";
   h += "<script type='text/plain' id='three-module'>" + detail::three_module_source() +
        "</script><script type='text/plain' id='three-orbit'>" +
        detail::three_orbit_controls_source() + "</script>";

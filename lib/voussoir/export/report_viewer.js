@@ -1,8 +1,9 @@
 // The 3-D view of voussoir's HTML report (export/report.cpp inlines it). three.js and its
 // OrbitControls are inlined too, as text; they are imported from blob URLs so the report
 // works from file:// with no network. Each template is one InstancedMesh (one instance per
-// element), coloured by template or by the element's worst contact error; hovering an
-// element shows its template and its contacts' errors.
+// element), coloured by template, by the element's worst contact error or by the assembly
+// step that places it; hovering an element shows its template, its contacts' errors and its
+// assembly step.
 const status = document.body.dataset;
 const text = (id) => document.getElementById(id).textContent;
 const moduleUrl = (source) =>
@@ -46,7 +47,7 @@ for (const t of data.templates) {
 function colour(by) {
   for (const mesh of meshes) {
     mesh.userData.members.forEach((e, i) =>
-      mesh.setColorAt(i, new THREE.Color(by === "error" ? e.error_colour : e.template_colour)));
+      mesh.setColorAt(i, new THREE.Color(e[`${by}_colour`])));
     mesh.instanceColor.needsUpdate = true;
   }
   for (const el of document.querySelectorAll("[data-legend]"))
@@ -54,8 +55,10 @@ function colour(by) {
 }
 for (const input of document.querySelectorAll("input[name=colour]"))
   input.addEventListener("change", () => colour(input.value));
-// report.html#error opens coloured by error.
-const start = location.hash === "#error" ? "error" : "template";
+// report.html#error opens coloured by error, report.html#course by assembly step (when the
+// report has an assembly sequence).
+const wanted = document.querySelector(`input[name=colour][value="${location.hash.slice(1)}"]`);
+const start = wanted ? wanted.value : "template";
 document.querySelector(`input[name=colour][value=${start}]`).checked = true;
 colour(start);
 
@@ -86,6 +89,15 @@ data.contacts.forEach((c) => c.elements.forEach((e) => {
   contactsOf.get(e).push(c);
 }));
 const tip = document.getElementById("tip");
+// The element's place in the assembly sequence (none without one).
+function assembly(e) {
+  if (e.course === undefined) return "";
+  if (e.course === 0) return "<br>a support";
+  const on = e.falsework_steps.length === 0 ? "no falsework"
+    : `on falsework at step${e.falsework_steps.length > 1 ? "s" : ""} ` +
+      e.falsework_steps.join(", ");
+  return `<br>placed at step ${e.course}; ${on}`;
+}
 const ray = new THREE.Raycaster();
 renderer.domElement.addEventListener("pointermove", (event) => {
   const r = renderer.domElement.getBoundingClientRect();
@@ -99,7 +111,8 @@ renderer.domElement.addEventListener("pointermove", (event) => {
     `<td>${c.C.toFixed(3)}</td><td>${c.G.toFixed(5)}</td><td>${c.O.toFixed(5)}</td></tr>`);
   tip.innerHTML = `<b>element ${e.element}</b>, template ${e.template + 1}` +
     ` (${data.templates[e.template].count} elements)<br>worst contact: ` +
-    `${(100 * e.worst_ratio).toFixed(1)}% of its Eq. 3 maximum<table><tr><th>with</th>` +
+    `${(100 * e.worst_ratio).toFixed(1)}% of its Eq. 3 maximum${assembly(e)}` +
+    `<table><tr><th>with</th>` +
     `<th>C (°)</th><th>G</th><th>O</th></tr>${rows.join("")}</table>`;
   tip.style.left = `${event.clientX - r.left + 14}px`;
   tip.style.top = `${event.clientY - r.top + 14}px`;
