@@ -55,12 +55,12 @@ function colour(by) {
 }
 for (const input of document.querySelectorAll("input[name=colour]"))
   input.addEventListener("change", () => colour(input.value));
-// report.html#error opens coloured by error, report.html#course by assembly step (when the
-// report has an assembly sequence).
-const wanted = document.querySelector(`input[name=colour][value="${location.hash.slice(1)}"]`);
-const start = wanted ? wanted.value : "template";
-document.querySelector(`input[name=colour][value=${start}]`).checked = true;
-colour(start);
+// report.html opens coloured by template (the first mode), report.html#error by error and
+// report.html#course by assembly step (when the report has an assembly sequence).
+const modes = [...document.querySelectorAll("input[name=colour]")];
+const wanted = modes.find((input) => `#${input.value}` === location.hash) || modes[0];
+wanted.checked = true;
+colour(wanted.value);
 
 // Camera: the whole shell from above and to the side.
 const centre = box.getCenter(new THREE.Vector3());
