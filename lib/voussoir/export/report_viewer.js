@@ -53,11 +53,10 @@ function colour(by) {
   for (const el of document.querySelectorAll("[data-legend]"))
     el.hidden = el.dataset.legend !== by;
 }
-for (const input of document.querySelectorAll("input[name=colour]"))
-  input.addEventListener("change", () => colour(input.value));
+const modes = [...document.querySelectorAll("input[name=colour]")];
+for (const input of modes) input.addEventListener("change", () => colour(input.value));
 // report.html opens coloured by template (the first mode), report.html#error by error and
 // report.html#course by assembly step (when the report has an assembly sequence).
-const modes = [...document.querySelectorAll("input[name=colour]")];
 const wanted = modes.find((input) => `#${input.value}` === location.hash) || modes[0];
 wanted.checked = true;
 colour(wanted.value);

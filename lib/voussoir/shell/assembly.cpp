@@ -146,13 +146,11 @@ SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vec
   const auto box = bg::return_envelope<bg::model::box<Point2>>(MultiPolygon2{pa, pb});
   const detail::OverlayUnits units = detail::overlay_units(
       box.min_corner().x(), box.min_corner().y(), box.max_corner().x(), box.max_corner().y());
-  const bool scaled = units.scaled;
-  const Point2 origin(units.origin_x, units.origin_y);
   const double unit = units.unit;
-  if (scaled)
+  if (units.scaled)
     for (Polygon2* poly : {&pa, &pb})
       for (Point2& p : poly->outer())
-        p = Point2((p.x() - origin.x()) / unit, (p.y() - origin.y()) / unit);
+        p = Point2((p.x() - units.origin_x) / unit, (p.y() - units.origin_y) / unit);
   MultiPolygon2 shared;
   bg::intersection(pa, pb, shared);
   SharedArea out;
@@ -165,7 +163,8 @@ SharedArea shared_area(const std::vector<Vec3>& a, Vec3 normal_a, const std::vec
   bg::centroid(shared, c2);
   const double height = (dot(vertex_centroid(a), frame.m) + dot(vertex_centroid(b), frame.m)) / 2;
   const auto lift = [&](const Point2& q) {
-    const Point2 p = scaled ? Point2(origin.x() + q.x() * unit, origin.y() + q.y() * unit) : q;
+    const Point2 p =
+        units.scaled ? Point2(units.origin_x + q.x() * unit, units.origin_y + q.y() * unit) : q;
     return p.x() * frame.u + p.y() * frame.v + height * frame.m;
   };
   out.centroid = lift(c2);
