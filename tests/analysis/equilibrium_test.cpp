@@ -169,6 +169,36 @@ TEST(Equilibrium, TwoBlockTowerTipsAtItsClosedFormLoadFactor) {
   }
 }
 
+TEST(Equilibrium, TwoTowersApartTipAtTheWeakerOnesLoadFactor) {
+  // Two towers on one ground slab share no interface: the load factor's rows are rewritten per
+  // tree of blocks (confine_load_column), one tree per tower, and λ must load both. Along an
+  // axis the equal-block tower tips first, at b / (2h) = 0.25 (the slender one at 0.3). Along
+  // (0.6, 0.8), off the axes, where the program is left as it is: the line of the resultant
+  // leaves the b x b base at λ h 0.8 = b/2, λ = 0.3125 (the slender one's top block at 0.375).
+  // Each tower comes first once, so that a tree left without λ would show.
+  for (const bool equal_first : {true, false}) {
+    PolyMesh m;
+    add_box(m, {-2, -2, -0.5}, {6, 2, 0});
+    const auto add_equal = [&] {
+      add_box(m, {-0.25, -0.25, 0}, {0.25, 0.25, 1});
+      add_box(m, {-0.25, -0.25, 1}, {0.25, 0.25, 2});
+    };
+    const auto add_slender = [&] {
+      add_box(m, {3.5, -0.5, 0}, {4.5, 0.5, 0.5});
+      add_box(m, {3.85, -0.15, 0.5}, {4.15, 0.15, 1.5});
+    };
+    if (equal_first) add_equal();
+    add_slender();
+    if (!equal_first) add_equal();
+    const EquilibriumModel model = model_of(m, {0});
+    EquilibriumOptions o;
+    o.friction = 1.0;
+    for (const Vec3& d : load_directions(o.up))
+      EXPECT_NEAR(largest_load_factor(model, o, d), 0.25, 1e-6) << equal_first;
+    EXPECT_NEAR(largest_load_factor(model, o, {0.6, 0.8, 0}), 0.3125, 1e-6) << equal_first;
+  }
+}
+
 TEST(Equilibrium, TheVerticalIsAnOption) {
   // The same tower standing along +y (the authors' models are mostly y-up): the same tipping
   // load factor along x and z, and upside down it falls.

@@ -176,6 +176,131 @@ EquilibriumLp equilibrium_lp(const EquilibriumModel& m, const EquilibriumOptions
   return e;
 }
 
+/// The blocks in BFS order over `neighbours` from `from`, each one's predecessor in `parent`
+/// (-1 at `from`). Blocks not yet reached must hold -2 in `parent`.
+std::vector<int> bfs_order(const std::vector<std::vector<int>>& neighbours, int from,
+                           std::vector<int>& parent) {
+  std::vector<int> order{from};
+  parent[from] = -1;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (int c : neighbours[order[k]])
+      if (parent[c] == -2) parent[c] = order[k], order.push_back(c);
+  return order;
+}
+
+/// The middle of a longest path that a BFS from b finds in b's component (so that the tree
+/// hung from it is shallow), `parent` left as it was.
+int component_centre(const std::vector<std::vector<int>>& neighbours, int b,
+                     std::vector<int>& parent) {
+  const auto forget = [&](const std::vector<int>& order) {
+    for (int c : order) parent[c] = -2;
+  };
+  const std::vector<int> first = bfs_order(neighbours, b, parent);
+  forget(first);
+  const std::vector<int> second = bfs_order(neighbours, first.back(), parent);
+  std::vector<int> path{second.back()};
+  while (parent[path.back()] >= 0) path.push_back(parent[path.back()]);
+  forget(second);
+  return path[path.size() / 2];
+}
+
+/// A spanning forest of the blocks with rows, along the interfaces between them: per block its
+/// parent, -1 at each tree's root (component_centre) and for blocks without rows.
+std::vector<int> row_block_forest(const EquilibriumLp& e, const EquilibriumModel& m) {
+  const int n = static_cast<int>(m.blocks.size());
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Interface& in : m.interfaces) {
+    const auto [a, b] = in.element;
+    if (e.first_row[a] >= 0 && e.first_row[b] >= 0)
+      neighbours[a].push_back(b), neighbours[b].push_back(a);
+  }
+  std::vector<int> parent(n, -2);
+  for (int b = 0; b < n; ++b)
+    if (e.first_row[b] >= 0 && parent[b] == -2)
+      bfs_order(neighbours, component_centre(neighbours, b, parent), parent);
+  std::replace(parent.begin(), parent.end(), -2, -1);
+  return parent;
+}
+
+/// Per row of the program: λ's coefficient there when it is the one row of its block where λ
+/// enters, else 0; empty when λ does not enter every block with rows in exactly one of them.
+std::vector<double> load_row_divisors(const EquilibriumLp& e) {
+  const LinearProgram& lp = e.lp;
+  std::vector<int> block_of_row(lp.row_lower.size(), -1);
+  int blocks = 0;
+  for (int b = 0; b < static_cast<int>(e.first_row.size()); ++b)
+    if (e.first_row[b] >= 0) ++blocks, std::fill_n(block_of_row.begin() + e.first_row[b], 6, b);
+  std::vector<double> divisor(lp.row_lower.size(), 0);
+  std::vector<char> has_load(e.first_row.size(), 0);
+  for (int k = lp.start[e.lambda]; k < lp.start[e.lambda + 1]; ++k) {
+    const int r = lp.row[k], b = block_of_row[r];
+    if (has_load[b] || lp.row_lower[r] != lp.row_upper[r]) return {};
+    has_load[b] = 1, divisor[r] = lp.value[k];
+  }
+  if (lp.start[e.lambda + 1] - lp.start[e.lambda] != blocks) return {};
+  return divisor;
+}
+
+/// The (row, coefficient) entries sorted by row, those of a row summed (in their order), zeros
+/// dropped.
+std::vector<std::pair<int, double>> summed_by_row(std::vector<std::pair<int, double>> entries) {
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [r, v] : entries)
+    if (!out.empty() && out.back().first == r)
+      out.back().second += v;
+    else
+      out.emplace_back(r, v);
+  std::erase_if(out, [](const auto& e) { return e.second == 0; });
+  return out;
+}
+
+/// Rewrites the program so that λ has one entry per tree of row_block_forest() instead of one in
+/// every block: each block's row where λ enters is divided by λ's coefficient there and, except
+/// at the roots, its parent's row so divided is subtracted (λ cancels exactly). The same
+/// solutions; a column in every block's rows made the barrier's factorisation 5.6 times as many
+/// flops (docs/analysis.md). Left as it is when λ enters a block in more than one row (a direction
+/// off the axes).
+void confine_load_column(EquilibriumLp& e, const EquilibriumModel& m) {
+  const std::vector<double> divisor = load_row_divisors(e);
+  if (divisor.empty()) return;
+  const std::vector<int> parent = row_block_forest(e, m);
+  const auto load_row = [&](int b) {
+    int r = e.first_row[b];
+    while (divisor[r] == 0) ++r;
+    return r;
+  };
+  std::vector<std::vector<int>> children_rows(divisor.size());  // per parent's load row
+  for (int b = 0; b < static_cast<int>(parent.size()); ++b)
+    if (parent[b] >= 0) children_rows[load_row(parent[b])].push_back(load_row(b));
+  // What a coefficient v in old row r becomes, as (new row, coefficient) entries.
+  const auto transform = [&](int r, double v, std::vector<std::pair<int, double>>& out) {
+    if (divisor[r] == 0) return out.emplace_back(r, v), void();
+    out.emplace_back(r, v / divisor[r]);
+    for (int child : children_rows[r]) out.emplace_back(child, -(v / divisor[r]));
+  };
+  const LinearProgram& old = e.lp;
+  std::vector<std::pair<int, double>> entries;
+  for (int r = 0; r < static_cast<int>(divisor.size()); ++r)
+    transform(r, old.row_lower[r], entries);
+  LinearProgram lp;
+  lp.row_lower.assign(divisor.size(), 0);
+  for (const auto& [r, v] : summed_by_row(entries)) lp.row_lower[r] = v;
+  lp.row_upper = lp.row_lower;  // the rows where λ enters are equations (load_row_divisors)
+  for (std::size_t r = 0; r < divisor.size(); ++r)
+    if (divisor[r] == 0) lp.row_lower[r] = old.row_lower[r], lp.row_upper[r] = old.row_upper[r];
+  for (int c = 0; c < old.columns(); ++c) {
+    entries.clear();
+    for (int k = old.start[c]; k < old.start[c + 1]; ++k)
+      transform(old.row[k], old.value[k], entries);
+    lp.add_column(old.column_lower[c], old.column_upper[c], old.cost[c], summed_by_row(entries),
+                  !old.deferred.empty() && old.deferred[c]);
+  }
+  lp.basic_solution = old.basic_solution;
+  e.lp = std::move(lp);
+}
+
 LpSolution solved(LpSolution s) {
   if (s.status != LpStatus::kOptimal)
     throw std::runtime_error("equilibrium: the linear program could not be solved (CLP)");
@@ -355,6 +480,7 @@ double standing_load_factor(const EquilibriumModel& model, const EquilibriumOpti
   check_options(options);
   EquilibriumLp e = equilibrium_lp(model, options, {}, {}, direction, std::nullopt);
   e.lp.basic_solution = false;  // only λ is wanted
+  confine_load_column(e, model);
   e.lp.column_upper[e.lambda] = cap;
   e.lp.cost[e.lambda] = -1;
   return std::min(cap, std::max(0.0, solved(detail::solve(e.lp)).x[e.lambda]));
