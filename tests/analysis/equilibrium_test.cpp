@@ -199,6 +199,25 @@ TEST(Equilibrium, TwoTowersApartTipAtTheWeakerOnesLoadFactor) {
   }
 }
 
+TEST(Equilibrium, ABlockInAFixedSocketCarriesTheCappedLoadInEveryDirection) {
+  // A block on a fixed slab between four fixed walls: any horizontal load presses it on a wall,
+  // so λ reaches its cap, and exactly (the barrier stops within its tolerance of it), in all
+  // four directions alike.
+  PolyMesh m;
+  add_box(m, {-2, -2, -0.5}, {2, 2, 0});
+  add_box(m, {0, 0, 0}, {1, 1, 1});
+  add_box(m, {-1, 0, 0}, {0, 1, 1});
+  add_box(m, {1, 0, 0}, {2, 1, 1});
+  add_box(m, {0, -1, 0}, {1, 0, 1});
+  add_box(m, {0, 1, 0}, {1, 2, 1});
+  const EquilibriumModel model = model_of(m, {0, 2, 3, 4, 5});
+  const EquilibriumOptions o;
+  for (const Vec3& d : load_directions(o.up)) {
+    EXPECT_EQ(largest_load_factor(model, o, d), 100);
+    EXPECT_EQ(largest_load_factor(model, o, d, 7.5), 7.5);
+  }
+}
+
 TEST(Equilibrium, TheVerticalIsAnOption) {
   // The same tower standing along +y (the authors' models are mostly y-up): the same tipping
   // load factor along x and z, and upside down it falls.

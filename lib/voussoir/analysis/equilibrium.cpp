@@ -25,6 +25,10 @@ using detail::LpStatus;
 /// feasibility tolerance is 1e-7 on the scaled rows.
 constexpr double kFalseworkTolerance = 1e-6;
 
+/// A load factor this close (relative) to the cap is the cap: the barrier's λ is within 2.2e-7
+/// of the exact value (docs/analysis.md).
+constexpr double kCapTolerance = 1e-6;
+
 /// An interface's force points and the edges of its friction pyramid (unit normal part).
 struct InterfaceCone {
   std::vector<Vec3> points;
@@ -483,7 +487,10 @@ double standing_load_factor(const EquilibriumModel& model, const EquilibriumOpti
   confine_load_column(e, model);
   e.lp.column_upper[e.lambda] = cap;
   e.lp.cost[e.lambda] = -1;
-  return std::min(cap, std::max(0.0, solved(detail::solve(e.lp)).x[e.lambda]));
+  const double lambda = solved(detail::solve(e.lp)).x[e.lambda];
+  // The barrier stops within its tolerance of the cap when λ reaches it: that is the cap, so
+  // that directions which all reach it read the same and not their last bits' noise.
+  return lambda >= cap * (1 - kCapTolerance) ? cap : std::max(0.0, lambda);
 }
 
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,

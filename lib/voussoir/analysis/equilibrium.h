@@ -117,7 +117,7 @@ EquilibriumState solve_equilibrium(const EquilibriumModel& model, const Equilibr
 
 /// The largest factor λ for which the blocks stand under self-weight plus λ·weight horizontally
 /// along `direction` (a unit vector perpendicular to up), from the barrier's interior solution
-/// (to its tolerance: within 1.5e-7 relative of the exact vertex value on a 500-voussoir dome,
+/// (to its tolerance: within 2.2e-7 relative of the exact vertex value on a 500-voussoir dome,
 /// docs/analysis.md); -1 when they do not stand under self-weight, `cap` when they stand at
 /// λ = cap.
 double largest_load_factor(const EquilibriumModel& model, const EquilibriumOptions& options,
