@@ -285,15 +285,14 @@ void confine_load_column(EquilibriumLp& e, const EquilibriumModel& m) {
     for (int child : children_rows[r]) out.emplace_back(child, -(v / divisor[r]));
   };
   const LinearProgram& old = e.lp;
+  LinearProgram lp;
+  lp.row_lower = old.row_lower, lp.row_upper = old.row_upper;
+  // The rows where λ enters are equations (load_row_divisors): both bounds become the new value.
   std::vector<std::pair<int, double>> entries;
   for (int r = 0; r < static_cast<int>(divisor.size()); ++r)
-    transform(r, old.row_lower[r], entries);
-  LinearProgram lp;
-  lp.row_lower.assign(divisor.size(), 0);
-  for (const auto& [r, v] : summed_by_row(entries)) lp.row_lower[r] = v;
-  lp.row_upper = lp.row_lower;  // the rows where λ enters are equations (load_row_divisors)
-  for (std::size_t r = 0; r < divisor.size(); ++r)
-    if (divisor[r] == 0) lp.row_lower[r] = old.row_lower[r], lp.row_upper[r] = old.row_upper[r];
+    if (divisor[r] != 0)
+      lp.row_lower[r] = lp.row_upper[r] = 0, transform(r, old.row_lower[r], entries);
+  for (const auto& [r, v] : summed_by_row(entries)) lp.row_lower[r] = lp.row_upper[r] = v;
   for (int c = 0; c < old.columns(); ++c) {
     entries.clear();
     for (int k = old.start[c]; k < old.start[c + 1]; ++k)
