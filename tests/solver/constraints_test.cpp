@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "voussoir/geometry/dmath.h"
@@ -133,6 +134,41 @@ TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   EXPECT_EQ(p.row(0), Eigen::RowVector3d(1, 2, 0));
   EXPECT_EQ(p.row(1), Eigen::RowVector3d(7, 7, 7));
   EXPECT_THROW(ClosenessConstraints({0}, {2}, sets), std::invalid_argument);
+}
+
+// With a radius, closeness is a bound: a point within the radius of its closest point is its
+// own projection, one beyond goes onto the sphere of that radius about it (the nearest point
+// of the set offset by the radius).
+TEST(ClosenessConstraints, WithARadiusProjectsOntoTheOffsetSet) {
+  std::vector<ClosenessConstraints::ClosestPoint> plane = {
+      [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) {
+        return Eigen::RowVector3d(q[0], q[1], 0);
+      }};
+  ClosenessConstraints g({0, 1, 2}, {0, 0, 0}, plane);
+  g.set_radius(0.5);
+  const Points x = rows({{1, 2, 0.25}, {1, 2, -3}, {4, 5, 0.5}});
+  Points p(3, 3);
+  g.project(apply(g, x), p);
+  EXPECT_EQ(p.row(0), Eigen::RowVector3d(1, 2, 0.25));  // inside
+  EXPECT_EQ(p.row(1), Eigen::RowVector3d(1, 2, -0.5));  // beyond, below the plane
+  EXPECT_EQ(p.row(2), Eigen::RowVector3d(4, 5, 0.5));   // on the bound
+  g.set_radius(0);                                      // the plain pull onto the set again
+  g.project(apply(g, x), p);
+  EXPECT_EQ(p.row(1), Eigen::RowVector3d(1, 2, 0));
+  EXPECT_THROW(g.set_radius(-1), std::invalid_argument);
+  EXPECT_THROW(g.set_radius(std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
+
+TEST(PositionConstraints, ProjectToTheirPositions) {
+  PositionConstraints g({1, 0}, rows({{1, 2, 3}, {4, 5, 6}}));
+  Points p(2, 3);
+  g.project(apply(g, rows({{0, 0, 0}, {9, 9, 9}})), p);
+  EXPECT_EQ(p, rows({{1, 2, 3}, {4, 5, 6}}));
+  g.set_positions(rows({{0, 0, 1}, {0, 1, 0}}));
+  g.project(apply(g, rows({{0, 0, 0}, {9, 9, 9}})), p);
+  EXPECT_EQ(p, rows({{0, 0, 1}, {0, 1, 0}}));
+  EXPECT_THROW(g.set_positions(rows({{0, 0, 0}})), std::invalid_argument);
+  EXPECT_THROW(PositionConstraints({0}, rows({{0, 0, 0}, {1, 1, 1}})), std::invalid_argument);
 }
 
 TEST(LaplacianConstraints, RowIsTheOffsetFromTheNeighbourMeanAndProjectsToZero) {

@@ -207,9 +207,44 @@ void ClosenessConstraints::project(const Points& ax, Points& p) const {
   if (first) hints_ = ax;
   for_each_constraint(size(), [&](int c) {
     const Eigen::RowVector3d q = closest_[target_set_[c]](ax.row(c), hints_.row(c));
-    p.row(c) = q;
     hints_.row(c) = q;
+    const double d = (ax.row(c) - q).norm();
+    if (radius_ == 0)
+      p.row(c) = q;
+    else if (d <= radius_)
+      p.row(c) = ax.row(c);
+    else
+      p.row(c) = q + (ax.row(c) - q) * (radius_ / d);
   });
+}
+
+void ClosenessConstraints::set_radius(double radius) {
+  if (!(radius >= 0) || !std::isfinite(radius))
+    throw std::invalid_argument("closeness: the radius must be finite and non-negative");
+  radius_ = radius;
+}
+
+// ---- fixed positions ----------------------------------------------------------------------
+
+PositionConstraints::PositionConstraints(std::vector<int> points, Points positions)
+    : points_(std::move(points)),
+      positions_(std::move(positions)),
+      offsets_(uniform_offsets(static_cast<int>(points_.size()), 1)) {
+  if (positions_.rows() != static_cast<int>(points_.size()))
+    throw std::invalid_argument("position: one position per point is required");
+}
+
+int PositionConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<double>>& t) const {
+  for (int c = 0; c < size(); ++c) t.emplace_back(first_row + c, points_[c], 1.0);
+  return size();
+}
+
+void PositionConstraints::project(const Points&, Points& p) const { p = positions_; }
+
+void PositionConstraints::set_positions(Points positions) {
+  if (positions.rows() != positions_.rows())
+    throw std::invalid_argument("position: the number of positions changed");
+  positions_ = std::move(positions);
 }
 
 // ---- Laplacian ----------------------------------------------------------------------------

@@ -100,12 +100,38 @@ class ClosenessConstraints : public ConstraintGroup {
   int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
   const std::vector<int>& row_offsets() const override { return offsets_; }
   void project(const Points& ax, Points& projection) const override;
+  /// Makes every constraint a bound instead (radius > 0): a point within `radius` of its target
+  /// set is where it may be (its own projection); a point beyond is projected onto the sphere
+  /// of that radius about its closest point, the nearest point of the set's offset by `radius`.
+  /// 0 (the default) pulls every point onto its target set.
+  void set_radius(double radius);
 
  private:
+  double radius_ = 0;
   std::vector<int> points_, target_set_;
   std::vector<ClosestPoint> closest_;
   std::vector<int> offsets_;
   mutable Points hints_;  // last answers, to speed up the next query
+};
+
+/// Point i is pulled to a fixed position (rows x_i, projections the positions): what keeps a
+/// mesh near where it was while other constraints move it as little as they need.
+class PositionConstraints : public ConstraintGroup {
+ public:
+  /// points[c] is pulled to row c of `positions` (as many rows as points).
+  PositionConstraints(std::vector<int> points, Points positions);
+  std::string name() const override { return "position"; }
+  int size() const override { return static_cast<int>(points_.size()); }
+  int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
+  const std::vector<int>& row_offsets() const override { return offsets_; }
+  void project(const Points& ax, Points& projection) const override;
+  /// Replaces the positions (same count); the factorisation stays valid.
+  void set_positions(Points positions);
+
+ private:
+  std::vector<int> points_;
+  Points positions_;
+  std::vector<int> offsets_;
 };
 
 /// Uniform Laplacian smoothness: for each point i with neighbours N(i), the row
