@@ -41,8 +41,9 @@ struct Clustered {
   PolygonClusters pc;
 };
 
-Clustered cluster(const PolyMesh& mesh, int ke,
-                  double tolerance = PolygonClusterOptions{}.tolerance) {
+// (0.05: these tests are about clusters split by fan diagonals, which the default tolerance,
+// infinity, does not do.)
+Clustered cluster(const PolyMesh& mesh, int ke, double tolerance = 0.05) {
   Clustered c;
   c.base = analyze_base_mesh(mesh);
   c.edges = kmeans1d(c.base.edge_length, ke);
@@ -407,13 +408,15 @@ TEST(PolygonClusters, RhombiSplitByDiagonal) {
       ASSERT_EQ(d.size(), 1u);
       EXPECT_NEAR(d[0], diagonal(angles[f]), 1e-12) << f;
       // The half turn is equivalent; the quarter turns (the other diagonal) only when the
-      // rhombus is within the tolerance of a square — its quarter turn misfits by
-      // 2 sin|45° - a/2| at the far corners.
+      // rhombus is within the tolerance of a square, and within 0.05 of an edge at most (a
+      // symmetry is geometric) — its quarter turn misfits by 2 sin|45° - a/2| at the far
+      // corners.
       EXPECT_EQ(c.pc.shift[f] % 2, 0) << f;
       const double quarter =
           2 * std::fabs(dmath::sin((45 - angles[f] / 2) * std::numbers::pi / 180));
-      const std::vector<int> expected =
-          quarter <= k.tolerance ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 2};
+      const std::vector<int> expected = quarter <= std::min(k.tolerance, 0.05)
+                                            ? std::vector<int>{0, 1, 2, 3}
+                                            : std::vector<int>{0, 2};
       EXPECT_EQ(c.pc.equivalent_shifts[f], expected) << f;
     }
     // Every member within the tolerance of its cluster's mean diagonal.

@@ -255,7 +255,11 @@ void split_by_diagonals(const PolyMesh& m, const EdgeIdGroups& g, double tol,
 /// Correspondences against each face's own cluster reference: among the rotations with the
 /// same edge IDs, the best rigid alignment (Eq. 4) is the shift. The equivalent shifts are the
 /// chosen one composed with the face's own rotational symmetries: rotations with the same IDs
-/// under which the face aligns with itself within the tolerance (largest vertex distance).
+/// under which the face aligns with itself within the tolerance (largest vertex distance), and
+/// within kSymmetryTolerance mean edge lengths at most: a rectangle is not its quarter turn,
+/// even when the clusters do not look at diagonals (tolerance infinity).
+constexpr double kSymmetryTolerance = 0.05;
+
 void set_correspondences(const BaseMesh& bm, const std::vector<std::vector<int>>& ids, double tol,
                          PolygonClusters& out) {
   const PolyMesh& m = bm.mesh;
@@ -271,7 +275,8 @@ void set_correspondences(const BaseMesh& bm, const std::vector<std::vector<int>>
       double worst = 0;
       for (int k = 0; k < L; ++k) worst = std::max(worst, norm(t.apply(p[k]) - chosen[k]));
       // (a floor for rounding: exact symmetries align to ~1e-16, not to 0)
-      if (worst <= std::max(tol, 1e-9 * bm.mean_edge_length) || s == out.shift[f])
+      const double symmetry = std::min(tol, kSymmetryTolerance * bm.mean_edge_length);
+      if (worst <= std::max(symmetry, 1e-9 * bm.mean_edge_length) || s == out.shift[f])
         out.equivalent_shifts[f].push_back(s);
     }
   }

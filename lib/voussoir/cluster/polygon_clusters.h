@@ -2,6 +2,7 @@
 // sequences of edge-cluster IDs, then by their fan diagonals.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "voussoir/cluster/kmeans1d.h"
@@ -11,8 +12,11 @@ namespace voussoir {
 
 struct PolygonClusterOptions {
   /// Largest allowed distance between a polygon's fan-diagonal vector and its cluster's
-  /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length.
-  double tolerance = 0.05;
+  /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length. The
+  /// default, infinity, groups polygons by their edge-cluster IDs alone, as the authors' code
+  /// counts K_F: on Table 1 it gives fewer templates with Eq. 3 than 0.05 (13 rows at or below
+  /// the paper's against 12, and 262 templates with joins by shape against 277).
+  double tolerance = std::numeric_limits<double>::infinity();
 };
 
 /// Polygon clusters with, for every face, the correspondence of its vertices to its cluster's
