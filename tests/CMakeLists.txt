@@ -22,6 +22,7 @@ add_executable(voussoir_tests
   metrics/incremental_test.cpp
   metrics/metrics_test.cpp
   metrics/reproduction_test.cpp
+  optimize/fidelity_test.cpp
   optimize/optimize_mesh_test.cpp
   optimize/surface_projector_test.cpp
   pipeline/run_test.cpp

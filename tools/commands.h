@@ -193,6 +193,19 @@ inline const CLI::Validator kNonNegativeOrInf(
     },
     "NONNEGATIVE|inf");
 
+/// A number > 0, or inf (a bound that can be turned off).
+inline const CLI::Validator kPositiveOrInf(
+    [](std::string& text) -> std::string {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && v > 0) return "";
+      } catch (const std::exception&) {
+      }
+      return "must be a positive number (or inf, no bound), got '" + text + "'";
+    },
+    "POSITIVE|inf");
+
 /// --polygon-tolerance F >= 0 or inf (polygon clusters' fan-diagonal tolerance, a fraction of
 /// the mean edge length; inf: edge-ID groups), with the command's own help.
 inline CLI::Option* add_polygon_tolerance_option(CLI::App& cmd, double& tolerance,

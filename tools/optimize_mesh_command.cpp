@@ -38,6 +38,25 @@ MeshOptimizationOptions options_from_args(const OptimizeMeshArgs& args) {
   return options;
 }
 
+// One line on stderr when the optimised mesh could not keep the distance bound or planarity,
+// or kept them only by falling back toward the input.
+void print_bound_warning(const MeshOptimizationResult& r, const MeshOptimizationOptions& o) {
+  const Fidelity& f = r.after.fidelity;
+  if (!r.valid())
+    fmt::print(stderr,
+               "voussoir: warning: the optimized mesh is {:.3g} h from the surface, planar to "
+               "{:.3g} h, with {} corners folded; the bounds asked are {:g} h and {:g} h, "
+               "convex: no mesh that keeps them was found\n",
+               f.max_distance, f.worst_planarity, r.folded_corners, o.max_surface_distance,
+               o.max_planarity);
+  else if (r.fell_back)
+    fmt::print(stderr,
+               "voussoir: warning: the clustered mesh broke the distance bound or the planarity; "
+               "the result is the valid mesh {:.0f}% of the way from the input to it, less "
+               "clustered\n",
+               100 * r.kept_fraction);
+}
+
 // `voussoir optimize-mesh`: read, optimise, write, report.
 int run_optimize_mesh(const OptimizeMeshArgs& args) {
   const auto limit = limit_threads(args.threads);
@@ -60,14 +79,13 @@ int run_optimize_mesh(const OptimizeMeshArgs& args) {
     fmt::print("  wrote {} and {}\n", (args.out / "base_mesh_optimized.obj").string(),
                (args.out / "optimize_mesh.json").string());
   }
+  print_bound_warning(r, options);
   fmt::print(
-      "K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  "
-      "planarity {:.2g}  surface {:.3g}  "
+      "K_E {}  K_D {}  K_F {} -> {} (by edge IDs {} -> {})  E_edge {:.3g}  E_dihed {:.3g}  {}  "
       "{} iterations  {:.2f} s\n",
       options.edge_clusters, options.dihedral_clusters, r.before.polygon_clusters,
       r.after.polygon_clusters, r.before.edge_id_groups, r.after.edge_id_groups, r.after.terms.edge,
-      r.after.terms.dihedral, r.after.worst_planarity / r.after.mean_edge_length,
-      r.after.worst_surface_distance, r.iterations, r.seconds);
+      r.after.terms.dihedral, fidelity_text(r.after.fidelity), r.iterations, r.seconds);
   return kOk;
 }
 
@@ -111,10 +129,16 @@ Runner add_optimize_mesh_command(CLI::App& app) {
       ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--max-surface-distance", o.max_surface_distance,
                   "bound on every vertex's distance to the surface (boundary vertices: to the "
-                  "boundary), in mean edge lengths, enforced by the solver with adaptive "
-                  "closeness weights (default: none; `voussoir run` gives 0.5)")
-      ->check(positive_number())
+                  "input's boundary), in mean edge lengths, held by the solver and measured on "
+                  "the result; when the clustered mesh cannot keep it, the result is the valid "
+                  "mesh nearest to it from the input, with a warning (default 0.5, as `voussoir "
+                  "run`; inf: none)")
+      ->check(kPositiveOrInf)
       ->type_name("H");
+  cmd->add_option("--max-planarity", o.max_planarity,
+                  "a valid result's faces are planar to this many mean edge lengths (worst "
+                  "corner to its face's best-fit plane; default 0.02)")
+      ->check(positive_number());
   cmd->add_option("--time-budget", o.time_budget_seconds,
                   "stop optimising after this many seconds and return the best valid mesh so "
                   "far (the planarizing solve still runs); results then depend on the machine "
@@ -122,12 +146,13 @@ Runner add_optimize_mesh_command(CLI::App& app) {
       ->check(positive_number())
       ->type_name("SECONDS");
   cmd->add_option("--planarize", o.planarize_factor,
-                  "planarity weight factor of the final solve (default 1e4; 1 skips it)")
+                  "planarity weight factor of the first planarizing solve, raised tenfold while a "
+                  "face is beyond 0.8 of --max-planarity (default 10; 1 skips it)")
       ->check(number_in(1, 1e12, false, false));
   add_polygon_tolerance_option(
       *cmd, o.polygons.tolerance,
       "fan-diagonal tolerance of the polygon clusters that report K_F, as a fraction of "
-      "the mean edge length (default 0.05, as in `voussoir build`; inf: edge-ID groups)");
+      "the mean edge length (default inf, edge-ID groups, as in `voussoir build`)");
   cmd->add_option(
          "--e2-polygon-tolerance", o.e2_polygon_tolerance,
          "fan-diagonal tolerance of the polygon clusters E2 pulls together, as a fraction of "

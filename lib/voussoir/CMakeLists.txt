@@ -37,6 +37,7 @@ add_library(voussoir
   metrics/incremental.cpp
   metrics/metrics.cpp
   metrics/report.cpp
+  optimize/fidelity.cpp
   optimize/mesh_report.cpp
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp

@@ -46,6 +46,7 @@ TEST(OptimizeMesh, JitteredFlatGridBecomesRegular) {
   MeshOptimizationOptions o;
   o.edge_clusters = 1;
   o.dihedral_clusters = 1;
+  o.polygons.tolerance = 0.05;  // K_F split by fan diagonals: the jittered quads differ
   const MeshOptimizationResult r = optimize_mesh(jittered, plane, o);
   EXPECT_GT(r.before.terms.edge, 0.05);
   EXPECT_LT(r.after.terms.edge, 1e-4 * r.before.terms.edge);
@@ -76,7 +77,8 @@ TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
   const MeshOptimizationResult r = optimize_mesh(jittered, jittered, o);
   EXPECT_LT(r.after.terms.edge, 0.1 * r.before.terms.edge);
   EXPECT_LT(r.after.terms.dihedral, 0.1 * r.before.terms.dihedral);
-  EXPECT_LT(r.after.worst_planarity, 1e-3 * r.after.mean_edge_length);
+  EXPECT_LE(r.after.fidelity.worst_planarity, o.max_planarity);
+  EXPECT_TRUE(r.planarity_met);
   // E2's shape form pulls the polygons to one template harder than the diagonal form did, at a
   // little closeness: 0.067 of the mean edge here, against 0.047 with --e2-diagonals.
   EXPECT_LT(r.after.worst_surface_distance, 0.1 * r.after.mean_edge_length);
@@ -88,10 +90,16 @@ TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
     at += s.iterations + 1;
   }
   EXPECT_EQ(at, r.energy_trace.size());
-  // The stages ran in order: E1 rounds, E2 rounds, then the planarising solve.
-  ASSERT_GE(r.solves.size(), 3u);
+  // The stages ran in order: E1 rounds, E2 rounds, then the planarising solves (none when E2
+  // left the faces planar enough).
+  ASSERT_GE(r.solves.size(), 2u);
   EXPECT_EQ(r.solves.front().stage, "E1");
-  EXPECT_EQ(r.solves.back().stage, "planarize");
+  const std::vector<std::string> order = {"E1", "E2", "planarize"};
+  std::size_t stage = 0;
+  for (const MeshSolveRecord& s : r.solves) {
+    while (stage < order.size() && s.stage != order[stage]) ++stage;
+    ASSERT_LT(stage, order.size()) << "stage " << s.stage << " out of order";
+  }
   // Faces stay convex.
   const BaseMesh after = analyze_base_mesh(r.mesh);
   EXPECT_GT(after.convexity[after.least_convex_face], 0);
@@ -109,34 +117,65 @@ TEST(OptimizeMesh, ShapeFormOfE2MakesEachGroupCongruent) {
   const MeshOptimizationResult diagonals = optimize_mesh(jittered, jittered, o);
   EXPECT_EQ(shape.after.polygon_clusters, shape.after.edge_id_groups);
   EXPECT_LE(shape.after.polygon_clusters, diagonals.after.polygon_clusters);
-  EXPECT_LT(shape.after.worst_planarity, 1e-3 * shape.after.mean_edge_length);
+  EXPECT_LE(shape.after.fidelity.worst_planarity, o.max_planarity);
 }
 
-// The distance bound raises the closeness weights of the vertices beyond it: the cylinder
-// patch ends nearer its surface than without, and surface_bound_met says whether it ended
-// within the bound.
-TEST(OptimizeMesh, SurfaceBoundPullsTheMeshBackToTheSurface) {
+// The distance bound holds at the end: the cylinder patch, which clustering pulls 0.1 h off
+// its surface, ends within a bound of 0.03 h, planar to 0.02 h, without a fallback; the
+// vertices that went beyond the solver's radius got a larger weight on the way.
+TEST(OptimizeMesh, SurfaceBoundHoldsAtTheEnd) {
   const PolyMesh jittered = grid(6, 0.15, 4.0);
   MeshOptimizationOptions o;
   o.edge_clusters = 2;
   o.dihedral_clusters = 2;
+  o.max_surface_distance = std::numeric_limits<double>::infinity();
   const MeshOptimizationResult free = optimize_mesh(jittered, jittered, o);
   o.max_surface_distance = 0.03;
   const MeshOptimizationResult bounded = optimize_mesh(jittered, jittered, o);
-  const auto distance = [](const MeshOptimizationResult& r) {
-    return std::max(r.after.worst_surface_distance, r.after.worst_boundary_distance) /
-           r.after.mean_edge_length;
-  };
   EXPECT_TRUE(free.surface_bound_met);  // no bound
-  EXPECT_GT(distance(free), 0.03);
-  EXPECT_LT(distance(bounded), 0.5 * distance(free));
-  EXPECT_EQ(bounded.surface_bound_met, distance(bounded) <= 0.03);
+  EXPECT_GT(free.after.fidelity.max_distance, 0.03);
+  EXPECT_TRUE(bounded.surface_bound_met);
+  EXPECT_TRUE(bounded.planarity_met);
+  EXPECT_FALSE(bounded.fell_back);
+  EXPECT_LE(bounded.after.fidelity.max_distance, 0.03);
+  EXPECT_LE(bounded.after.fidelity.max_boundary_distance, 0.03);
+  EXPECT_LE(bounded.after.fidelity.worst_planarity, o.max_planarity);
   int raised = 0;
   for (const MeshSolveRecord& s : bounded.solves) raised += s.beyond_bound;
   EXPECT_GT(raised, 0);
-  EXPECT_LT(bounded.after.worst_planarity, 1e-3 * bounded.after.mean_edge_length);
+  // Still clustered: the edge energy drops to a tenth of the input's.
+  EXPECT_LT(bounded.after.terms.edge, 0.1 * bounded.before.terms.edge);
   o.max_surface_distance = 0;
   EXPECT_THROW(optimize_mesh(jittered, jittered, o), std::invalid_argument);
+}
+
+// When the clustered mesh cannot keep the bound (clustering weighted a million times over
+// the bound's largest weight), the result is the valid mesh nearest to it from the input,
+// said so; with a bound no planar mesh keeps, the result says it breaks it.
+TEST(OptimizeMesh, ABoundTheClustersCannotKeepFallsBackToAValidMesh) {
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 1;
+  o.dihedral_clusters = 1;
+  o.weights.edge = o.weights.dihedral = o.weights.polygon = 1e12;
+  o.max_surface_distance = 0.02;
+  const MeshOptimizationResult r = optimize_mesh(jittered, jittered, o);
+  EXPECT_TRUE(r.fell_back);
+  EXPECT_TRUE(r.surface_bound_met);
+  EXPECT_TRUE(r.planarity_met);
+  EXPECT_LE(r.after.fidelity.max_distance, 0.02);
+  EXPECT_LE(r.after.fidelity.worst_planarity, o.max_planarity);
+  EXPECT_GE(r.kept_fraction, 0);
+  EXPECT_LT(r.kept_fraction, 1);
+  bool fallback_solve = false;
+  for (const MeshSolveRecord& s : r.solves)
+    fallback_solve = fallback_solve || s.stage == "fallback";
+  EXPECT_TRUE(fallback_solve);
+
+  o.max_planarity = 1e-14;  // no solve gets a curved patch this planar
+  const MeshOptimizationResult none = optimize_mesh(jittered, jittered, o);
+  EXPECT_FALSE(none.planarity_met);
+  EXPECT_FALSE(none.fell_back);
 }
 
 TEST(OptimizeMesh, MeasuringTheInputGivesTheBeforeQuality) {
@@ -171,11 +210,18 @@ TEST(OptimizeMesh, RejectsBadOptions) {
   EXPECT_THROW(optimize_mesh(m, m, o), std::invalid_argument);
 }
 
-// A spent time budget starts no E1 or E2 round, but the planarizing solve still runs: the
-// mesh is planar and convex. (The solver's stop hook, which ends a solve under way, is tested
-// in local_global_test.cpp.)
+// A spent time budget starts no E1 or E2 round, but a planarizing solve still runs (the
+// input is not planar enough): the mesh is planar and convex. (The solver's stop hook, which ends a
+// solve under way, is tested in local_global_test.cpp.)
 TEST(OptimizeMesh, SpentTimeBudgetStillGivesAPlanarMesh) {
-  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  PolyMesh jittered = grid(6, 0.15, 4.0);
+  // Vertices alternately 0.04 in and out along the radius (y is the cylinder's axis): faces
+  // 0.04 off planar, beyond 0.02 h.
+  for (std::size_t v = 0; v < jittered.vertices.size(); ++v) {
+    Vec3& p = jittered.vertices[v];
+    const double s = ((v % 7) + (v / 7)) % 2 == 0 ? 1.01 : 0.99;
+    p.x *= s, p.z *= s;
+  }
   MeshOptimizationOptions o;
   o.edge_clusters = 2;
   o.dihedral_clusters = 2;
@@ -186,7 +232,7 @@ TEST(OptimizeMesh, SpentTimeBudgetStillGivesAPlanarMesh) {
   EXPECT_EQ(r.solves[0].stage, "planarize");
   EXPECT_GT(r.solves[0].iterations, 1);
   EXPECT_EQ(r.mesh.faces, jittered.faces);
-  EXPECT_LT(r.after.worst_planarity, 1e-3 * r.after.mean_edge_length);
+  EXPECT_LE(r.after.fidelity.worst_planarity, o.max_planarity);
   const BaseMesh after = analyze_base_mesh(r.mesh);
   EXPECT_GT(after.convexity[after.least_convex_face], 0);
 

@@ -7,6 +7,7 @@
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/detail/json_value.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/optimize/detail/fidelity_json.h"
 
 namespace voussoir {
 
@@ -29,6 +30,7 @@ ordered_json quality_json(const MeshQuality& q) {
   j["worst_boundary_distance"] = q.worst_boundary_distance;
   j["K_F"] = q.polygon_clusters;
   j["K_F_edge_id_groups"] = q.edge_id_groups;
+  j["fidelity"] = detail::fidelity_json(q.fidelity);
   return j;
 }
 
@@ -62,6 +64,8 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   params["min_corner_turn_deg"] = o.min_corner_turn_deg;
   params["tangential_smoothing"] = o.tangential_smoothing;
   params["max_surface_distance_h"] = detail::finite_or_null(o.max_surface_distance);
+  params["bound_weight"] = o.bound_weight;
+  params["max_planarity_h"] = o.max_planarity;
   params["time_budget_seconds"] = detail::finite_or_null(o.time_budget_seconds);
   j["parameters"] = params;
   j["before"] = quality_json(r.before);
@@ -84,6 +88,10 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
   j["iterations"] = r.iterations;
   j["convexity_constraints"] = r.convexity_constraints;
   j["surface_bound_met"] = r.surface_bound_met;
+  j["planarity_met"] = r.planarity_met;
+  j["folded_corners"] = r.folded_corners;
+  j["fell_back"] = r.fell_back;
+  j["kept_fraction"] = r.kept_fraction;
   j["stopped_by_time_budget"] = r.stopped_by_time_budget;
   j["energy_per_iteration"] = r.energy_trace;
   j["seconds"] = r.seconds;
@@ -106,6 +114,9 @@ std::string mesh_optimization_table(const MeshOptimizationResult& r) {
       b.worst_planarity / b.mean_edge_length);
   row("worst distance to surface", a.worst_surface_distance, b.worst_surface_distance);
   row("worst boundary distance", a.worst_boundary_distance, b.worst_boundary_distance);
+  row("distance / h, mean", a.fidelity.mean_distance, b.fidelity.mean_distance);
+  row("distance / h, max", a.fidelity.max_distance, b.fidelity.max_distance);
+  row("planarity / h, mean", a.fidelity.mean_planarity, b.fidelity.mean_planarity);
   out += fmt::format("{:<28}{:>14}{:>14}\n", "K_F", a.polygon_clusters, b.polygon_clusters);
   out += fmt::format("{:<28}{:>14}{:>14}\n", "K_F by edge IDs (authors')", a.edge_id_groups,
                      b.edge_id_groups);

@@ -272,6 +272,7 @@ MeshQuality measure(const Problem& pb, const PolyMesh& mesh, int ke, int kd,
                     Partition1D* dihedrals_out = nullptr, PolygonClusters* polygons_out = nullptr) {
   MeshQuality q;
   const BaseMesh b = analyze_base_mesh(mesh);
+  q.fidelity = measure_fidelity(mesh, *pb.surface, pb.boundary.get());
   q.mean_edge_length = b.mean_edge_length;
   q.worst_planarity = b.planarity[b.least_planar_face];
   const Partition1D edges = cluster_edge_lengths(b, ke);
@@ -362,6 +363,31 @@ void check_options(const MeshOptimizationOptions& o) {
     throw std::invalid_argument("the planarize factor must be at least 1");
 }
 
+/// The solves hold the vertices within these fractions of the distance bound: E1 and E2 within
+/// the first, which leaves room for what planarizing moves them, the planarizing solves within
+/// the second, so that the small excess a penalty leaves (and the change of the mean edge
+/// length) stays inside the bound.
+constexpr double kClusterBand = 0.8, kPlanarizeBand = 0.9;
+/// The distance bound's weight on a vertex that has not gone beyond its radius: small, so that
+/// the bound does not hold back vertices well inside it (its projection is the vertex itself,
+/// which a weight would turn into an anchor). A vertex found beyond gets 1, then ten times
+/// more after every solve that leaves it beyond, up to kMaxBandWeight.
+constexpr double kIdleWeight = 1e-6, kMaxBandWeight = 1e3;
+/// Planarizing solves at most (each raises the bound's weights where it is not kept, and adds
+/// convexity constraints where a corner turns).
+constexpr int kPlanarizeRounds = 6;
+/// The planarizing solve's factor on the planarity weight at most, and the fraction of
+/// max_planarity it aims at.
+constexpr double kMaxPlanarizeFactor = 1e4, kPlanarityMargin = 0.8;
+/// The weight holding the vertices where a fallback's planarizing starts, over the planarity
+/// weight.
+constexpr double kAnchorWeight = 1;
+/// The convexity constraints' weight over the planarity weight, at least, and over the
+/// planarizing factor's.
+constexpr double kConvexityFactor = 1e4;
+/// Bisection steps of the fallback to a valid mesh (after the one from the input itself).
+constexpr int kFallbackSteps = 5;
+
 /// The constraint groups of §5.1's energy on one base mesh, and the solver that minimises it.
 struct EnergyGroups {
   std::shared_ptr<solver::DistanceConstraints> edge;
@@ -369,7 +395,16 @@ struct EnergyGroups {
   std::shared_ptr<solver::HingeAngleConstraints> dihedral;  ///< null without interior edges
   int planarity_index = -1;  ///< -1 without polygons beyond triangles
   std::shared_ptr<solver::ClosenessConstraints> closeness;
-  std::vector<double> closeness_weights;  ///< per vertex: 1, raised by the distance bound
+  /// The distance bound: every vertex within a radius of its target (null when it is off).
+  std::shared_ptr<solver::ClosenessConstraints> band;
+  int band_index = -1;
+  /// Per vertex, the bound's weight: idle until it goes beyond the radius.
+  std::vector<double> band_weights;
+  /// The groups that make the mesh's parts alike (edge, dihedral, E2), with their weights:
+  /// what a fallback to a mesh nearer the surface turns off.
+  std::vector<std::pair<int, double>> clustering;
+  /// Where a fallback's planarizing solves hold the vertices (added by the first).
+  std::shared_ptr<solver::PositionConstraints> anchor;
 };
 
 /// One run of optimize_mesh(): the problem, the solver, the positions and the clusters, with
@@ -386,6 +421,7 @@ class MeshOptimizer {
         x_(to_points(b0_.mesh.vertices)) {
     const double edge2 = b0_.mean_edge_length * b0_.mean_edge_length;
     planarity_weight_ = options.weights.planarity / edge2;
+    band_weight_ = options.bound_weight / edge2;
   }
 
   MeshOptimizationResult run(const PolyMesh& base) {
@@ -398,8 +434,11 @@ class MeshOptimizer {
     init_corner_minima();
     stage("E1", [] {});
     if (options_.polygon_stage && !out_of_time()) polygon_stage();
-    if (groups_.planarity_index >= 0 && options_.planarize_factor > 1) planarize();
+    if (options_.planarize_factor > 1) planarize();
+    if (!valid() && !out_of_time()) fall_back();
     result_.surface_bound_met = beyond_bound_count() == 0;
+    result_.planarity_met = worst_planarity() <= options_.max_planarity;
+    result_.folded_corners = folded_corners();
     result_.mesh = with_positions(base, x_);
     result_.after = measure(pb_, with_positions(b0_.mesh, x_), ke, kd, options_.polygons,
                             &result_.edges, &result_.dihedrals, &result_.polygons);
@@ -453,20 +492,26 @@ class MeshOptimizer {
 
     const MeshEnergyWeights& w = options_.weights;
     const double scale2 = pb_.length_scale * pb_.length_scale;
-    solver_.add_group(groups_.edge, w.edge);
+    groups_.clustering.emplace_back(solver_.add_group(groups_.edge, w.edge), w.edge);
     if (groups_.dihedral) {
       std::vector<double> hinge_weights;
       for (const auto& h : groups_.hinges) hinge_weights.push_back(hinge_weight(b0_.mesh, h));
       groups_.dihedral->set_weights(std::move(hinge_weights));
-      solver_.add_group(groups_.dihedral, w.dihedral);
+      groups_.clustering.emplace_back(solver_.add_group(groups_.dihedral, w.dihedral), w.dihedral);
     }
     if (!planar_loops.empty())
       groups_.planarity_index = solver_.add_group(
           std::make_shared<solver::PlanarityConstraints>(planar_loops), planarity_weight_);
     groups_.closeness =
         std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points());
-    groups_.closeness_weights.assign(n, 1.0);
     solver_.add_group(groups_.closeness, w.surface / scale2);
+    if (std::isfinite(options_.max_surface_distance)) {
+      groups_.band =
+          std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points());
+      groups_.band_weights.assign(n, kIdleWeight);
+      groups_.band->set_weights(groups_.band_weights);
+      groups_.band_index = solver_.add_group(groups_.band, band_weight_);
+    }
     solver_.add_group(std::make_shared<solver::LaplacianConstraints>(
                           all_points, pb_.neighbours,
                           options_.tangential_smoothing ? smoothing_projectors(pb_)
@@ -503,11 +548,12 @@ class MeshOptimizer {
   MeshSolveRecord solve(const std::string& stage, int round,
                         const std::function<void()>& before_solve) {
     before_solve();
+    if (groups_.band) groups_.band->set_radius(band_radius(stage));
     MeshSolveRecord rec;
     rec.stage = stage;
     rec.round = round;
     solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
-    if (stage != "planarize") solve_options.stop = [this] { return out_of_time(); };
+    if (stage == "E1" || stage == "E2") solve_options.stop = [this] { return out_of_time(); };
     const solver::SolveReport r = solver_.solve(x_, solve_options, [&](int it, double energy) {
       if (progress_)
         progress_->report({fmt::format("optimize-mesh {}", stage), it, options_.max_iterations,
@@ -530,31 +576,33 @@ class MeshOptimizer {
     return norm(p - q);
   }
 
-  /// The distance bound: each vertex beyond max_surface_distance mean edge lengths of its
-  /// target has its closeness weight multiplied by (d / (0.8 H))^2 (2 to 100 per round, 1000
-  /// in all), so that the next solve pulls it inside with a margin. Returns the number of
-  /// vertices whose weight grew (0 when the bound is off or every weight is at its cap).
-  int enforce_surface_bound() {
-    if (!std::isfinite(options_.max_surface_distance)) return 0;
-    const double bound = surface_bound();
-    int raised = 0;
-    for (int v = 0; v < x_.rows(); ++v) {
-      const double d = target_distance(v);
-      if (d <= bound) continue;
-      double& w = groups_.closeness_weights[v];
-      const double excess = d / (0.8 * bound);
-      const double next = std::min(w * std::clamp(excess * excess, 2.0, 100.0), 1e3);
-      raised += next > w;
-      w = next;
-    }
-    if (raised > 0) groups_.closeness->set_weights(groups_.closeness_weights);
-    return raised;
-  }
-
   /// max_surface_distance in model units at the current mean edge length.
   double surface_bound() const {
     const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
     return options_.max_surface_distance * b.mean_edge_length;
+  }
+
+  /// The radius the solves of `stage` hold the vertices within, in model units.
+  double band_radius(const std::string& stage) const {
+    return (stage == "E1" || stage == "E2" ? kClusterBand : kPlanarizeBand) * surface_bound();
+  }
+
+  /// The distance bound's active set, after a solve of `stage`: every vertex farther from its
+  /// target than 1.02 times the radius gets a weight ten times higher (1 the first time, at
+  /// most kMaxBandWeight), and keeps it. Returns how many did (0 when the bound is off).
+  int raise_band(const std::string& stage) {
+    if (!groups_.band) return 0;
+    const double limit = 1.02 * band_radius(stage);
+    int raised = 0;
+    for (int v = 0; v < x_.rows(); ++v) {
+      if (target_distance(v) <= limit) continue;
+      double& w = groups_.band_weights[v];
+      const double next = std::min(std::max(10 * w, 1.0), kMaxBandWeight);
+      raised += next > w;
+      w = next;
+    }
+    if (raised > 0) groups_.band->set_weights(groups_.band_weights);
+    return raised;
   }
 
   /// Vertices now beyond max_surface_distance of their target (0 when the bound is off).
@@ -616,7 +664,7 @@ class MeshOptimizer {
         if (corner_active_[f][k]) min_turn = std::min(min_turn, corner_min_turn_[f][k]);
     auto group = std::make_shared<solver::ConvexCornerConstraints>(corners_, min_turn);
     if (convexity_index_ < 0)
-      convexity_index_ = solver_.add_group(group, planarity_weight_ * options_.planarize_factor);
+      convexity_index_ = solver_.add_group(group, convexity_weight());
     else
       solver_.replace_group(convexity_index_, group);
     result_.convexity_constraints = static_cast<int>(corners_.size());
@@ -640,7 +688,7 @@ class MeshOptimizer {
       rec.target_shift = std::max(centroid_shift(old_edges, edge_part_) / b0_.mean_edge_length,
                                   centroid_shift(old_dihedrals, dihedral_part_));
       rec.convexity_added = guard_convexity();
-      rec.beyond_bound = enforce_surface_bound();
+      rec.beyond_bound = raise_band(name);
       result_.solves.push_back(rec);
       if (progress_)
         progress_->report(
@@ -666,7 +714,8 @@ class MeshOptimizer {
     if (d.pairs.empty()) return;
     auto polygon_group =
         std::make_shared<solver::DistanceConstraints>("polygon", d.pairs, diagonal_targets(d, x_));
-    solver_.add_group(polygon_group, options_.weights.polygon);
+    groups_.clustering.emplace_back(solver_.add_group(polygon_group, options_.weights.polygon),
+                                    options_.weights.polygon);
     stage("E2", [&] {
       std::vector<double> targets = diagonal_targets(d, x_);
       polygon_group->set_weights(strain_weights(targets, b0_.mean_edge_length));
@@ -681,23 +730,118 @@ class MeshOptimizer {
     std::vector<Points> templates = shape_templates(g, x_, {});
     auto shape =
         std::make_shared<solver::PolygonShapeConstraints>(g.loops, g.group_of_loop, templates);
-    solver_.add_group(shape,
-                      options_.weights.polygon / (b0_.mean_edge_length * b0_.mean_edge_length));
+    const double lambda = options_.weights.polygon / (b0_.mean_edge_length * b0_.mean_edge_length);
+    groups_.clustering.emplace_back(solver_.add_group(shape, lambda), lambda);
     stage("E2", [&] {
       templates = shape_templates(g, x_, templates);
       shape->set_templates(templates);
     });
   }
 
-  /// Planarize: the same energy with a much larger planarity weight, targets fixed.
-  void planarize() {
-    solver_.set_lambda(groups_.planarity_index, planarity_weight_ * options_.planarize_factor);
-    for (int round = 1; round <= 3; ++round) {
-      MeshSolveRecord rec = solve("planarize", round, [] {});
+  /// Planarize: the same energy, targets fixed, with the planarity weight raised only as far
+  /// as the faces need: from planarize_factor, ten times more after every solve that leaves a
+  /// face beyond kPlanarityMargin of max_planarity (or a vertex beyond the bound, or a corner
+  /// that needed a convexity constraint). No solve when E2 left the mesh valid.
+  void planarize(const std::string& stage = "planarize") {
+    double factor = options_.planarize_factor;
+    for (int round = 1; round <= kPlanarizeRounds && (round == 1 || !out_of_time()); ++round) {
+      const bool planar = worst_planarity() <= kPlanarityMargin * options_.max_planarity;
+      if (round == 1 && valid_with_margin()) return;
+      if (round > 1 && !planar && factor < kMaxPlanarizeFactor) factor *= 10;
+      stiffen(factor);
+      MeshSolveRecord rec = solve(stage, round, [] {});
       rec.convexity_added = guard_convexity();
+      rec.beyond_bound = raise_band(stage);
       result_.solves.push_back(rec);
-      if (rec.convexity_added == 0 || out_of_time()) break;
+      if (rec.convexity_added == 0 && rec.beyond_bound == 0 && valid_with_margin()) return;
     }
+  }
+
+  /// The convexity constraints' weight: kConvexityFactor times the planarity weight, and never
+  /// below the planarity weight of the planarizing solves.
+  double convexity_weight() const {
+    return planarity_weight_ * std::max(kConvexityFactor, factor_);
+  }
+
+  /// Holds every vertex near x_ (where a fallback's planarizing starts), so that the solves
+  /// move it as little as planarity, the bound and convexity need: without the terms that make
+  /// parts alike, planarity and smoothness alone let the polygons slide in their planes and
+  /// fold.
+  void anchor_here() {
+    if (!groups_.anchor) {
+      std::vector<int> all(x_.rows());
+      for (int v = 0; v < x_.rows(); ++v) all[v] = v;
+      groups_.anchor = std::make_shared<solver::PositionConstraints>(all, x_);
+      solver_.add_group(groups_.anchor, planarity_weight_ * kAnchorWeight);
+    } else {
+      groups_.anchor->set_positions(x_);
+    }
+  }
+
+  /// valid(), with planarity within kPlanarityMargin of max_planarity.
+  bool valid_with_margin() const {
+    return valid() && worst_planarity() <= kPlanarityMargin * options_.max_planarity;
+  }
+
+  /// Whether x_ keeps the distance bound and max_planarity, with no corner folded (a corner
+  /// whose minimum turn is positive has a positive turn).
+  bool valid() const {
+    return beyond_bound_count() == 0 && worst_planarity() <= options_.max_planarity &&
+           folded_corners() == 0;
+  }
+
+  /// Corners with a positive minimum turn whose turn is not positive.
+  int folded_corners() const {
+    int folded = 0;
+    for (std::size_t f = 0; f < b0_.mesh.faces.size(); ++f)
+      for (std::size_t k = 0; k < b0_.mesh.faces[f].size(); ++k)
+        folded += corner_min_turn_[f][k] > 0 &&
+                  !(corner_turn(x_, b0_.mesh.faces[f], k, b0_.normal[f]) > 0);
+    return folded;
+  }
+
+  /// When the schedule's mesh is not valid(): the valid mesh nearest to it along the way from
+  /// the input. With the groups that make the mesh's parts alike turned off, the planarizing
+  /// solves run from the input moved the fraction t of the way to the schedule's mesh, held
+  /// there (anchor_here); bisection on t from 0 keeps the largest valid one
+  /// (result_.kept_fraction). Without any valid one the schedule's mesh is returned, and the
+  /// result says so.
+  void fall_back() {
+    const Points reached = x_, input = to_points(b0_.mesh.vertices);
+    for (const auto& [index, lambda] : groups_.clustering) solver_.set_lambda(index, 0);
+    double lo = -1, hi = 1;  // largest valid fraction found so far; smallest invalid one
+    Points best = reached;
+    for (int step = 0; step <= kFallbackSteps && !out_of_time(); ++step) {
+      const double t = step == 0 ? 0 : 0.5 * (std::max(lo, 0.0) + hi);
+      x_ = input + t * (reached - input);
+      anchor_here();
+      planarize("fallback");
+      if (valid()) {
+        lo = t, best = x_;
+      } else {
+        hi = t;
+        if (step == 0) break;  // not even the input can be made valid
+      }
+    }
+    x_ = best;
+    result_.kept_fraction = std::max(lo, 0.0);
+    if (lo < 0) result_.kept_fraction = 1;
+    result_.fell_back = lo >= 0;
+  }
+
+  /// The worst face's distance to its best-fit plane at x_, in mean edge lengths.
+  double worst_planarity() const {
+    const BaseMesh b = analyze_base_mesh(with_positions(b0_.mesh, x_));
+    return b.planarity[b.least_planar_face] / b.mean_edge_length;
+  }
+
+  /// Planarity and the distance bound at `factor` times their weights (convexity above both).
+  void stiffen(double factor) {
+    factor_ = factor;
+    if (groups_.planarity_index >= 0)
+      solver_.set_lambda(groups_.planarity_index, planarity_weight_ * factor);
+    if (groups_.band) solver_.set_lambda(groups_.band_index, band_weight_ * factor);
+    if (convexity_index_ >= 0) solver_.set_lambda(convexity_index_, convexity_weight());
   }
 
   const MeshOptimizationOptions& options_;
@@ -707,12 +851,14 @@ class MeshOptimizer {
   solver::LocalGlobalSolver solver_;
   Points x_;
   double planarity_weight_ = 0;  ///< λ3 over the squared mean edge length
+  double band_weight_ = 0;       ///< the distance bound's, over the squared mean edge length
   EnergyGroups groups_;
   Partition1D edge_part_, dihedral_part_;
   std::vector<solver::ConvexCornerConstraints::Corner> corners_;
   std::vector<std::vector<bool>> corner_active_;
   std::vector<std::vector<double>> corner_min_turn_;
   int convexity_index_ = -1;
+  double factor_ = 1;  ///< the planarizing factor on planarity and the bound (1 in E1 and E2)
   std::chrono::steady_clock::time_point start_;
   MeshOptimizationResult result_;
 };

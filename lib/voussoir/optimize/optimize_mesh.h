@@ -10,6 +10,7 @@
 #include "voussoir/cluster/kmeans1d.h"
 #include "voussoir/cluster/polygon_clusters.h"
 #include "voussoir/mesh/poly_mesh.h"
+#include "voussoir/optimize/fidelity.h"
 #include "voussoir/progress.h"
 
 namespace voussoir {
@@ -65,21 +66,29 @@ struct MeshOptimizationOptions {
   /// Run E2 after E1 (§5.1); false stops after E1.
   bool polygon_stage = true;
   /// A bound on the distance of every vertex to its target (the surface; the original
-  /// boundary for boundary vertices), in mean edge lengths; infinity turns it off. Enforced in
-  /// E1 and E2 with adaptive weights: after every round, the closeness weight of each vertex
-  /// beyond the bound grows with the square of its excess (at most 1000-fold in all), and a
-  /// stage ends only on a round that raised none. The planarizing solve raises none (raising
-  /// them there cost planarity), so MeshOptimizationResult::surface_bound_met, measured on the
-  /// final mesh, says whether it ended within the bound.
-  double max_surface_distance = std::numeric_limits<double>::infinity();
+  /// boundary for boundary vertices), in mean edge lengths h; infinity turns it off. A
+  /// constraint holds the vertices within 0.8 of it in E1 and E2 and 0.9 while planarizing: it
+  /// costs nothing inside that radius, and beyond it weighs bound_weight for a vertex that went
+  /// beyond, ten times more after every solve that leaves it there. The final mesh is measured;
+  /// one that breaks the bound or max_planarity is replaced by the valid mesh nearest to it
+  /// from the input (MeshOptimizationResult::fell_back).
+  double max_surface_distance = 0.5;
+  /// The distance bound's weight on a vertex found beyond its radius, relative to the
+  /// planarity weight λ3 (both are multiplied by the planarizing factor while planarizing).
+  double bound_weight = 1;
+  /// A valid final mesh has every face planar to this many h (its worst corner's distance to
+  /// the face's best-fit plane); the planarizing solves aim at 0.8 of it.
+  double max_planarity = 0.02;
   /// Wall-clock budget in seconds (infinity: none). When it runs out, the solve under way
   /// ends and no further E1 or E2 round starts; the planarize solve still runs (once), so that
   /// the faces come out planar: the result is the best valid mesh so far, and may overrun the
   /// budget by that solve. With a budget, results depend on the machine's speed.
   double time_budget_seconds = std::numeric_limits<double>::infinity();
-  /// A last solve with the planarity weight multiplied by this factor, so that the faces come
-  /// out planar to well below 1e-3 of the mean edge length (1 skips it).
-  double planarize_factor = 1e4;
+  /// The planarizing solves after E2: the planarity weight multiplied by this factor, ten
+  /// times more after every solve that leaves a face beyond 0.8 of max_planarity (or a vertex
+  /// beyond the bound); none when E2 left the mesh valid. 1 skips them. (The authors' meshes
+  /// are planar to 0.001–0.057 h; the build takes each face's best-fit plane.)
+  double planarize_factor = 10;
 };
 
 /// The measured terms of Eq. 8 and 9 on one mesh (unweighted, in the paper's units: lengths
@@ -100,11 +109,14 @@ struct MeshQuality {
   /// Groups of polygons with the same cyclic edge-cluster IDs, without the diagonal split: the
   /// authors' code reports this number as K_F.
   int edge_id_groups = 0;
+  /// Distance to the targets (the surface; boundary vertices: the original boundary) and
+  /// planarity, in mean edge lengths.
+  Fidelity fidelity;
 };
 
 /// One solve of the schedule.
 struct MeshSolveRecord {
-  std::string stage;  ///< "E1", "E2" or "planarize"
+  std::string stage;  ///< "E1", "E2", "planarize" or "fallback"
   int round = 0;
   int iterations = 0;
   bool converged = false;
@@ -127,8 +139,22 @@ struct MeshOptimizationResult {
   int iterations = 0;             ///< total local/global iterations
   int convexity_constraints = 0;  ///< corners that needed a convexity constraint
   bool stopped_by_time_budget = false;
-  /// Every vertex within max_surface_distance of its target at the end (true when off).
-  bool surface_bound_met = true;  ///< time_budget_seconds ran out before convergence
+  /// Every vertex within max_surface_distance of its target at the end (true when off), and
+  /// every face within max_planarity of its best-fit plane.
+  bool surface_bound_met = true;
+  bool planarity_met = true;
+  /// Corners that turn the wrong way at the end (every corner's turn is positive on a valid
+  /// mesh, but for corners that started nearly straight).
+  int folded_corners = 0;
+  /// Whether the result is valid: within the bound, planar to max_planarity, no corner folded.
+  bool valid() const { return surface_bound_met && planarity_met && folded_corners == 0; }
+  /// The schedule's mesh broke one of them, and the result is the valid mesh nearest to it
+  /// found from the input: the input moved kept_fraction of the way to the schedule's mesh,
+  /// then planarized without the clustering terms (0: the input planarized). When no valid
+  /// mesh was found, fell_back is false, the result is the schedule's mesh and the _met flags
+  /// say what it breaks.
+  bool fell_back = false;
+  double kept_fraction = 1;
   double seconds = 0;
 };
 
