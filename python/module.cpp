@@ -147,7 +147,8 @@ py::dict build_summary(const BuildResult& r) {
 }
 
 py::dict build_py(const std::string& base_mesh, double thickness, int ke, int kd,
-                  std::optional<std::string> out, bool merge, int target_templates) {
+                  std::optional<std::string> out, bool merge, int target_templates,
+                  bool join_shapes) {
   ObjReadOptions o;
   o.require_manifold = true;
   BuildOptions b;
@@ -158,6 +159,7 @@ py::dict build_py(const std::string& base_mesh, double thickness, int ke, int kd
   std::optional<MergeResult> merged;
   MergeOptions mo;
   mo.target_templates = target_templates;
+  mo.join_by_shape = join_shapes;
   if (merge || target_templates > 0) merged = merge_clusters(r, mo);
   if (out) {
     write_build_outputs(r, *out);
@@ -214,7 +216,7 @@ PYBIND11_MODULE(_core, m) {
         "bound for elements not convex within max_concavity), 'convex' or 'nef'.");
   m.def("build", &build_py, py::arg("base_mesh"), py::arg("thickness"), py::arg("ke") = 1,
         py::arg("kd") = 1, py::arg("out") = py::none(), py::arg("merge") = false,
-        py::arg("target_templates") = 0,
+        py::arg("target_templates") = 0, py::arg("join_shapes") = true,
         "`voussoir build` (and --merge): a base mesh OBJ to templates; writes the outputs to "
         "`out` when given.");
   m.def("run", &run_py, py::arg("thickness"), py::arg("surface") = py::none(),

@@ -14,13 +14,14 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/optimize/fidelity.h"
 
 namespace voussoir::cli {
 
 namespace {
 
 struct BuildArgs {
-  std::filesystem::path base_mesh, out = "voussoir-out", gltf;
+  std::filesystem::path base_mesh, surface, input_mesh, out = "voussoir-out", gltf;
   double thickness = 0;
   int ke = 1, kd = 1;
   double beta = 10;
@@ -29,8 +30,32 @@ struct BuildArgs {
   bool quiet = false;
   int threads = 0;
   bool merge = false;
-  MergeOptions merge_options;
+  MergeOptions merge_options{.join_by_shape = true};  // --no-join-shapes: the paper's rule
 };
+
+// The base mesh's fidelity to --surface (or to --input-mesh without it; boundary vertices
+// also to --input-mesh's boundary), none without either.
+std::optional<Fidelity> fidelity_from_args(const BuildArgs& args, const PolyMesh& base) {
+  if (args.surface.empty() && args.input_mesh.empty()) return std::nullopt;
+  std::optional<ObjData> input;
+  if (!args.input_mesh.empty()) {
+    input = read_obj(args.input_mesh);
+    if (input->mesh.vertices.size() != base.vertices.size() || input->mesh.faces != base.faces)
+      throw InputError(args.input_mesh.string(), 0,
+                       fmt::format("has {} vertices and {} faces, the base mesh {} and {}, or "
+                                   "other faces: --input-mesh is the mesh the base mesh was "
+                                   "optimized from (the same faces)",
+                                   input->mesh.vertices.size(), input->mesh.faces.size(),
+                                   base.vertices.size(), base.faces.size()));
+  }
+  const std::filesystem::path& from = args.surface.empty() ? args.input_mesh : args.surface;
+  const ObjData surface = args.surface.empty() ? *input : read_obj(args.surface);
+  try {
+    return measure_fidelity(base, surface.mesh, input ? &input->mesh : nullptr);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(from.string(), 0, e.what());
+  }
+}
 
 // The base mesh read, and built with the options of `args`.
 BuildResult build_from_args(const BuildArgs& args) {
@@ -45,11 +70,14 @@ BuildResult build_from_args(const BuildArgs& args) {
   options.polygons.tolerance = args.polygon_tolerance;
   options.metrics.definition = *parse_metric_definition(args.definition);
   options.evaluate = !args.merge;  // the merge evaluates M' before and after
+  BuildResult r;
   try {
-    return build_shell(base.mesh, options);
+    r = build_shell(base.mesh, options);
   } catch (const std::invalid_argument& e) {
     throw InputError(args.base_mesh.string(), 0, e.what());
   }
+  r.fidelity = fidelity_from_args(args, base.mesh);
+  return r;
 }
 
 // What `build` prints without --quiet: the base mesh, the clusters, M' (or the merge), times.
@@ -134,6 +162,12 @@ Runner add_build_command(CLI::App& app) {
   cmd->add_option("--base-mesh", args->base_mesh,
                   "base mesh OBJ (manifold, orientable polygon mesh)")
       ->required();
+  cmd->add_option("--surface", args->surface,
+                  "the surface the base mesh was made for: the build reports its distance to "
+                  "it and its planarity (fidelity, in mean edge lengths)");
+  cmd->add_option("--input-mesh", args->input_mesh,
+                  "the mesh the base mesh was optimized from (same faces): the distance is "
+                  "measured to it without --surface, and its boundary vertices to its boundary");
   cmd->add_option("--thickness", args->thickness, "shell thickness τ (model units)")
       ->required()
       ->check(positive_number());
@@ -149,8 +183,8 @@ Runner add_build_command(CLI::App& app) {
   add_polygon_tolerance_option(
       *cmd, args->polygon_tolerance,
       "largest distance of a polygon's fan diagonals from its cluster's centroid, as a "
-      "fraction of the mean edge length (default 0.05; inf: edge-ID groups, like the authors' "
-      "K_F)");
+      "fraction of the mean edge length (default inf: edge-ID groups, like the authors' K_F; "
+      "0.05 splits them by fan diagonals)");
   add_definition_option(*cmd, args->definition,
                         "metric definition for M': rigorous (default) or upstream");
   CLI::Option* merge =

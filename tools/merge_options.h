@@ -21,7 +21,8 @@ namespace voussoir::cli {
 ///   --target-templates K    fixed-count mode: exactly K templates (docs/merge.md)
 ///   --fixed-boundary        keep boundary sides at 90° (change_boundary_sides = false)
 ///   --merge-polygons        also merge across polygon clusters with the same edge IDs
-///   --join-shapes           then join classes by shape while Eq. 3 holds
+///   --join-shapes           then join classes by shape while Eq. 3 holds (the default)
+///   --no-join-shapes        the paper's rule: no joins by shape
 ///   --shape-candidates N    pairs evaluated exactly per join by shape (default 10, 0 = all)
 ///   --time-budget SECONDS   stop after this long (the structure is valid at every stop)
 ///   --trial-budget N        stop after N merge trials (the same result on every machine)
@@ -64,10 +65,16 @@ inline void add_merge_options(CLI::App& cmd, MergeOptions& options, const std::s
       "--merge-polygons", [&options] { options.merge_polygon_clusters = true; },
       "beyond the paper: also merge clusters whose polygons have the same edge-cluster IDs but "
       "different fan diagonals (different polygon clusters), when Eq. 3 allows; K_F can drop"));
-  added.push_back(cmd.add_flag_callback(
+  CLI::Option* join = cmd.add_flag_callback(
       "--join-shapes", [&options] { options.join_by_shape = true; },
-      "beyond the paper: after the angle merges, join element classes by shape (one template "
-      "averaged over both) while Eq. 3 holds, the lowest errors first"));
+      "after the angle merges, join element classes by shape (one template averaged over "
+      "both) while Eq. 3 holds, the lowest errors first (the default; beyond the paper)");
+  added.push_back(join);
+  added.push_back(cmd.add_flag_callback(
+                         "--no-join-shapes", [&options] { options.join_by_shape = false; },
+                         "the paper's merge rule: angle merges only, no joins by shape (to "
+                         "reproduce Table 1)")
+                      ->excludes(join));
   added.push_back(
       cmd.add_option("--shape-candidates", options.shape_candidates,
                      "joins by shape: how many of the pairs of classes closest in shape are "

@@ -20,6 +20,7 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
+#include "voussoir/optimize/detail/fidelity_json.h"
 
 namespace voussoir::cli {
 
@@ -30,8 +31,8 @@ using nlohmann::json;
 
 struct OptimizeAnglesArgs {
   fs::path build, out;
-  MergeOptions merge;
-  std::string definition;  ///< empty: the one recorded in build.json
+  MergeOptions merge{.join_by_shape = true};  // --no-join-shapes: the paper's rule
+  std::string definition;                     ///< empty: the one recorded in build.json
   bool quiet = false;
   int threads = 0;
 };
@@ -42,6 +43,8 @@ struct BuildRecord {
   BuildOptions options;
   int faces = 0;      ///< counts.N
   int templates = 0;  ///< counts.K_S
+  /// The base mesh's fidelity, when the build knew the surface (carried to the merged build).
+  std::optional<Fidelity> fidelity;
 };
 
 /// Reads the named members of a build.json, with messages that name the file and member.
@@ -91,6 +94,19 @@ class BuildJson {
     return v.get<int>();
   }
 
+  /// The "fidelity" section (null when absent), read as fidelity_json wrote it.
+  std::optional<Fidelity> fidelity(std::size_t faces) const {
+    if (!j_.contains("fidelity")) return std::nullopt;
+    try {
+      Fidelity f = detail::fidelity_from_json(j_["fidelity"]);
+      if (f.face_distance.size() != faces)
+        fail("\"fidelity.face_distance_h\" does not have one entry per face");
+      return f;
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+  }
+
   std::string string(const std::string& section, const std::string& key) const {
     const json& v = at(section, key);
     if (!v.is_string())
@@ -134,6 +150,7 @@ BuildRecord read_build_record(const fs::path& path) {
   }
   r.faces = j.positive_integer("counts", "N");
   r.templates = j.positive_integer("counts", "K_S");
+  r.fidelity = j.fidelity(static_cast<std::size_t>(r.faces));
   return r;
 }
 
@@ -198,6 +215,7 @@ int run_optimize_angles(const OptimizeAnglesArgs& args) {
   ensure_not_an_input(out / "base_mesh.obj", {base_path});
 
   BuildResult r = rebuild_recorded(dir, record);
+  r.fidelity = record.fidelity;
   if (!args.quiet)
     fmt::print("rebuilt {}: N {}  K_E {}  K_D {}  K_F {}  K_S {} (parameters of {})\n",
                dir.string(), record.faces, record.options.edge_clusters,

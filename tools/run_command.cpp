@@ -41,12 +41,13 @@ struct RunArgs {
   int ke = 0, kd = 0;
   int max_attempts = 12;
   double max_surface_distance = RunOptions{}.max_surface_distance;
+  double max_planarity = MeshOptimizationOptions{}.max_planarity;
   double time_budget = 0;
   double polygon_tolerance = PolygonClusterOptions{}.tolerance;
   std::string definition = "rigorous";
   bool no_optimize = false, no_merge = false, no_report = false, quiet = false;
   int threads = 0;
-  MergeOptions merge;
+  MergeOptions merge{.join_by_shape = true};  // --no-join-shapes: the paper's rule
   bool no_analyze = false;
   EquilibriumOptions equilibrium;
   std::vector<std::string> supports;
@@ -98,9 +99,13 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
       ->check(whole_number_at_least(1, ">= 1"));
   cmd.add_option("--kd", args.kd, "K_D (give with --ke)")->check(whole_number_at_least(1, ">= 1"));
   cmd.add_option("--max-surface-distance", args.max_surface_distance,
-                 "the mesh optimization keeps every vertex within this many mean edge lengths of "
-                 "the surface (adaptive weights), and the outer loop accepts an attempt only if it "
-                 "did (default 0.5)")
+                 "the optimized mesh keeps every vertex within this many mean edge lengths of "
+                 "the surface (boundary vertices: of the input's boundary), measured at the end; "
+                 "the outer loop accepts an attempt only if it did (default 0.5; inf: none)")
+      ->check(kPositiveOrInf);
+  cmd.add_option("--max-planarity", args.max_planarity,
+                 "and its faces are planar to this many mean edge lengths (worst corner to its "
+                 "face's best-fit plane; default 0.02)")
       ->check(positive_number());
   cmd.add_option("--max-attempts", args.max_attempts,
                  "outer loop: at most this many (K_E, K_D) (default 12)")
@@ -112,7 +117,8 @@ void add_input_and_stage_options(CLI::App& cmd, RunArgs& args) {
   add_polygon_tolerance_option(
       cmd, args.polygon_tolerance,
       "polygon clusters: largest fan-diagonal distance to the cluster centroid, as a fraction "
-      "of the mean edge length (default 0.05; inf: edge-ID groups, like the authors' K_F)");
+      "of the mean edge length (default inf: edge-ID groups, like the authors' K_F; 0.05 "
+      "splits them by fan diagonals)");
   add_definition_option(cmd, args.definition, "metric definition: rigorous (default) or upstream");
   cmd.add_flag("--no-optimize", args.no_optimize,
                "build on the remeshed base mesh without optimizing it");
@@ -204,6 +210,7 @@ void set_stage_options(const RunArgs& args, RunOptions& o) {
   o.dihedral_clusters = args.kd;
   o.max_attempts = args.max_attempts;
   o.max_surface_distance = args.max_surface_distance;
+  o.mesh.max_planarity = args.max_planarity;
   if (args.time_budget > 0) o.time_budget_seconds = args.time_budget;
   o.build.polygons.tolerance = args.polygon_tolerance;
   o.mesh.polygons.tolerance = args.polygon_tolerance;
@@ -263,12 +270,10 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
                  a.edge_clusters, a.dihedral_clusters, a.failure, a.seconds);
       continue;
     }
-    fmt::print(
-        "attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  surface distance {:.2f} h{}  "
-        "({:.1f} s)\n",
-        k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
-        errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
-        a.close_to_surface ? "" : " (too far)", a.seconds);
+    fmt::print("attempt {}: K_E {} K_D {}  K_F {} K_S {}  {}  Eq. 3 {}  {}{}  ({:.1f} s)\n", k + 1,
+               a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
+               errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", fidelity_text(a.fidelity),
+               a.close_to_surface ? "" : " (beyond the bound)", a.seconds);
   }
   const RunAttempt& result = r.attempts.at(r.result_attempt);
   if (r.result_attempt + 1 < static_cast<int>(r.attempts.size()))
@@ -283,10 +288,10 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
     fmt::print("M' could not be analysed for equilibrium: {}\n", r.analysis_failure);
   if (!result.close_to_surface)
     fmt::print(
-        "the optimized base mesh is {:.2f} mean edge lengths from the surface (at most {} asked): "
-        "raise "
-        "--max-attempts or --max-surface-distance\n",
-        result.surface_distance, o.max_surface_distance);
+        "the base mesh is {:.2f} mean edge lengths from the surface, planar to {:.3f} (at most {} "
+        "and {} asked): raise --max-attempts or --max-surface-distance\n",
+        result.fidelity.max_distance, result.fidelity.worst_planarity, o.max_surface_distance,
+        o.mesh.max_planarity);
   if (!r.build.metrics.errors.eq3)
     fmt::print(
         "Eq. 3 does not hold{}: raise --max-attempts, give larger --ke/--kd, or a smaller "

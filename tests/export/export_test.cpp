@@ -177,6 +177,17 @@ TEST(ExportReport, ReportHasEverySectionAndItsData) {
   EXPECT_EQ(data["contacts"].size(), s.contacts.size());
   EXPECT_EQ(data["elements"][0]["template_colour"],
             hex(template_colour(s.elements[0].template_id)));
+  // run measured the optimized mesh against the surface: every element's distance (its base
+  // face's farthest corner, in mean edge lengths) colours it, on the scale of run's bound.
+  EXPECT_NE(h.find("name='colour' value='distance'"), std::string::npos);
+  ASSERT_TRUE(s.fidelity.has_value());
+  EXPECT_NE(h.find("largest distance of the element's base-face corners"), std::string::npos);
+  for (const auto& e : data["elements"]) {
+    const double d = s.fidelity->face_distance[e["element"].get<int>()];
+    EXPECT_EQ(e["distance"].get<double>(), d);
+    EXPECT_EQ(e["distance_colour"], hex(error_colour(d / 0.5)));  // run's default bound
+    EXPECT_LE(d, s.fidelity->max_distance);
+  }
   // run's analysis.json: every element placed at its step of the sequence (supports at 0), in
   // that step's colour, with the steps at which it is on falsework.
   EXPECT_NE(h.find("name='colour' value='course'"), std::string::npos);

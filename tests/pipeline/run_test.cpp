@@ -131,9 +131,11 @@ TEST(RunPipeline, SmallDomeMeetsEq3) {
 
 TEST(RunPipeline, RaisesClustersUntilEq3Holds) {
   // Without the mesh optimisation the dome fails Eq. 3 at (1, 1) (G_avg 0.0064, O_max 0.049)
-  // and meets it at (1, 2); the merge then keeps it.
+  // and meets it at (1, 2) with polygon clusters split by fan diagonals; the merge then keeps
+  // it.
   RunOptions o = small_dome();
   o.optimize_mesh = false;
+  o.build.polygons.tolerance = 0.05;
   const RunResult r = run_pipeline(o);
   ASSERT_EQ(r.attempts.size(), 2u);
   for (int k = 0; k < 2; ++k) {

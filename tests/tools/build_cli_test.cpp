@@ -153,10 +153,60 @@ TEST(BuildCli, EvaluateReproducesTheBuildMetrics) {
                                   " --quiet --definition " + definition + " --json " + quote(x));
     ASSERT_EQ(e.status, 0) << e.err;
     const nlohmann::json built = nlohmann::json::parse(read_text(out / "build.json")).at("metrics");
-    const nlohmann::json evaluated = nlohmann::json::parse(read_text(x));
+    nlohmann::json evaluated = nlohmann::json::parse(read_text(x));
+    // (build.json leaves out the diagnostics of which contacts needed wider arithmetic.)
+    EXPECT_FALSE(built.contains("refined_contacts") || built.contains("exact_contacts"));
+    evaluated.erase("refined_contacts"), evaluated.erase("exact_contacts");
     EXPECT_EQ(evaluated, built) << "M' is written losslessly: the same metrics, bit for bit";
     EXPECT_EQ(evaluated.at("summary"), built.at("summary"));
   }
+}
+
+// With the surface it was made for, a build reports the base mesh's fidelity: in build.json
+// (the summary and every element's distance), in the summary line, and as a colour mode of the
+// report. The vault lifted by 0.01 along z is 0.01 from the vault at every vertex.
+TEST(BuildCli, SurfaceGivesTheFidelityEverywhere) {
+  TempDir tmp{"voussoir_build_cli_test"};
+  ObjData lifted = read_obj(vault());
+  for (Vec3& p : lifted.mesh.vertices) p.z += 0.01;
+  write_obj(tmp / "lifted.obj", lifted.mesh);
+  const fs::path out = tmp / "out";
+  const RunResult r = testing::run_cli(
+      tmp, build_args(tmp / "lifted.obj", "0.08", out) + " --surface " + quote(vault()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(out / "build.json"));
+  const nlohmann::json& f = j.at("fidelity");
+  const double h = f.at("mean_edge_length").get<double>();
+  // The lift is vertical and the vault's faces are not horizontal, so the distance to the
+  // surface is at most the lift, and at the top of the vault (a horizontal tangent) nearly it.
+  EXPECT_LE(f.at("max_distance_h").get<double>() * h, 0.01 + 1e-12);
+  EXPECT_GT(f.at("max_distance_h").get<double>() * h, 0.009);
+  EXPECT_EQ(f.at("face_distance_h").size(), 72u);
+  EXPECT_EQ(f.at("max_boundary_distance_h").get<double>(), 0);  // no input mesh given
+  EXPECT_NE(last_line(r.out).find("distance "), std::string::npos) << r.out;
+  EXPECT_NE(last_line(r.out).find(" h  planarity "), std::string::npos) << r.out;
+
+  // --input-mesh alone: the distance to it, boundary vertices also to its boundary.
+  const RunResult in = testing::run_cli(
+      tmp, build_args(tmp / "lifted.obj", "0.08", out) + " --input-mesh " + quote(vault()));
+  ASSERT_EQ(in.status, 0) << in.err;
+  const nlohmann::json g = nlohmann::json::parse(read_text(out / "build.json")).at("fidelity");
+  EXPECT_NEAR(g.at("max_boundary_distance_h").get<double>() * h, 0.01, 1e-12);
+
+  // Without either, no fidelity.
+  ASSERT_EQ(testing::run_cli(tmp, build_args(vault(), "0.08", out)).status, 0);
+  EXPECT_FALSE(nlohmann::json::parse(read_text(out / "build.json")).contains("fidelity"));
+}
+
+TEST(BuildCli, AnInputMeshWithOtherFacesIsBadInput) {
+  TempDir tmp{"voussoir_build_cli_test"};
+  ObjData other = read_obj(vault());
+  other.mesh.faces.pop_back();
+  write_obj(tmp / "other.obj", other.mesh);
+  expect_bad_input(testing::run_cli(tmp, build_args(vault(), "0.08", tmp / "out") +
+                                             " --input-mesh " + quote(tmp / "other.obj")),
+                   "--input-mesh is the mesh the base mesh was optimized from");
+  EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
 TEST(BuildCli, MissingThicknessIsBadInput) {

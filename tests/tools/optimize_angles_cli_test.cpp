@@ -164,7 +164,10 @@ TEST(OptimizeAnglesCli, EvaluateReproducesTheMergedMetrics) {
     ASSERT_EQ(e.status, 0) << e.err;
     const json built = json::parse(read_text(out / "build.json")).at("metrics");
     EXPECT_EQ(built.at("definition").get<std::string>(), definition);
-    EXPECT_EQ(json::parse(read_text(x)), built)
+    json evaluated = json::parse(read_text(x));
+    // (build.json leaves out the diagnostics of which contacts needed wider arithmetic.)
+    evaluated.erase("refined_contacts"), evaluated.erase("exact_contacts");
+    EXPECT_EQ(evaluated, built)
         << "the merged M' is written losslessly: the same metrics, bit for bit";
     EXPECT_EQ(json::parse(read_text(out / "merge.json"))
                   .at("parameters")

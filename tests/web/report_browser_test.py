@@ -3,8 +3,9 @@
 file:// and must find no errors (the page counts uncaught errors and console errors and
 warnings in data-errors), and its screenshot must show the 3-D view not blank, with at least
 min(K_S, palette size) of the template colours. Opened as report.html#course, the view must
-show the colour of every assembly step (analysis.json's sequence). Exit 77 (skipped) without
-chromium.
+show the colour of every assembly step (analysis.json's sequence); as report.html#distance,
+the colours of the elements' distances to the surface that a tenth of them or more have. Exit 77
+(skipped) without chromium.
 
     tests/web/report_browser_test.py VOUSSOIR_BINARY
 """
@@ -83,6 +84,20 @@ def main():
         seen, _ = colours_seen(view_pixels(url + "#course", state), wanted)
         print(f"{steps} assembly steps; their colours seen {len(seen)} of {len(wanted)}: {seen}")
         assert len(seen) == len(wanted), f"only {seen} of {wanted} in the view by step"
+        with open(os.path.join(out, "report.html")) as f:
+            html = f.read()
+        at = html.index("id='voussoir-data'>") + len("id='voussoir-data'>")
+        elements = json.loads(html[at:html.index("</script>", at)])["elements"]
+        counts = {}
+        for e in elements:
+            counts[e["distance_colour"]] = counts.get(e["distance_colour"], 0) + 1
+        wanted = sorted(c for c, n in counts.items() if n >= len(elements) / 10)
+        state = page_state(url + "#distance")
+        assert state.get("errors") == "0", f"errors on the page: {state.get('last-error')}"
+        seen, _ = colours_seen(view_pixels(url + "#distance", state), wanted)
+        print(f"distance colours of a tenth of the elements or more seen {len(seen)} of "
+              f"{len(wanted)}: {seen}")
+        assert wanted and len(seen) == len(wanted), f"only {seen} of {wanted} by distance"
     print("report.html: no errors, view drawn")
     return 0
 

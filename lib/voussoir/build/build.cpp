@@ -11,6 +11,7 @@
 #include "voussoir/io/detail/json_value.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/optimize/detail/fidelity_json.h"
 
 namespace voussoir {
 
@@ -96,11 +97,12 @@ BuildResult build_shell(const PolyMesh& base_mesh, const BuildOptions& options) 
 std::string build_summary_line(const BuildResult& r) {
   const Metrics& m = r.metrics;
   const int n = static_cast<int>(r.base.mesh.faces.size());
-  return fmt::format("N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {})", n,
+  return fmt::format("N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {}){}", n,
                      r.edges.centroid.size(), r.dihedrals.centroid.size(), r.polygons.count,
                      r.classes.size(), static_cast<double>(n) / r.classes.size(),
                      errors_text(m.errors, "  "), to_string(m.definition),
-                     m.errors.eq3 ? "satisfied" : "NOT satisfied");
+                     m.errors.eq3 ? "satisfied" : "NOT satisfied",
+                     r.fidelity ? "  " + fidelity_text(*r.fidelity) : "");
 }
 
 namespace {
@@ -225,6 +227,12 @@ void write_build_outputs(const BuildResult& r, const std::filesystem::path& dir)
   j["templates"] = std::move(templates);
   j["elements"] = elements_json(r);
   j["metrics"] = nlohmann::ordered_json::parse(metrics_to_json(r.metrics));
+  // Not the diagnostics of which contacts needed wider arithmetic: after a merge they count
+  // what earlier trials left in the exact data that the threads share, so they depend on the
+  // thread count (the values never do).
+  j["metrics"].erase("refined_contacts");
+  j["metrics"].erase("exact_contacts");
+  if (r.fidelity) j["fidelity"] = detail::fidelity_json(*r.fidelity, true);
   ordered_json times = ordered_json::object();
   for (const auto& [stage, s] : r.seconds) times[stage] = s;
   j["seconds"] = std::move(times);

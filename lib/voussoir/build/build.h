@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "voussoir/cluster/polygon_clusters.h"
 #include "voussoir/mesh/base_mesh.h"
 #include "voussoir/metrics/metrics.h"
+#include "voussoir/optimize/fidelity.h"
 #include "voussoir/shell/augmented_angles.h"
 #include "voussoir/shell/seamless.h"
 #include "voussoir/shell/structure.h"
@@ -43,6 +45,10 @@ struct BuildResult {
   Replacement replacement;
   Structure replaced;  ///< M'
   Metrics metrics;     ///< of M'
+  /// How far the base mesh is from the surface it was made for, and how planar (set by the
+  /// callers that know the surface: `run`, `build --surface`); build.json and the summary
+  /// line carry it.
+  std::optional<Fidelity> fidelity;
   /// Wall-clock seconds per stage: analyse, cluster, structure M, templates, evaluate.
   std::vector<std::pair<std::string, double>> seconds;
 };
@@ -58,7 +64,8 @@ BuildResult build_shell(const PolyMesh& base_mesh, const BuildOptions& options);
 /// written atomically.
 void write_build_outputs(const BuildResult& result, const std::filesystem::path& dir);
 
-/// One line in the shape of a Table 1 row: N, K_E, K_D, K_F, K_S, N/K_S, C/G/O avg and max.
+/// One line in the shape of a Table 1 row: N, K_E, K_D, K_F, K_S, N/K_S, C/G/O avg and max, the
+/// verdict of Eq. 3 and, when known, the fidelity (distance and planarity, mean/max in h).
 std::string build_summary_line(const BuildResult& result);
 
 }  // namespace voussoir

@@ -842,6 +842,10 @@ class MergeLoop {
     if (!result_.stopped_by_budget && fixed_count &&
         build.classes.size() != options_.target_templates)
       shape_phase(build, refine, false);
+    if (!fixed_count && options_.join_by_shape)
+      result_.before_joins =
+          AngleMerged{static_cast<int>(build.classes.size()), build.polygons.count, build.metrics,
+                      build.replaced, elapsed()};
     if (!result_.stopped_by_budget && !fixed_count && options_.join_by_shape &&
         !result_.started_invalid)
       shape_phase(build, false, true);

@@ -97,6 +97,15 @@ struct MergeStep {
   bool by_shape = false;
 };
 
+/// The structure after the angle merges of §5.2, before any join by shape: the paper's rule.
+struct AngleMerged {
+  int templates = 0;         ///< K_S
+  int polygon_clusters = 0;  ///< K_F
+  Metrics metrics;           ///< of replaced
+  Structure replaced;        ///< M'
+  double seconds = 0;        ///< since the merge started
+};
+
 struct MergeResult {
   int templates_before = 0;
   int templates_after = 0;
@@ -116,6 +125,8 @@ struct MergeResult {
   /// Fixed-count mode: false when the target count was not reached (a budget ran out, or no
   /// join left gives valid elements).
   bool target_reached = true;
+  /// With join_by_shape: where the paper's rule ends, so that one merge gives both results.
+  std::optional<AngleMerged> before_joins;
 };
 
 /// Runs the cluster merge of §5.2 on a build and updates it in place: angles, planes, M,

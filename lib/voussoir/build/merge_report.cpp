@@ -45,6 +45,10 @@ std::string merge_to_json(const MergeResult& r, const MergeOptions& o, const Met
   ordered_json j;
   j["parameters"] = std::move(params);
   j["before"] = state_json(r.templates_before, r.metrics_before.errors);
+  if (r.before_joins) {  // where the paper's rule ends, before the joins by shape
+    j["before_joins"] = state_json(r.before_joins->templates, r.before_joins->metrics.errors);
+    j["before_joins"]["K_F"] = r.before_joins->polygon_clusters;
+  }
   j["after"] = state_json(r.templates_after, after.errors);
   const MergeStats& s = r.stats;
   j["stats"] = {{"trials", s.trials},
@@ -91,7 +95,12 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
     out += fmt::format(
         "  the target template count was not reached: {}\n",
         r.stopped_by_budget ? "the budget ran out" : "no join left gives valid elements");
-  if (s.shape_joins > 0)
+  if (r.before_joins)
+    out += fmt::format(
+        "  the angle merges (the paper's rule) reached K_S {}; then {} join{} by shape while Eq. 3 "
+        "holds (--no-join-shapes stops before them; see docs/merge.md)\n",
+        r.before_joins->templates, s.shape_joins, s.shape_joins == 1 ? "" : "s");
+  else if (s.shape_joins > 0)
     out += fmt::format(
         "  {} of the merges joined classes by shape{} (fixed-count mode; see docs/merge.md)\n",
         s.shape_joins, r.refined_from ? ", refining the build's classes from one per element" : "");

@@ -80,7 +80,20 @@ ElementCourses element_courses(const nlohmann::json& analysis, std::size_t n) {
 /// The grey of supports when the view is coloured by assembly step.
 constexpr Rgb kSupportGrey = {0xBB, 0xBB, 0xBB};
 
-std::string data_json(const ShellFiles& s, const ElementCourses& courses) {
+/// The distance bound the colour by distance is scaled to, in h: run.json's, else `run`'s
+/// default.
+double distance_scale(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "run.json");
+  if (in) {
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("max_surface_distance_h") &&
+        j["max_surface_distance_h"].is_number() && j["max_surface_distance_h"].get<double>() > 0)
+      return j["max_surface_distance_h"].get<double>();
+  }
+  return 0.5;
+}
+
+std::string data_json(const ShellFiles& s, const ElementCourses& courses, double scale) {
   ordered_json templates = ordered_json::array(), elements = ordered_json::array(),
                contacts = ordered_json::array();
   for (const TemplateShape& t : s.templates) templates.push_back(template_json(t));
@@ -91,6 +104,11 @@ std::string data_json(const ShellFiles& s, const ElementCourses& courses) {
                       {"worst_ratio", s.worst_ratio[e.element]},
                       {"template_colour", hex(template_colour(e.template_id))},
                       {"error_colour", hex(error_colour(s.worst_ratio[e.element]))}};
+    if (s.fidelity) {
+      const double d = s.fidelity->face_distance[e.element];
+      j["distance"] = d;
+      j["distance_colour"] = hex(error_colour(d / scale));
+    }
     if (courses.steps > 0) {
       const int step = courses.step[e.element];
       j["course"] = step;
@@ -327,7 +345,7 @@ std::string tiling_plan_svg(const std::filesystem::path& dir) {
          legend + "</p>" + s + "</svg>";
 }
 
-std::string legends(const ShellFiles& s, const ElementCourses& courses) {
+std::string legends(const ShellFiles& s, const ElementCourses& courses, double scale) {
   std::string t = "<div data-legend='template'>";
   for (const TemplateShape& x : s.templates)
     t += fmt::format("<span class='swatch' style='background:{}'></span>template {} ({}) ",
@@ -341,6 +359,16 @@ std::string legends(const ShellFiles& s, const ElementCourses& courses) {
                      hex(error_colour(k / 8.0)), k / 8.0, (k + 1) / 8.0);
   t += fmt::format("<span class='swatch' style='background:{}'></span>≥ 1 (fails)</div>",
                    hex(error_colour(1.0)));
+  if (s.fidelity) {
+    t += "<div data-legend='distance' hidden>largest distance of the element's base-face corners "
+         "to the surface, in mean edge lengths h: ";
+    for (int k = 0; k < 8; ++k)
+      t += fmt::format("<span class='swatch' style='background:{}'></span>{:.3g}–{:.3g} ",
+                       hex(error_colour(k / 8.0)), scale * k / 8.0, scale * (k + 1) / 8.0);
+    t += fmt::format(
+        "<span class='swatch' style='background:{}'></span>≥ {:g} (beyond the bound)</div>",
+        hex(error_colour(1.0)), scale);
+  }
   if (courses.steps == 0) return t;
   t += "<div data-legend='course' hidden>the assembly step that places the element (see "
        "Assembly sequence below; hover an element for its falsework): ";
@@ -410,20 +438,24 @@ std::string report_html(const ShellFiles& s) {
         "installs it with npm, and rebuild");
   const nlohmann::json analysis = read_analysis(s.dir);
   const ElementCourses courses = element_courses(analysis, s.elements.size());
+  const double scale = distance_scale(s.dir);
   std::string h = fmt::format(
       "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>voussoir report: {0}"
       "</title><style>{1}</style></head><body data-ready='no'>{2}<h1>voussoir report: {0}</h1>"
       "<p class='line'>{3}</p>{4}<h2>The shell</h2><p>Drag to turn, scroll to zoom, "
       "right-drag to pan; hover an element for its template and contacts. Colour by "
       "<label><input type='radio' name='colour' value='template' checked> template</label> "
-      "<label><input type='radio' name='colour' value='error'> worst contact error</label>{7}"
+      "<label><input type='radio' name='colour' value='error'> worst contact error</label>{8}{7}"
       "</p>{5}<div id='view'><div id='tip' hidden></div></div>"
       "<h2>Per-contact errors</h2>{6}",
       fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
-      table1_line(s), thresholds_table(s), legends(s, courses), error_box_plots_svg(s),
+      table1_line(s), thresholds_table(s), legends(s, courses, scale), error_box_plots_svg(s),
       courses.steps > 0
           ? " <label><input type='radio' name='colour' value='course'> assembly step</label>"
-          : "");
+          : "",
+      !s.fidelity ? ""
+                  : " <label><input type='radio' name='colour' value='distance'> distance "
+                    "to the surface</label>");
   h += equilibrium_section(analysis);
   h += tiling_plan_svg(s.dir);
   h += attempts_table(s.dir);
@@ -433,7 +465,8 @@ std::string report_html(const ShellFiles& s) {
       "page says nothing of where, so that it is the same wherever it is made). three.js {} (MIT "
       "licence, © three.js authors) is inlined below; the page needs no network.</small></p>",
       detail::three_version());
-  h += "<script type='application/json' id='voussoir-data'>" + data_json(s, courses) + "</script>";
+  h += "<script type='application/json' id='voussoir-data'>" + data_json(s, courses, scale) +
+       "</script>";
   h += "<script type='text/plain' id='three-module'>" + detail::three_module_source() +
        "</script><script type='text/plain' id='three-orbit'>" +
        detail::three_orbit_controls_source() + "</script>";

@@ -1,6 +1,7 @@
 // The self-contained HTML report of a built shell: a 3-D view (three.js, inlined), colour by
-// template or by worst contact error, per-element details on hover, the Table 1-shaped row
-// and thresholds, box plots of the per-contact errors, and `run`'s attempts.
+// template, by worst contact error, by distance to the surface or by assembly step,
+// per-element details on hover, the Table 1-shaped row with its fidelity and thresholds, box
+// plots of the per-contact errors, and `run`'s attempts.
 #pragma once
 
 #include <filesystem>

@@ -1,9 +1,9 @@
 // The 3-D view of voussoir's HTML report (export/report.cpp inlines it). three.js and its
 // OrbitControls are inlined too, as text; they are imported from blob URLs so the report
 // works from file:// with no network. Each template is one InstancedMesh (one instance per
-// element), coloured by template, by the element's worst contact error or by the assembly
-// step that places it; hovering an element shows its template, its contacts' errors and its
-// assembly step.
+// element), coloured by template, by the element's worst contact error, by its distance to
+// the surface or by the assembly step that places it; hovering an element shows its template,
+// its contacts' errors, its distance and its assembly step.
 const status = document.body.dataset;
 const text = (id) => document.getElementById(id).textContent;
 const moduleUrl = (source) =>
@@ -55,7 +55,8 @@ function colour(by) {
 }
 const modes = [...document.querySelectorAll("input[name=colour]")];
 for (const input of modes) input.addEventListener("change", () => colour(input.value));
-// report.html opens coloured by template (the first mode), report.html#error by error and
+// report.html opens coloured by template (the first mode), report.html#error by error,
+// report.html#distance by distance to the surface (when the build knew it) and
 // report.html#course by assembly step (when the report has an assembly sequence).
 const wanted = modes.find((input) => `#${input.value}` === location.hash) || modes[0];
 wanted.checked = true;
@@ -110,7 +111,9 @@ renderer.domElement.addEventListener("pointermove", (event) => {
     `<td>${c.C.toFixed(3)}</td><td>${c.G.toFixed(5)}</td><td>${c.O.toFixed(5)}</td></tr>`);
   tip.innerHTML = `<b>element ${e.element}</b>, template ${e.template + 1}` +
     ` (${data.templates[e.template].count} elements)<br>worst contact: ` +
-    `${(100 * e.worst_ratio).toFixed(1)}% of its Eq. 3 maximum${assembly(e)}` +
+    `${(100 * e.worst_ratio).toFixed(1)}% of its Eq. 3 maximum` +
+    (e.distance === undefined ? "" : `<br>${e.distance.toFixed(3)} h from the surface`) +
+    `${assembly(e)}` +
     `<table><tr><th>with</th>` +
     `<th>C (°)</th><th>G</th><th>O</th></tr>${rows.join("")}</table>`;
   tip.style.left = `${event.clientX - r.left + 14}px`;

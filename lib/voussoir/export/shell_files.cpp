@@ -12,6 +12,7 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
+#include "voussoir/optimize/detail/fidelity_json.h"
 
 namespace voussoir {
 
@@ -114,6 +115,11 @@ ShellFiles read_shell_files(const std::filesystem::path& dir) {
     s.templates = read_templates(j, dir);
     s.elements = read_elements(j, s.templates.size());
     s.contacts = read_contacts(metrics, s.elements.size());
+    if (j.contains("fidelity")) {
+      s.fidelity = detail::fidelity_from_json(j["fidelity"]);
+      if (s.fidelity->face_distance.size() != s.elements.size())
+        throw std::invalid_argument("fidelity.face_distance_h does not have one entry per element");
+    }
   } catch (const json::exception& e) {
     throw InputError(file.string(), 0, fmt::format("not a build.json: {}", e.what()));
   } catch (const std::invalid_argument& e) {
@@ -133,9 +139,10 @@ std::string table1_line(const ShellFiles& s) {
   const ErrorSummary& e = s.errors;
   return fmt::format(
       "N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  C {:.3f}/{:.3f}  G {:.4f}/{:.4f}  "
-      "O {:.4f}/{:.4f}  ({}; Eq. 3 {})",
+      "O {:.4f}/{:.4f}  ({}; Eq. 3 {}){}",
       s.n, s.ke, s.kd, s.kf, s.templates.size(), s.n / ks, e.c_avg, e.c_max, e.g_avg, e.g_max,
-      e.o_avg, e.o_max, s.definition, e.eq3 ? "satisfied" : "NOT satisfied");
+      e.o_avg, e.o_max, s.definition, e.eq3 ? "satisfied" : "NOT satisfied",
+      s.fidelity ? "  " + fidelity_text(*s.fidelity) : "");
 }
 
 }  // namespace voussoir

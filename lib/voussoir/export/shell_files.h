@@ -4,12 +4,14 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "voussoir/mesh/poly_mesh.h"
 #include "voussoir/metrics/error_summary.h"
 #include "voussoir/metrics/metrics.h"
+#include "voussoir/optimize/fidelity.h"
 
 namespace voussoir {
 
@@ -45,6 +47,10 @@ struct ShellFiles {
   /// Per element, its worst contact: the largest ratio of a contact's C, G or O to its Eq. 3
   /// maximum (C_max, G_max, O_max), over the element's contacts; 0 without contacts.
   std::vector<double> worst_ratio;
+  /// The base mesh's distance to the surface and planarity (build.json's, written by `run` and
+  /// `build --surface`), with every element's distance (its base face's farthest corner);
+  /// absent when the build did not know the surface.
+  std::optional<Fidelity> fidelity;
 };
 
 /// Reads DIR/build.json and the template OBJ files it names. Throws InputError naming the
@@ -54,7 +60,8 @@ ShellFiles read_shell_files(const std::filesystem::path& dir);
 /// A template's vertices placed by an element's transform.
 Vec3 place(const std::array<double, 16>& transform, Vec3 p);
 
-/// The Table 1-shaped line of the shell: N, K_E, K_D, K_F, K_S, N/K_S and the six errors.
+/// The Table 1-shaped line of the shell: N, K_E, K_D, K_F, K_S, N/K_S, the six errors, the
+/// verdict of Eq. 3 and, when known, the fidelity.
 std::string table1_line(const ShellFiles& shell);
 
 }  // namespace voussoir

@@ -17,6 +17,7 @@
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/optimize/detail/fidelity_json.h"
 #include "voussoir/optimize/mesh_report.h"
 #include "voussoir/remesh/holes.h"
 #include "voussoir/remesh/tilings.h"
@@ -179,6 +180,7 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
   const auto t = Clock::now();
   const int ke = a.edge_clusters, kd = a.dihedral_clusters;
   PolyMesh base = r.base_mesh;
+  const PolyMesh* input = &r.base_mesh;  // whose boundary the boundary vertices keep
   if (o.optimize_mesh) {
     const auto t1 = Clock::now();
     MeshOptimizationOptions mo = o.mesh;
@@ -190,18 +192,21 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
     made.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
     r.stopped_by_budget = r.stopped_by_budget || made.optimized->stopped_by_time_budget;
     base = made.optimized->mesh;
-    const MeshQuality& q = made.optimized->after;
-    a.surface_distance =
-        std::max(q.worst_surface_distance, q.worst_boundary_distance) / q.mean_edge_length;
-    a.close_to_surface = a.surface_distance <= o.max_surface_distance;
+    a.fidelity = made.optimized->after.fidelity;
     add_seconds(r.seconds, "optimize mesh", since(t1));
+  } else {
+    a.fidelity = measure_fidelity(base, surface, input);
   }
+  a.close_to_surface = made.optimized ? made.optimized->valid()
+                                      : a.fidelity.max_distance <= o.max_surface_distance &&
+                                            a.fidelity.worst_planarity <= o.mesh.max_planarity;
   const auto t2 = Clock::now();
   BuildOptions bo = o.build;
   bo.thickness = o.thickness;
   bo.edge_clusters = ke;
   bo.dihedral_clusters = kd;
   made.build = build_shell(base, bo);
+  made.build.fidelity = a.fidelity;
   add_seconds(r.seconds, "build", since(t2));
   a.polygon_clusters = made.build.polygons.count;
   a.templates = made.build.classes.size();
@@ -245,11 +250,10 @@ void run_attempt(const RunOptions& o, const PolyMesh& surface, int k, RunResult&
     return;
   }
   report(progress, "run",
-         fmt::format(
-             "attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, surface distance {:.2f} h{}",
-             k + 1, a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
-             errors_text(a.errors), a.errors.eq3 ? "holds" : "fails", a.surface_distance,
-             a.close_to_surface ? "" : " (too far)"));
+         fmt::format("attempt {}: K_E {} K_D {}: K_F {} K_S {}, {}, Eq. 3 {}, {}{}", k + 1,
+                     a.edge_clusters, a.dihedral_clusters, a.polygon_clusters, a.templates,
+                     errors_text(a.errors), a.errors.eq3 ? "holds" : "fails",
+                     fidelity_text(a.fidelity), a.close_to_surface ? "" : " (beyond the bound)"));
   r.attempts.push_back(a);
   if (r.result_attempt < 0 || rank(a) >= rank(r.attempts[r.result_attempt])) {
     r.result_attempt = static_cast<int>(r.attempts.size()) - 1;
@@ -379,6 +383,7 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   j["thickness"] = o.thickness;
   j["outer_loop"] = o.edge_clusters == 0;
   j["max_surface_distance_h"] = o.max_surface_distance;
+  j["max_planarity_h"] = o.mesh.max_planarity;
   if (r.remeshed) {
     const auto& d = r.parameterization->distortion;
     j["remesh"] = {{"placement",
@@ -409,7 +414,7 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                       {"K_S", a.templates}};
     if (a.failure.empty()) {
       x.update(detail::error_json(a.errors));
-      x["surface_distance_h"] = a.surface_distance;
+      x["fidelity"] = detail::fidelity_json(a.fidelity);
       x["close_to_surface"] = a.close_to_surface;
     } else {
       x = {{"K_E", a.edge_clusters}, {"K_D", a.dihedral_clusters}, {"failure", a.failure}};
@@ -429,6 +434,9 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
                  {"N_over_K_S", static_cast<double>(n) / r.build.classes.size()},
                  {"definition", std::string(to_string(m.definition))}};
   j["result"].update(detail::error_json(m.errors));
+  if (r.build.fidelity) j["result"]["fidelity"] = detail::fidelity_json(*r.build.fidelity);
+  if (r.merge && r.merge->before_joins)  // the paper's rule, before the joins by shape
+    j["result"]["K_S_before_joins"] = r.merge->before_joins->templates;
   if (r.analysis) {
     const auto [least, direction] = margin(*r.analysis);
     int falsework_steps = 0;

@@ -42,10 +42,11 @@ struct RunOptions {
   double thickness = 0;  ///< τ (required)
   /// K_E and K_D; 0 for both: the outer loop chooses them.
   int edge_clusters = 0, dihedral_clusters = 0;
-  /// Outer loop: an attempt is accepted when M' meets Eq. 3 and the optimised base mesh stays
-  /// within this many mean edge lengths of the surface (its worst vertex distance; the
-  /// closeness term is a penalty, so with few clusters the mesh can drift off the surface to
-  /// make its elements alike — that shell would not follow the design).
+  /// The optimised base mesh keeps every vertex within this many of its mean edge lengths h of
+  /// the surface (boundary vertices: of the input's boundary), with its faces planar to
+  /// mesh.max_planarity h: the mesh optimisation holds it, and the outer loop accepts an attempt
+  /// only when M' meets Eq. 3 and the mesh met both (a shell that left the surface to make its
+  /// elements alike would not follow the design).
   double max_surface_distance = 0.5;
   /// Outer loop: at most this many attempts and this much time (seconds, all stages): no
   /// attempt starts after it, and each mesh optimisation gets what is left of it.
@@ -54,7 +55,10 @@ struct RunOptions {
   /// Stage options. The K_E/K_D fields inside them are set per attempt.
   MeshOptimizationOptions mesh;
   BuildOptions build;
-  MergeOptions merge;
+  /// The merge: the paper's §5.2, then joins by shape while Eq. 3 holds (beyond the paper:
+  /// fewer templates on every Table 1 row, within the same fidelity; join_by_shape = false
+  /// is the paper's rule).
+  MergeOptions merge{.join_by_shape = true};
   bool optimize_mesh = true;  ///< false: build on the remeshed base mesh directly
   bool merge_clusters = true;
   /// The equilibrium of the final M' (analysis/analyze.h), supports by default on the base
@@ -68,9 +72,10 @@ struct RunAttempt {
   int edge_clusters = 0, dihedral_clusters = 0;
   int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
   ErrorSummary errors;                      ///< of the build (before merging)
-  /// Worst distance of the optimised base mesh to the surface, in mean edge lengths (0 when
-  /// the mesh was not optimised), and whether it is within RunOptions::max_surface_distance.
-  double surface_distance = 0;
+  /// The base mesh's distance to the surface and planarity, in its mean edge length h, and
+  /// whether it kept RunOptions::max_surface_distance and mesh.max_planarity (an optimised
+  /// mesh: MeshOptimizationResult::valid(), also with no corner folded).
+  Fidelity fidelity;
   bool close_to_surface = true;
   double seconds = 0;
   /// Why the attempt could not be built (its mesh optimisation or build threw on the mesh it
