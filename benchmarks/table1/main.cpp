@@ -99,8 +99,33 @@ std::vector<int> select_rows(const std::vector<PaperRow>& rows,
   return {chosen.begin(), chosen.end()};
 }
 
+/// datasets/paper/authors_fidelity.csv: input basename, largest and mean distance in h. Throws
+/// std::invalid_argument naming the file and line for a malformed line.
+std::map<std::string, FidelityRecord> read_anchors(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::invalid_argument(fmt::format("{}: cannot be read", csv.string()));
+  std::map<std::string, FidelityRecord> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (number == 1 || trim(line).empty()) continue;  // the header
+    const std::vector<std::string> f = split(line, ',');
+    try {
+      if (f.size() != 3) throw std::invalid_argument("three fields");
+      FidelityRecord r;
+      r.max_distance = std::stod(f[1]);
+      r.mean_distance = std::stod(f[2]);
+      out[trim(f[0])] = r;
+    } catch (const std::exception&) {
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: expected input,max_distance_h,mean_distance_h", csv.string(), number));
+    }
+  }
+  return out;
+}
+
 int run(Options& o) {
   const std::vector<PaperRow> table = read_table1(o.table);
+  o.anchors = read_anchors(o.anchors_csv);
   if (o.list) {
     for (const PaperRow& r : table) {
       const bool in = !r.input.empty() && fs::is_regular_file(o.data_dir / r.input);
@@ -273,7 +298,8 @@ int main(int argc, char** argv) {
   o.data_dir = support::data_dir_from_environment().value_or(support::default_data_dir());
   o.table = fs::path(VOUSSOIR_SOURCE_DIR) / "datasets" / "paper" / "table1.csv";
   o.reference = fs::path(VOUSSOIR_SOURCE_DIR) / "benchmarks" / "table1_reference.json";
-  bool no_merge_polygons = false;
+  o.anchors_csv = fs::path(VOUSSOIR_SOURCE_DIR) / "datasets" / "paper" / "authors_fidelity.csv";
+  bool no_merge_polygons = false, no_join_shapes = false;
   std::string run_dir;
 
   CLI::App app{
@@ -305,14 +331,28 @@ int main(int argc, char** argv) {
   app.add_flag("--no-merge-polygons", no_merge_polygons,
                "merge: only within polygon clusters (the paper's rule)")
       ->excludes(mp);
-  app.add_flag("--join-shapes", o.join_shapes,
-               "merge: then join classes by shape while Eq. 3 holds (beyond the paper; off)");
+  app.add_flag("--no-join-shapes", no_join_shapes,
+               "merge: the paper's rule only (by default the merge goes on to join classes by "
+               "shape while Eq. 3 holds, and both results are reported: ours and ours+joins)");
   app.add_option(
          "--polygon-tolerance", o.polygon_tolerance,
          "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
          "mean edge length "
          "(default inf = edge-ID groups, like the authors' K_F; voussoir build's default is 0.05)")
       ->check(voussoir::cli::kNonNegativeOrInf);
+  app.add_option("--max-surface-distance", o.max_surface_distance,
+                 "ours: the optimized mesh's distance bound in mean edge lengths h, raised on a "
+                 "row to the authors' own mesh's largest distance where that is farther "
+                 "(default 0.5)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--fixed-bound", o.fixed_bound,
+               "ours: --max-surface-distance on every row, not raised to the authors' distance");
+  app.add_option("--max-planarity", o.max_planarity,
+                 "ours: the worst planarity a valid optimized mesh may have, in h (default 0.02)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--anchors", o.anchors_csv,
+                 "the authors' fidelity for rows without their mesh here (default "
+                 "datasets/paper/authors_fidelity.csv)");
   app.add_option("--their-mesh", o.their_mesh,
                  "theirs-mesh input: run = upstream-run/<case>/ when it exists, else result/ "
                  "(default); result = the "
@@ -366,6 +406,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kOk : kBadInput;
   }
   if (no_merge_polygons) o.merge_polygons = false;
+  if (no_join_shapes) o.join_shapes = false;
   o.run_dir = !run_dir.empty() ? fs::path(run_dir) : *support::upstream_run_dir(o.data_dir);
   if (const char* c = std::getenv("VOUSSOIR_TABLE1_COMMAND"); c != nullptr && *c != '\0') {
     o.command = c;

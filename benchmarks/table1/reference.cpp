@@ -28,6 +28,10 @@ ordered_json make_reference(const std::vector<RowResult>& rows, const Options& o
       x["input"] = v.input;
       x["K_S"] = v.ks > 0 ? ordered_json(v.ks) : ordered_json(nullptr);
       x.update(errors_json(v.rigorous));
+      if (base_variant(v.variant) == "ours" && v.fidelity.known()) {
+        x["max_distance_h"] = v.fidelity.max_distance;
+        x["distance_bound_h"] = v.distance_bound;
+      }
       vs[v.variant] = std::move(x);
     }
     list.push_back({{"row", r.paper.index},
@@ -101,6 +105,15 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
       }
       if (x.value("eq3", false) && !v.rigorous->eq3) {
         std::fprintf(stderr, "  WORSE  %s: Eq. 3 fails; it holds in the reference\n", what.c_str());
+        ++worse;
+      }
+      if (base_variant(v.variant) == "ours" &&
+          !v.faithful) {  // a reuse figure that left the surface
+        std::fprintf(stderr,
+                     "  WORSE  %s: the optimized mesh is %.3g h from the surface, planar to "
+                     "%.3g h: beyond its bounds (%.3g h, %.3g h)\n",
+                     what.c_str(), v.fidelity.max_distance, v.fidelity.worst_planarity,
+                     v.distance_bound, v.planarity_bound);
         ++worse;
       }
       if (ks_change < 0) continue;  // fewer templates: the errors describe another structure

@@ -8,9 +8,11 @@
 #include "table1.h"
 #include "voussoir/build/build.h"
 #include "voussoir/build/merge_clusters.h"
+#include "voussoir/build/merge_report.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/metrics/report.h"
+#include "voussoir/optimize/fidelity.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/progress.h"
 #include "voussoir/shell/structure.h"
@@ -68,8 +70,30 @@ voussoir::MetricOptions upstream_metrics() {
   return mo;
 }
 
-/// Fills the counts and errors of a merged build (ours and theirs-mesh).
+FidelityRecord record(const voussoir::Fidelity& f) {
+  return {f.max_distance, f.mean_distance, f.worst_planarity, f.mean_planarity};
+}
+
+/// Where a variant's outputs go: --out/runs/<input>/<variant>.
+fs::path run_directory(const PaperRow& row, const Options& o, const std::string& variant) {
+  return o.out / "runs" / row.input_stem() / variant;
+}
+
+/// Fills the counts and errors of a merged build (ours and theirs-mesh); with joins by shape,
+/// also those of the paper's rule in v.before_joins.
 void take_build(VariantResult& v, const voussoir::BuildResult& b, const voussoir::MergeResult& m) {
+  if (m.before_joins) {
+    const voussoir::AngleMerged& a = *m.before_joins;
+    VariantResult p;
+    p.ks = a.templates;
+    p.kf = a.polygon_clusters;
+    p.rigorous = a.metrics.errors;
+    p.t_merge = a.seconds;
+    const auto t = Clock::now();
+    p.upstream = voussoir::evaluate(a.replaced, upstream_metrics()).errors;
+    p.t_eval_upstream = since(t);
+    v.before_joins = std::make_shared<VariantResult>(std::move(p));
+  }
   v.n = static_cast<int>(b.base.mesh.faces.size());
   v.ke = static_cast<int>(b.edges.centroid.size());
   v.kd = static_cast<int>(b.dihedrals.centroid.size());
@@ -108,12 +132,15 @@ VariantResult run_result(const PaperRow& row, const Options& o) {
   return v;
 }
 
-VariantResult run_ours(const PaperRow& row, const Options& o, voussoir::Progress* progress) {
+VariantResult run_ours(const PaperRow& row, const Options& o, const FidelityRecord& bounds,
+                       voussoir::Progress* progress) {
   VariantResult v;
   v.variant = "ours";
   const fs::path input = o.data_dir / row.input;
   v.input = row.input;
   voussoir::RunOptions ro;
+  ro.max_surface_distance = bounds.max_distance;
+  ro.mesh.max_planarity = bounds.worst_planarity;
   ro.analyze = false;  // Table 1 measures the pipeline of the paper
   ro.base_mesh = read_base_mesh(input);
   ro.thickness = row.tau;
@@ -138,9 +165,11 @@ VariantResult run_ours(const PaperRow& row, const Options& o, voussoir::Progress
   v.t_merge = stage("merge");
   v.t_total = v.t_optimize + v.t_build + v.t_merge;
   v.stopped_by_budget = v.stopped_by_budget || r.stopped_by_budget;
-  if (!r.attempts.empty()) v.surface_distance = r.attempts.back().surface_distance;
-  if (r.optimized && r.optimized->after.mean_edge_length > 0)
-    v.worst_planarity = r.optimized->after.worst_planarity / r.optimized->after.mean_edge_length;
+  v.distance_bound = bounds.max_distance;
+  v.planarity_bound = bounds.worst_planarity;
+  if (r.build.fidelity) v.fidelity = record(*r.build.fidelity);
+  v.faithful = r.attempts.at(r.result_attempt).close_to_surface;
+  voussoir::write_run_outputs(ro, r, run_directory(row, o, v.variant));
   v.status = "ok";
   return v;
 }
@@ -160,6 +189,14 @@ std::optional<fs::path> their_mesh(const PaperRow& row, const Options& o) {
   return run ? run : result;
 }
 
+/// The authors' optimized mesh against the row's input (boundary vertices to its boundary
+/// when the two have the same faces; Hyperbolic 423's has two more, then to the surface).
+FidelityRecord measure_authors(const fs::path& theirs, const fs::path& input) {
+  const voussoir::PolyMesh mesh = read_base_mesh(theirs), in = read_base_mesh(input);
+  const bool same_faces = mesh.faces == in.faces && mesh.vertices.size() == in.vertices.size();
+  return record(voussoir::measure_fidelity(mesh, in, same_faces ? &in : nullptr));
+}
+
 VariantResult run_theirs(const PaperRow& row, const Options& o, const fs::path& mesh_path,
                          voussoir::Progress* progress) {
   VariantResult v;
@@ -170,6 +207,8 @@ VariantResult run_theirs(const PaperRow& row, const Options& o, const fs::path& 
   v.input =
       in_run != mesh_path.string() ? "upstream-run/" + in_run : relative_to(mesh_path, o.data_dir);
   const voussoir::PolyMesh mesh = read_base_mesh(mesh_path);
+  if (!row.input.empty() && fs::is_regular_file(o.data_dir / row.input))
+    v.fidelity = measure_authors(mesh_path, o.data_dir / row.input);
   voussoir::BuildOptions bo;
   bo.thickness = row.tau;
   bo.edge_clusters = row.ke;
@@ -184,8 +223,28 @@ VariantResult run_theirs(const PaperRow& row, const Options& o, const fs::path& 
   v.t_optimize = 0;
   v.t_total = v.t_build + v.t_merge;
   take_build(v, b, m);
+  const fs::path dir = run_directory(row, o, v.variant);
+  voussoir::write_build_outputs(b, dir);
+  voussoir::write_merge_report(dir, m, merge_options(o), b.metrics);
   v.status = "ok";
   return v;
+}
+
+/// The authors' fidelity for a row: measured on their published mesh (result/) or on their
+/// code's run here (upstream-run/), else the anchor (Options::anchors).
+void authors_fidelity(RowResult& rr, const Options& o, bool has_input) {
+  Options prefer_result = o;
+  prefer_result.their_mesh = "result";
+  const std::optional<fs::path> mesh = their_mesh(rr.paper, prefer_result);
+  if (mesh && has_input) {
+    rr.authors = measure_authors(*mesh, o.data_dir / rr.paper.input);
+    rr.authors_source = "measured";
+    return;
+  }
+  const auto it = o.anchors.find(rr.paper.input_stem());
+  if (it == o.anchors.end()) return;
+  rr.authors = it->second;
+  rr.authors_source = "anchor";
 }
 
 std::string variant_line(const PaperRow& p, const VariantResult& v) {
@@ -196,16 +255,36 @@ std::string variant_line(const PaperRow& p, const VariantResult& v) {
   if (v.rigorous)
     s += fmt::format("  {} Eq. 3 {}", voussoir::errors_text(*v.rigorous),
                      v.rigorous->eq3 ? "pass" : "FAIL");
-  if (v.variant == "ours")
+  if (v.fidelity.known())
+    s += fmt::format("  distance {:.2f}/{:.2f} h{}", v.fidelity.mean_distance,
+                     v.fidelity.max_distance, v.faithful ? "" : " (bound not kept)");
+  if (base_variant(v.variant) == "ours")
     s += fmt::format("  [optimize mesh {} s, build {} s, merge {} s{}]", secs(v.t_optimize),
                      secs(v.t_build), secs(v.t_merge),
                      v.stopped_by_budget ? ", stopped by the budget" : "");
-  else if (v.variant == "theirs-mesh")
+  else if (base_variant(v.variant) == "theirs-mesh")
     s += fmt::format("  [build {} s, merge {} s{}]", secs(v.t_build), secs(v.t_merge),
                      v.stopped_by_budget ? ", stopped by the budget" : "");
   else
     s += fmt::format("  [read + evaluate {} s]", secs(v.t_total));
   return s;
+}
+
+/// A variant merged with joins by shape as two: its paper's-rule result under its own name
+/// (the state before the first join, with the same mesh, input and times but the merge's),
+/// and the joined one as "<name>+joins". Others as they are.
+std::vector<VariantResult> split_joins(VariantResult v) {
+  if (!v.before_joins) return {std::move(v)};
+  VariantResult paper = v;
+  const VariantResult& p = *v.before_joins;
+  paper.ks = p.ks, paper.kf = p.kf, paper.rigorous = p.rigorous, paper.upstream = p.upstream;
+  paper.t_merge = p.t_merge;
+  paper.t_total = v.t_total - v.t_merge + p.t_merge;
+  paper.t_eval_upstream = p.t_eval_upstream;
+  paper.before_joins.reset();
+  v.variant += "+joins";
+  v.before_joins.reset();
+  return {std::move(paper), std::move(v)};
 }
 
 RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::string>& variants,
@@ -238,11 +317,25 @@ RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::str
       v.status = "failed";
       v.error = e.what();
     }
-    log.line(variant_line(row, v));
-    rr.variants.push_back(std::move(v));
+    // A merge with joins by shape gives the paper's rule too: two lines, two variants.
+    std::vector<VariantResult> both = split_joins(std::move(v));
+    for (VariantResult& x : both) {
+      log.line(variant_line(row, x));
+      rr.variants.push_back(std::move(x));
+    }
   };
+  // The bounds of ours: the options', or the authors' where theirs is farther or less planar.
+  authors_fidelity(rr, o, has_input);
+  FidelityRecord bounds;
+  bounds.max_distance = o.max_surface_distance;
+  bounds.worst_planarity = o.max_planarity;
+  if (!o.fixed_bound && rr.authors.known())
+    bounds.max_distance = std::max(bounds.max_distance, rr.authors.max_distance);
+  if (!o.fixed_bound && !std::isnan(rr.authors.worst_planarity))
+    bounds.worst_planarity = std::max(bounds.worst_planarity, rr.authors.worst_planarity);
   if (has_result) attempt("result", [&](voussoir::Progress*) { return run_result(row, o); });
-  if (has_input) attempt("ours", [&](voussoir::Progress* p) { return run_ours(row, o, p); });
+  if (has_input)
+    attempt("ours", [&](voussoir::Progress* p) { return run_ours(row, o, bounds, p); });
   if (mesh)
     attempt("theirs-mesh", [&](voussoir::Progress* p) { return run_theirs(row, o, *mesh, p); });
   if (rr.variants.empty()) rr.skipped = "none of the selected variants has its input for this row";

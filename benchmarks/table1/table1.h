@@ -6,9 +6,12 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -44,17 +47,35 @@ inline double since(Clock::time_point t) {
 const std::vector<std::string> kQuickRows = {"Dome_F45", "Arch_4-8^2_F81",
                                              "Hyperbolic_3^2-4-3-4_F103", "Roof_6^3_F133"};
 const std::vector<std::string> kVariants = {"result", "ours", "theirs-mesh"};
+/// The suffix of the variants merged with joins by shape ("ours+joins", "theirs-mesh+joins").
+constexpr const char* kJoins = "+joins";
+
+/// A variant's name without kJoins: what it ran ("result", "ours" or "theirs-mesh").
+inline std::string base_variant(const std::string& name) {
+  const std::string suffix = kJoins;
+  return name.size() > suffix.size() && name.ends_with(suffix)
+             ? name.substr(0, name.size() - suffix.size())
+             : name;
+}
 
 enum Exit : int { kOk = 0, kCheckFailed = 1, kBadInput = 2, kInternal = 3 };
 
+/// A base mesh's fidelity in h (voussoir/optimize/fidelity.h); NaN where not measured.
+struct FidelityRecord {
+  double max_distance = kNaN, mean_distance = kNaN, worst_planarity = kNaN, mean_planarity = kNaN;
+  bool known() const { return !std::isnan(max_distance); }
+};
+
 struct Options {
-  fs::path data_dir, run_dir, table, out = "build/table1", reference;
+  fs::path data_dir, run_dir, table, out = "build/table1", reference, anchors_csv;
   std::string rows, variants = "result,ours,theirs-mesh", their_mesh = "run";
   bool quick = false, list = false, write_reference = false, check_reference = false, quiet = false,
        progress = false;
   int m = 0, n = 0, jobs = 1, threads = 0;
   bool merge_polygons = true;
-  bool join_shapes = false;  ///< merge: join classes by shape while Eq. 3 holds
+  /// merge: then join classes by shape while Eq. 3 holds; the paper's rule is reported too (the
+  /// state before the first join), as variant ours (theirs-mesh) beside ours+joins.
+  bool join_shapes = true;
   /// Polygon clusters are edge-ID groups (inf), as the authors count K_F: the same K_F as the
   /// table's, and lower K_S on most rows. --polygon-tolerance 0.05 gives voussoir build's.
   double polygon_tolerance = std::numeric_limits<double>::infinity();
@@ -63,6 +84,14 @@ struct Options {
   /// row it stops gives the same result on every machine.
   int trial_budget = kDefaultTrialBudget;
   double check_rel_tol = 1e-9;
+  /// The bounds of `ours` in h: the distance to the surface and the worst planarity, each
+  /// raised on a row to the authors' own mesh's where theirs is farther or less planar.
+  double max_surface_distance = 0.5, max_planarity = 0.02;
+  /// The bounds are these on every row (not raised to the authors').
+  bool fixed_bound = false;
+  /// The authors' fidelity per input basename (read from anchors_csv), for rows without
+  /// their mesh here.
+  std::map<std::string, FidelityRecord> anchors;
   std::string command;  ///< how the run was started (for the Markdown)
 };
 
@@ -79,16 +108,27 @@ struct VariantResult {
   bool stopped_by_budget = false;
   int merge_trials = -1, merge_accepted = -1;
   long long merge_contacts = -1;  ///< contact evaluations of the merge
-  /// ours: the optimised base mesh's worst vertex distance to the surface (here: the input
-  /// mesh) and worst planarity, in mean edge lengths.
-  double surface_distance = kNaN, worst_planarity = kNaN;
+  /// ours and theirs-mesh: the optimised base mesh's distance to the input mesh (boundary
+  /// vertices to its boundary) and planarity, in its mean edge length h.
+  FidelityRecord fidelity;
+  /// ours: the bounds it was given (distance and planarity, in h), and whether its mesh kept
+  /// them (a reuse figure counts only then).
+  double distance_bound = kNaN, planarity_bound = kNaN;
+  bool faithful = true;
+  /// A merge with joins by shape: the paper's rule's counts, errors and merge time (the state
+  /// before the first join), which run_row makes a variant of its own.
+  std::shared_ptr<VariantResult> before_joins;
 
   bool ok() const { return status == "ok"; }
 };
 
 struct RowResult {
   PaperRow paper;
-  std::string skipped;  ///< non-empty: why nothing ran
+  /// The authors' optimized mesh against the row's input: measured on their mesh when it is
+  /// here, else the anchor of datasets/paper/authors_fidelity.csv (unknown without either).
+  FidelityRecord authors;
+  std::string authors_source;  ///< "measured", "anchor" or empty
+  std::string skipped;         ///< non-empty: why nothing ran
   std::vector<VariantResult> variants;
   double seconds = 0;
 };

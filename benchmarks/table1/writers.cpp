@@ -61,14 +61,14 @@ double paper_seconds_angle(const PaperRow& p) { return p.optim_angle_min * 60; }
 
 /// Paper / ours, for the stages a variant runs (theirs-mesh: no mesh optimisation).
 double speedup_mesh(const PaperRow& p, const VariantResult& v) {
-  return v.variant == "ours" ? div(paper_seconds_mesh(p), v.t_optimize) : kNaN;
+  return base_variant(v.variant) == "ours" ? div(paper_seconds_mesh(p), v.t_optimize) : kNaN;
 }
 double speedup_angle(const PaperRow& p, const VariantResult& v) {
   return v.variant == "result" ? kNaN : div(paper_seconds_angle(p), v.t_merge);
 }
 double paper_total_for(const PaperRow& p, const VariantResult& v) {
-  if (v.variant == "ours") return paper_seconds_mesh(p) + paper_seconds_angle(p);
-  if (v.variant == "theirs-mesh") return paper_seconds_angle(p);
+  if (base_variant(v.variant) == "ours") return paper_seconds_mesh(p) + paper_seconds_angle(p);
+  if (base_variant(v.variant) == "theirs-mesh") return paper_seconds_angle(p);
   return kNaN;
 }
 double speedup_total(const PaperRow& p, const VariantResult& v) {
@@ -77,8 +77,21 @@ double speedup_total(const PaperRow& p, const VariantResult& v) {
 double ks_ratio(const PaperRow& p, const VariantResult& v) {
   return v.ks > 0 ? div(v.ks, p.ks) : kNaN;
 }
+/// K_S at most Table 1's with Eq. 3, and (ours) on a mesh that kept its bounds: a reuse figure
+/// bought by leaving the surface does not count.
 bool beats_paper(const PaperRow& p, const VariantResult& v) {
-  return v.ok() && v.ks > 0 && v.ks <= p.ks && v.rigorous && v.rigorous->eq3;
+  return v.ok() && v.ks > 0 && v.ks <= p.ks && v.rigorous && v.rigorous->eq3 && v.faithful;
+}
+
+/// "0.12 / 0.45": mean / max distance in h ("" when unknown).
+std::string distance_cell(const FidelityRecord& f) {
+  if (!f.known()) return "";
+  return fmt::format("{:.2f} / {:.2f}", f.mean_distance, f.max_distance);
+}
+/// "0.004 / 0.018": mean / worst planarity in h ("" when unknown).
+std::string planarity_cell(const FidelityRecord& f) {
+  if (std::isnan(f.worst_planarity)) return "";
+  return fmt::format("{:.3f} / {:.3f}", f.mean_planarity, f.worst_planarity);
 }
 
 // table1.csv holds the results, table1_times.csv the times (and what is derived from them),
@@ -112,8 +125,16 @@ const std::vector<std::string> kCsvColumns = {"row",
                                               "upstream_O_avg",
                                               "upstream_O_max",
                                               "upstream_eq3",
-                                              "surface_distance_h",
+                                              "distance_bound_h",
+                                              "planarity_bound_h",
+                                              "max_distance_h",
+                                              "mean_distance_h",
                                               "worst_planarity_h",
+                                              "mean_planarity_h",
+                                              "faithful",
+                                              "authors_max_distance_h",
+                                              "authors_mean_distance_h",
+                                              "authors_fidelity_source",
                                               "stopped_by_budget",
                                               "merge_trials",
                                               "merge_accepted",
@@ -165,24 +186,28 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
   out += "\n";
   for (const RowResult& r : rows) {
     const PaperRow& p = r.paper;
-    std::map<std::string, std::string> base = {{"row", num(p.index)},
-                                               {"fig", p.fig},
-                                               {"surface", p.surface},
-                                               {"tau", num(p.tau)},
-                                               {"paper_N", num(p.n)},
-                                               {"paper_K_E", num(p.ke)},
-                                               {"paper_K_D", num(p.kd)},
-                                               {"paper_K_F", num(p.kf)},
-                                               {"paper_K_S", num(p.ks)},
-                                               {"paper_N_over_K_S", num(p.n_over_ks)},
-                                               {"paper_C_avg_deg", num(p.errors.c_avg)},
-                                               {"paper_C_max_deg", num(p.errors.c_max)},
-                                               {"paper_G_avg", num(p.errors.g_avg)},
-                                               {"paper_G_max", num(p.errors.g_max)},
-                                               {"paper_O_avg", num(p.errors.o_avg)},
-                                               {"paper_O_max", num(p.errors.o_max)},
-                                               {"paper_optim_mesh_min", num(p.optim_mesh_min)},
-                                               {"paper_optim_angle_min", num(p.optim_angle_min)}};
+    std::map<std::string, std::string> base = {
+        {"row", num(p.index)},
+        {"fig", p.fig},
+        {"surface", p.surface},
+        {"tau", num(p.tau)},
+        {"paper_N", num(p.n)},
+        {"paper_K_E", num(p.ke)},
+        {"paper_K_D", num(p.kd)},
+        {"paper_K_F", num(p.kf)},
+        {"paper_K_S", num(p.ks)},
+        {"paper_N_over_K_S", num(p.n_over_ks)},
+        {"paper_C_avg_deg", num(p.errors.c_avg)},
+        {"paper_C_max_deg", num(p.errors.c_max)},
+        {"paper_G_avg", num(p.errors.g_avg)},
+        {"paper_G_max", num(p.errors.g_max)},
+        {"paper_O_avg", num(p.errors.o_avg)},
+        {"paper_O_max", num(p.errors.o_max)},
+        {"paper_optim_mesh_min", num(p.optim_mesh_min)},
+        {"paper_optim_angle_min", num(p.optim_angle_min)},
+        {"authors_max_distance_h", num(r.authors.max_distance)},
+        {"authors_mean_distance_h", num(r.authors.mean_distance)},
+        {"authors_fidelity_source", r.authors_source}};
     if (!r.skipped.empty()) {
       auto f = base;
       f["status"] = "skipped";
@@ -224,8 +249,13 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         f["total_s"] = num(v.t_total);
         f["evaluate_rigorous_s"] = num(v.t_eval_rigorous);
         f["evaluate_upstream_s"] = num(v.t_eval_upstream);
-        f["surface_distance_h"] = num(v.surface_distance);
-        f["worst_planarity_h"] = num(v.worst_planarity);
+        f["distance_bound_h"] = num(v.distance_bound);
+        f["planarity_bound_h"] = num(v.planarity_bound);
+        f["max_distance_h"] = num(v.fidelity.max_distance);
+        f["mean_distance_h"] = num(v.fidelity.mean_distance);
+        f["worst_planarity_h"] = num(v.fidelity.worst_planarity);
+        f["mean_planarity_h"] = num(v.fidelity.mean_planarity);
+        if (base_variant(v.variant) == "ours") f["faithful"] = v.faithful ? "1" : "0";
         if (v.variant != "result") f["stopped_by_budget"] = v.stopped_by_budget ? "1" : "0";
         f["merge_trials"] = num(v.merge_trials);
         f["merge_accepted"] = num(v.merge_accepted);
@@ -248,13 +278,24 @@ std::string variant_name(const VariantResult& v) {
 }
 
 struct Summary {
-  int ours_rows = 0, ours_beats = 0, theirs_rows = 0, theirs_beats = 0;
-  std::vector<std::string> ours_beats_names, ours_worse_names;
+  int ours_rows = 0, ours_beats = 0, ours_faithful = 0, theirs_rows = 0, theirs_beats = 0;
+  int ours_templates = 0, paper_templates = 0;  ///< K_S summed over the rows ours ran
+  /// The same with joins by shape (ours+joins, theirs-mesh+joins), when they ran.
+  int joins_rows = 0, joins_beats = 0, joins_templates = 0, joins_paper_templates = 0;
+  int theirs_joins_rows = 0, theirs_joins_beats = 0;
+  std::vector<std::string> ours_beats_names, ours_worse_names, joins_worse_names;
   double ours_total = 0, ours_opt = 0, ours_build = 0, ours_merge = 0, paper_total = 0,
          paper_mesh = 0, paper_angle = 0;
   double theirs_total = 0, theirs_paper = 0;
   int ran = 0, skipped = 0, failed = 0;
 };
+
+/// The variant named `name` of a row, or null.
+const VariantResult* find_variant(const RowResult& r, const std::string& name) {
+  for (const VariantResult& v : r.variants)
+    if (v.variant == name && v.ok()) return &v;
+  return nullptr;
+}
 
 Summary summarize(const std::vector<RowResult>& rows) {
   Summary s;
@@ -264,48 +305,78 @@ Summary summarize(const std::vector<RowResult>& rows) {
       continue;
     }
     ++s.ran;
-    for (const VariantResult& v : r.variants) {
-      if (!v.ok()) {
-        ++s.failed;
-        continue;
+    for (const VariantResult& v : r.variants) s.failed += v.ok() ? 0 : 1;
+    const std::string name = fmt::format("#{} {}", r.paper.index, r.paper.surface);
+    const VariantResult* ours = find_variant(r, "ours");
+    const VariantResult* joins = find_variant(r, std::string("ours") + kJoins);
+    if (ours) {
+      ++s.ours_rows;
+      s.ours_faithful += ours->faithful ? 1 : 0;
+      s.ours_templates += std::max(ours->ks, 0);
+      s.paper_templates += r.paper.ks;
+      if (beats_paper(r.paper, *ours)) {
+        ++s.ours_beats;
+        s.ours_beats_names.push_back(name);
+      } else {
+        s.ours_worse_names.push_back(name);
       }
-      const std::string name = fmt::format("#{} {}", r.paper.index, r.paper.surface);
-      if (v.variant == "ours") {
-        ++s.ours_rows;
-        if (beats_paper(r.paper, v)) {
-          ++s.ours_beats;
-          s.ours_beats_names.push_back(name);
-        } else {
-          s.ours_worse_names.push_back(name);
-        }
-        s.ours_total += v.t_total;
-        s.ours_opt += v.t_optimize;
-        s.ours_build += v.t_build;
-        s.ours_merge += v.t_merge;
-        s.paper_mesh += paper_seconds_mesh(r.paper);
-        s.paper_angle += paper_seconds_angle(r.paper);
-        s.paper_total += paper_seconds_mesh(r.paper) + paper_seconds_angle(r.paper);
-      } else if (v.variant == "theirs-mesh") {
-        ++s.theirs_rows;
-        if (beats_paper(r.paper, v)) ++s.theirs_beats;
-        s.theirs_total += v.t_total;
-        s.theirs_paper += paper_seconds_angle(r.paper);
-      }
+      const VariantResult& run = joins ? *joins : *ours;  // the times of the whole run
+      s.ours_total += run.t_total;
+      s.ours_opt += run.t_optimize;
+      s.ours_build += run.t_build;
+      s.ours_merge += run.t_merge;
+      s.paper_mesh += paper_seconds_mesh(r.paper);
+      s.paper_angle += paper_seconds_angle(r.paper);
+      s.paper_total += paper_seconds_mesh(r.paper) + paper_seconds_angle(r.paper);
+    }
+    if (joins) {
+      ++s.joins_rows;
+      s.joins_templates += std::max(joins->ks, 0);
+      s.joins_paper_templates += r.paper.ks;
+      if (beats_paper(r.paper, *joins))
+        ++s.joins_beats;
+      else
+        s.joins_worse_names.push_back(name);
+    }
+    const VariantResult* theirs = find_variant(r, "theirs-mesh");
+    const VariantResult* theirs_joins = find_variant(r, std::string("theirs-mesh") + kJoins);
+    if (theirs) {
+      ++s.theirs_rows;
+      if (beats_paper(r.paper, *theirs)) ++s.theirs_beats;
+      const VariantResult& run = theirs_joins ? *theirs_joins : *theirs;
+      s.theirs_total += run.t_total;
+      s.theirs_paper += paper_seconds_angle(r.paper);
+    }
+    if (theirs_joins) {
+      ++s.theirs_joins_rows;
+      if (beats_paper(r.paper, *theirs_joins)) ++s.theirs_joins_beats;
     }
   }
   return s;
 }
 
+/// ", not on #3 Curved Surface, #17 Blob" (empty when none).
+std::string names_text(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? out : " (not on " + out + ")";
+}
+
 std::string summary_text(const Summary& s, double wall) {
   std::string t;
-  t += fmt::format("ours: K_S ≤ Table 1's with Eq. 3 met on {} of {} rows", s.ours_beats,
-                   s.ours_rows);
-  if (!s.ours_worse_names.empty()) {
-    std::string names;
-    for (const auto& n : s.ours_worse_names) names += (names.empty() ? "" : ", ") + n;
-    t += fmt::format(" (not on {})", names);
-  }
+  t += fmt::format(
+      "ours: K_S ≤ Table 1's with Eq. 3 met, on an optimized mesh within its distance bound "
+      "and planarity, on {} of {} rows{}",
+      s.ours_beats, s.ours_rows, names_text(s.ours_worse_names));
+  t += fmt::format("; {} of {} optimized meshes kept their bounds; K_S in all {} against {}",
+                   s.ours_faithful, s.ours_rows, s.ours_templates, s.paper_templates);
   t += fmt::format("; theirs-mesh: on {} of {} rows.\n", s.theirs_beats, s.theirs_rows);
+  if (s.joins_rows > 0)
+    t += fmt::format(
+        "ours+joins (joins by shape after the merge): on {} of {} rows{}; K_S in all {} against "
+        "{}; theirs-mesh+joins: on {} of {} rows.\n",
+        s.joins_beats, s.joins_rows, names_text(s.joins_worse_names), s.joins_templates,
+        s.joins_paper_templates, s.theirs_joins_beats, s.theirs_joins_rows);
   t += fmt::format(
       "time, ours: {} s (optimize mesh {} s, build {} s, merge {} s) against Table 1's {} s "
       "(optim. mesh {} s, "
@@ -378,8 +449,9 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   md +=
       "| # | row (fig., τ) | N | K_E, K_D | K_S Table 1 | K_S ours | K_S theirs-mesh | Eq. 3: "
       "authors' result / ours / "
-      "theirs-mesh | time Table 1 (s) | time ours (s) | paper / ours |\n";
-  md += "| ---: | --- | ---: | ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: |\n";
+      "theirs-mesh | distance max, ours / authors' (h) | time Table 1 (s) | time ours (s) | "
+      "paper / ours |\n";
+  md += "| ---: | --- | ---: | ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: |\n";
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
     const PaperRow& p = r.paper;
@@ -387,10 +459,16 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
     for (const VariantResult& v : r.variants)
       for (int k = 0; k < 3; ++k)
         if (v.variant == kVariants[k]) by[k] = &v;
-    auto ks = [&](const VariantResult* v) -> std::string {
+    auto ks_one = [&](const VariantResult* v) -> std::string {
       if (v == nullptr) return "";
       if (!v->ok()) return "failed";
       return beats_paper(p, *v) ? fmt::format("**{}**", v->ks) : num(v->ks);
+    };
+    // "paper rule / with joins" when the merge went on to join by shape.
+    auto ks = [&](const VariantResult* v) -> std::string {
+      if (v == nullptr) return "";
+      const VariantResult* joined = find_variant(r, v->variant + kJoins);
+      return joined ? ks_one(v) + " / " + ks_one(joined) : ks_one(v);
     };
     auto eq3 = [](const VariantResult* v) -> std::string {
       if (v == nullptr) return "–";
@@ -398,15 +476,24 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       return v->rigorous->eq3 ? "pass" : "fail";
     };
     const VariantResult* ours = by[1] != nullptr && by[1]->ok() ? by[1] : nullptr;
+    const VariantResult* run = ours ? find_variant(r, std::string("ours") + kJoins) : nullptr;
+    if (run == nullptr) run = ours;  // the whole run's time
+    const std::string distances = fmt::format(
+        "{} / {}", ours && ours->fidelity.known() ? fixed(ours->fidelity.max_distance, 2) : "–",
+        r.authors.known() ? fixed(r.authors.max_distance, 2) : "–");
     md += fmt::format(
-        "| {} | {} ({}, τ {}) | {} | {}, {} | {} | {} | {} | {} / {} / {} | {} | {}{} | {} |\n",
+        "| {} | {} ({}, τ {}) | {} | {}, {} | {} | {} | {} | {} / {} / {} | {} | {} | {}{} | {} "
+        "|\n",
         p.index, p.surface, p.fig, p.tau, p.n, p.ke, p.kd, p.ks, ks(by[1]), ks(by[2]), eq3(by[0]),
-        eq3(by[1]), eq3(by[2]), secs(paper_seconds_mesh(p) + paper_seconds_angle(p)),
-        ours ? secs(ours->t_total) : "–", ours && ours->stopped_by_budget ? " (budget)" : "",
-        ours ? ratio(speedup_total(p, *ours)) : "–");
+        eq3(by[1]), eq3(by[2]), distances, secs(paper_seconds_mesh(p) + paper_seconds_angle(p)),
+        run ? secs(run->t_total) : "–", run && run->stopped_by_budget ? " (budget)" : "",
+        run ? ratio(speedup_total(p, *run)) : "–");
   }
   md +=
-      "\nK_S in bold: at most Table 1's with Eq. 3 (rigorous) met. Time: Table 1's optim. mesh + "
+      "\nK_S in bold: at most Table 1's with Eq. 3 (rigorous) met, ours on a mesh within its "
+      "bounds "
+      "(below); \"a / b\": the paper's merge rule / then joins by shape. Time: Table 1's optim. "
+      "mesh + "
       "optim. angle "
       "minutes × 60; ours: optimize mesh + build + merge. \"(budget)\": the merge stopped at the "
       "time budget.\n\n";
@@ -415,43 +502,52 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
   md +=
       "| # row | source | N | K_E | K_D | K_F | K_S | K_S / paper | N/K_S | C avg / max (°) | G "
       "avg / max | "
-      "O avg / max | Eq. 3 | surface dist. (h) |\n";
+      "O avg / max | Eq. 3 | distance avg / max (h) | planarity avg / max (h) |\n";
   md +=
       "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :---: | "
-      "---: |\n";
+      "---: | ---: |\n";
   for (const RowResult& r : rows) {
     if (!r.skipped.empty()) continue;
     const PaperRow& p = r.paper;
     md += fmt::format(
-        "| {} | Table 1 | {} | {} | {} | {} | {} | | {:.1f} | {} | {} | {} | (upstream) | |\n",
+        "| {} | Table 1 | {} | {} | {} | {} | {} | | {:.1f} | {} | {} | {} | (upstream) | {} | |\n",
         row_name(p), p.n, p.ke, p.kd, p.kf, p.ks, p.n_over_ks, paper_err(p, 0), paper_err(p, 1),
-        paper_err(p, 2));
+        paper_err(p, 2),
+        r.authors_source == "anchor" ? distance_cell(r.authors) + " (authors', anchor)" : "");
     for (const VariantResult& v : r.variants) {
       if (!v.ok()) {
-        md += fmt::format("| | {} | failed: {} | | | | | | | | | | | |\n", variant_name(v),
+        md += fmt::format("| | {} | failed: {} | | | | | | | | | | | | |\n", variant_name(v),
                           md_cell(v.error));
         continue;
       }
       const bool counts = v.ks > 0;
+      std::string distance = distance_cell(v.fidelity);
+      if (base_variant(v.variant) == "ours" && !std::isnan(v.distance_bound))
+        distance +=
+            fmt::format(" (≤ {:.2f}{})", v.distance_bound, v.faithful ? "" : ", **not kept**");
+      std::string planarity = planarity_cell(v.fidelity);
+      if (base_variant(v.variant) == "ours" && !std::isnan(v.planarity_bound))
+        planarity += fmt::format(" (≤ {:.3f})", v.planarity_bound);
       md += fmt::format(
-          "| | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", variant_name(v),
-          v.n, counts ? num(v.ke) : "–", counts ? num(v.kd) : "–", counts ? num(v.kf) : "–",
+          "| | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          variant_name(v), v.n, counts ? num(v.ke) : "–", counts ? num(v.kd) : "–",
+          counts ? num(v.kf) : "–",
           counts ? (beats_paper(p, v) ? fmt::format("**{}**", v.ks) : num(v.ks)) : "–",
           counts ? fixed(ks_ratio(p, v), 2) : "–",
           counts ? fixed(static_cast<double>(v.n) / v.ks, 1) : "–", err(v.rigorous, 0),
           err(v.rigorous, 1), err(v.rigorous, 2),
-          v.rigorous ? (v.rigorous->eq3 ? "pass" : "**fail**") : "–",
-          std::isnan(v.surface_distance) ? "" : fixed(v.surface_distance, 2));
+          v.rigorous ? (v.rigorous->eq3 ? "pass" : "**fail**") : "–", distance, planarity);
     }
   }
   md +=
-      "\nK_S in bold: at most Table 1's with Eq. 3 met. K_S and K_F are after the merge (K_F drops "
-      "when "
-      "merges across polygon clusters empty one). Surface dist.: ours, the optimized base mesh's "
-      "worst vertex "
-      "distance to the input mesh in mean edge lengths h (`voussoir run` accepts up to 0.5 h in "
-      "its outer loop; "
-      "with the row's K_E, K_D fixed it is reported, not enforced).\n\n";
+      "\nK_S in bold: at most Table 1's with Eq. 3 met (ours: on a mesh within its bounds). K_S "
+      "and K_F are after the merge (K_F drops when merges across polygon clusters empty one). "
+      "Distance: the optimized base mesh's vertices to the input mesh (boundary vertices to its "
+      "boundary), in its mean edge length h; ours with its bound, 0.5 h or the authors' largest "
+      "where that is farther (theirs-mesh: their mesh, measured here; on rows without it, the "
+      "anchor of datasets/paper/authors_fidelity.csv beside Table 1). Planarity: each face's "
+      "worst corner to its best-fit plane, in h; ours with its bound, 0.02 h or the authors' "
+      "where theirs is less planar (Roof 133: 0.035 h).\n\n";
 
   md += "## Errors under the authors' (upstream) rules, as Table 1 computes them\n\n";
   md += "| # row | source | C avg / max (°) | G avg / max | O avg / max | Eq. 3 (upstream) |\n";
@@ -483,7 +579,7 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
       if (!v.ok() || v.variant == "result") continue;
       md += fmt::format(
           "| {} | {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} |\n", first ? row_name(p) : "",
-          v.variant, v.variant == "ours" ? secs(v.t_optimize) : "–", secs(v.t_build),
+          v.variant, base_variant(v.variant) == "ours" ? secs(v.t_optimize) : "–", secs(v.t_build),
           secs(v.t_merge), v.stopped_by_budget ? " (budget)" : "", secs(v.t_total),
           secs(paper_seconds_mesh(p)), secs(paper_seconds_angle(p)), ratio(speedup_mesh(p, v)),
           ratio(speedup_angle(p, v)), ratio(speedup_total(p, v)));
@@ -516,6 +612,9 @@ ordered_json options_json(const Options& o) {
                     {"their_mesh", o.their_mesh}};
   // Only when on, so that references made before the option existed stay comparable.
   if (o.join_shapes) j["join_shapes"] = true;
+  j["max_surface_distance_h"] = o.max_surface_distance;
+  j["max_planarity_h"] = o.max_planarity;
+  if (o.fixed_bound) j["fixed_bound"] = true;
   return j;
 }
 
@@ -534,6 +633,10 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
                         {"surface", r.paper.surface},
                         {"tau", r.paper.tau},
                         {"input", r.paper.input}};
+    if (r.authors.known())
+      row["authors_mesh"] = {{"max_distance_h", r.authors.max_distance},
+                             {"mean_distance_h", r.authors.mean_distance},
+                             {"source", r.authors_source}};
     if (!r.skipped.empty()) {
       row["skipped"] = r.skipped;
       list.push_back(std::move(row));
@@ -561,9 +664,17 @@ ordered_json make_json(const std::vector<RowResult>& rows, const Options& o, dou
                         {"total", t(v.t_total)},
                         {"evaluate_rigorous", t(v.t_eval_rigorous)},
                         {"evaluate_upstream", t(v.t_eval_upstream)}};
-        if (!std::isnan(v.surface_distance))
-          x["mesh"] = {{"surface_distance_h", v.surface_distance},
-                       {"worst_planarity_h", v.worst_planarity}};
+        if (v.fidelity.known()) {
+          x["mesh"] = {{"max_distance_h", v.fidelity.max_distance},
+                       {"mean_distance_h", v.fidelity.mean_distance},
+                       {"worst_planarity_h", v.fidelity.worst_planarity},
+                       {"mean_planarity_h", v.fidelity.mean_planarity}};
+          if (base_variant(v.variant) == "ours") {
+            x["mesh"]["distance_bound_h"] = v.distance_bound;
+            x["mesh"]["planarity_bound_h"] = v.planarity_bound;
+            x["mesh"]["faithful"] = v.faithful;
+          }
+        }
         x["stopped_by_budget"] = v.stopped_by_budget;
         if (v.merge_trials >= 0)
           x["merge"] = {{"trials", v.merge_trials},
