@@ -346,7 +346,8 @@ int main(int argc, char** argv) {
                  "(default 0.5)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--fixed-bound", o.fixed_bound,
-               "ours: --max-surface-distance on every row, not raised to the authors' distance");
+               "ours: --max-surface-distance on every row, not raised to the authors' distance "
+               "(the planarity bound still is)");
   app.add_option("--max-planarity", o.max_planarity,
                  "ours: the worst planarity a valid optimized mesh may have, in h (default 0.02)")
       ->check(CLI::PositiveNumber);

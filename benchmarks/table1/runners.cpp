@@ -331,7 +331,7 @@ RowResult run_row(const PaperRow& row, const Options& o, const std::set<std::str
   bounds.worst_planarity = o.max_planarity;
   if (!o.fixed_bound && rr.authors.known())
     bounds.max_distance = std::max(bounds.max_distance, rr.authors.max_distance);
-  if (!o.fixed_bound && !std::isnan(rr.authors.worst_planarity))
+  if (!std::isnan(rr.authors.worst_planarity))
     bounds.worst_planarity = std::max(bounds.worst_planarity, rr.authors.worst_planarity);
   if (has_result) attempt("result", [&](voussoir::Progress*) { return run_result(row, o); });
   if (has_input)

@@ -87,7 +87,7 @@ struct Options {
   /// The bounds of `ours` in h: the distance to the surface and the worst planarity, each
   /// raised on a row to the authors' own mesh's where theirs is farther or less planar.
   double max_surface_distance = 0.5, max_planarity = 0.02;
-  /// The bounds are these on every row (not raised to the authors').
+  /// The distance bound is max_surface_distance on every row (not raised to the authors').
   bool fixed_bound = false;
   /// The authors' fidelity per input basename (read from anchors_csv), for rows without
   /// their mesh here.
