@@ -513,7 +513,8 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
         "| {} | Table 1 | {} | {} | {} | {} | {} | | {:.1f} | {} | {} | {} | (upstream) | {} | |\n",
         row_name(p), p.n, p.ke, p.kd, p.kf, p.ks, p.n_over_ks, paper_err(p, 0), paper_err(p, 1),
         paper_err(p, 2),
-        r.authors.known() ? distance_cell(r.authors) + " (authors', " + r.authors_source + ")" : "");
+        r.authors.known() ? distance_cell(r.authors) + " (authors', " + r.authors_source + ")"
+                          : "");
     for (const VariantResult& v : r.variants) {
       if (!v.ok()) {
         md += fmt::format("| | {} | failed: {} | | | | | | | | | | | | |\n", variant_name(v),
