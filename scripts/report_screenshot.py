@@ -4,7 +4,7 @@ screenshot of its 3-D view; also what the page says about itself (data-* attribu
 body: ready, errors, the view's rectangle). Used by scripts/pictures and the ctest
 ReportBrowser.
 
-    scripts/report_screenshot.py REPORT.html OUT.png [--colour template|error|course]
+    scripts/report_screenshot.py REPORT.html OUT.png [--colour template|error|distance|course]
 """
 import argparse
 import html
@@ -53,7 +53,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("report")
     p.add_argument("out")
-    p.add_argument("--colour", choices=["template", "error", "course"], default="template",
+    p.add_argument("--colour", choices=["template", "error", "distance", "course"],
+                   default="template",
                    help="course: by assembly step (a report with an assembly sequence)")
     a = p.parse_args()
     url = "file://" + a.report + ("" if a.colour == "template" else "#" + a.colour)
