@@ -109,10 +109,9 @@ def test_authors_shell_with_and_without_base_mesh():
     assert upstream["definition"] == "upstream"
 
 
-def test_build_merges_to_a_template_count(tmp_path):
-    base = tmp_path / "grid.obj"
-    with open(base, "w") as f:  # a 4 x 4 grid on the dome z = -(x² + y²) / 20
-        n = 4
+def dome_grid(path, n=4):
+    """An n x n grid of quads on the dome z = -(x² + y²) / 20, written to path."""
+    with open(path, "w") as f:
         for j in range(n + 1):
             for i in range(n + 1):
                 x, y = i - n / 2, j - n / 2
@@ -121,8 +120,33 @@ def test_build_merges_to_a_template_count(tmp_path):
             for i in range(n):
                 v = lambda a, b: b * (n + 1) + a + 1
                 f.write(f"f {v(i, j)} {v(i + 1, j)} {v(i + 1, j + 1)} {v(i, j + 1)}\n")
+
+
+def test_build_merges_to_a_template_count(tmp_path):
+    base = tmp_path / "grid.obj"
+    dome_grid(base)
     r = voussoir.build(str(base), thickness=0.3, ke=1, kd=2, target_templates=2,
                        out=str(tmp_path / "out"))
     assert r["N"] == 16 and r["K_S"] == 2
     assert (tmp_path / "out" / "merge.json").exists()
     assert r["summary_line"].startswith("N 16")
+
+
+def test_build_merge_joins_by_shape_unless_told_not_to(tmp_path):
+    """merge=True joins classes by shape after the angle merges, as `build --merge` does;
+    join_shapes=False is the paper's rule, as `--no-join-shapes`: the same K_S as the CLI."""
+    base = tmp_path / "grid.obj"
+    dome_grid(base)
+    joined = voussoir.build(str(base), thickness=0.3, ke=1, kd=2, merge=True)
+    paper = voussoir.build(str(base), thickness=0.3, ke=1, kd=2, merge=True, join_shapes=False)
+    assert joined["K_S"] == 1 and paper["K_S"] == 3  # measured; both meet Eq. 3
+    for r in (joined, paper):
+        assert "Eq. 3 satisfied" in r["summary_line"]
+    voussoir_bin = os.path.join(ROOT, os.environ.get("BUILD_DIR", "build"), "tools", "voussoir")
+    if os.path.exists(voussoir_bin):
+        for flags, expected in (([], joined), (["--no-join-shapes"], paper)):
+            out = subprocess.run([voussoir_bin, "build", "--base-mesh", str(base), "--thickness",
+                                  "0.3", "--ke", "1", "--kd", "2", "--merge", *flags, "--quiet",
+                                  "--out", str(tmp_path / "cli")],
+                                 check=True, capture_output=True, text=True).stdout
+            assert out.strip().splitlines()[-1] == expected["summary_line"]
