@@ -746,14 +746,14 @@ class MeshOptimizer {
     double factor = options_.planarize_factor;
     for (int round = 1; round <= kPlanarizeRounds && (round == 1 || !out_of_time()); ++round) {
       const bool planar = worst_planarity() <= kPlanarityMargin * options_.max_planarity;
-      if (round == 1 && valid_with_margin()) return;
+      if (round == 1 && valid(kPlanarityMargin)) return;
       if (round > 1 && !planar && factor < kMaxPlanarizeFactor) factor *= 10;
       stiffen(factor);
       MeshSolveRecord rec = solve(stage, round, [] {});
       rec.convexity_added = guard_convexity();
       rec.beyond_bound = raise_band(stage);
       result_.solves.push_back(rec);
-      if (rec.convexity_added == 0 && rec.beyond_bound == 0 && valid_with_margin()) return;
+      if (rec.convexity_added == 0 && rec.beyond_bound == 0 && valid(kPlanarityMargin)) return;
     }
   }
 
@@ -778,15 +778,10 @@ class MeshOptimizer {
     }
   }
 
-  /// valid(), with planarity within kPlanarityMargin of max_planarity.
-  bool valid_with_margin() const {
-    return valid() && worst_planarity() <= kPlanarityMargin * options_.max_planarity;
-  }
-
-  /// Whether x_ keeps the distance bound and max_planarity, with no corner folded (a corner
-  /// whose minimum turn is positive has a positive turn).
-  bool valid() const {
-    return beyond_bound_count() == 0 && worst_planarity() <= options_.max_planarity &&
+  /// Whether x_ keeps the distance bound and `margin` × max_planarity, with no corner folded
+  /// (a corner whose minimum turn is positive has a positive turn).
+  bool valid(double margin = 1) const {
+    return beyond_bound_count() == 0 && worst_planarity() <= margin * options_.max_planarity &&
            folded_corners() == 0;
   }
 
@@ -809,10 +804,10 @@ class MeshOptimizer {
   void fall_back() {
     const Points reached = x_, input = to_points(b0_.mesh.vertices);
     for (const auto& [index, lambda] : groups_.clustering) solver_.set_lambda(index, 0);
-    double lo = -1, hi = 1;  // largest valid fraction found so far; smallest invalid one
+    double lo = -1, hi = 1;  // largest valid fraction found so far (-1: none); smallest invalid
     Points best = reached;
     for (int step = 0; step <= kFallbackSteps && !out_of_time(); ++step) {
-      const double t = step == 0 ? 0 : 0.5 * (std::max(lo, 0.0) + hi);
+      const double t = step == 0 ? 0 : 0.5 * (lo + hi);  // lo >= 0 after step 0
       x_ = input + t * (reached - input);
       anchor_here();
       planarize("fallback");
@@ -824,9 +819,8 @@ class MeshOptimizer {
       }
     }
     x_ = best;
-    result_.kept_fraction = std::max(lo, 0.0);
-    if (lo < 0) result_.kept_fraction = 1;
     result_.fell_back = lo >= 0;
+    result_.kept_fraction = result_.fell_back ? lo : 1;
   }
 
   /// The worst face's distance to its best-fit plane at x_, in mean edge lengths.
