@@ -183,12 +183,8 @@ inline CLI::Option* add_definition_option(CLI::App& cmd, std::string& definition
 /// A number >= 0, or inf (CLI11's NonNegativeNumber stops at the largest double).
 inline const CLI::Validator kNonNegativeOrInf(
     [](std::string& text) -> std::string {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used == text.size() && v >= 0) return "";
-      } catch (const std::exception&) {
-      }
+      const std::optional<double> v = whole_text_number(text);
+      if (v && *v >= 0) return "";
       return "must be a number >= 0 or inf, got '" + text + "'";
     },
     "NONNEGATIVE|inf");
@@ -196,12 +192,8 @@ inline const CLI::Validator kNonNegativeOrInf(
 /// A number > 0, or inf (a bound that can be turned off).
 inline const CLI::Validator kPositiveOrInf(
     [](std::string& text) -> std::string {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used == text.size() && v > 0) return "";
-      } catch (const std::exception&) {
-      }
+      const std::optional<double> v = whole_text_number(text);
+      if (v && *v > 0) return "";
       return "must be a positive number (or inf, no bound), got '" + text + "'";
     },
     "POSITIVE|inf");
