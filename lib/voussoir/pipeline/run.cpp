@@ -180,7 +180,6 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
   const auto t = Clock::now();
   const int ke = a.edge_clusters, kd = a.dihedral_clusters;
   PolyMesh base = r.base_mesh;
-  const PolyMesh* input = &r.base_mesh;  // whose boundary the boundary vertices keep
   if (o.optimize_mesh) {
     const auto t1 = Clock::now();
     MeshOptimizationOptions mo = o.mesh;
@@ -195,7 +194,7 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
     a.fidelity = made.optimized->after.fidelity;
     add_seconds(r.seconds, "optimize mesh", since(t1));
   } else {
-    a.fidelity = measure_fidelity(base, surface, input);
+    a.fidelity = measure_fidelity(base, surface, &r.base_mesh);  // its boundary: the input's
   }
   a.close_to_surface = made.optimized ? made.optimized->valid()
                                       : a.fidelity.max_distance <= o.max_surface_distance &&
