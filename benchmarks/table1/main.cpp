@@ -338,7 +338,8 @@ int main(int argc, char** argv) {
          "--polygon-tolerance", o.polygon_tolerance,
          "polygon clusters: largest fan-diagonal distance to the centroid, fraction of the "
          "mean edge length "
-         "(default inf = edge-ID groups, like the authors' K_F; voussoir build's default is 0.05)")
+         "(default inf = edge-ID groups, like the authors' K_F, as voussoir build's; 0.05 splits "
+         "them by fan diagonals)")
       ->check(voussoir::cli::kNonNegativeOrInf);
   app.add_option("--max-surface-distance", o.max_surface_distance,
                  "ours: the optimized mesh's distance bound in mean edge lengths h, raised on a "

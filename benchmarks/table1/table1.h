@@ -77,7 +77,7 @@ struct Options {
   /// state before the first join), as variant ours (theirs-mesh) beside ours+joins.
   bool join_shapes = true;
   /// Polygon clusters are edge-ID groups (inf), as the authors count K_F: the same K_F as the
-  /// table's, and lower K_S on most rows. --polygon-tolerance 0.05 gives voussoir build's.
+  /// table's, and lower K_S on most rows (voussoir build's default too).
   double polygon_tolerance = std::numeric_limits<double>::infinity();
   double time_budget = 0;  ///< seconds per variant for the merge; 0: none
   /// Merge trials per variant; 0: none. A work budget rather than a time budget, so that a
