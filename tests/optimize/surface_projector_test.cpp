@@ -176,6 +176,32 @@ TEST(SurfaceProjector, HintedQueryMatchesUnhintedOnCurvedSurface) {
   EXPECT_EQ(projector.closest_point(p, {nan, 0, 0}), projector.closest_point(p));
 }
 
+// Tracked points (a random walk each, steps below and above the skin) get the closest point
+// of the whole surface (and boundary) at every step: from their lists while they stay within
+// the skin, from a new list when they leave it; distinct points may be queried concurrently.
+TEST(TrackedClosestPoints, AnswersAsTheWholeSurfaceAlongRandomWalks) {
+  const SurfaceProjector projector(saddle_grid());
+  TrackedClosestPoints surface(projector, false, 50, 0.05), boundary(projector, true, 50, 0.05);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uxy(-1.2, 1.2), uz(-0.6, 0.6), step(-0.03, 0.03);
+  std::vector<Vec3> points(50);
+  for (Vec3& p : points) p = {uxy(rng), uxy(rng), uz(rng)};
+  for (int s = 0; s < 40; ++s) {
+    for (int i = 0; i < 50; ++i) {
+      points[i] += s % 10 == 9 ? Vec3{0.2, -0.1, 0.05} : Vec3{step(rng), step(rng), step(rng)};
+      const Vec3 p = points[i], expected = projector.closest_point(p);
+      const Vec3 q = surface.closest_point(i, p);
+      ASSERT_NEAR(dist(p, q), dist(p, expected), 1e-12) << "point " << i << " step " << s;
+      ASSERT_LT(dist(q, expected), 1e-9) << "point " << i << " step " << s;
+      ASSERT_NEAR(dist(p, boundary.closest_point(i, p)),
+                  dist(p, projector.closest_boundary_point(p)), 1e-12);
+    }
+  }
+  EXPECT_THROW(TrackedClosestPoints(projector, false, 1, 0), std::invalid_argument);
+  EXPECT_THROW(TrackedClosestPoints(SurfaceProjector(cube()), true, 1, 0.1), std::logic_error);
+  EXPECT_THROW(projector.closest_point_among({0, 0, 0}, {}), std::invalid_argument);
+}
+
 TEST(SurfaceProjector, ConcurrentQueriesMatchSerialOnes) {
   const SurfaceProjector projector(saddle_grid());
   std::mt19937 rng(3);

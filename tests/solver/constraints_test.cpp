@@ -121,10 +121,10 @@ TEST(PolygonShapeConstraints, RejectsLoopsWithoutATemplateOfTheirSize) {
 TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   // Target set 0: the plane z = 0; target set 1: the point (7, 7, 7).
   std::vector<ClosenessConstraints::ClosestPoint> sets = {
-      [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) {
+      [](int, const Eigen::RowVector3d& q) {
         return Eigen::RowVector3d(q[0], q[1], 0);
       },
-      [](const Eigen::RowVector3d&, const Eigen::RowVector3d&) {
+      [](int, const Eigen::RowVector3d&) {
         return Eigen::RowVector3d(7, 7, 7);
       }};
   ClosenessConstraints g({0, 1}, {0, 1}, sets);
@@ -136,12 +136,42 @@ TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   EXPECT_THROW(ClosenessConstraints({0}, {2}, sets), std::invalid_argument);
 }
 
+// A group that reuses another's queries asks its target set only for the points that moved
+// since the other's last projection, and gets the same projections as querying itself.
+TEST(ClosenessConstraints, ReusesAnotherGroupsQueriesOfTheSamePoints) {
+  int queries = 0;
+  std::vector<ClosenessConstraints::ClosestPoint> plane = {
+      [&queries](int, const Eigen::RowVector3d& q) {
+        ++queries;
+        return Eigen::RowVector3d(q[0], q[1], 0);
+      }};
+  auto first = std::make_shared<ClosenessConstraints>(std::vector<int>{0, 1, 2},
+                                                      std::vector<int>{0, 0, 0}, plane);
+  ClosenessConstraints second({0, 1, 2}, {0, 0, 0}, plane);
+  second.set_radius(0.5);
+  second.reuse_queries_of(first);
+  Points x = rows({{1, 2, 0.25}, {1, 2, -3}, {4, 5, 0.5}});
+  Points p(3, 3), q(3, 3);
+  first->project(apply(*first, x), p);
+  second.project(apply(second, x), q);
+  EXPECT_EQ(queries, 3);
+  EXPECT_EQ(q.row(0), Eigen::RowVector3d(1, 2, 0.25));
+  EXPECT_EQ(q.row(1), Eigen::RowVector3d(1, 2, -0.5));
+  x(2, 2) = 0.75;  // one point moved since the first group's projection
+  second.project(apply(second, x), q);
+  EXPECT_EQ(queries, 4);
+  EXPECT_EQ(q.row(2), Eigen::RowVector3d(4, 5, 0.5));
+  EXPECT_THROW(second.reuse_queries_of(std::make_shared<ClosenessConstraints>(
+                   std::vector<int>{0, 1}, std::vector<int>{0, 0}, plane)),
+               std::invalid_argument);
+}
+
 // With a radius, closeness is a bound: a point within the radius of its closest point is its
 // own projection, one beyond goes onto the sphere of that radius about it (the nearest point
 // of the set offset by the radius).
 TEST(ClosenessConstraints, WithARadiusProjectsOntoTheOffsetSet) {
   std::vector<ClosenessConstraints::ClosestPoint> plane = {
-      [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) {
+      [](int, const Eigen::RowVector3d& q) {
         return Eigen::RowVector3d(q[0], q[1], 0);
       }};
   ClosenessConstraints g({0, 1, 2}, {0, 0, 0}, plane);

@@ -43,7 +43,7 @@ struct RandomProblem {
     solver.add_group(std::make_shared<ClosenessConstraints>(
                          points, std::vector<int>(n, 0),
                          std::vector<ClosenessConstraints::ClosestPoint>{
-                             [](const Eigen::RowVector3d& q, const Eigen::RowVector3d&) {
+                             [](int, const Eigen::RowVector3d& q) {
                                return Eigen::RowVector3d(q[0], q[1], 0);
                              }}),
                      0.3);
@@ -112,8 +112,8 @@ TEST(LocalGlobalSolver, SolvesAConvexQuadraticProblemExactly) {
   LocalGlobalSolver solver(2);
   const Eigen::RowVector3d a(1, 2, 3), b(3, 2, 1);
   std::vector<ClosenessConstraints::ClosestPoint> sets = {
-      [a](const Eigen::RowVector3d&, const Eigen::RowVector3d&) { return a; },
-      [b](const Eigen::RowVector3d&, const Eigen::RowVector3d&) { return b; }};
+      [a](int, const Eigen::RowVector3d&) { return a; },
+      [b](int, const Eigen::RowVector3d&) { return b; }};
   solver.add_group(
       std::make_shared<ClosenessConstraints>(std::vector<int>{0, 1}, std::vector<int>{0, 1}, sets),
       1);

@@ -385,6 +385,9 @@ constexpr double kAnchorWeight = 1;
 /// The convexity constraints' weight over the planarity weight, at least, and over the
 /// planarizing factor's.
 constexpr double kConvexityFactor = 1e4;
+/// How far (in mean edge lengths) a vertex moves before the triangles near it are gathered
+/// again (TrackedClosestPoints; the answers do not depend on it, only the time).
+constexpr double kTrackingSkin = 0.1;
 /// Bisection steps of the fallback to a valid mesh (after the one from the input itself).
 constexpr int kFallbackSteps = 5;
 
@@ -449,15 +452,22 @@ class MeshOptimizer {
  private:
   /// The closest-point functions of the closeness group: the surface, and for boundary
   /// vertices the surface's boundary (the surface itself when it has none).
-  std::vector<solver::ClosenessConstraints::ClosestPoint> closest_points() const {
+  /// Both groups (closeness and the bound) share one tracker per target set: each vertex
+  /// keeps the triangles near it while it moves less than kTrackingSkin mean edge lengths.
+  std::vector<solver::ClosenessConstraints::ClosestPoint> closest_points() {
+    const int n = static_cast<int>(b0_.mesh.vertices.size());
+    const double skin = kTrackingSkin * b0_.mean_edge_length;
+    if (!surface_track_)
+      surface_track_ = std::make_shared<TrackedClosestPoints>(*pb_.surface, false, n, skin);
+    if (pb_.boundary && !boundary_track_)
+      boundary_track_ = std::make_shared<TrackedClosestPoints>(*pb_.boundary, true, n, skin);
     std::vector<solver::ClosenessConstraints::ClosestPoint> closest(2);
-    const Problem* pb = &pb_;
-    closest[0] = [pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
-      return to_row(pb->surface->closest_point(to_vec(p), to_vec(hint)));
+    closest[0] = [track = surface_track_](int c, const Eigen::RowVector3d& p) {
+      return to_row(track->closest_point(c, to_vec(p)));
     };
-    if (pb_.boundary)
-      closest[1] = [pb](const Eigen::RowVector3d& p, const Eigen::RowVector3d& hint) {
-        return to_row(pb->boundary->closest_boundary_point(to_vec(p), to_vec(hint)));
+    if (boundary_track_)
+      closest[1] = [track = boundary_track_](int c, const Eigen::RowVector3d& p) {
+        return to_row(track->closest_point(c, to_vec(p)));
       };
     else
       closest[1] = closest[0];
@@ -510,6 +520,7 @@ class MeshOptimizer {
           std::make_shared<solver::ClosenessConstraints>(all_points, target_set, closest_points());
       groups_.band_weights.assign(n, kIdleWeight);
       groups_.band->set_weights(groups_.band_weights);
+      groups_.band->reuse_queries_of(groups_.closeness);
       groups_.band_index = solver_.add_group(groups_.band, band_weight_);
     }
     solver_.add_group(std::make_shared<solver::LaplacianConstraints>(
@@ -841,6 +852,7 @@ class MeshOptimizer {
   const MeshOptimizationOptions& options_;
   Progress* progress_;
   const Problem pb_;
+  std::shared_ptr<TrackedClosestPoints> surface_track_, boundary_track_;
   const BaseMesh& b0_;
   solver::LocalGlobalSolver solver_;
   Points x_;

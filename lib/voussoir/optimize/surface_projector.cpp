@@ -7,7 +7,9 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -68,6 +70,64 @@ P3 hinted_closest(const Tree& tree, Id end, const P3& q, Vec3 hint) {
   return point;
 }
 
+/// Every primitive of `tree` that meets the cube of half-width `radius` about q (so every one
+/// within `radius` of q, and a few more), as indices into `primitives`, sorted. The radius is
+/// enlarged by a relative 1e-9 (and an absolute 1e-300), far above the rounding of the cube's
+/// corners; the test of a primitive against the cube is exact.
+template <class Tree, class Primitives>
+std::vector<int> primitives_near(const Tree& tree, const Primitives& primitives, const P3& q,
+                                 double radius) {
+  const double r = radius * (1 + 1e-9) + 1e-300;
+  const CGAL::Bbox_3 cube(q.x() - r, q.y() - r, q.z() - r, q.x() + r, q.y() + r, q.z() + r);
+  std::vector<typename Primitives::const_iterator> hits;
+  tree.all_intersected_primitives(cube, std::back_inserter(hits));
+  std::vector<int> out;
+  out.reserve(hits.size());
+  for (const auto& it : hits) out.push_back(static_cast<int>(it - primitives.cbegin()));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// A primitive's bounding sphere, its radius enlarged by a relative 1e-9 so that the test
+/// that skips it (centre distance minus radius beyond the best distance) never skips one that
+/// is as close as the best.
+struct Bound {
+  P3 centre;
+  double radius = 0;
+};
+
+template <class Primitive>
+Bound bounding_sphere(const Primitive& t, int vertices) {
+  double x = 0, y = 0, z = 0;
+  for (int k = 0; k < vertices; ++k) x += t.vertex(k).x(), y += t.vertex(k).y(), z += t.vertex(k).z();
+  const P3 c(x / vertices, y / vertices, z / vertices);
+  double r2 = 0;
+  for (int k = 0; k < vertices; ++k) r2 = std::max(r2, CGAL::squared_distance(c, t.vertex(k)));
+  return {c, std::sqrt(r2) * (1 + 1e-9) + 1e-300};
+}
+
+/// Closest point of q on the listed primitives: the first of equally close ones (CGAL's exact
+/// distance comparison of the projected points, as the tree's own traversal).
+template <class Primitives>
+P3 closest_among(const Primitives& primitives, const std::vector<Bound>& bounds, const P3& q,
+                 const std::vector<int>& list) {
+  const auto project = K().construct_projected_point_3_object();
+  const auto compare = K().compare_distance_3_object();
+  P3 best = project(primitives[list.front()], q);
+  double best_distance = std::sqrt(CGAL::squared_distance(q, best));
+  for (std::size_t k = 1; k < list.size(); ++k) {
+    const Bound& b = bounds[list[k]];
+    if (std::sqrt(CGAL::squared_distance(q, b.centre)) - b.radius > best_distance * (1 + 1e-9))
+      continue;
+    const P3 candidate = project(primitives[list[k]], q);
+    if (compare(q, candidate, best) == CGAL::SMALLER) {
+      best = candidate;
+      best_distance = std::sqrt(CGAL::squared_distance(q, best));
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 /// Owns the primitives and the trees that point into them; never moved once built (the
@@ -77,6 +137,7 @@ struct SurfaceProjector::Impl {
   Segments segments;
   TriangleTree triangle_tree;
   SegmentTree segment_tree;
+  std::vector<Bound> triangle_bounds, segment_bounds;
 
   explicit Impl(const PolyMesh& surface) {
     validate(surface);
@@ -100,6 +161,8 @@ struct SurfaceProjector::Impl {
       if (a != b) segments.emplace_back(a, b);
     }
 
+    for (const auto& t : triangles) triangle_bounds.push_back(bounding_sphere(t, 3));
+    for (const auto& g : segments) segment_bounds.push_back(bounding_sphere(g, 2));
     // Build both trees and their KD-trees now, so that later const queries never build.
     triangle_tree.rebuild(triangles.cbegin(), triangles.cend());
     triangle_tree.accelerate_distance_queries();
@@ -144,10 +207,59 @@ Vec3 SurfaceProjector::closest_boundary_point(Vec3 p, Vec3 hint) const {
       hinted_closest(impl_->segment_tree, impl_->segments.cend(), checked_query(p), hint));
 }
 
+std::vector<int> SurfaceProjector::triangles_near(Vec3 p, double radius) const {
+  return primitives_near(impl_->triangle_tree, impl_->triangles, checked_query(p), radius);
+}
+
+std::vector<int> SurfaceProjector::segments_near(Vec3 p, double radius) const {
+  impl_->require_boundary();
+  return primitives_near(impl_->segment_tree, impl_->segments, checked_query(p), radius);
+}
+
+Vec3 SurfaceProjector::closest_point_among(Vec3 p, const std::vector<int>& triangles) const {
+  if (triangles.empty()) throw std::invalid_argument("SurfaceProjector: no triangles to search");
+  return to_vec(
+      closest_among(impl_->triangles, impl_->triangle_bounds, checked_query(p), triangles));
+}
+
+Vec3 SurfaceProjector::closest_boundary_point_among(Vec3 p,
+                                                    const std::vector<int>& segments) const {
+  if (segments.empty()) throw std::invalid_argument("SurfaceProjector: no segments to search");
+  return to_vec(closest_among(impl_->segments, impl_->segment_bounds, checked_query(p), segments));
+}
+
 int SurfaceProjector::triangle_count() const { return static_cast<int>(impl_->triangles.size()); }
 
 int SurfaceProjector::boundary_segment_count() const {
   return static_cast<int>(impl_->segments.size());
+}
+
+TrackedClosestPoints::TrackedClosestPoints(const SurfaceProjector& projector, bool boundary,
+                                           int count, double skin)
+    : projector_(&projector), boundary_(boundary), skin_(skin), points_(count) {
+  if (boundary && !projector.has_boundary())
+    throw std::logic_error("TrackedClosestPoints: the surface has no boundary");
+  set_skin(skin);
+}
+
+void TrackedClosestPoints::set_skin(double skin) {
+  if (!(skin > 0) || !std::isfinite(skin))
+    throw std::invalid_argument("TrackedClosestPoints: the skin must be positive and finite");
+  skin_ = skin;
+  for (Tracked& t : points_) t.valid = false;
+}
+
+Vec3 TrackedClosestPoints::closest_point(int i, Vec3 p) {
+  Tracked& t = points_.at(i);
+  if (!t.valid || !(norm(p - t.anchor) <= skin_)) {
+    const Vec3 q = boundary_ ? projector_->closest_boundary_point(p) : projector_->closest_point(p);
+    const double reach = norm(p - q) + 2 * skin_;
+    t.near = boundary_ ? projector_->segments_near(p, reach) : projector_->triangles_near(p, reach);
+    t.anchor = p;
+    t.valid = true;
+  }
+  return boundary_ ? projector_->closest_boundary_point_among(p, t.near)
+                   : projector_->closest_point_among(p, t.near);
 }
 
 }  // namespace voussoir

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "voussoir/geometry/vec3.h"
 #include "voussoir/mesh/poly_mesh.h"
@@ -45,6 +46,16 @@ class SurfaceProjector {
   /// closest_point).
   Vec3 closest_boundary_point(Vec3 p, Vec3 hint) const;
 
+  /// The triangles (boundary: segments) that have a point within `radius` of p, in increasing
+  /// index order (`radius` slightly enlarged, so that none is missed by rounding).
+  std::vector<int> triangles_near(Vec3 p, double radius) const;
+  std::vector<int> segments_near(Vec3 p, double radius) const;
+  /// Closest point of p on the given triangles (boundary: segments), which must not be empty;
+  /// the first of equally close ones. Triangles whose bounding sphere is farther than the best
+  /// so far are skipped without projecting.
+  Vec3 closest_point_among(Vec3 p, const std::vector<int>& triangles) const;
+  Vec3 closest_boundary_point_among(Vec3 p, const std::vector<int>& segments) const;
+
   /// Number of (non-degenerate) triangles in the surface tree.
   int triangle_count() const;
   /// Number of (non-degenerate) segments in the boundary tree.
@@ -53,6 +64,37 @@ class SurfaceProjector {
  private:
   struct Impl;
   std::unique_ptr<const Impl> impl_;
+};
+
+/// Closest points of many moving points (0 .. count-1) on one SurfaceProjector's surface or
+/// boundary, each point keeping the primitives near where it was (a neighbour list with a
+/// skin, as in molecular dynamics): while a point stays within `skin` of where its list was
+/// gathered, its closest point is found among the list alone, and it is the same closest
+/// point as a query of the whole surface: a point p0 at distance d0 from the surface gathers
+/// every primitive within d0 + 2 skin of p0, and a point p within skin of p0 has its closest
+/// point within d0 + skin of p, so within d0 + 2 skin of p0. A point that moved farther
+/// gathers again. Queries of distinct points may run concurrently; the answers depend only on
+/// each point's sequence of positions (not on threads or timing).
+class TrackedClosestPoints {
+ public:
+  /// Tracks `count` points on `projector`'s surface (boundary: its boundary polyline, which
+  /// must exist) with the given skin (> 0, model units). The projector must outlive this.
+  TrackedClosestPoints(const SurfaceProjector& projector, bool boundary, int count, double skin);
+  /// Closest point of point i, now at p. Throws std::invalid_argument if p is not finite.
+  Vec3 closest_point(int i, Vec3 p);
+  /// Sets a new skin; every list is gathered again at its next query.
+  void set_skin(double skin);
+
+ private:
+  struct Tracked {
+    Vec3 anchor;
+    bool valid = false;
+    std::vector<int> near;
+  };
+  const SurfaceProjector* projector_;
+  bool boundary_;
+  double skin_;
+  std::vector<Tracked> points_;
 };
 
 }  // namespace voussoir

@@ -172,6 +172,15 @@ struct AttemptStages {
   BuildResult build;
 };
 
+/// The mesh optimisation's options of an attempt with (K_E, K_D), without the time budget.
+MeshOptimizationOptions attempt_mesh_options(const RunOptions& o, int ke, int kd) {
+  MeshOptimizationOptions mo = o.mesh;
+  mo.edge_clusters = ke;
+  mo.dihedral_clusters = kd;
+  mo.max_surface_distance = o.max_surface_distance;  // enforced by the solver, then checked
+  return mo;
+}
+
 /// One attempt of the outer loop with (K_E, K_D): optimise the base mesh (unless asked not
 /// to) and build, into `made`; r collects the times and whether the budget stopped it.
 /// Throws what the stages throw.
@@ -182,10 +191,7 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
   PolyMesh base = r.base_mesh;
   if (o.optimize_mesh) {
     const auto t1 = Clock::now();
-    MeshOptimizationOptions mo = o.mesh;
-    mo.edge_clusters = ke;
-    mo.dihedral_clusters = kd;
-    mo.max_surface_distance = o.max_surface_distance;  // enforced by the solver, then checked
+    MeshOptimizationOptions mo = attempt_mesh_options(o, ke, kd);
     if (std::isfinite(o.time_budget_seconds))          // what is left of it, a little at least
       mo.time_budget_seconds = std::max(o.time_budget_seconds - since(start), 1e-3);
     made.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
@@ -364,7 +370,11 @@ void write_run_outputs(const RunOptions& o, const RunResult& r, const std::files
   w.comments = {r.remeshed ? "voussoir run: the tiling mapped onto the surface (ARAP)"
                            : "voussoir run: the input base mesh"};
   write_obj(dir / "base_mesh_remeshed.obj", r.base_mesh, w);
-  if (r.optimized) write_mesh_optimization_outputs(*r.optimized, o.mesh, dir);
+  if (r.optimized) {
+    const RunAttempt& a = r.attempts.at(r.result_attempt);
+    write_mesh_optimization_outputs(
+        *r.optimized, attempt_mesh_options(o, a.edge_clusters, a.dihedral_clusters), dir);
+  }
   write_build_outputs(r.build, dir);
   if (r.merge) write_merge_report(dir, *r.merge, o.merge, r.build.metrics);
   // Reports of an earlier run into the same directory that this one does not write (only

@@ -203,11 +203,15 @@ int ClosenessConstraints::append_rows(int first_row, std::vector<Eigen::Triplet<
 }
 
 void ClosenessConstraints::project(const Points& ax, Points& p) const {
-  const bool first = hints_.rows() != ax.rows();
-  if (first) hints_ = ax;
+  queried_ = ax;
+  closest_points_.resize(ax.rows(), 3);
+  const ClosenessConstraints* other =
+      reused_ && reused_->queried_.rows() == ax.rows() ? reused_.get() : nullptr;
   for_each_constraint(size(), [&](int c) {
-    const Eigen::RowVector3d q = closest_[target_set_[c]](ax.row(c), hints_.row(c));
-    hints_.row(c) = q;
+    const bool same = other && other->queried_.row(c) == ax.row(c);
+    const Eigen::RowVector3d q = same ? Eigen::RowVector3d(other->closest_points_.row(c))
+                                      : closest_[target_set_[c]](c, ax.row(c));
+    closest_points_.row(c) = q;
     const double d = (ax.row(c) - q).norm();
     if (radius_ == 0)
       p.row(c) = q;
@@ -216,6 +220,12 @@ void ClosenessConstraints::project(const Points& ax, Points& p) const {
     else
       p.row(c) = q + (ax.row(c) - q) * (radius_ / d);
   });
+}
+
+void ClosenessConstraints::reuse_queries_of(std::shared_ptr<const ClosenessConstraints> other) {
+  if (!other || other->points_ != points_ || other->target_set_ != target_set_)
+    throw std::invalid_argument("closeness: queries can only be shared by the same points");
+  reused_ = std::move(other);
 }
 
 void ClosenessConstraints::set_radius(double radius) {

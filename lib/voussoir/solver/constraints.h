@@ -84,14 +84,14 @@ Eigen::RowVector3d best_fit_normal(const Eigen::Ref<const Points>& centred);
 /// (Kabsch): from R^T is `from` turned onto `to`.
 Eigen::Matrix3d best_rotation(const Points& from, const Points& to);
 
-/// Point i is pulled to the closest point of a target set, given by a function from a point
-/// (and a hint: the previous answer, or the point itself the first time) to its closest point.
-/// Each constraint may use its own target set (an index into `closest`). One row per
-/// constraint: x_i. E_surf.
+/// Point i is pulled to the closest point of a target set, given by a function from the
+/// constraint's index c (so that the function may keep state per point, e.g. the surface near
+/// it; calls for distinct c may run concurrently) and the point to its closest point. Each
+/// constraint may use its own target set (an index into `closest`). One row per constraint:
+/// x_i. E_surf.
 class ClosenessConstraints : public ConstraintGroup {
  public:
-  using ClosestPoint = std::function<Eigen::RowVector3d(const Eigen::RowVector3d& p,
-                                                        const Eigen::RowVector3d& hint)>;
+  using ClosestPoint = std::function<Eigen::RowVector3d(int c, const Eigen::RowVector3d& p)>;
   /// points[c] is pulled toward closest[target_set[c]] (the functions must be thread-safe).
   ClosenessConstraints(std::vector<int> points, std::vector<int> target_set,
                        std::vector<ClosestPoint> closest);
@@ -105,13 +105,19 @@ class ClosenessConstraints : public ConstraintGroup {
   /// of that radius about its closest point, the nearest point of the set's offset by `radius`.
   /// 0 (the default) pulls every point onto its target set.
   void set_radius(double radius);
+  /// Takes a point's closest point from `other` (a group over the same points and target
+  /// sets) where other's last projection had the point at exactly the same place, instead
+  /// of querying again: two groups that pull the same points (the surface and the distance
+  /// bound) then query once per local step. Throws std::invalid_argument for another group.
+  void reuse_queries_of(std::shared_ptr<const ClosenessConstraints> other);
 
  private:
   double radius_ = 0;
   std::vector<int> points_, target_set_;
   std::vector<ClosestPoint> closest_;
   std::vector<int> offsets_;
-  mutable Points hints_;  // last answers, to speed up the next query
+  mutable Points queried_, closest_points_;  // the last projection's points and answers
+  std::shared_ptr<const ClosenessConstraints> reused_;
 };
 
 /// Point i is pulled to a fixed position (rows x_i, projections the positions): what keeps a
