@@ -121,12 +121,8 @@ TEST(PolygonShapeConstraints, RejectsLoopsWithoutATemplateOfTheirSize) {
 TEST(ClosenessConstraints, ProjectsThroughItsTargetSet) {
   // Target set 0: the plane z = 0; target set 1: the point (7, 7, 7).
   std::vector<ClosenessConstraints::ClosestPoint> sets = {
-      [](int, const Eigen::RowVector3d& q) {
-        return Eigen::RowVector3d(q[0], q[1], 0);
-      },
-      [](int, const Eigen::RowVector3d&) {
-        return Eigen::RowVector3d(7, 7, 7);
-      }};
+      [](int, const Eigen::RowVector3d& q) { return Eigen::RowVector3d(q[0], q[1], 0); },
+      [](int, const Eigen::RowVector3d&) { return Eigen::RowVector3d(7, 7, 7); }};
   ClosenessConstraints g({0, 1}, {0, 1}, sets);
   const Points x = rows({{1, 2, 3}, {0, 0, 0}});
   Points p(2, 3);
@@ -171,9 +167,7 @@ TEST(ClosenessConstraints, ReusesAnotherGroupsQueriesOfTheSamePoints) {
 // of the set offset by the radius).
 TEST(ClosenessConstraints, WithARadiusProjectsOntoTheOffsetSet) {
   std::vector<ClosenessConstraints::ClosestPoint> plane = {
-      [](int, const Eigen::RowVector3d& q) {
-        return Eigen::RowVector3d(q[0], q[1], 0);
-      }};
+      [](int, const Eigen::RowVector3d& q) { return Eigen::RowVector3d(q[0], q[1], 0); }};
   ClosenessConstraints g({0, 1, 2}, {0, 0, 0}, plane);
   g.set_radius(0.5);
   const Points x = rows({{1, 2, 0.25}, {1, 2, -3}, {4, 5, 0.5}});

@@ -40,13 +40,13 @@ struct RandomProblem {
     solver.add_group(std::make_shared<HingeAngleConstraints>(hinges, angles), 0.5);
     solver.add_group(std::make_shared<LaplacianConstraints>(points, neighbours), 0.1);
     // Closeness to the plane z = 0 (a fixed target set; its nearest point is exact).
-    solver.add_group(std::make_shared<ClosenessConstraints>(
-                         points, std::vector<int>(n, 0),
-                         std::vector<ClosenessConstraints::ClosestPoint>{
-                             [](int, const Eigen::RowVector3d& q) {
-                               return Eigen::RowVector3d(q[0], q[1], 0);
-                             }}),
-                     0.3);
+    solver.add_group(
+        std::make_shared<ClosenessConstraints>(
+            points, std::vector<int>(n, 0),
+            std::vector<ClosenessConstraints::ClosestPoint>{[](int, const Eigen::RowVector3d& q) {
+              return Eigen::RowVector3d(q[0], q[1], 0);
+            }}),
+        0.3);
   }
 };
 

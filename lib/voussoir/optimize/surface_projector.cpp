@@ -99,7 +99,8 @@ struct Bound {
 template <class Primitive>
 Bound bounding_sphere(const Primitive& t, int vertices) {
   double x = 0, y = 0, z = 0;
-  for (int k = 0; k < vertices; ++k) x += t.vertex(k).x(), y += t.vertex(k).y(), z += t.vertex(k).z();
+  for (int k = 0; k < vertices; ++k)
+    x += t.vertex(k).x(), y += t.vertex(k).y(), z += t.vertex(k).z();
   const P3 c(x / vertices, y / vertices, z / vertices);
   double r2 = 0;
   for (int k = 0; k < vertices; ++k) r2 = std::max(r2, CGAL::squared_distance(c, t.vertex(k)));

@@ -192,7 +192,7 @@ RunAttempt attempt(const RunOptions& o, const PolyMesh& surface, RunAttempt a, R
   if (o.optimize_mesh) {
     const auto t1 = Clock::now();
     MeshOptimizationOptions mo = attempt_mesh_options(o, ke, kd);
-    if (std::isfinite(o.time_budget_seconds))          // what is left of it, a little at least
+    if (std::isfinite(o.time_budget_seconds))  // what is left of it, a little at least
       mo.time_budget_seconds = std::max(o.time_budget_seconds - since(start), 1e-3);
     made.optimized = optimize_mesh(r.base_mesh, surface, mo, progress);
     r.stopped_by_budget = r.stopped_by_budget || made.optimized->stopped_by_time_budget;
