@@ -118,11 +118,18 @@ Runner add_optimize_mesh_command(CLI::App& app) {
                   "the six weights λ1..λ6: edge, dihedral, planarity, surface, smoothness, polygon "
                   "(default 1 2 1 1 1 1, the paper's)")
       ->expected(6);
-  cmd->add_option(
-         "--tolerance", o.relative_tolerance,
-         "stop a solve when the energy decreases by less than this fraction (default 1e-6)")
+  cmd->add_option("--tolerance", o.relative_tolerance,
+                  "stop a planarizing solve when the energy decreases by less than this fraction "
+                  "(default 1e-6)")
       ->check(non_negative_number());
-  cmd->add_option("--max-iterations", o.max_iterations, "iteration cap of each solve (default 500)")
+  cmd->add_option("--max-iterations", o.max_iterations,
+                  "iteration cap of each planarizing solve (default 500)")
+      ->check(whole_number_at_least(1, ">= 1"));
+  cmd->add_option("--round-tolerance", o.round_relative_tolerance,
+                  "the same for the solve of each E1 and E2 round (default 1e-4)")
+      ->check(non_negative_number());
+  cmd->add_option("--round-iterations", o.round_max_iterations,
+                  "iteration cap of each E1 and E2 round's solve (default 100)")
       ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--max-rounds", o.max_rounds,
                   "re-clustering rounds per stage at most (default 10)")

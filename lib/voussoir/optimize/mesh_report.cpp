@@ -54,6 +54,8 @@ std::string mesh_optimization_to_json(const MeshOptimizationResult& r,
                       o.weights.surface, o.weights.smoothness, o.weights.polygon};
   params["relative_tolerance"] = o.relative_tolerance;
   params["max_iterations"] = o.max_iterations;
+  params["round_relative_tolerance"] = o.round_relative_tolerance;
+  params["round_max_iterations"] = o.round_max_iterations;
   params["max_rounds"] = o.max_rounds;
   params["target_tolerance"] = o.target_tolerance;
   params["e2_polygon_tolerance"] = detail::number_or_inf(o.e2_polygon_tolerance);

@@ -351,9 +351,9 @@ void check_options(const MeshOptimizationOptions& o) {
   if (!(w.surface > 0))
     throw std::invalid_argument(
         "the surface weight (λ4) must be positive: it is what keeps every vertex determined");
-  if (!(o.relative_tolerance >= 0))
+  if (!(o.relative_tolerance >= 0) || !(o.round_relative_tolerance >= 0))
     throw std::invalid_argument("the relative tolerance must be non-negative");
-  if (o.max_iterations < 1 || o.max_rounds < 1)
+  if (o.max_iterations < 1 || o.round_max_iterations < 1 || o.max_rounds < 1)
     throw std::invalid_argument("iteration and round limits must be at least 1");
   if (!(o.max_surface_distance > 0))
     throw std::invalid_argument("the surface distance bound must be positive (or infinite)");
@@ -385,6 +385,8 @@ constexpr double kAnchorWeight = 1;
 /// The convexity constraints' weight over the planarity weight, at least, and over the
 /// planarizing factor's.
 constexpr double kConvexityFactor = 1e4;
+/// Iterations between two progress reports of a solve.
+constexpr int kProgressEvery = 5;
 /// How far (in mean edge lengths) a vertex moves before the triangles near it are gathered
 /// again (TrackedClosestPoints; the answers do not depend on it, only the time).
 constexpr double kTrackingSkin = 0.1;
@@ -563,12 +565,17 @@ class MeshOptimizer {
     MeshSolveRecord rec;
     rec.stage = stage;
     rec.round = round;
+    const bool clustering = stage == "E1" || stage == "E2";
     solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
-    if (stage == "E1" || stage == "E2") solve_options.stop = [this] { return out_of_time(); };
+    if (clustering) {
+      solve_options = {options_.round_relative_tolerance, options_.round_max_iterations};
+      solve_options.stop = [this] { return out_of_time(); };
+    }
     const solver::SolveReport r = solver_.solve(x_, solve_options, [&](int it, double energy) {
-      if (progress_)
-        progress_->report({fmt::format("optimize-mesh {}", stage), it, options_.max_iterations,
-                           fmt::format("round {}, energy {:.4g}", round, energy)});
+      if (progress_ && it % kProgressEvery == 0)
+        progress_->report({fmt::format("optimize-mesh {}", stage), it, solve_options.max_iterations,
+                           fmt::format("round {}, energy {:.4g}, {}", round, energy,
+                                       time_left(stage, round, it))});
     });
     rec.iterations = r.iterations;
     rec.converged = r.converged;
@@ -577,6 +584,36 @@ class MeshOptimizer {
     result_.energy_trace.insert(result_.energy_trace.end(), r.energy.begin(), r.energy.end());
     result_.iterations += r.iterations;
     return rec;
+  }
+
+  /// "about 12 s left": what is left of the schedule at the pace so far, in a solve of
+  /// `stage`, round `round`, iteration `it`. E1 and E2 rounds are counted up to max_rounds
+  /// (stages often end earlier) at the mean iterations of their rounds so far; the planarizing
+  /// solves (up to kPlanarizeRounds) at the mean of theirs, or half the cap before the first.
+  std::string time_left(const std::string& stage, int round, int it) const {
+    const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - start_;
+    const int done = result_.iterations + it;
+    if (done == 0) return "estimating the time left";
+    int rounds = 0, round_iterations = 0, solves = 0, solve_iterations = 0;
+    for (const MeshSolveRecord& rec : result_.solves) {
+      const bool clustering = rec.stage == "E1" || rec.stage == "E2";
+      (clustering ? rounds : solves) += 1;
+      (clustering ? round_iterations : solve_iterations) += rec.iterations;
+    }
+    const double per_round =
+        rounds > 0 ? double(round_iterations) / rounds : options_.round_max_iterations;
+    const double per_solve =
+        solves > 0 ? double(solve_iterations) / solves : 0.5 * options_.max_iterations;
+    const int max_rounds = options_.max_rounds;
+    double left = 0;
+    if (stage == "E1" || stage == "E2") {
+      const int later =
+          max_rounds - round + (stage == "E1" && options_.polygon_stage ? max_rounds : 0);
+      left = later * per_round + std::max(0.0, per_round - it) + 2 * per_solve;
+    } else {
+      left = (kPlanarizeRounds - round) * per_solve + std::max(0.0, per_solve - it);
+    }
+    return fmt::format("about {:.0f} s left", left * spent.count() / done);
   }
 
   /// Distance of vertex v at x_ to its closeness target (surface, or boundary polyline).
@@ -704,8 +741,9 @@ class MeshOptimizer {
       if (progress_)
         progress_->report(
             {fmt::format("optimize-mesh {}", name), round, options_.max_rounds,
-             fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes", round,
-                         rec.iterations, rec.energy_end, rec.label_changes)},
+             fmt::format("round {} done: {} iterations, energy {:.4g}, {} cluster changes, {}",
+                         round, rec.iterations, rec.energy_end, rec.label_changes,
+                         time_left(name, round + 1, 0))},
             true);
       if (rec.label_changes == 0 && rec.convexity_added == 0 &&
           rec.target_shift <= options_.target_tolerance && rec.beyond_bound == 0)

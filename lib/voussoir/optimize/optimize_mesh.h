@@ -34,9 +34,15 @@ struct MeshOptimizationOptions {
   int edge_clusters = 1;      ///< K_E
   int dihedral_clusters = 1;  ///< K_D
   MeshEnergyWeights weights;
-  /// Stopping rule of each solve: relative energy decrease per iteration, and an iteration cap.
+  /// Stopping rule of the planarizing (and fallback) solves: relative energy decrease per
+  /// iteration, and an iteration cap.
   double relative_tolerance = 1e-6;
   int max_iterations = 500;
+  /// The same for each E1 and E2 round, whose targets the next round moves anyway: solved
+  /// loosely, the rounds re-cluster as often at a fraction of the iterations (on Table 1's
+  /// inputs, K_S as low at the same fidelity; docs/optimize.md).
+  double round_relative_tolerance = 1e-4;
+  int round_max_iterations = 100;
   /// Largest number of re-clustering rounds in each stage (E1, then E2). A stage ends when a
   /// round changes no cluster assignment and moves no centroid by more than target_tolerance
   /// (edge lengths as a fraction of the mean edge length, dihedral angles in degrees).

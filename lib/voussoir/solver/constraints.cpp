@@ -39,11 +39,11 @@ void check_targets(const std::string& what, std::size_t expected,
 // Runs body(c) for c in [0, count), in parallel when there is enough work.
 template <class Body>
 void for_each_constraint(int count, const Body& body) {
-  if (count < 512) {
+  if (count < 128) {
     for (int c = 0; c < count; ++c) body(c);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<int>(0, count, 256), [&](const tbb::blocked_range<int>& r) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, count, 64), [&](const tbb::blocked_range<int>& r) {
     for (int c = r.begin(); c != r.end(); ++c) body(c);
   });
 }
