@@ -6,11 +6,13 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "support/data_dirs.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/optimize/optimize_mesh.h"
+#include "voussoir/pipeline/run.h"
 
 namespace fs = std::filesystem;
 
@@ -44,6 +46,55 @@ void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) 
   state.counters["iterations"] = iterations;
 }
 
+// Remeshes the authors' Model/Blob.obj with the 6^3 tiling at `scale` (as `voussoir run
+// --surface Model/Blob.obj --tiling 6^3 --scale S`, without optimizing or merging).
+struct BlobInput {
+  voussoir::PolyMesh surface, base;
+};
+
+BlobInput remeshed_blob(double scale) {
+  const fs::path path = data_dir() / "Model" / "Blob.obj";
+  if (!fs::exists(path)) return {};
+  voussoir::RunOptions o;
+  o.surface = voussoir::read_obj(path).mesh;
+  o.tiling_name = "6^3";
+  o.placement.scale = scale;
+  o.thickness = 0.02;
+  o.edge_clusters = 1;
+  o.dihedral_clusters = 6;
+  o.optimize_mesh = false;
+  o.merge_clusters = false;
+  o.analyze = false;
+  const voussoir::RunResult r = voussoir::run_pipeline(o);
+  return {o.surface, r.base_mesh};
+}
+
+// The optimize-mesh stage of `voussoir run` on Table 1's Fig. 16 Blob rows 17-20 (K_E 1,
+// K_D 6, the run's bounds): the base mesh remeshed at the scale that gives the row's N, then
+// optimize_mesh() alone timed, against the paper's optim. mesh time of the row (counter
+// paper_s, Table 1's minutes x 60).
+void BM_OptimizeBlobRun(benchmark::State& state, double scale, double paper_seconds) {
+  static std::map<double, BlobInput> cache;
+  if (!cache.count(scale)) cache[scale] = remeshed_blob(scale);
+  const BlobInput& in = cache[scale];
+  if (in.base.faces.empty()) {
+    state.SkipWithError("missing Model/Blob.obj: set VOUSSOIR_DATA_DIR to ../shared/data/upstream");
+    return;
+  }
+  voussoir::MeshOptimizationOptions o;
+  o.edge_clusters = 1;
+  o.dihedral_clusters = 6;
+  int iterations = 0;
+  for (auto _ : state) {
+    const voussoir::MeshOptimizationResult r = voussoir::optimize_mesh(in.base, in.surface, o);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.mesh.vertices.data());
+  }
+  state.counters["faces"] = static_cast<double>(in.base.faces.size());
+  state.counters["iterations"] = iterations;
+  state.counters["paper_s"] = paper_seconds;
+}
+
 }  // namespace
 
 // Table 1's K_E, K_D for the rows that have these inputs (Peanut has no row: 1, 6 like Blob).
@@ -66,6 +117,21 @@ BENCHMARK_CAPTURE(BM_OptimizeMesh, Peanut_F1002, "Peanut_4^4_F1002.obj", 1, 6)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_OptimizeMesh, Blob_F10011, "Blob_6^3_F10011.obj", 1, 6)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Scales 0.059 sqrt(259 / N) for Table 1's N 251, 750, 2286, 5631 (as scripts/fig16
+// --table1-blob); the paper's optim. mesh 0.012, 0.027, 0.263, 5.080 min.
+BENCHMARK_CAPTURE(BM_OptimizeBlobRun, BlobRun_N251, 0.0599, 0.72)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeBlobRun, BlobRun_N750, 0.0347, 1.62)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeBlobRun, BlobRun_N2286, 0.0199, 15.78)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_OptimizeBlobRun, BlobRun_N5631, 0.0127, 304.8)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -126,10 +126,11 @@ Runner add_optimize_mesh_command(CLI::App& app) {
                   "iteration cap of each planarizing solve (default 500)")
       ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--round-tolerance", o.round_relative_tolerance,
-                  "the same for the solve of each E1 and E2 round (default 1e-4)")
+                  "the same for the solve of each E1 and E2 round (default 1e-6; 1e-4 with "
+                  "--round-iterations 100 is 2-3 times faster, less clustered)")
       ->check(non_negative_number());
   cmd->add_option("--round-iterations", o.round_max_iterations,
-                  "iteration cap of each E1 and E2 round's solve (default 100)")
+                  "iteration cap of each E1 and E2 round's solve (default 500)")
       ->check(whole_number_at_least(1, ">= 1"));
   cmd->add_option("--max-rounds", o.max_rounds,
                   "re-clustering rounds per stage at most (default 10)")

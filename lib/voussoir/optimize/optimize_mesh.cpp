@@ -568,7 +568,8 @@ class MeshOptimizer {
     const bool clustering = stage == "E1" || stage == "E2";
     solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
     if (clustering) {
-      solve_options = {options_.round_relative_tolerance, options_.round_max_iterations};
+      solve_options.relative_tolerance = options_.round_relative_tolerance;
+      solve_options.max_iterations = options_.round_max_iterations;
       solve_options.stop = [this] { return out_of_time(); };
     }
     const solver::SolveReport r = solver_.solve(x_, solve_options, [&](int it, double energy) {

@@ -38,11 +38,11 @@ struct MeshOptimizationOptions {
   /// iteration, and an iteration cap.
   double relative_tolerance = 1e-6;
   int max_iterations = 500;
-  /// The same for each E1 and E2 round, whose targets the next round moves anyway: solved
-  /// loosely, the rounds re-cluster as often at a fraction of the iterations (on Table 1's
-  /// inputs, K_S as low at the same fidelity; docs/optimize.md).
-  double round_relative_tolerance = 1e-4;
-  int round_max_iterations = 100;
+  /// The same for each E1 and E2 round. Looser rounds (1e-4, 100: 2-3 times fewer
+  /// iterations) cluster less tightly: on Table 1's inputs the paper's merge rule gives about
+  /// the same K_S, but joins by shape find fewer congruent elements (docs/optimize-mesh.md).
+  double round_relative_tolerance = 1e-6;
+  int round_max_iterations = 500;
   /// Largest number of re-clustering rounds in each stage (E1, then E2). A stage ends when a
   /// round changes no cluster assignment and moves no centroid by more than target_tolerance
   /// (edge lengths as a fraction of the mean edge length, dihedral angles in degrees).

@@ -416,6 +416,16 @@ void turn_wings_to(Eigen::Matrix<double, 4, 3>& x, const dmath::SinCos& target) 
   x.row(3) = e0 + turned(db, t, cb, sb);
 }
 
+// Whether hinge_gradient() succeeds at q (the same arithmetic, without the gradient).
+bool hinge_is_regular(const Eigen::Matrix<double, 4, 3>& q) {
+  const Eigen::RowVector3d e0 = q.row(0), axis = q.row(1) - e0;
+  const double len2 = axis.squaredNorm();
+  if (!(len2 > 0)) return false;
+  const Eigen::RowVector3d da = q.row(2) - e0, db = q.row(3) - e0;
+  const double sa = da.dot(axis) / len2, sb = db.dot(axis) / len2;
+  return (da - sa * axis).squaredNorm() > 0 && (db - sb * axis).squaredNorm() > 0;
+}
+
 }  // namespace
 
 void HingeAngleConstraints::project(const Points& ax, Points& p) const {
@@ -423,7 +433,7 @@ void HingeAngleConstraints::project(const Points& ax, Points& p) const {
     const Eigen::Matrix<double, 4, 3> q = ax.middleRows(4 * c, 4);
     Eigen::Matrix<double, 4, 3> grad;
     dmath::SinCos alpha;
-    if (!hinge_gradient(q, alpha, grad)) {  // degenerate hinge: nothing sensible to do
+    if (!hinge_is_regular(q)) {  // degenerate hinge: nothing sensible to do
       p.middleRows(4 * c, 4) = q;
       return;
     }

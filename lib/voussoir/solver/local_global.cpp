@@ -1,5 +1,6 @@
 #include "voussoir/solver/local_global.h"
 
+#include <tbb/parallel_for.h>
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 #include <cmath>
@@ -19,8 +20,9 @@ struct LocalGlobalSolver::Impl {
   std::vector<Group> groups;
   // Assembled system, valid while !dirty.
   bool dirty = true;
-  Eigen::SparseMatrix<double, Eigen::RowMajor> a;  // all rows, unweighted
-  Eigen::SparseMatrix<double> at_w;                // A^T W
+  Eigen::SparseMatrix<double, Eigen::RowMajor> a;          // all rows, unweighted
+  Eigen::SparseMatrix<double> at_w;                        // A^T W
+  Eigen::SparseMatrix<double, Eigen::RowMajor> at_w_rows;  // the same, row by row
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky;
   int total_rows = 0;
   Eigen::VectorXd row_weights;  // lambda * w_c of every row, as factorised
@@ -59,6 +61,7 @@ struct LocalGlobalSolver::Impl {
     row_weights = current_row_weights();
     const Eigen::VectorXd& w = row_weights;
     at_w = Eigen::SparseMatrix<double>(a.transpose()) * w.asDiagonal();
+    at_w_rows = at_w;
     const Eigen::SparseMatrix<double> m = at_w * a;
     cholesky.compute(m);
     if (cholesky.info() != Eigen::Success)
@@ -149,6 +152,35 @@ void LocalGlobalSolver::set_lambda(int g, double lambda) {
 
 namespace {
 
+// m x, row by row in parallel. Each row sums its entries in their stored order from zero, as
+// Eigen's own (serial) product does for a row-major matrix: the same bits on any thread count.
+Points times(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m, const Points& x) {
+  Points y(m.rows(), 3);
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, m.rows(), 512),
+                    [&](const tbb::blocked_range<Eigen::Index>& range) {
+                      for (Eigen::Index r = range.begin(); r != range.end(); ++r) {
+                        Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+                        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m, r);
+                             it; ++it)
+                          sum += it.value() * x.row(it.index());
+                        y.row(r) = sum;
+                      }
+                    });
+  return y;
+}
+
+// The three coordinates' solves of the global step, side by side (each column's arithmetic is
+// its own, as in one solve of all three).
+Points solve_columns(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& cholesky,
+                     const Points& rhs) {
+  Points g(rhs.rows(), 3);
+  tbb::parallel_for(0, 3, [&](int c) {
+    const Eigen::VectorXd column = rhs.col(c);
+    g.col(c) = cholesky.solve(column);
+  });
+  return g;
+}
+
 // Anderson acceleration (type II) of the fixed-point map x -> G(x) = global(local(x)), as
 // Peng et al. 2018 ("Anderson Acceleration for Geometry Optimization and Physics
 // Simulation") apply it to local/global solvers: from the last m pairs (G(x_i), residual
@@ -195,7 +227,7 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
     s.assemble();
     ++report.factorizations;
   }
-  Points ax = s.a * x;
+  Points ax = times(s.a, x);
   Points p(s.total_rows, 3), previous, trial_p(s.total_rows, 3), trial_x(s.n, 3);
   std::vector<double> trial_groups;
   double energy = s.local_step(ax, p, nullptr, report.group_energy);
@@ -203,8 +235,7 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
   Anderson anderson(options.anderson_history);
   for (int it = 0; it < options.max_iterations; ++it) {
     // Global step: (A^T W A) X = A^T W P, three right-hand sides.
-    const Eigen::MatrixX3d rhs = s.at_w * p;
-    const Points g = s.cholesky.solve(rhs);
+    const Points g = solve_columns(s.cholesky, times(s.at_w_rows, p));
     previous = p;
     double next = 0;
     bool accepted = false;
@@ -212,7 +243,7 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
       const Eigen::VectorXd accelerated = anderson.next(flat(g), flat(g) - flat(x));
       if ((accelerated - flat(g)).squaredNorm() > 0) {
         trial_x = Eigen::Map<const Points>(accelerated.data(), s.n, 3);
-        ax = s.a * trial_x;
+        ax = times(s.a, trial_x);
         const double e = s.local_step(ax, trial_p, &previous, trial_groups);
         if (std::isfinite(e) && e <= energy) {  // keep the energy non-increasing
           x = trial_x;
@@ -234,12 +265,12 @@ SolveReport LocalGlobalSolver::solve(Points& x, const SolveOptions& options,
       const Points kept = x;
       const std::vector<double> kept_groups = report.group_energy;
       x = g;
-      ax = s.a * x;
+      ax = times(s.a, x);
       next = s.local_step(ax, p, &previous, report.group_energy);
       if (!(next <= energy)) {
         x = kept;
         p = previous;
-        ax = s.a * x;
+        ax = times(s.a, x);
         report.group_energy = kept_groups;
         next = energy;
       }
