@@ -91,6 +91,7 @@ void BM_OptimizeBlobRun(benchmark::State& state, double scale, double paper_seco
     benchmark::DoNotOptimize(r.mesh.vertices.data());
   }
   state.counters["faces"] = static_cast<double>(in.base.faces.size());
+  state.counters["vertices"] = static_cast<double>(in.base.vertices.size());
   state.counters["iterations"] = iterations;
   state.counters["paper_s"] = paper_seconds;
 }

@@ -9,7 +9,8 @@ iteration), sorted by faces, and the slopes of least-squares lines through log(s
 log(iterations) against log(faces): seconds ~ faces^slope. With --plot, also draws both on
 log-log axes (matplotlib). Values are the medians over repetitions (the "median" aggregates;
 the median of the single runs when there are no aggregates). Benchmarks that were skipped are
-listed with their messages.
+listed with their messages. The Blob runs at Table 1's Fig. 16 sizes (counter paper_s) get a
+table of their own, against the paper's time, and stay out of the slopes.
 """
 
 import argparse
@@ -41,7 +42,7 @@ def collect(benchmarks):
             t = statistics.median(seconds(r) for r in runs[name])
         rows.append({"case": name.split("/")[-1], "faces": int(b["faces"]),
                      "vertices": int(b["vertices"]), "iterations": int(b["iterations"]),
-                     "seconds": t})
+                     "seconds": t, "paper_s": b.get("paper_s")})
     rows.sort(key=lambda r: r["faces"])
     return rows, skipped
 
@@ -62,6 +63,16 @@ def table(rows):
         per = 1e3 * r["seconds"] / r["iterations"] if r["iterations"] else float("nan")
         lines.append(f"| {r['case']} | {r['faces']} | {r['vertices']} | {r['iterations']} | "
                      f"{r['seconds']:.2f} | {per:.2f} |")
+    return "\n".join(lines)
+
+
+def paper_table(rows):
+    """The Blob runs at Table 1's Fig. 16 sizes against the paper's optim. mesh time."""
+    lines = ["| case | faces | iterations | median s | paper s | ours / paper |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['faces']} | {r['iterations']} | {r['seconds']:.2f} | "
+                     f"{r['paper_s']:.2f} | {r['seconds'] / r['paper_s']:.1f} |")
     return "\n".join(lines)
 
 
@@ -92,9 +103,15 @@ def main():
     args = parser.parse_args()
     with open(args.json, encoding="utf-8") as f:
         rows, skipped = collect(json.load(f).get("benchmarks", []))
-    if not rows:
+    blob_runs = [r for r in rows if r["paper_s"]]
+    rows = [r for r in rows if not r["paper_s"]]
+    if not rows and not blob_runs:
         print("optimize_mesh_bench_table: no benchmark ran", file=sys.stderr)
         return 1
+    if blob_runs:
+        print(paper_table(blob_runs) + "\n")
+    if not rows:
+        return 0
     print(table(rows))
     s_time = s_iter = float("nan")
     if len(rows) >= 2:

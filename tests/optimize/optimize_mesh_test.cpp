@@ -69,6 +69,29 @@ TEST(OptimizeMesh, JitteredFlatGridBecomesRegular) {
     EXPECT_LT(norm(r.mesh.vertices[v] - plane.vertices[v]), 0.03) << v;
 }
 
+// Progress tells the stage, the round and the time left, and reporting changes nothing.
+TEST(OptimizeMesh, ProgressNamesStageRoundAndTimeLeft) {
+  struct Recorder : Progress {
+    std::vector<ProgressEvent> events;
+    void report(const ProgressEvent& e, bool) override { events.push_back(e); }
+  } recorder;
+  const PolyMesh jittered = grid(6, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  const MeshOptimizationResult with = optimize_mesh(jittered, jittered, o, &recorder);
+  const MeshOptimizationResult without = optimize_mesh(jittered, jittered, o);
+  EXPECT_EQ(with.mesh.vertices, without.mesh.vertices);
+  bool e1 = false, e2 = false;
+  for (const ProgressEvent& e : recorder.events) {
+    e1 = e1 || e.stage == "optimize-mesh E1";
+    e2 = e2 || e.stage == "optimize-mesh E2";
+    EXPECT_NE(e.message.find("round "), std::string::npos) << e.message;
+    EXPECT_NE(e.message.find(" s left"), std::string::npos) << e.message;
+  }
+  EXPECT_TRUE(e1 && e2);
+}
+
 TEST(OptimizeMesh, CylinderPatchStaysPlanarAndClose) {
   const PolyMesh jittered = grid(6, 0.15, 4.0);
   MeshOptimizationOptions o;

@@ -246,6 +246,11 @@ TEST(RunCli, RunsFromAModelRemeshedBaseMesh) {
   EXPECT_EQ(result.at("K_D").get<int>(), 6);
   EXPECT_TRUE(result.at("eq3").get<bool>());
   EXPECT_LE(result.at("K_S").get<int>(), run.at("attempts")[0].at("K_S").get<int>());
+  // The optimization's record names the options it ran with (the attempt's K_E and K_D).
+  const json optimized = json::parse(read_text(out / "optimize_mesh.json")).at("parameters");
+  EXPECT_EQ(optimized.at("K_E").get<int>(), 4);
+  EXPECT_EQ(optimized.at("K_D").get<int>(), 6);
+  EXPECT_EQ(optimized.at("max_surface_distance_h").get<double>(), 0.5);
   for (const char* name : kRunFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   EXPECT_FALSE(fs::exists(out / "surface.obj")) << "not remeshed";
   EXPECT_FALSE(fs::exists(out / "tiling_placed.obj")) << "not remeshed";
