@@ -23,6 +23,24 @@ fs::path data_dir() {
       voussoir::support::default_data_dir());
 }
 
+// Times optimize_mesh(base, surface) with K_E, K_D and the default bounds, and records the
+// mesh's size and the iterations as counters.
+void time_optimization(benchmark::State& state, const voussoir::PolyMesh& base,
+                       const voussoir::PolyMesh& surface, int ke, int kd) {
+  voussoir::MeshOptimizationOptions o;
+  o.edge_clusters = ke;
+  o.dihedral_clusters = kd;
+  int iterations = 0;
+  for (auto _ : state) {
+    const voussoir::MeshOptimizationResult r = voussoir::optimize_mesh(base, surface, o);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.mesh.vertices.data());
+  }
+  state.counters["faces"] = static_cast<double>(base.faces.size());
+  state.counters["vertices"] = static_cast<double>(base.vertices.size());
+  state.counters["iterations"] = iterations;
+}
+
 void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) {
   const fs::path path = data_dir() / "Model_remeshed" / file;
   if (!fs::exists(path)) {
@@ -32,18 +50,7 @@ void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) 
     return;
   }
   const voussoir::ObjData obj = voussoir::read_obj(path);
-  voussoir::MeshOptimizationOptions o;
-  o.edge_clusters = ke;
-  o.dihedral_clusters = kd;
-  int iterations = 0;
-  for (auto _ : state) {
-    const voussoir::MeshOptimizationResult r = voussoir::optimize_mesh(obj.mesh, obj.mesh, o);
-    iterations = r.iterations;
-    benchmark::DoNotOptimize(r.mesh.vertices.data());
-  }
-  state.counters["faces"] = static_cast<double>(obj.mesh.faces.size());
-  state.counters["vertices"] = static_cast<double>(obj.mesh.vertices.size());
-  state.counters["iterations"] = iterations;
+  time_optimization(state, obj.mesh, obj.mesh, ke, kd);
 }
 
 // Remeshes the authors' Model/Blob.obj with the 6^3 tiling at `scale` (as `voussoir run
@@ -81,18 +88,7 @@ void BM_OptimizeBlobRun(benchmark::State& state, double scale, double paper_seco
     state.SkipWithError("missing Model/Blob.obj: set VOUSSOIR_DATA_DIR to ../shared/data/upstream");
     return;
   }
-  voussoir::MeshOptimizationOptions o;
-  o.edge_clusters = 1;
-  o.dihedral_clusters = 6;
-  int iterations = 0;
-  for (auto _ : state) {
-    const voussoir::MeshOptimizationResult r = voussoir::optimize_mesh(in.base, in.surface, o);
-    iterations = r.iterations;
-    benchmark::DoNotOptimize(r.mesh.vertices.data());
-  }
-  state.counters["faces"] = static_cast<double>(in.base.faces.size());
-  state.counters["vertices"] = static_cast<double>(in.base.vertices.size());
-  state.counters["iterations"] = iterations;
+  time_optimization(state, in.base, in.surface, 1, 6);
   state.counters["paper_s"] = paper_seconds;
 }
 
