@@ -15,7 +15,7 @@ struct PolygonClusterOptions {
   /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length. The
   /// default, infinity, groups polygons by their edge-cluster IDs alone, as the authors' code
   /// counts K_F: on Table 1 it gives fewer templates with Eq. 3 than 0.05 (with joins by shape,
-  /// 163 templates in all, 17 rows at or below the paper's, against 277 and 16).
+  /// 176 templates in all, 17 rows at or below the paper's, against 277 and 16).
   double tolerance = std::numeric_limits<double>::infinity();
 };
 

@@ -199,12 +199,22 @@ class Anderson {
     if (k == 0) return g;
     Eigen::MatrixXd df(f.size(), k), dg(g.size(), k);
     for (int i = 0; i < k; ++i) df.col(i) = f_[i + 1] - f_[i], dg.col(i) = g_[i + 1] - g_[i];
-    // Least squares min |f - dF theta| by the normal equations, lightly regularised.
-    Eigen::MatrixXd m = df.transpose() * df;
+    // Least squares min |f - dF theta| by the normal equations, lightly regularised. Each
+    // entry is one dot product, not a matrix product: Eigen blocks those by the CPU's cache
+    // sizes, read at run time, so their sums (and the whole solve) would differ between
+    // processors.
+    Eigen::MatrixXd m(k, k);
+    Eigen::VectorXd rhs(k);
+    for (int i = 0; i < k; ++i) {
+      for (int j = 0; j <= i; ++j) m(i, j) = m(j, i) = df.col(i).dot(df.col(j));
+      rhs[i] = df.col(i).dot(f);
+    }
     m.diagonal().array() += 1e-10 * (m.diagonal().maxCoeff() + 1e-300);
-    const Eigen::VectorXd theta = m.ldlt().solve(df.transpose() * f);
+    const Eigen::VectorXd theta = m.ldlt().solve(rhs);
     if (!theta.allFinite()) return g;
-    return g - dg * theta;
+    Eigen::VectorXd accelerated = g;
+    for (int i = 0; i < k; ++i) accelerated -= theta[i] * dg.col(i);
+    return accelerated;
   }
 
  private:
