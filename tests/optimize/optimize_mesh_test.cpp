@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -67,6 +69,24 @@ TEST(OptimizeMesh, JitteredFlatGridBecomesRegular) {
   // 0.28 away).
   for (std::size_t v = 0; v < plane.vertices.size(); ++v)
     EXPECT_LT(norm(r.mesh.vertices[v] - plane.vertices[v]), 0.03) << v;
+}
+
+// The result does not depend on the CPU's cache sizes, which Eigen reads at run time to block
+// its dense matrix products (docs/determinism.md): the same bits with tiny and large caches.
+TEST(OptimizeMesh, SameBitsWhateverTheCacheSizes) {
+  const PolyMesh jittered = grid(12, 0.15, 4.0);
+  MeshOptimizationOptions o;
+  o.edge_clusters = 2;
+  o.dihedral_clusters = 2;
+  std::ptrdiff_t l1 = 0, l2 = 0, l3 = 0;
+  Eigen::internal::manage_caching_sizes(Eigen::GetAction, &l1, &l2, &l3);
+  Eigen::setCpuCacheSizes(1024, 4096, 16384);
+  const MeshOptimizationResult small = optimize_mesh(jittered, jittered, o);
+  Eigen::setCpuCacheSizes(1 << 20, 1 << 23, 1 << 26);
+  const MeshOptimizationResult large = optimize_mesh(jittered, jittered, o);
+  Eigen::setCpuCacheSizes(l1, l2, l3);
+  EXPECT_EQ(small.iterations, large.iterations);
+  EXPECT_EQ(small.mesh.vertices, large.mesh.vertices);
 }
 
 // Progress tells the stage, the round and the time left, and reporting changes nothing.
