@@ -131,10 +131,6 @@ TEST(SurfaceProjector, BoundaryProjectionOfInteriorPointGoesToNearestBoundaryEdg
   expect_vec_near(projector.closest_boundary_point({1.1, 1.7, 0}), {1.1, 2, 0}, 1e-15);
   // Near the interior vertex (1, 1), which is not on the boundary.
   expect_vec_near(projector.closest_boundary_point({1.05, 0.9, 0}), {1.05, 0, 0}, 1e-15);
-  // Hinted: same answer from a poor hint and from an off-boundary hint.
-  expect_vec_near(projector.closest_boundary_point({0.5, 0.8, 0.3}, {2, 2, 0}), {0, 0.8, 0}, 1e-15);
-  expect_vec_near(projector.closest_boundary_point({0.5, 0.8, 0.3}, {0.5, 0.8, 0.3}), {0, 0.8, 0},
-                  1e-15);
 }
 
 TEST(SurfaceProjector, ClosedCubeHasNoBoundary) {
@@ -143,37 +139,9 @@ TEST(SurfaceProjector, ClosedCubeHasNoBoundary) {
   EXPECT_FALSE(projector.has_boundary());
   EXPECT_EQ(projector.boundary_segment_count(), 0);
   EXPECT_THROW(projector.closest_boundary_point({0.5, 0.5, 0.5}), std::logic_error);
-  EXPECT_THROW(projector.closest_boundary_point({0.5, 0.5, 0.5}, {0, 0, 0}), std::logic_error);
+  EXPECT_THROW(projector.segments_near({0.5, 0.5, 0.5}, 1), std::logic_error);
   // From the centre-ish interior point, the nearest face is x = 0.
   expect_vec_near(projector.closest_point({0.2, 0.5, 0.45}), {0, 0.5, 0.45}, 1e-15);
-}
-
-TEST(SurfaceProjector, HintedQueryMatchesUnhintedOnCurvedSurface) {
-  const SurfaceProjector projector(saddle_grid());
-  EXPECT_EQ(projector.triangle_count(), 800);
-  EXPECT_EQ(projector.boundary_segment_count(), 80);
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> uxy(-1.2, 1.2), uz(-1.5, 1.5), small(-0.05, 0.05);
-  for (int i = 0; i < 1000; ++i) {
-    const Vec3 p{uxy(rng), uxy(rng), uz(rng)};
-    const Vec3 expected = projector.closest_point(p);
-    // A hint as in an optimizer: last iteration's answer for a slightly different point.
-    const Vec3 near_hint = projector.closest_point(p + Vec3{small(rng), small(rng), small(rng)});
-    // Exercise also the hint at the answer itself, off the surface (at p), and far away.
-    for (Vec3 hint : {near_hint, expected, p, Vec3{5, -5, 5}}) {
-      const Vec3 q = projector.closest_point(p, hint);
-      ASSERT_NEAR(dist(p, q), dist(p, expected), 1e-12) << "point " << i;
-      ASSERT_LT(dist(q, expected), 1e-9) << "point " << i;
-    }
-    const Vec3 b = projector.closest_boundary_point(p);
-    const Vec3 bh = projector.closest_boundary_point(
-        p, projector.closest_boundary_point(p + Vec3{small(rng), 0, 0}));
-    ASSERT_NEAR(dist(p, bh), dist(p, b), 1e-12) << "point " << i;
-  }
-  // A non-finite hint is ignored.
-  const Vec3 p{0.3, -0.2, 0.4};
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(projector.closest_point(p, {nan, 0, 0}), projector.closest_point(p));
 }
 
 // Tracked points (a random walk each, steps below and above the skin) get the closest point
@@ -181,6 +149,8 @@ TEST(SurfaceProjector, HintedQueryMatchesUnhintedOnCurvedSurface) {
 // the skin, from a new list when they leave it; distinct points may be queried concurrently.
 TEST(TrackedClosestPoints, AnswersAsTheWholeSurfaceAlongRandomWalks) {
   const SurfaceProjector projector(saddle_grid());
+  EXPECT_EQ(projector.triangle_count(), 800);
+  EXPECT_EQ(projector.boundary_segment_count(), 80);
   TrackedClosestPoints surface(projector, false, 50, 0.05), boundary(projector, true, 50, 0.05);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uxy(-1.2, 1.2), uz(-0.6, 0.6), step(-0.03, 0.03);

@@ -363,6 +363,9 @@ void check_options(const MeshOptimizationOptions& o) {
     throw std::invalid_argument("the planarize factor must be at least 1");
 }
 
+/// Whether `stage` is one of the re-clustering stages (E1, E2), rather than a planarizing one.
+bool clustering_stage(const std::string& stage) { return stage == "E1" || stage == "E2"; }
+
 /// The solves hold the vertices within these fractions of the distance bound: E1 and E2 within
 /// the first, which leaves room for what planarizing moves them, the planarizing solves within
 /// the second, so that the small excess a penalty leaves (and the change of the mean edge
@@ -565,7 +568,7 @@ class MeshOptimizer {
     MeshSolveRecord rec;
     rec.stage = stage;
     rec.round = round;
-    const bool clustering = stage == "E1" || stage == "E2";
+    const bool clustering = clustering_stage(stage);
     solver::SolveOptions solve_options{options_.relative_tolerance, options_.max_iterations};
     if (clustering) {
       solve_options.relative_tolerance = options_.round_relative_tolerance;
@@ -597,7 +600,7 @@ class MeshOptimizer {
     if (done == 0) return "estimating the time left";
     int rounds = 0, round_iterations = 0, solves = 0, solve_iterations = 0;
     for (const MeshSolveRecord& rec : result_.solves) {
-      const bool clustering = rec.stage == "E1" || rec.stage == "E2";
+      const bool clustering = clustering_stage(rec.stage);
       (clustering ? rounds : solves) += 1;
       (clustering ? round_iterations : solve_iterations) += rec.iterations;
     }
@@ -607,7 +610,7 @@ class MeshOptimizer {
         solves > 0 ? double(solve_iterations) / solves : 0.5 * options_.max_iterations;
     const int max_rounds = options_.max_rounds;
     double left = 0;
-    if (stage == "E1" || stage == "E2") {
+    if (clustering_stage(stage)) {
       const int later =
           max_rounds - round + (stage == "E1" && options_.polygon_stage ? max_rounds : 0);
       left = later * per_round + std::max(0.0, per_round - it) + 2 * per_solve;
@@ -633,7 +636,7 @@ class MeshOptimizer {
 
   /// The radius the solves of `stage` hold the vertices within, in model units.
   double band_radius(const std::string& stage) const {
-    return (stage == "E1" || stage == "E2" ? kClusterBand : kPlanarizeBand) * surface_bound();
+    return (clustering_stage(stage) ? kClusterBand : kPlanarizeBand) * surface_bound();
   }
 
   /// The distance bound's active set, after a solve of `stage`: every vertex farther from its

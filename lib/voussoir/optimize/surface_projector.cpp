@@ -57,19 +57,6 @@ void validate(const PolyMesh& surface) {
                                     " out of range [0, " + std::to_string(n) + ")");
 }
 
-/// Closest point of `tree` to q, starting from `hint`. The AABB traversal only accepts a
-/// primitive point strictly better than its current bound, so a hint off the surface that is
-/// closer to q than the surface would come back unchanged. The hint is therefore paired with
-/// the sentinel id `end` (no primitive): if no primitive replaced it, the hint is not known
-/// to lie on the surface and the unhinted query decides.
-template <class Tree, class Id>
-P3 hinted_closest(const Tree& tree, Id end, const P3& q, Vec3 hint) {
-  if (!is_finite(hint)) return tree.closest_point(q);
-  const auto [point, id] = tree.closest_point_and_primitive(q, {to_cgal(hint), end});
-  if (id == end) return tree.closest_point(q);
-  return point;
-}
-
 /// Every primitive of `tree` that meets the cube of half-width `radius` about q (so every one
 /// within `radius` of q, and a few more), as indices into `primitives`, sorted. The radius is
 /// enlarged by a relative 1e-9 (and an absolute 1e-300), far above the rounding of the cube's
@@ -190,22 +177,11 @@ Vec3 SurfaceProjector::closest_point(Vec3 p) const {
   return to_vec(impl_->triangle_tree.closest_point(checked_query(p)));
 }
 
-Vec3 SurfaceProjector::closest_point(Vec3 p, Vec3 hint) const {
-  return to_vec(
-      hinted_closest(impl_->triangle_tree, impl_->triangles.cend(), checked_query(p), hint));
-}
-
 bool SurfaceProjector::has_boundary() const { return !impl_->segments.empty(); }
 
 Vec3 SurfaceProjector::closest_boundary_point(Vec3 p) const {
   impl_->require_boundary();
   return to_vec(impl_->segment_tree.closest_point(checked_query(p)));
-}
-
-Vec3 SurfaceProjector::closest_boundary_point(Vec3 p, Vec3 hint) const {
-  impl_->require_boundary();
-  return to_vec(
-      hinted_closest(impl_->segment_tree, impl_->segments.cend(), checked_query(p), hint));
 }
 
 std::vector<int> SurfaceProjector::triangles_near(Vec3 p, double radius) const {
@@ -240,24 +216,19 @@ TrackedClosestPoints::TrackedClosestPoints(const SurfaceProjector& projector, bo
     : projector_(&projector), boundary_(boundary), skin_(skin), points_(count) {
   if (boundary && !projector.has_boundary())
     throw std::logic_error("TrackedClosestPoints: the surface has no boundary");
-  set_skin(skin);
-}
-
-void TrackedClosestPoints::set_skin(double skin) {
   if (!(skin > 0) || !std::isfinite(skin))
     throw std::invalid_argument("TrackedClosestPoints: the skin must be positive and finite");
-  skin_ = skin;
-  for (Tracked& t : points_) t.valid = false;
 }
 
 Vec3 TrackedClosestPoints::closest_point(int i, Vec3 p) {
   Tracked& t = points_.at(i);
-  if (!t.valid || !(norm(p - t.anchor) <= skin_)) {
+  if (t.near.empty() || !(norm(p - t.anchor) <= skin_)) {
     const Vec3 q = boundary_ ? projector_->closest_boundary_point(p) : projector_->closest_point(p);
+    // q only sizes the list; the answer comes from the list below, so that it does not
+    // depend on whether the list was just gathered.
     const double reach = norm(p - q) + 2 * skin_;
     t.near = boundary_ ? projector_->segments_near(p, reach) : projector_->triangles_near(p, reach);
     t.anchor = p;
-    t.valid = true;
   }
   return boundary_ ? projector_->closest_boundary_point_among(p, t.near)
                    : projector_->closest_point_among(p, t.near);

@@ -32,19 +32,12 @@ class SurfaceProjector {
 
   /// Closest point of the surface to p. Throws std::invalid_argument if p is not finite.
   Vec3 closest_point(Vec3 p) const;
-  /// Same, using `hint` (e.g. last iteration's answer) to start the search; the result is
-  /// the same closest point, found faster when the hint is a point of the surface near it.
-  /// Any hint is accepted: one off the surface, or non-finite, only costs speed.
-  Vec3 closest_point(Vec3 p, Vec3 hint) const;
 
   /// True if the surface has boundary edges (edges of one face only) of non-zero length.
   bool has_boundary() const;
   /// Closest point of the boundary polyline (union of boundary edges) to p. Throws
   /// std::logic_error if there is no boundary, std::invalid_argument if p is not finite.
   Vec3 closest_boundary_point(Vec3 p) const;
-  /// Same as closest_boundary_point(p), starting the search from `hint` (see the hinted
-  /// closest_point).
-  Vec3 closest_boundary_point(Vec3 p, Vec3 hint) const;
 
   /// The triangles (boundary: segments) that have a point within `radius` of p, in increasing
   /// index order (`radius` slightly enlarged, so that none is missed by rounding).
@@ -82,14 +75,11 @@ class TrackedClosestPoints {
   TrackedClosestPoints(const SurfaceProjector& projector, bool boundary, int count, double skin);
   /// Closest point of point i, now at p. Throws std::invalid_argument if p is not finite.
   Vec3 closest_point(int i, Vec3 p);
-  /// Sets a new skin; every list is gathered again at its next query.
-  void set_skin(double skin);
 
  private:
   struct Tracked {
     Vec3 anchor;
-    bool valid = false;
-    std::vector<int> near;
+    std::vector<int> near;  ///< empty until gathered (a gathered list never is)
   };
   const SurfaceProjector* projector_;
   bool boundary_;

@@ -21,8 +21,7 @@ struct LocalGlobalSolver::Impl {
   // Assembled system, valid while !dirty.
   bool dirty = true;
   Eigen::SparseMatrix<double, Eigen::RowMajor> a;          // all rows, unweighted
-  Eigen::SparseMatrix<double> at_w;                        // A^T W
-  Eigen::SparseMatrix<double, Eigen::RowMajor> at_w_rows;  // the same, row by row
+  Eigen::SparseMatrix<double, Eigen::RowMajor> at_w_rows;  // A^T W, row by row
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky;
   int total_rows = 0;
   Eigen::VectorXd row_weights;  // lambda * w_c of every row, as factorised
@@ -60,7 +59,8 @@ struct LocalGlobalSolver::Impl {
     a.setFromTriplets(triplets.begin(), triplets.end());
     row_weights = current_row_weights();
     const Eigen::VectorXd& w = row_weights;
-    at_w = Eigen::SparseMatrix<double>(a.transpose()) * w.asDiagonal();
+    const Eigen::SparseMatrix<double> at_w =
+        Eigen::SparseMatrix<double>(a.transpose()) * w.asDiagonal();
     at_w_rows = at_w;
     const Eigen::SparseMatrix<double> m = at_w * a;
     cholesky.compute(m);
