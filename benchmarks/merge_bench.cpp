@@ -58,8 +58,8 @@
 #include "support/data_dirs.h"
 #include "support/table1_csv.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_clusters.h"
 #include "voussoir/progress.h"
 
 namespace fs = std::filesystem;

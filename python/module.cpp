@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/build/merge_report.h"
+#include "voussoir/merge/merge_clusters.h"
+#include "voussoir/merge/merge_report.h"
 #include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"

@@ -4,8 +4,8 @@ include(GoogleTest)
 # Default suite: every test here runs in CI and must stay well under 15 minutes in total.
 add_executable(voussoir_tests
   analysis/equilibrium_test.cpp
-  build/merge_by_shape_test.cpp
-  build/merge_clusters_test.cpp
+  merge/merge_by_shape_test.cpp
+  merge/merge_clusters_test.cpp
   cluster/kmeans1d_test.cpp
   cluster/polygon_clusters_test.cpp
   export/export_test.cpp

@@ -9,7 +9,7 @@
 
 #include "voussoir/analysis/analyze.h"
 #include "voussoir/analysis/requirement.h"
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 
 namespace voussoir::cli {
 

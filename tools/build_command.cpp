@@ -9,11 +9,11 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_clusters.h"
+#include "voussoir/merge/merge_report.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/optimize/fidelity.h"
 

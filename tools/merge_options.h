@@ -7,9 +7,9 @@
 #include <string>
 
 #include "commands.h"
-#include "voussoir/build/merge_by_shape.h"
-#include "voussoir/build/merge_clusters.h"
 #include "voussoir/io/input_error.h"
+#include "voussoir/merge/merge_by_shape.h"
+#include "voussoir/merge/merge_clusters.h"
 
 namespace voussoir::cli {
 

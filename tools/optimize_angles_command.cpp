@@ -15,11 +15,11 @@
 #include "merge_options.h"
 #include "terminal_progress.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/io/detail/json_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_clusters.h"
+#include "voussoir/merge/merge_report.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/optimize/detail/fidelity_json.h"
 

@@ -7,9 +7,9 @@
 
 #include "table1.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_clusters.h"
+#include "voussoir/merge/merge_report.h"
 #include "voussoir/metrics/metrics.h"
 #include "voussoir/metrics/report.h"
 #include "voussoir/optimize/fidelity.h"

@@ -7,9 +7,6 @@ add_library(voussoir
   analysis/sequence.cpp
   analysis/supports.cpp
   build/build.cpp
-  build/merge_by_shape.cpp
-  build/merge_clusters.cpp
-  build/merge_report.cpp
   cluster/kmeans1d.cpp
   cluster/polygon_clusters.cpp
   export/fabrication.cpp
@@ -19,7 +16,6 @@ add_library(voussoir
   geometry/convex_polytope.cpp
   geometry/dmath.cpp
   geometry/exact_solid.cpp
-  geometry/solid_pieces.cpp
   geometry/exact_vector.cpp
   geometry/orientation.cpp
   geometry/polytope_clip.cpp
@@ -27,12 +23,20 @@ add_library(voussoir
   geometry/polytope_kernel.cpp
   geometry/rational.cpp
   geometry/rigid.cpp
+  geometry/solid_pieces.cpp
   io/atomic_file.cpp
   io/blocks.cpp
   io/compas.cpp
   io/input_error.cpp
   io/json_file.cpp
   io/obj.cpp
+  merge/merge_apply.cpp
+  merge/merge_by_shape.cpp
+  merge/merge_candidates.cpp
+  merge/merge_clusters.cpp
+  merge/merge_graph.cpp
+  merge/merge_report.cpp
+  merge/merge_state.cpp
   mesh/base_mesh.cpp
   mesh/polygon.cpp
   mesh/topology.cpp
@@ -46,11 +50,11 @@ add_library(voussoir
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp
   pipeline/run.cpp
-  remesh/tilings.cpp
   remesh/holes.cpp
   remesh/map_tiling.cpp
   remesh/parameterize.cpp
   remesh/surfaces.cpp
+  remesh/tilings.cpp
   shell/assembly.cpp
   shell/augmented_angles.cpp
   shell/seamless.cpp

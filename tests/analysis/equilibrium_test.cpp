@@ -15,9 +15,9 @@
 #include "voussoir/analysis/requirement.h"
 #include "voussoir/analysis/sequence.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
+#include "voussoir/merge/merge_clusters.h"
 #include "voussoir/shell/assembly.h"
 
 namespace voussoir {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "voussoir/analysis/analyze.h"
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 
 namespace voussoir {
 

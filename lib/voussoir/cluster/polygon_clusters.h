@@ -32,7 +32,7 @@ struct PolygonClusters {
   /// for symmetric polygons.
   std::vector<std::vector<int>> equivalent_shifts;
   /// Reference face of each cluster: its first face. (After clusters of two polygon
-  /// clusters merged, build/merge_clusters.h, the face whose polygon the members' shifts
+  /// clusters merged, merge/merge_clusters.h, the face whose polygon the members' shifts
   /// refer to; it may itself have moved to another cluster.)
   std::vector<int> reference;
   /// Number of clusters, K_F.

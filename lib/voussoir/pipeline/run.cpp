@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "voussoir/build/merge_by_shape.h"
-#include "voussoir/build/merge_report.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_by_shape.h"
+#include "voussoir/merge/merge_report.h"
 #include "voussoir/mesh/polygon.h"
 #include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"

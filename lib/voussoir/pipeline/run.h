@@ -13,7 +13,7 @@
 #include "voussoir/analysis/analyze.h"
 #include "voussoir/analysis/requirement.h"
 #include "voussoir/build/build.h"
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 #include "voussoir/mesh/poly_mesh.h"
 #include "voussoir/optimize/optimize_mesh.h"
 #include "voussoir/progress.h"

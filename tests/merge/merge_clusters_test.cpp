@@ -2,7 +2,7 @@
 // merge (Eq. 1 and 2 on every contact, instances exact copies of their templates, K_S counted
 // right), incremental metrics identical to a from-scratch evaluation and to a rebuild from
 // the angles, exact undo, and the merge loop on real inputs.
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "voussoir/build/merge_by_shape.h"
+#include "voussoir/merge/merge_by_shape.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 #include "voussoir/metrics/metrics.h"
 
 namespace voussoir {

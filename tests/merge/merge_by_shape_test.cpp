@@ -2,7 +2,7 @@
 // asked template count, templates exact copies, metrics identical to a from-scratch
 // evaluation, the build's own classes and templates recovered when refining them, one
 // trajectory for every target, and clear errors for counts no structure has.
-#include "voussoir/build/merge_by_shape.h"
+#include "voussoir/merge/merge_by_shape.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include "fixtures.h"
 #include "metrics_compare.h"
-#include "voussoir/build/merge_clusters.h"
+#include "voussoir/merge/merge_clusters.h"
 
 namespace voussoir {
 namespace {

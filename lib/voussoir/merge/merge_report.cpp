@@ -1,4 +1,4 @@
-#include "voussoir/build/merge_report.h"
+#include "voussoir/merge/merge_report.h"
 
 #include <fmt/format.h>
 
