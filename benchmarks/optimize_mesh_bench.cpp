@@ -45,8 +45,7 @@ void BM_OptimizeMesh(benchmark::State& state, const char* file, int ke, int kd) 
   const fs::path path = data_dir() / "Model_remeshed" / file;
   if (!fs::exists(path)) {
     state.SkipWithError(
-        ("missing " + path.string() + ": set VOUSSOIR_DATA_DIR to ../shared/data/upstream")
-            .c_str());
+        ("missing " + path.string() + ": " + voussoir::support::kDataAbsentHint).c_str());
     return;
   }
   const voussoir::ObjData obj = voussoir::read_obj(path);
@@ -85,7 +84,8 @@ void BM_OptimizeBlobRun(benchmark::State& state, double scale, double paper_seco
   if (!cache.count(scale)) cache[scale] = remeshed_blob(scale);
   const BlobInput& in = cache[scale];
   if (in.base.faces.empty()) {
-    state.SkipWithError("missing Model/Blob.obj: set VOUSSOIR_DATA_DIR to ../shared/data/upstream");
+    state.SkipWithError(
+        (std::string("missing Model/Blob.obj: ") + voussoir::support::kDataAbsentHint).c_str());
     return;
   }
   time_optimization(state, in.base, in.surface, 1, 6);

@@ -29,8 +29,9 @@
 // shell (fig. 14, 475 elements) with TBB limited to one thread, reading excluded, and
 // read_structure of the same shell (also with one thread).
 //
-// Data: $VOUSSOIR_DATA_DIR (the authors' data, ../shared/data/upstream); benchmarks are
-// skipped with an error message when it is missing. Run through scripts/bench.
+// Data: the authors' (support::data_dir_from_environment(): $VOUSSOIR_DATA_DIR, else
+// data/upstream from scripts/get-data, else ../shared/data/upstream); benchmarks are skipped
+// with an error message when it is missing. Run through scripts/bench.
 #include <CGAL/Convex_hull_3/dual/halfspace_intersection_3.h>
 #include <CGAL/Convex_hull_3/dual/halfspace_intersection_interior_point_3.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -80,14 +81,14 @@ KPoint kp(voussoir::Vec3 v) { return to_point(v); }
 
 // ---- data ---------------------------------------------------------------------------------
 
-/// The authors' data directory: $VOUSSOIR_DATA_DIR, else ../shared/data/upstream beside the
-/// source tree. Sets `error` when it is missing.
+/// The authors' data directory: $VOUSSOIR_DATA_DIR, else data/upstream (scripts/get-data), else
+/// ../shared/data/upstream beside the source tree. Sets `error` when it is missing.
 std::optional<fs::path> data_dir(std::string& error) {
   const fs::path dir = voussoir::support::data_dir_from_environment().value_or(
       voussoir::support::default_data_dir());
   if (!fs::is_directory(dir)) {
-    error = "upstream data not found at '" + dir.string() +
-            "': set VOUSSOIR_DATA_DIR to ../shared/data/upstream";
+    error =
+        "upstream data not found at '" + dir.string() + "': " + voussoir::support::kDataAbsentHint;
     return std::nullopt;
   }
   return dir;

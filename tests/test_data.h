@@ -1,4 +1,5 @@
-// Access to the paper authors' data (../shared/data/upstream) from tests.
+// Access to the paper authors' data ($VOUSSOIR_DATA_DIR, else data/upstream from
+// scripts/get-data) from tests.
 #pragma once
 
 #include <cstdlib>
@@ -12,8 +13,9 @@
 
 namespace voussoir::testing {
 
-/// The directory named by VOUSSOIR_DATA_DIR, if it is set and exists (tests do not look
-/// elsewhere: without it, the tests on the authors' data skip).
+/// The directory named by VOUSSOIR_DATA_DIR, else data/upstream in the source tree
+/// (scripts/get-data), if it exists (tests do not look elsewhere: without it, the tests on the
+/// authors' data skip).
 inline std::optional<std::filesystem::path> upstream_data_dir() {
   const auto dir = support::data_dir_from_environment();
   if (!dir || !std::filesystem::is_directory(*dir)) return std::nullopt;
@@ -34,8 +36,7 @@ inline std::filesystem::path project_datasets_dir() { return VOUSSOIR_SOURCE_DIR
 }  // namespace voussoir::testing
 
 /// Skips the current test with a clear message when the upstream data is absent.
-#define VOUSSOIR_REQUIRE_UPSTREAM_DATA(var)                                                      \
-  auto var##_opt = ::voussoir::testing::upstream_data_dir();                                     \
-  if (!var##_opt)                                                                                \
-    GTEST_SKIP() << "upstream data not found: set VOUSSOIR_DATA_DIR to ../shared/data/upstream"; \
+#define VOUSSOIR_REQUIRE_UPSTREAM_DATA(var)                             \
+  auto var##_opt = ::voussoir::testing::upstream_data_dir();            \
+  if (!var##_opt) GTEST_SKIP() << ::voussoir::support::kDataAbsentHint; \
   const std::filesystem::path var = *var##_opt

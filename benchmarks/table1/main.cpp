@@ -3,7 +3,8 @@
 // run it through `scripts/bench table1 [options]`.
 //
 // For each row of datasets/paper/table1.csv (the published values) whose input exists under
-// the data directory (VOUSSOIR_DATA_DIR, default ../shared/data/upstream beside the repository),
+// the data directory (VOUSSOIR_DATA_DIR, else data/upstream from scripts/get-data, else
+// ../shared/data/upstream beside the repository),
 // up to three variants:
 //   result       the authors' result shell (upstream_result column: shell_structure_optimized.obj
 //                on base_mesh_optimized.obj), evaluated under both metric definitions;
@@ -142,10 +143,8 @@ int run(Options& o) {
     return kOk;
   }
   if (!fs::is_directory(o.data_dir)) {
-    const std::string msg = fmt::format(
-        "table1: data directory '{}' not found: set VOUSSOIR_DATA_DIR to the authors' data "
-        "(../shared/data/upstream)",
-        o.data_dir.string());
+    const std::string msg = fmt::format("table1: data directory '{}' not found: {}",
+                                        o.data_dir.string(), voussoir::support::kDataAbsentHint);
     if (o.check_reference) {
       std::printf("%s; reference check skipped\n", msg.c_str());
       return kOk;
@@ -379,7 +378,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--out", o.out, "output directory (default build/table1)");
   app.add_option("--data-dir", o.data_dir,
-                 "the authors' data (default $VOUSSOIR_DATA_DIR, else ../shared/data/upstream)");
+                 "the authors' data (default $VOUSSOIR_DATA_DIR, else data/upstream from "
+                 "scripts/get-data, else ../shared/data/upstream)");
   app.add_option("--upstream-run-dir", run_dir,
                  "their code's runs on our machines (default $VOUSSOIR_UPSTREAM_RUN_DIR, else "
                  "DATA_DIR/../upstream-run)");

@@ -11,7 +11,10 @@ import pytest
 import voussoir
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DATA = os.environ.get("VOUSSOIR_DATA_DIR")
+# The authors' data: $VOUSSOIR_DATA_DIR, else data/upstream (where scripts/get-data puts it).
+DATA = os.environ.get("VOUSSOIR_DATA_DIR") or (
+    os.path.join(ROOT, "data", "upstream")
+    if os.path.isdir(os.path.join(ROOT, "data", "upstream")) else None)
 FACES = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
 
 
@@ -95,7 +98,8 @@ def test_non_convex_block_is_its_solid():
         voussoir.evaluate(blocks, elements="hull")
 
 
-@pytest.mark.skipif(not DATA, reason="VOUSSOIR_DATA_DIR not set: the authors' data is absent")
+@pytest.mark.skipif(not DATA, reason="the authors' data is absent: run scripts/get-data or set "
+                    "VOUSSOIR_DATA_DIR")
 def test_authors_shell_with_and_without_base_mesh():
     d = os.path.join(DATA, "result", "fig_17_fabrication", "Dome")
     shell = os.path.join(d, "shell_structure_optimized.obj")

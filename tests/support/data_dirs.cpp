@@ -15,7 +15,11 @@ std::optional<std::filesystem::path> env_path(const char* name) {
 }  // namespace
 
 std::optional<std::filesystem::path> data_dir_from_environment() {
-  return env_path("VOUSSOIR_DATA_DIR");
+  if (auto p = env_path("VOUSSOIR_DATA_DIR")) return p;
+  const auto fetched = std::filesystem::path(VOUSSOIR_SOURCE_DIR) / "data" / "upstream";
+  std::error_code ec;
+  if (std::filesystem::is_directory(fetched, ec)) return fetched;
+  return std::nullopt;
 }
 
 std::filesystem::path default_data_dir() {

@@ -39,7 +39,9 @@ def run(voussoir, surface, tiling_args, out):
 
 def main():
     voussoir = sys.argv[1]
-    data = os.environ.get("VOUSSOIR_DATA_DIR", "")
+    # The authors' data: $VOUSSOIR_DATA_DIR, else data/upstream from scripts/get-data.
+    fetched = Path(__file__).resolve().parents[2] / "data" / "upstream"
+    data = os.environ.get("VOUSSOIR_DATA_DIR") or (str(fetched) if fetched.is_dir() else "")
     failures = []
     with tempfile.TemporaryDirectory(prefix="voussoir_outer_loop_") as tmp:
         tmp = Path(tmp)
@@ -56,7 +58,8 @@ def main():
             failures.append(run(voussoir, dome, ["--tiling-file", str(snow), "--scale", "2.9"],
                                 tmp / "pentagon-snow"))
         else:
-            print("pentagon-snow: skipped (no VOUSSOIR_DATA_DIR/TilePattern)")
+            print("pentagon-snow: skipped (the authors' data is absent: run scripts/get-data or "
+                  "set VOUSSOIR_DATA_DIR)")
     failures = [f for f in failures if f]
     for f in failures:
         print("FAILED: " + f)
