@@ -4,6 +4,9 @@
 // headers it needs one by one.
 #pragma once
 
+/// \namespace voussoir
+/// The library: plain data and free functions, one folder of headers per pipeline stage.
+
 #include "voussoir/analysis/analyze.h"
 #include "voussoir/analysis/equilibrium.h"
 #include "voussoir/analysis/requirement.h"

@@ -13,10 +13,11 @@
 
 namespace voussoir {
 
+/// What analyze() computes and how: the equilibrium options, the supports, what else.
 struct AnalysisOptions {
-  EquilibriumOptions equilibrium;
-  SupportChoice supports;
-  bool sequence = true;  ///< also the assembly sequence
+  EquilibriumOptions equilibrium;  ///< density, gravity, up, friction
+  SupportChoice supports;          ///< which blocks are fixed
+  bool sequence = true;            ///< also the assembly sequence
   /// The geometric safety factor and the most central state (else the verdict's state).
   bool safety = true;
   /// How many of the failing interfaces analysis_summary() names (all are in the JSON).
@@ -27,9 +28,10 @@ struct AnalysisOptions {
 /// coordinate axes perpendicular to up (+x, -x, +y, -y for +z up).
 std::array<Vec3, 4> load_directions(Vec3 up);
 
+/// Everything analyze() finds: the model, the verdict, the margins and the sequence.
 struct Analysis {
-  AnalysisOptions options;
-  EquilibriumModel model;
+  AnalysisOptions options;  ///< the options it ran with
+  EquilibriumModel model;   ///< the blocks, their interfaces and supports
   /// The abutment's block in the model (SupportRule::kAbutment), -1 without one; it is the
   /// last block, after the structure's elements.
   int abutment = -1;
@@ -38,7 +40,9 @@ struct Analysis {
   EquilibriumState state;
   /// With options.safety: geometric_safety_factor(), and the central margin of the most central
   /// state (0 when it does not stand).
+  ///@{
   double safety_factor = -1, central_margin = 0;
+  ///@}
   /// Where it fails (least_infeasible), when it does not stand.
   Failure failure;
   /// The largest horizontal load factor along each of load_directions(up) (-1: it does not

@@ -16,9 +16,9 @@ namespace voussoir {
 
 /// The mass properties of an element, from its face loops (divergence theorem, doubles).
 struct BlockMass {
-  double volume = 0;
-  Vec3 centroid;
-  double size = 0;  ///< the diagonal of its bounding box
+  double volume = 0;  ///< in model units cubed
+  Vec3 centroid;      ///< the centre of mass
+  double size = 0;    ///< the diagonal of its bounding box
 };
 
 /// The mass properties of an element (its faces must bound it, as Element::faces do).
@@ -26,15 +26,15 @@ BlockMass block_mass(const Element& element);
 
 /// Where two elements press on each other: the area their facing faces share (shared_area).
 struct Interface {
-  std::array<int, 2> element{-1, -1};
-  int contact = -1;  ///< its index in Structure::contacts
+  std::array<int, 2> element{-1, -1};  ///< the two elements
+  int contact = -1;                    ///< its index in Structure::contacts
   /// Unit normal, out of element[0] into element[1]: a compressive force on element[1] points
   /// along it.
   Vec3 normal;
   /// The shared polygon(s); the forces act at their vertices.
   std::vector<std::vector<Vec3>> polygons;
-  Vec3 centroid;
-  double area = 0;
+  Vec3 centroid;    ///< the centroid of the shared area
+  double area = 0;  ///< the shared area
 };
 
 /// The interfaces of a structure's contacts whose facing faces share some area, in contact
@@ -43,15 +43,16 @@ std::vector<Interface> structure_interfaces(const Structure& structure);
 
 /// The blocks, their interfaces and which blocks are supports (fixed).
 struct EquilibriumModel {
-  std::vector<BlockMass> blocks;
-  std::vector<Interface> interfaces;
-  std::vector<char> support;  ///< per block: 1 = fixed
+  std::vector<BlockMass> blocks;      ///< the elements' masses, then any abutment's
+  std::vector<Interface> interfaces;  ///< the interfaces between them
+  std::vector<char> support;          ///< per block: 1 = fixed
 };
 
 /// Builds the model of a structure with the given supports (one flag per element). Throws
 /// std::invalid_argument when the flags do not match the elements.
 EquilibriumModel equilibrium_model(const Structure& structure, const std::vector<char>& support);
 
+/// The physics of the equilibrium programs and their discretisation of the interfaces.
 struct EquilibriumOptions {
   double density = 2400;  ///< kg/m^3 (stone, concrete)
   double gravity = 9.81;  ///< m/s^2, along -up
@@ -77,7 +78,7 @@ std::optional<Vec3> parse_axis(std::string_view text);
 
 /// The force one interface transmits, on element[1] (element[0] gets its opposite).
 struct InterfaceResultant {
-  int interface = -1;
+  int interface = -1;       ///< its index in EquilibriumModel::interfaces
   Vec3 force;               ///< N
   double normal_force = 0;  ///< N, compressive along Interface::normal
   double shear_force = 0;   ///< N
@@ -87,8 +88,10 @@ struct InterfaceResultant {
   double torsion = 0;
   /// Its distance from the interface's centroid, and that distance over the distance from the
   /// centroid to the polygon's edge in the same direction (1: on the edge, a hinge).
+  ///@{
   double eccentricity = 0;
   double eccentricity_ratio = 0;
+  ///@}
 };
 
 /// The least falsework for the placed blocks: which of them need temporary support so that
@@ -101,7 +104,7 @@ struct Falsework {
 
 /// An equilibrium state, when one exists.
 struct EquilibriumState {
-  bool stands = false;
+  bool stands = false;  ///< an admissible state exists
   /// The least falsework the blocks need (least_falsework): none exactly when they stand.
   Falsework falsework;
   /// An admissible state (the one the LP finds), one resultant per interface in the program
@@ -113,8 +116,8 @@ struct EquilibriumState {
 /// safety factors: the forces act at centroid + joints·(corner - centroid), inside pyramids of
 /// friction·μ.
 struct InterfaceScaling {
-  double joints = 1;
-  double friction = 1;
+  double joints = 1;    ///< the factor of the interfaces about their centroids
+  double friction = 1;  ///< the factor of the friction coefficient
 };
 
 /// Whether the blocks stand under self-weight plus, when load is given, a load of
@@ -151,8 +154,8 @@ double geometric_safety_factor(const EquilibriumModel& model, const EquilibriumO
 /// of that program). Its eccentricity ratios are at most 1/k and its shear forces at most μ/k
 /// of their normal forces: no state is more central in both at once.
 struct CentralState {
-  double margin = 0;
-  std::vector<InterfaceResultant> resultants;
+  double margin = 0;                           ///< the central margin k
+  std::vector<InterfaceResultant> resultants;  ///< the state, one resultant per interface
 };
 
 /// The most central state of blocks that stand under self-weight, given their
@@ -162,7 +165,7 @@ CentralState central_state(const EquilibriumModel& model, const EquilibriumOptio
 
 /// What an interface would need beyond compression within the friction cone.
 struct InterfaceFailure {
-  int interface = -1;
+  int interface = -1;          ///< its index in EquilibriumModel::interfaces
   double tension = 0;          ///< N, pulling its blocks together
   double friction_excess = 0;  ///< N, tangential force beyond μ times the normal force
 };
@@ -171,7 +174,10 @@ struct InterfaceFailure {
 struct Failure {
   /// The interfaces that need tension or friction beyond μ, most first (ties by index).
   std::vector<InterfaceFailure> interfaces;
-  double tension = 0, friction_excess = 0;  ///< N, in all
+  /// The tension and the friction excess in all, N.
+  ///@{
+  double tension = 0, friction_excess = 0;
+  ///@}
   /// Blocks that no interface can hold (joined to nothing that stands), on falsework.
   Falsework falsework;
 };

@@ -15,10 +15,10 @@ namespace voussoir {
 /// and options, with a geometric safety factor of at least min_safety_factor and a horizontal
 /// load factor of at least min_load_factor along each of load_directions(up).
 struct StandRequirement {
-  EquilibriumOptions equilibrium;
-  SupportChoice supports;
-  double min_safety_factor = 1;
-  double min_load_factor = 0;
+  EquilibriumOptions equilibrium;  ///< the options of the equilibrium
+  SupportChoice supports;          ///< the supports
+  double min_safety_factor = 1;    ///< the least geometric safety factor
+  double min_load_factor = 0;      ///< the least horizontal load factor
 };
 
 /// Throws std::invalid_argument for margins out of range (a factor below 1 or not finite, a

@@ -14,6 +14,7 @@ struct AssemblyStep {
   Falsework falsework;      ///< of all blocks placed so far
 };
 
+/// The assembly sequence by courses: the steps and the falsework each needs.
 struct AssemblySequence {
   /// Course k (k = 1, 2, ...) holds the free blocks k interfaces away from the supports; a
   /// last step holds the blocks that no chain of interfaces joins to a support.

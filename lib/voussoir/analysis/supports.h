@@ -11,6 +11,7 @@
 
 namespace voussoir {
 
+/// How the supports (the fixed blocks) are chosen.
 enum class SupportRule {
   kBoundary,  ///< the elements of base faces on the base mesh's boundary
   kBelow,     ///< the elements with a vertex at or below a height (along up)
@@ -30,7 +31,9 @@ enum class SupportRule {
 /// kFooting's level: this fraction of the structure's height above its lowest point.
 inline constexpr double kFootingLevel = 0.05;
 
+/// The supports: a rule and what it needs.
 struct SupportChoice {
+  /// The rule.
   SupportRule rule = SupportRule::kBoundary;
   double height = 0;          ///< kBelow: the height (along up) at or below which
   std::vector<int> elements;  ///< kList: element numbers, from 1

@@ -19,13 +19,14 @@
 
 namespace voussoir {
 
+/// What build_shell() builds: the thickness, the cluster counts and the rules.
 struct BuildOptions {
-  double thickness = 0;       ///< τ, in model units (required)
-  int edge_clusters = 1;      ///< K_E
-  int dihedral_clusters = 1;  ///< K_D
-  double beta_deg = 10;       ///< β of Eq. 2
-  PolygonClusterOptions polygons;
-  MetricOptions metrics;
+  double thickness = 0;            ///< τ, in model units (required)
+  int edge_clusters = 1;           ///< K_E
+  int dihedral_clusters = 1;       ///< K_D
+  double beta_deg = 10;            ///< β of Eq. 2
+  PolygonClusterOptions polygons;  ///< how polygons are clustered (K_F)
+  MetricOptions metrics;           ///< how M' is evaluated
   /// Evaluate M' (false leaves BuildResult::metrics empty, for callers that evaluate it
   /// themselves, e.g. the cluster merge).
   bool evaluate = true;
@@ -33,18 +34,18 @@ struct BuildOptions {
 
 /// Everything a build computes, stage by stage.
 struct BuildResult {
-  BuildOptions options;
-  BaseMesh base;
-  Partition1D edges;      ///< K_E clusters of edge lengths (E_edge = edges.energy)
-  Partition1D dihedrals;  ///< K_D clusters of interior dihedral angles (E_dihed)
-  PolygonClusters polygons;
-  AugmentedAngles angles;
-  std::vector<ElementPlanes> planes;
-  Structure seamless;  ///< M
-  ElementClasses classes;
-  Replacement replacement;
-  Structure replaced;  ///< M'
-  Metrics metrics;     ///< of M'
+  BuildOptions options;               ///< the options it was built with
+  BaseMesh base;                      ///< the base mesh T, analysed
+  Partition1D edges;                  ///< K_E clusters of edge lengths (E_edge = edges.energy)
+  Partition1D dihedrals;              ///< K_D clusters of interior dihedral angles (E_dihed)
+  PolygonClusters polygons;           ///< K_F clusters of the faces
+  AugmentedAngles angles;             ///< θ on both sides of every edge
+  std::vector<ElementPlanes> planes;  ///< the halfspaces of each element of M
+  Structure seamless;                 ///< M
+  ElementClasses classes;             ///< the element classes
+  Replacement replacement;            ///< the templates and their placements
+  Structure replaced;                 ///< M'
+  Metrics metrics;                    ///< of M'
   /// How far the base mesh is from the surface it was made for, and how planar (set by the
   /// callers that know the surface: `run`, `build --surface`); build.json and the summary
   /// line carry it.

@@ -10,6 +10,7 @@
 
 namespace voussoir {
 
+/// How polygons are clustered into congruence classes (K_F).
 struct PolygonClusterOptions {
   /// Largest allowed distance between a polygon's fan-diagonal vector and its cluster's
   /// centroid (Eq. 7 distance, not squared), as a fraction of the mean edge length. The

@@ -13,18 +13,25 @@ namespace voussoir {
 /// Lengths in the files: model units, or millimetres at `mm_per_unit` (default: the model is
 /// in metres).
 struct FabricationUnits {
-  bool millimetres = false;
-  double mm_per_unit = 1000;
+  bool millimetres = false;   ///< millimetres, not model units
+  double mm_per_unit = 1000;  ///< millimetres per model unit
+  /// File units per model unit.
   double scale() const { return millimetres ? mm_per_unit : 1.0; }
+  /// "mm" or "model units".
   std::string name() const { return millimetres ? "mm" : "model units"; }
 };
 
 /// One row of the fabrication sheet.
 struct TemplateSheetRow {
+  /// The template's number and the elements that use it.
+  ///@{
   int id = 0, count = 0;
+  ///@}
   /// Bounding box of the template in its canonical frame (caps normal to z).
+  ///@{
   Vec3 lo, hi;
-  double volume = 0;
+  ///@}
+  double volume = 0;  ///< in the file units, cubed
   /// For each side face (file order): the interior angle between it and the bottom cap, in
   /// degrees (90 for a face square to the cap).
   std::vector<double> side_angles_deg;

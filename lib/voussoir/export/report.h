@@ -18,8 +18,11 @@ bool report_available();
 /// The five-number summary of a box plot (Tukey's whiskers: the furthest values within 1.5
 /// interquartile ranges of the box) and the values beyond the whiskers.
 struct BoxStats {
+  /// The lower whisker, quartiles, median and upper whisker.
+  ///@{
   double low = 0, q1 = 0, median = 0, q3 = 0, high = 0;
-  std::vector<double> outliers;
+  ///@}
+  std::vector<double> outliers;  ///< the values beyond the whiskers
 };
 
 /// Box-plot statistics of the values (quartiles by linear interpolation, as numpy's default).

@@ -22,6 +22,7 @@
 #include <limits>
 #include <optional>
 
+/// Certified double and double-double arithmetic with rigorous error bounds.
 namespace voussoir::certified {
 
 inline constexpr double kU = 0x1p-53;              ///< unit roundoff of binary64
@@ -59,13 +60,16 @@ inline void two_prod(double a, double b, double& p, double& e) {
 /// A double v together with a bound e: the exact value lies in [v - e, v + e]. Used for
 /// the fast filters of geometric predicates.
 struct ApproxD {
-  double v = 0;
-  double e = 0;
+  double v = 0;  ///< the approximation
+  double e = 0;  ///< the bound on its error
 
   ApproxD() = default;
+  /// An exact double: x, error 0.
   constexpr ApproxD(double x) : v(x), e(0) {}  // NOLINT: an exact double
+  /// x with error at most err.
   constexpr ApproxD(double x, double err) : v(x), e(err) {}
 
+  /// Upper bound on the magnitude of the exact value.
   double abs_bound() const { return std::fabs(v) + e; }
   /// Sign if certain, otherwise nullopt.
   std::optional<int> sign() const {
@@ -75,6 +79,8 @@ struct ApproxD {
   }
 };
 
+/// Certified arithmetic: the result's bound covers the operands' bounds and the rounding.
+///@{
 inline ApproxD operator+(ApproxD a, ApproxD b) {
   const double s = a.v + b.v;
   return {s, (a.e + b.e + kU * std::fabs(s)) * kInflate + kTiny};
@@ -87,6 +93,7 @@ inline ApproxD operator*(ApproxD a, ApproxD b) {
   const double err = std::fabs(a.v) * b.e + std::fabs(b.v) * a.e + a.e * b.e + kU * std::fabs(p);
   return {p, err * kInflate + kTiny};
 }
+///@}
 /// Certified quotient; nullopt when b's enclosure contains zero.
 inline std::optional<ApproxD> divide(ApproxD a, ApproxD b) {
   const double blow = (std::fabs(b.v) - b.e * kInflate) * (1 - 4 * kU);
@@ -99,12 +106,18 @@ inline std::optional<ApproxD> divide(ApproxD a, ApproxD b) {
 
 /// An unevaluated sum hi + lo with |lo| <= ulp(hi)/2 (a "double-word" number).
 struct DD {
+  /// The leading part and the remainder.
+  ///@{
   double hi = 0, lo = 0;
+  ///@}
   DD() = default;
+  /// The double h, exactly.
   constexpr DD(double h) : hi(h), lo(0) {}  // NOLINT: implicit by design
+  /// h + l (with |l| <= ulp(h)/2).
   constexpr DD(double h, double l) : hi(h), lo(l) {}
   /// Upper bound on |hi + lo|.
   double abs_bound() const { return (std::fabs(hi) + std::fabs(lo)) * kInflate; }
+  /// hi + lo rounded to a double.
   double to_double() const { return hi + lo; }
 };
 
@@ -134,13 +147,16 @@ inline DD dd_mul(DD x, DD y) {
 
 /// A double-double value v together with a bound e: the exact value lies in [v - e, v + e].
 struct ApproxDD {
-  DD v;
-  double e = 0;
+  DD v;          ///< the approximation
+  double e = 0;  ///< the bound on its error
 
   ApproxDD() = default;
+  /// An exact double: x, error 0.
   ApproxDD(double x) : v(x), e(0) {}  // NOLINT: an exact double
+  /// x with error at most err.
   ApproxDD(DD x, double err) : v(x), e(err) {}
 
+  /// Upper bound on the magnitude of the exact value.
   double abs_bound() const { return v.abs_bound() + e; }
   /// Sign if certain, otherwise nullopt.
   std::optional<int> sign() const {
@@ -154,6 +170,8 @@ struct ApproxDD {
 /// True if x is a plain double known exactly.
 inline bool is_exact_double(const ApproxDD& x) { return x.e == 0 && x.v.lo == 0; }
 
+/// Certified double-double arithmetic: the result's bound covers the operands' and the rounding.
+///@{
 inline ApproxDD operator+(const ApproxDD& a, const ApproxDD& b) {
   const DD s = dd_add(a.v, b.v);
   if (is_exact_double(a) && is_exact_double(b)) return {s, 0};  // two_sum is error-free
@@ -172,6 +190,7 @@ inline ApproxDD operator*(const ApproxDD& a, const ApproxDD& b) {
   const double err = ma * b.e + mb * a.e + a.e * b.e + 16 * kU2 * ma * mb;
   return {p, err * kInflate + kTiny};
 }
+///@}
 
 /// Certified quotient a / b; nullopt when b's enclosure contains zero.
 inline std::optional<ApproxDD> divide(const ApproxDD& a, const ApproxDD& b) {

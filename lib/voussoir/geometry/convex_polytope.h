@@ -30,8 +30,8 @@ struct PolytopeAccess;  // the kernel's access to the representation (detail/pol
 
 /// The closed halfspace {x : normal · x + offset <= 0}. Coefficients are taken exactly.
 struct Halfspace {
-  Vec3 normal;
-  double offset = 0;
+  Vec3 normal;        ///< outward normal (any length)
+  double offset = 0;  ///< offset: normal · x + offset <= 0 inside
 };
 
 /// An exact convex polytope of dimension -1 (empty), 0 (point), 1 (segment), 2 (polygon)
@@ -43,6 +43,7 @@ class ConvexPolytope {
 
   /// -1 for the empty set, else the dimension of the affine hull.
   int dimension() const;
+  /// Whether it is the empty set.
   bool is_empty() const { return dimension() < 0; }
 
   /// Number of vertices (0 for the empty set).

@@ -18,6 +18,7 @@
 // computed with MPFR in geometry/exact_vector.h.
 #pragma once
 
+/// Deterministic elementary functions: the same bits on every x86-64 CPU.
 namespace voussoir::dmath {
 
 /// Sine of x radians.
@@ -26,7 +27,10 @@ double sin(double x);
 double cos(double x);
 /// Sine and cosine of x radians.
 struct SinCos {
+  /// sin x and cos x.
+  ///@{
   double sin = 0, cos = 1;
+  ///@}
 };
 /// Sine and cosine of x radians, at once.
 SinCos sincos(double x);

@@ -23,7 +23,9 @@ class ExactSolid {
  public:
   /// The empty set.
   ExactSolid();
+  /// The solid held in the library's representation (exact_solid.cpp).
   explicit ExactSolid(std::shared_ptr<const detail::SolidData> data);
+  /// The library's representation (detail/, not installed).
   const detail::SolidData& data() const { return *data_; }
 
  private:
@@ -32,7 +34,7 @@ class ExactSolid {
 
 /// A solid read from polygon faces (a closed surface), and which input faces it reversed.
 struct SolidFromFaces {
-  ExactSolid solid;
+  ExactSolid solid;  ///< the solid the faces bound
   /// reversed[f]: face f's vertex order was reversed so that every face runs
   /// counter-clockwise seen from outside the solid.
   std::vector<char> reversed;

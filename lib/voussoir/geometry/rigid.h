@@ -10,9 +10,12 @@ namespace voussoir {
 
 /// x -> R x + t with R a rotation (row-major).
 struct RigidTransform {
+  /// The rotation R, row-major.
   std::array<double, 9> r{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  /// The translation t.
   Vec3 t;
 
+  /// R p + t.
   Vec3 apply(Vec3 p) const {
     return {r[0] * p.x + r[1] * p.y + r[2] * p.z + t.x, r[3] * p.x + r[4] * p.y + r[5] * p.z + t.y,
             r[6] * p.x + r[7] * p.y + r[8] * p.z + t.z};

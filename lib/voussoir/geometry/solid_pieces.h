@@ -44,7 +44,10 @@ std::vector<std::array<int, 3>> surface_triangles(const std::vector<Vec3>& point
 /// counted +1 and the `negative` ones -1, add up to the solid's indicator (away from their
 /// boundaries). With no negative ones they have disjoint interiors and their union is it.
 struct ConePieces {
+  /// The pieces counted +1 and -1.
+  ///@{
   std::vector<ConvexPolytope> positive, negative;
+  ///@}
   /// The faces run clockwise seen from outside the solid (all of them are to be reversed).
   bool inward = false;
 };

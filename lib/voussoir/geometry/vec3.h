@@ -7,9 +7,15 @@ namespace voussoir {
 
 /// A point or direction in model units (double precision, no hidden state).
 struct Vec3 {
+  /// The coordinates.
+  ///@{
   double x = 0, y = 0, z = 0;
+  ///@}
 
+  /// Coordinate i: x, y, z for i = 0, 1, 2.
   constexpr double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+  /// Componentwise arithmetic and equality.
+  ///@{
   friend constexpr Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
   friend constexpr Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
   friend constexpr Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
@@ -19,6 +25,7 @@ struct Vec3 {
   constexpr Vec3& operator+=(Vec3 b) { return *this = *this + b; }
   constexpr Vec3& operator-=(Vec3 b) { return *this = *this - b; }
   friend constexpr bool operator==(Vec3 a, Vec3 b) = default;
+  ///@}
 };
 
 /// Dot product.

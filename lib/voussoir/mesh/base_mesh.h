@@ -24,7 +24,7 @@ struct BaseMesh {
   /// orientation of its first face). A reversed face keeps its first vertex:
   /// (v0, v1, ..., vL-1) becomes (v0, vL-1, ..., v1).
   PolyMesh mesh;
-  MeshTopology topology;
+  MeshTopology topology;  ///< edges of the reoriented mesh
   /// Number of faces whose vertex order was reversed.
   int flipped_faces = 0;
   /// Unit normal of each face's least-squares plane, on the side from which the (reoriented)
@@ -41,10 +41,12 @@ struct BaseMesh {
   /// For each face, the smallest sine of the turning angle at a vertex, signed: positive
   /// for a strictly convex polygon, zero for collinear edges, negative at a reflex vertex.
   std::vector<double> convexity;
-  double mean_edge_length = 0;
+  double mean_edge_length = 0;  ///< mean of edge_length
   /// Worst face by planarity (largest deviation) and by convexity (smallest value).
+  ///@{
   int least_planar_face = -1;
   int least_convex_face = -1;
+  ///@}
 };
 
 /// What analyze_base_mesh and check_faces_do_not_overlap throw for a bad base mesh: a
@@ -52,6 +54,7 @@ struct BaseMesh {
 /// OBJ file), and the first face concerned, for callers that know where it came from.
 class BaseMeshError : public std::invalid_argument {
  public:
+  /// The error for `face` (counted from 0) with its message.
   BaseMeshError(int face, const std::string& message)
       : std::invalid_argument(message), face_(face) {}
   /// The face concerned, counted from 0.

@@ -8,9 +8,11 @@
 
 namespace voussoir {
 
+/// Union-find over 0 .. n-1, with set sizes; roots do not depend on the order of unions.
 struct DisjointSets {
-  std::vector<int> parent;
-  std::vector<int> size;  ///< size[r]: number of elements in the set whose root is r
+  std::vector<int> parent;  ///< parent[x]: x's parent, itself at a root
+  std::vector<int> size;    ///< size[r]: number of elements in the set whose root is r
+  /// n singleton sets.
   explicit DisjointSets(std::size_t n) : parent(n), size(n, 1) {
     std::iota(parent.begin(), parent.end(), 0);
   }

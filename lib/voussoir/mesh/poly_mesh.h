@@ -11,8 +11,8 @@ namespace voussoir {
 /// A polygon mesh: vertex positions and faces as 0-based vertex-index cycles.
 /// Faces keep their polygon order (no triangulation); orientation is as given.
 struct PolyMesh {
-  std::vector<Vec3> vertices;
-  std::vector<std::vector<int>> faces;
+  std::vector<Vec3> vertices;           ///< vertex positions
+  std::vector<std::vector<int>> faces;  ///< faces as vertex-index cycles
 };
 
 /// The positions of a face's vertices (indices into mesh.vertices), in order, starting at its

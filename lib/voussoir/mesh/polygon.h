@@ -25,7 +25,10 @@ std::pair<Vec3, Vec3> bounding_box(std::span<const Vec3> points);
 /// The least-squares plane of a point set: its centroid and the unit normal of smallest
 /// variance, oriented to agree with the Newell normal of the points taken as a loop.
 struct FittedPlane {
+  /// The centroid and the unit normal.
+  ///@{
   Vec3 point, normal;
+  ///@}
 };
 /// The least-squares plane of the loop's points (see FittedPlane).
 FittedPlane best_fit_plane(std::span<const Vec3> loop);

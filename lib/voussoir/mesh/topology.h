@@ -11,19 +11,20 @@ namespace voussoir {
 /// `face[0]` traverses it from `v[0]` to `v[1]` as its side `side[0]` (the side from the
 /// face's vertex `side` to vertex `side + 1`). `face[1]` is the other face (-1 on the boundary).
 struct MeshEdge {
-  int v[2] = {-1, -1};
-  int face[2] = {-1, -1};
-  int side[2] = {-1, -1};
+  int v[2] = {-1, -1};     ///< its vertices
+  int face[2] = {-1, -1};  ///< its faces (face[1] -1 on the boundary)
+  int side[2] = {-1, -1};  ///< its side in each face
+  /// Whether only one face has it.
   bool is_boundary() const { return face[1] < 0; }
 };
 
 /// Edges of a mesh, in order of first appearance (face by face, side by side).
 struct MeshTopology {
-  std::vector<MeshEdge> edges;
+  std::vector<MeshEdge> edges;  ///< the edges
   /// face_edges[f][k] = index of the edge on side k of face f (vertex k to vertex k+1).
   std::vector<std::vector<int>> face_edges;
-  int interior_edge_count = 0;
-  int boundary_edge_count = 0;
+  int interior_edge_count = 0;  ///< edges with two faces
+  int boundary_edge_count = 0;  ///< edges with one face
 };
 
 /// Builds the edge topology of `mesh`. Throws std::invalid_argument naming the edge and the

@@ -27,8 +27,11 @@ class IncrementalEvaluator {
   class Undo {
    public:
     Undo() noexcept;
+    /// Moves the record.
+    ///@{
     Undo(Undo&&) noexcept;
     Undo& operator=(Undo&&) noexcept;
+    ///@}
     ~Undo();
     /// True for a default-constructed, moved-from or reverted record.
     bool empty() const noexcept { return !data_; }
@@ -43,8 +46,11 @@ class IncrementalEvaluator {
   explicit IncrementalEvaluator(const Structure& structure, MetricOptions options = {});
   /// The structure must outlive the evaluator.
   IncrementalEvaluator(const Structure&& structure, MetricOptions options = {}) = delete;
+  /// Movable, not copyable.
+  ///@{
   IncrementalEvaluator(IncrementalEvaluator&&) noexcept;
   IncrementalEvaluator& operator=(IncrementalEvaluator&&) noexcept;
+  ///@}
   ~IncrementalEvaluator();
 
   /// Re-evaluates the volumes of `changed_elements` (any order, repeats allowed) and every

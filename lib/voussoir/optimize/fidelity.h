@@ -19,14 +19,19 @@ struct Fidelity {
   std::vector<double> vertex_distance;  ///< per vertex, to the surface
   /// Per face, the largest distance of its corners (what colours an element by distance).
   std::vector<double> face_distance;
-  double max_distance = 0, mean_distance = 0;  ///< over the vertices
+  /// The largest and the mean over the vertices.
+  ///@{
+  double max_distance = 0, mean_distance = 0;
+  ///@}
   /// The largest distance of a boundary vertex to the input's boundary (0 without the input or
   /// a boundary).
   double max_boundary_distance = 0;
   /// Per face, its worst corner's distance to the face's least-squares plane (0 for triangles).
   std::vector<double> face_planarity;
   /// Over the faces; the mean over faces of more than three corners (0 if there are none).
+  ///@{
   double worst_planarity = 0, mean_planarity = 0;
+  ///@}
 };
 
 /// Measures `mesh` against `surface`, and its boundary vertices against the boundary polyline

@@ -30,24 +30,31 @@ struct MeshEnergyWeights {
   double polygon = 1;     ///< λ6, E_polygon (E2 only): polygons → their group template
 };
 
+/// How optimize_mesh() runs the schedule of §5.1: cluster counts, weights, stopping rules, bounds.
 struct MeshOptimizationOptions {
   int edge_clusters = 1;      ///< K_E
   int dihedral_clusters = 1;  ///< K_D
-  MeshEnergyWeights weights;
+  MeshEnergyWeights weights;  ///< λ1 .. λ6
   /// Stopping rule of the planarizing (and fallback) solves: relative energy decrease per
   /// iteration, and an iteration cap.
+  ///@{
   double relative_tolerance = 1e-6;
   int max_iterations = 500;
+  ///@}
   /// The same for each E1 and E2 round. Looser rounds (1e-4, 100: 2-3 times fewer
   /// iterations) cluster less tightly: on Table 1's inputs the paper's merge rule gives about
   /// the same K_S, but joins by shape find fewer congruent elements (docs/optimize-mesh.md).
+  ///@{
   double round_relative_tolerance = 1e-6;
   int round_max_iterations = 500;
+  ///@}
   /// Largest number of re-clustering rounds in each stage (E1, then E2). A stage ends when a
   /// round changes no cluster assignment and moves no centroid by more than target_tolerance
   /// (edge lengths as a fraction of the mean edge length, dihedral angles in degrees).
+  ///@{
   int max_rounds = 10;
   double target_tolerance = 1e-3;
+  ///@}
   /// Polygon clusters that E2 pulls together. The default (infinity) groups polygons by their
   /// edge-cluster IDs alone, as the authors' code does; a finite value also splits each group
   /// by fan diagonals within that fraction of the mean edge length, as `voussoir build` does.
@@ -100,13 +107,16 @@ struct MeshOptimizationOptions {
 /// The measured terms of Eq. 8 and 9 on one mesh (unweighted, in the paper's units: lengths
 /// squared, E_dihed in degrees squared), with the clusters of that mesh.
 struct MeshEnergyTerms {
+  /// E_edge, E_dihed, E_planar, E_surf, E_smth and E_polygon.
+  ///@{
   double edge = 0, dihedral = 0, planarity = 0, surface = 0, smoothness = 0, polygon = 0;
+  ///@}
 };
 
 /// Quality measurements of one mesh.
 struct MeshQuality {
-  MeshEnergyTerms terms;
-  double mean_edge_length = 0;
+  MeshEnergyTerms terms;              ///< the energy terms
+  double mean_edge_length = 0;        ///< h, in model units
   double worst_planarity = 0;         ///< largest vertex distance to its face's best-fit plane
   double worst_surface_distance = 0;  ///< largest vertex distance to the surface
   double worst_boundary_distance =
@@ -122,33 +132,45 @@ struct MeshQuality {
 
 /// One solve of the schedule.
 struct MeshSolveRecord {
-  std::string stage;  ///< "E1", "E2", "planarize" or "fallback"
-  int round = 0;
-  int iterations = 0;
-  bool converged = false;
+  std::string stage;       ///< "E1", "E2", "planarize" or "fallback"
+  int round = 0;           ///< the round of its stage, from 0
+  int iterations = 0;      ///< local/global iterations
+  bool converged = false;  ///< the relative-decrease rule stopped it (not the iteration cap)
+  /// The solver energy at its start and end.
+  ///@{
   double energy_start = 0, energy_end = 0;
+  ///@}
   int label_changes = 0;    ///< edges and dihedrals whose cluster changed after this solve
   int beyond_bound = 0;     ///< vertices beyond max_surface_distance given a larger weight after it
   int convexity_added = 0;  ///< corners given a convexity constraint after this solve
   double target_shift = 0;  ///< largest centroid change after this solve (see target_tolerance)
 };
 
+/// What optimize_mesh() returns: the optimised mesh, its quality before and after, the solves.
 struct MeshOptimizationResult {
   /// The optimised mesh: the input's faces (same vertex order and orientation), new positions.
   PolyMesh mesh;
+  /// The quality of the input and of the optimised mesh.
+  ///@{
   MeshQuality before, after;
-  Partition1D edges, dihedrals;  ///< clusters of the optimised mesh
-  PolygonClusters polygons;      ///< polygon clusters of the optimised mesh (K_F)
-  std::vector<MeshSolveRecord> solves;
+  ///@}
+  /// The edge and dihedral clusters of the optimised mesh.
+  ///@{
+  Partition1D edges, dihedrals;
+  ///@}
+  PolygonClusters polygons;             ///< polygon clusters of the optimised mesh (K_F)
+  std::vector<MeshSolveRecord> solves;  ///< every solve, in order
   /// Solver energy after every iteration, all solves concatenated.
   std::vector<double> energy_trace;
-  int iterations = 0;             ///< total local/global iterations
-  int convexity_constraints = 0;  ///< corners that needed a convexity constraint
-  bool stopped_by_time_budget = false;
+  int iterations = 0;                   ///< total local/global iterations
+  int convexity_constraints = 0;        ///< corners that needed a convexity constraint
+  bool stopped_by_time_budget = false;  ///< time_budget_seconds ran out
   /// Every vertex within max_surface_distance of its target at the end (true when off), and
   /// every face within max_planarity of its best-fit plane.
+  ///@{
   bool surface_bound_met = true;
   bool planarity_met = true;
+  ///@}
   /// Corners that turn the wrong way at the end (every corner's turn is positive on a valid
   /// mesh, but for corners that started nearly straight).
   int folded_corners = 0;
@@ -159,9 +181,11 @@ struct MeshOptimizationResult {
   /// then planarized without the clustering terms (0: the input planarized). When no valid
   /// mesh was found, fell_back is false, the result is the schedule's mesh and the _met flags
   /// say what it breaks.
+  ///@{
   bool fell_back = false;
   double kept_fraction = 1;
-  double seconds = 0;
+  ///@}
+  double seconds = 0;  ///< wall-clock time of the optimisation
 };
 
 /// Optimises `base` (a manifold, orientable polygon mesh) toward `surface` (a polygon mesh,

@@ -25,8 +25,10 @@ class SurfaceProjector {
   ~SurfaceProjector();
   /// Moves are cheap and keep the trees valid; a moved-from projector may only be destroyed
   /// or assigned to.
+  ///@{
   SurfaceProjector(SurfaceProjector&&) noexcept;
   SurfaceProjector& operator=(SurfaceProjector&&) noexcept;
+  ///@}
   SurfaceProjector(const SurfaceProjector&) = delete;
   SurfaceProjector& operator=(const SurfaceProjector&) = delete;
 
@@ -41,13 +43,17 @@ class SurfaceProjector {
 
   /// The triangles (boundary: segments) that have a point within `radius` of p, in increasing
   /// index order (`radius` slightly enlarged, so that none is missed by rounding).
+  ///@{
   std::vector<int> triangles_near(Vec3 p, double radius) const;
   std::vector<int> segments_near(Vec3 p, double radius) const;
+  ///@}
   /// Closest point of p on the given triangles (boundary: segments), which must not be empty;
   /// the first of equally close ones. Triangles whose bounding sphere is farther than the best
   /// so far are skipped without projecting.
+  ///@{
   Vec3 closest_point_among(Vec3 p, const std::vector<int>& triangles) const;
   Vec3 closest_boundary_point_among(Vec3 p, const std::vector<int>& segments) const;
+  ///@}
 
   /// Number of (non-degenerate) triangles in the surface tree.
   int triangle_count() const;

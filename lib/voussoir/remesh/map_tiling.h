@@ -17,9 +17,9 @@ namespace voussoir {
 /// the surface's scale, so with the defaults a unit-edge tiling lands with unit edges on the
 /// surface, where its (x, y) coordinates say.
 struct TilingPlacement {
-  double scale = 1;         ///< > 0: tiling units -> uv (≈ model) units
-  double rotation_deg = 0;  ///< counter-clockwise, degrees
-  std::array<double, 2> offset{0, 0};
+  double scale = 1;                    ///< > 0: tiling units -> uv (≈ model) units
+  double rotation_deg = 0;             ///< counter-clockwise, degrees
+  std::array<double, 2> offset{0, 0};  ///< translation in uv units
 };
 
 /// What became of a tiling face in map_tiling().
@@ -36,7 +36,9 @@ struct MappedBaseMesh {
   /// surface's normals; vertices are the tiling vertices they use, in tiling order.
   PolyMesh mesh;
   /// For each face of `mesh`, the index of its tiling face; for each vertex, its tiling vertex.
+  ///@{
   std::vector<int> tiling_face, tiling_vertex;
+  ///@}
   /// Faces of `mesh` (= tiling faces kept).
   int kept = 0;
   /// Tiling faces with a vertex outside the uv domain.

@@ -19,13 +19,19 @@ using Uv = std::array<double, 2>;
 /// (an isometry has sigma1 = sigma2 = 1). Means are weighted by 3D triangle area; flipped
 /// triangles take part with their unsigned singular values.
 struct ParameterizationDistortion {
-  int triangles = 0;
+  int triangles = 0;  ///< triangles measured
   /// Smallest sigma2 and largest sigma1 over all triangles.
+  ///@{
   double sigma_min = 0, sigma_max = 0;
+  ///@}
   /// Anisotropy sigma1 / sigma2 (1 for a conformal map): largest and area-weighted mean.
+  ///@{
   double anisotropy_max = 0, anisotropy_mean = 0;
+  ///@}
   /// Area ratio sigma1 sigma2 = (uv area) / (3D area): smallest, largest, area-weighted mean.
+  ///@{
   double area_ratio_min = 0, area_ratio_max = 0, area_ratio_mean = 0;
+  ///@}
   /// ARAP energy sum_t A_t ((sigma1 - 1)² + (sigma2 - 1)²) / sum_t A_t: zero exactly for an
   /// isometry.
   double arap_energy = 0;
@@ -37,7 +43,7 @@ struct ParameterizationDistortion {
 struct Parameterization {
   /// uv[i] is the image of surface vertex i (same indexing as the surface's vertices).
   std::vector<Uv> uv;
-  ParameterizationDistortion distortion;
+  ParameterizationDistortion distortion;  ///< how far uv is from an isometry
   /// Triangles whose uv image has non-positive signed area relative to the map's orientation
   /// (the sign of the total signed uv area), ascending. Empty for a valid (locally
   /// injective) parameterization.
@@ -99,12 +105,16 @@ ParameterizationDistortion measure_distortion(const PolyMesh& triangle_surface,
 
 /// Topological summary of a polygon mesh, as checked by parameterize_arap().
 struct SurfaceTopology {
+  /// V, E and F.
+  ///@{
   int vertices = 0, edges = 0, faces = 0;
+  ///@}
   int components = 0;            ///< connected through shared edges
   int boundary_loops = 0;        ///< closed chains of boundary edges
   int euler_characteristic = 0;  ///< V - E + F
   /// (2 - chi - b) / 2 for a single component (chi = 2 - 2g - b), -1 otherwise.
   int genus = -1;
+  /// One component of disk topology: one boundary loop, genus 0.
   bool is_disk() const { return components == 1 && boundary_loops == 1 && genus == 0; }
 };
 

@@ -57,17 +57,17 @@ PolyMesh monkey_saddle_surface(double radius = 5, double height = 1.5, int resol
 
 /// One parameter of a named surface.
 struct SurfaceParameter {
-  std::string name;  ///< as on the command line, without "--" (e.g. "cap-angle")
-  double default_value = 0;
-  std::string help;      ///< one line, with the unit
-  bool integer = false;  ///< whole numbers only (resolution)
+  std::string name;          ///< as on the command line, without "--" (e.g. "cap-angle")
+  double default_value = 0;  ///< its value when not given
+  std::string help;          ///< one line, with the unit
+  bool integer = false;      ///< whole numbers only (resolution)
 };
 
 /// A procedural surface that make_surface() can build by name.
 struct SurfaceKind {
   std::string name;  ///< "dome", "disk", "barrel-vault", "catenary-vault", "hypar", "monkey-saddle"
   std::string help;  ///< one line
-  std::vector<SurfaceParameter> parameters;
+  std::vector<SurfaceParameter> parameters;  ///< its parameters, with defaults
 };
 
 /// The surfaces make_surface() knows, in a fixed order, with their parameters and defaults.

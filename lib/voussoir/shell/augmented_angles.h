@@ -29,10 +29,12 @@ namespace voussoir {
 /// On an edge, the values are nominal: the actual θ of one side is the label's value and the
 /// other side takes α - θ, so that Eq. 1 holds exactly (the simpler label is the exact one).
 struct AngleLabel {
+  /// Which of the forms above the label has.
   enum class Kind { kBoundary, kClusterBisector, kUnclustered, kClusterCombination };
-  Kind kind = Kind::kBoundary;
+  Kind kind = Kind::kBoundary;  ///< its form
   int index = -1;  ///< the dihedral cluster (kClusterBisector) or the edge (kUnclustered)
   std::vector<std::pair<int, int>> terms;  ///< kClusterCombination only
+  /// Labels compare by kind, index, then terms.
   friend auto operator<=>(const AngleLabel&, const AngleLabel&) = default;
 };
 
@@ -42,12 +44,15 @@ struct AugmentedAngles {
   /// Interior edges: theta_deg[e][0] + theta_deg[e][1] == alpha_e (Eq. 1).
   /// Boundary edges: theta_deg[e][0] == 90 and theta_deg[e][1] is NaN.
   std::vector<std::array<double, 2>> theta_deg;
-  std::vector<std::array<AngleLabel, 2>> label;
+  std::vector<std::array<AngleLabel, 2>>
+      label;  ///< label[e][s]: the exact label of theta_deg[e][s]
   /// The dihedral clusters: centroids ᾱ_k (degrees) and each edge's cluster (-1 on the
   /// boundary).
+  ///@{
   std::vector<double> cluster_centroid_deg;
   std::vector<int> edge_cluster;
-  double beta_deg = 10;
+  ///@}
+  double beta_deg = 10;  ///< β of Eq. 2, degrees
   /// Edges whose cluster bisector would violate Eq. 2, given θ = α/2 instead.
   int unclustered_edges = 0;
 };

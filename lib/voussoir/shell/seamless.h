@@ -14,8 +14,11 @@ namespace voussoir {
 /// The halfspaces of one element: a partition plane per side of its base polygon (side k runs
 /// from vertex k to k+1) and the caps N·x <= N·c + τ/2 (top) and -N·x <= -N·c + τ/2 (bottom).
 struct ElementPlanes {
-  std::vector<Halfspace> side;
+  std::vector<Halfspace> side;  ///< side[k]: the partition plane of side k
+  /// The caps.
+  ///@{
   Halfspace top, bottom;
+  ///@}
 };
 
 /// The planes of every element. The partition plane of an interior edge is computed once,

@@ -24,8 +24,11 @@ struct ElementClasses {
   /// For each element: its vertex shift[e] corresponds to vertex 0 of its class's reference.
   std::vector<int> shift;
   /// Reference element (the first member) and number of members of each class.
+  ///@{
   std::vector<int> reference;
   std::vector<int> count;
+  ///@}
+  /// The number of classes.
   int size() const { return static_cast<int>(reference.size()); }
 };
 
@@ -33,8 +36,9 @@ struct ElementClasses {
 /// vertex that corresponds to the polygon cluster reference's vertex 0, under the equivalent
 /// shift (PolygonClusters::equivalent_shifts) that gives the smallest sequence.
 struct ElementKey {
-  int polygon_cluster = -1;
-  std::vector<AngleLabel> labels;
+  int polygon_cluster = -1;        ///< the polygon cluster
+  std::vector<AngleLabel> labels;  ///< the side labels, from the corresponding vertex 0
+  /// Keys compare by polygon cluster, then labels.
   friend auto operator<=>(const ElementKey&, const ElementKey&) = default;
 };
 
@@ -67,7 +71,7 @@ struct Template {
 
 /// Templates and where each element's template goes.
 struct Replacement {
-  std::vector<Template> templates;
+  std::vector<Template> templates;  ///< the templates, one per element class
   /// For each element: the rigid motion placing its template (reference frame) onto the
   /// element, the best alignment of the template's corners to the element's (Eq. 4).
   std::vector<RigidTransform> placement;

@@ -16,9 +16,14 @@ namespace voussoir::solver {
 /// along +x). Used for edge lengths (E_edge) and fan-diagonal lengths (E_polygon).
 class DistanceConstraints : public ConstraintGroup {
  public:
+  /// The points x_i and x_j of one constraint.
   struct Pair {
+    /// Their indices.
+    ///@{
     int i, j;
+    ///@}
   };
+  /// The constraints `name` on `pairs`, pair k at distance targets[k].
   DistanceConstraints(std::string name, std::vector<Pair> pairs, std::vector<double> targets);
   std::string name() const override { return name_; }
   int size() const override { return static_cast<int>(pairs_.size()); }
@@ -39,6 +44,7 @@ class DistanceConstraints : public ConstraintGroup {
 /// onto the least-squares plane through the origin (the nearest planar configuration). E_planar.
 class PlanarityConstraints : public ConstraintGroup {
  public:
+  /// One constraint per loop of point indices.
   explicit PlanarityConstraints(std::vector<std::vector<int>> loops);
   std::string name() const override { return "planarity"; }
   int size() const override { return static_cast<int>(loops_.size()); }
@@ -91,6 +97,7 @@ Eigen::Matrix3d best_rotation(const Points& from, const Points& to);
 /// x_i. E_surf.
 class ClosenessConstraints : public ConstraintGroup {
  public:
+  /// The closest point of a target set to p, for constraint c.
   using ClosestPoint = std::function<Eigen::RowVector3d(int c, const Eigen::RowVector3d& p)>;
   /// points[c] is pulled toward closest[target_set[c]] (the functions must be thread-safe).
   ClosenessConstraints(std::vector<int> points, std::vector<int> target_set,
@@ -177,8 +184,12 @@ class LaplacianConstraints : public ConstraintGroup {
 /// solver keeps the previous projection where that is nearer. E_dihed.
 class HingeAngleConstraints : public ConstraintGroup {
  public:
+  /// The points of one hinge.
   struct Hinge {
-    int e0, e1;               ///< edge ends (point indices)
+    /// The edge ends (point indices).
+    ///@{
+    int e0, e1;
+    ///@}
     std::vector<int> wing_a;  ///< points averaged into a (e.g. face i's vertices)
     std::vector<int> wing_b;  ///< points averaged into b
   };
@@ -189,6 +200,7 @@ class HingeAngleConstraints : public ConstraintGroup {
   int append_rows(int first_row, std::vector<Eigen::Triplet<double>>& triplets) const override;
   const std::vector<int>& row_offsets() const override { return offsets_; }
   void project(const Points& ax, Points& projection) const override;
+  /// Replaces the target angles (same count); the solver's factorisation stays valid.
   void set_targets(std::vector<double> target_deg);
 
  private:
@@ -207,10 +219,15 @@ class HingeAngleConstraints : public ConstraintGroup {
 /// motion).
 class ConvexCornerConstraints : public ConstraintGroup {
  public:
+  /// One corner p between prev and next.
   struct Corner {
+    /// The point indices of p_prev, p and p_next.
+    ///@{
     int prev, p, next;
+    ///@}
     Eigen::RowVector3d normal;  ///< unit normal of the face (counter-clockwise side)
   };
+  /// The constraints on `corners`, each turning by at least min_turn_deg.
   ConvexCornerConstraints(std::vector<Corner> corners, double min_turn_deg);
   std::string name() const override { return "convexity"; }
   int size() const override { return static_cast<int>(corners_.size()); }

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+/// The local/global projective solver and its constraint families.
 namespace voussoir::solver {
 
 /// Row-major n x 3 matrix of points, one point per row.
@@ -83,7 +84,7 @@ struct SolveReport {
   std::vector<double> energy;
   /// The final energy of each group (same order as the groups), weighted by lambda.
   std::vector<double> group_energy;
-  int iterations = 0;
+  int iterations = 0;         ///< local/global iterations performed
   bool converged = false;     ///< the relative-decrease rule stopped it (not the iteration cap)
   int factorizations = 0;     ///< sparse Cholesky factorisations performed by this solve
   int accelerated_steps = 0;  ///< iterations that kept the Anderson-accelerated iterate
@@ -103,8 +104,11 @@ class LocalGlobalSolver {
   /// A solver over `point_count` points (must be positive).
   explicit LocalGlobalSolver(int point_count);
   ~LocalGlobalSolver();
+  /// Movable, not copyable.
+  ///@{
   LocalGlobalSolver(LocalGlobalSolver&&) noexcept;
   LocalGlobalSolver& operator=(LocalGlobalSolver&&) noexcept;
+  ///@}
 
   /// Adds a constraint family with weight lambda (>= 0); returns its index. The solver shares
   /// ownership so that the caller may keep updating targets the family reads in project().
