@@ -19,6 +19,7 @@ enum class BlocksBy {
 
 /// The faces of a file and the blocks they make.
 struct BlockFile {
+  /// The faces, over the file's vertices.
   PolyMesh mesh;
   std::vector<int> face_lines;  ///< 1-based source line of each face (0 where unknown)
   /// The faces of each block; empty: one block per connected component.

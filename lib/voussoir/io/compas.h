@@ -27,10 +27,15 @@ BlockFile parse_compas_assembly(std::string_view text, const std::string& name);
 
 /// One interface between two blocks of an assembly to write.
 struct CompasInterface {
+  /// The two blocks.
   std::array<int, 2> blocks{-1, -1};
   std::vector<Vec3> points;  ///< the interface polygon
+  /// Its area.
   double area = 0;
-  Vec3 origin, xaxis, yaxis;  ///< its frame: z = x × y is the normal, out of blocks[0]
+  /// Its frame: z = x × y is the normal, out of blocks[0].
+  ///@{
+  Vec3 origin, xaxis, yaxis;
+  ///@}
 };
 
 /// A COMPAS Assembly JSON document (compas_assembly 0.7 on COMPAS 1.17: {"dtype":

@@ -28,9 +28,13 @@ struct ObjReadOptions {
 /// A parsed OBJ file: the mesh and, for error messages, the 1-based source line of each
 /// vertex and face.
 struct ObjData {
+  /// The mesh.
   PolyMesh mesh;
+  /// The source line of each vertex and face.
+  ///@{
   std::vector<int> vertex_lines;
   std::vector<int> face_lines;
+  ///@}
   /// The `o` and `g` groups: (index of the group's first face, name), ascending; a group
   /// runs to the next one. Faces before the first group belong to none.
   std::vector<std::pair<int, std::string>> groups;

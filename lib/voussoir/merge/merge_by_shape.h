@@ -12,6 +12,7 @@
 
 namespace voussoir {
 
+/// How merge_by_shape() joins classes of congruent elements: the target count and the rules.
 struct ShapeMergeOptions {
   /// Stop when this many templates remain (at least 1).
   int target_templates = 1;
@@ -43,14 +44,18 @@ struct ShapeMergeStep {
   double seconds = 0;       ///< since merge_by_shape started
 };
 
+/// What merge_by_shape() did: the joins applied and what the evaluated ones gave.
 struct ShapeMergeResult {
+  /// K_S at the start.
   int templates_before = 0;
   Metrics metrics_before;  ///< the starting classes' M' (one element per class: within_classes)
+  /// The joins applied, in order.
   std::vector<ShapeMergeStep> steps;
   int trials = 0;             ///< joins evaluated exactly, applied or not
   int invalid = 0;            ///< of those, joins whose placed template was not a valid element
   int rejected_eq3 = 0;       ///< of those, joins that broke Eq. 3 (keep_eq3 only)
   int rejected_unstable = 0;  ///< of those, joins that failed keeps_standing
+  /// out_of_budget stopped it.
   bool stopped_by_budget = false;
   std::size_t contacts_evaluated = 0;  ///< by the exact evaluator, the start's included
 };

@@ -18,6 +18,7 @@
 
 namespace voussoir {
 
+/// How merge_clusters() merges: the candidates tried per round, the rules and the budgets.
 struct MergeOptions {
   /// m: how many clusters to modify are tried per round (those with the lowest cost on the
   /// contact sharing graph that have a feasible target). 0: all of them.
@@ -81,9 +82,12 @@ std::string_view to_string(MergeRejection r);
 /// Counts of what the merge loop did.
 struct MergeStats {
   int trials = 0;  ///< merges tried (each checked for Eq. 1, 2, K_S and, if those pass, Eq. 3)
+  /// Merges accepted.
   int accepted = 0;
   int rejected_labels = 0;  ///< not representable, Eq. 2, boundary fixed or conflicting
+  /// Merges rejected because K_S would not decrease (MergeRejection::kNoDecrease).
   int rejected_no_decrease = 0;
+  /// Merges rejected because M' would break Eq. 3.
   int rejected_eq3 = 0;
   int rejected_unstable = 0;  ///< kept Eq. 3 but failed MergeOptions::keeps_standing
   int skipped_known_failures =
@@ -91,15 +95,20 @@ struct MergeStats {
   std::size_t contacts_evaluated = 0;  ///< contact evaluations by the exact evaluator
   /// Of the accepted merges, the joins by shape (fixed-count mode), and the contact
   /// evaluations they made.
+  ///@{
   int shape_joins = 0;
   std::size_t contacts_evaluated_by_shape = 0;
+  ///@}
+  /// Wall-clock time of the merge.
   double seconds = 0;
 };
 
 /// The state after one accepted merge.
 struct MergeStep {
   int templates = 0;  ///< K_S after the merge
+  /// Members of the modified cluster.
   int modified_class_size = 0;
+  /// The errors of M' after the merge.
   ErrorSummary errors;
   double seconds = 0;  ///< since the merge loop started
   /// A join of two classes by shape (merge_by_shape), not a change of augmented angles.
@@ -115,13 +124,23 @@ struct AngleMerged {
   double seconds = 0;        ///< since the merge started
 };
 
+/// What merge_clusters() did: K_S and K_F before and after, the steps and the counts.
 struct MergeResult {
+  /// K_S before and after the merge.
+  ///@{
   int templates_before = 0;
   int templates_after = 0;
+  ///@}
+  /// K_F before and after the merge.
+  ///@{
   int polygon_clusters_before = 0;  ///< K_F
   int polygon_clusters_after = 0;
+  ///@}
+  /// The metrics of M' before the merge.
   Metrics metrics_before;
+  /// What the merge loop did.
   MergeStats stats;
+  /// The accepted merges, in order.
   std::vector<MergeStep> steps;
   bool stopped_by_budget = false;  ///< the time or the trial budget ran out
   /// M' broke Eq. 3 before merging, so no merge could keep it and none was tried (except in
@@ -153,7 +172,11 @@ MergeResult merge_clusters(BuildResult& build, const MergeOptions& options = {},
 /// whose side (k + rotation) mod L corresponds to `modify`'s side k (sides in the order of
 /// each cluster's polygon reference).
 struct MergeCandidate {
-  int modify = -1, target = -1;  ///< cluster ids of the current state
+  /// Cluster ids of the current state.
+  ///@{
+  int modify = -1, target = -1;
+  ///@}
+  /// Side k of `modify` corresponds to side (k + rotation) mod L of `target`.
   int rotation = 0;
   int changed_sides = 0;        ///< sides whose angle changes
   double angle_change_deg = 0;  ///< total change of those angles (nominal values)
@@ -208,8 +231,11 @@ class MergeState {
   /// The current element planes (structure M).
   const std::vector<ElementPlanes>& planes() const;
   /// The current template of a cluster and the placement of an element's template.
+  ///@{
   const Template& cluster_template(int cluster) const;
   const RigidTransform& placement(int element) const;
+  ///@}
+  /// The current cluster of an element.
   int cluster_of(int element) const;
   /// Contact evaluations done so far by the incremental evaluator.
   std::size_t contacts_evaluated() const;

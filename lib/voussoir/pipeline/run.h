@@ -23,6 +23,7 @@
 
 namespace voussoir {
 
+/// What run_pipeline() runs: the input, the outer loop's bounds and each stage's options.
 struct RunOptions {
   /// The input: a triangle surface and a tiling (remeshed through ARAP), or a base mesh
   /// (remeshing skipped; then `surface` is optional and, if empty, the base mesh itself is the
@@ -30,19 +31,26 @@ struct RunOptions {
   PolyMesh surface;
   /// The tiling: an Archimedean tiling by name (remesh/tilings.h), generated large enough to
   /// cover the parameter domain at any rotation, or a given tiling (e.g. read_tiling()).
+  ///@{
   std::string tiling_name;
   PolyMesh tiling;
+  ///@}
   /// `tiling` is a periodic unit cell, to be repeated over the surface's parameter domain by
   /// `periods`, or by its bounding box (rectangular_periods()) when they are not given.
+  ///@{
   bool repeat_tiling = false;
   std::optional<TilingPeriods> periods;
+  ///@}
+  /// The base mesh, instead of a surface and a tiling.
   std::optional<PolyMesh> base_mesh;
   /// Where the tiling goes in the parameter domain: its bounding box is first centred on the
   /// domain's, then scaled, rotated about its centre and moved by the offset (map_tiling).
   TilingPlacement placement;
   double thickness = 0;  ///< τ (required)
   /// K_E and K_D; 0 for both: the outer loop chooses them.
+  ///@{
   int edge_clusters = 0, dihedral_clusters = 0;
+  ///@}
   /// The optimised base mesh keeps every vertex within this many of its mean edge lengths h of
   /// the surface (boundary vertices: of the input's boundary), with its faces planar to
   /// mesh.max_planarity h: the mesh optimisation holds it, and the outer loop accepts an attempt
@@ -51,21 +59,28 @@ struct RunOptions {
   double max_surface_distance = 0.5;
   /// Outer loop: at most this many attempts and this much time (seconds, all stages): no
   /// attempt starts after it, and each mesh optimisation gets what is left of it.
+  ///@{
   int max_attempts = 12;
   double time_budget_seconds = std::numeric_limits<double>::infinity();
+  ///@}
   /// Stage options. The K_E/K_D fields inside them are set per attempt.
+  ///@{
   MeshOptimizationOptions mesh;
   BuildOptions build;
+  ///@}
   /// The merge: the paper's §5.2, then joins by shape while Eq. 3 holds (beyond the paper:
   /// fewer templates on every Table 1 row, within the same fidelity; join_by_shape = false
   /// is the paper's rule).
   MergeOptions merge{.join_by_shape = true};
   bool optimize_mesh = true;  ///< false: build on the remeshed base mesh directly
+  /// false: no merge.
   bool merge_clusters = true;
   /// The equilibrium of the final M' (analysis/analyze.h), supports by default on the base
   /// mesh's boundary.
+  ///@{
   bool analyze = true;
   AnalysisOptions analysis;
+  ///@}
   /// Beyond the paper: shells that stand by design. The outer loop accepts only an attempt
   /// whose M' meets it (besides Eq. 3 and the surface), and the merge keeps only merges after
   /// which M' still does (MergeOptions::keeps_standing).
@@ -74,16 +89,25 @@ struct RunOptions {
 
 /// One (K_E, K_D) tried by the outer loop.
 struct RunAttempt {
+  /// K_E and K_D.
+  ///@{
   int edge_clusters = 0, dihedral_clusters = 0;
+  ///@}
+  /// K_F and K_S of the build (before merging).
+  ///@{
   int polygon_clusters = 0, templates = 0;  ///< K_F, K_S of the build (before merging)
-  ErrorSummary errors;                      ///< of the build (before merging)
+  ///@}
+  ErrorSummary errors;  ///< of the build (before merging)
   /// The base mesh's distance to the surface and planarity, in its mean edge length h, and
   /// whether it kept RunOptions::max_surface_distance and mesh.max_planarity (an optimised
   /// mesh: MeshOptimizationResult::valid(), also with no corner folded).
+  ///@{
   Fidelity fidelity;
   bool close_to_surface = true;
+  ///@}
   /// With RunOptions::require_stand: whether the build's M' meets it.
   std::optional<bool> stands;
+  /// Wall-clock time of the attempt.
   double seconds = 0;
   /// Why the attempt could not be built (its mesh optimisation or build threw on the mesh it
   /// made, e.g. a face too small for the thickness); empty when it was built. A failed attempt
@@ -91,6 +115,7 @@ struct RunAttempt {
   std::string failure;
 };
 
+/// Everything run_pipeline() made: the remeshing, the attempts and the chosen attempt's stages.
 struct RunResult {
   std::optional<Parameterization> parameterization;  ///< when remeshed (of the filled surface)
   /// Holes of the surface closed for the parameterization (fill_holes()); their polygons are
@@ -99,6 +124,7 @@ struct RunResult {
   std::optional<MappedBaseMesh> remeshed;  ///< when remeshed
   PolyMesh tiling_placed;                  ///< the tiling in the uv plane, when remeshed
   PolyMesh base_mesh;                      ///< the base mesh the attempts start from
+  /// Every (K_E, K_D) tried, in order.
   std::vector<RunAttempt> attempts;
   /// The attempt whose stages follow (index into attempts): the first that met Eq. 3 close to
   /// the surface; otherwise the best built one (run_pipeline).
@@ -106,11 +132,14 @@ struct RunResult {
   /// That attempt's stages.
   std::optional<MeshOptimizationResult> optimized;
   BuildResult build;  ///< merged when a merge ran; build.metrics.errors.eq3: the final verdict
+  /// The merge, when one ran.
   std::optional<MergeResult> merge;
   /// The equilibrium of the final M', when RunOptions::analyze; or why it could not be
   /// analysed (e.g. supports the options pick none of), which does not fail the run.
+  ///@{
   std::optional<Analysis> analysis;
   std::string analysis_failure;
+  ///@}
   /// The outer loop or a mesh optimisation stopped at time_budget_seconds.
   bool stopped_by_budget = false;
   /// Wall-clock seconds per stage, summed over attempts: remesh, optimize mesh, build, merge,

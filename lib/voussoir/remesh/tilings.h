@@ -82,7 +82,10 @@ PolyMesh parse_tiling(std::string_view text, const std::string& name);
 
 /// The two translations of a periodic unit cell of a tiling.
 struct TilingPeriods {
+  /// The translations t1 and t2.
+  ///@{
   std::array<double, 2> t1{}, t2{};
+  ///@}
 };
 
 /// The translations of a cell whose bounding box is its period rectangle, (W, 0) and (0, H):
