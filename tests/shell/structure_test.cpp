@@ -526,7 +526,7 @@ namespace {
 // convex hull).
 // Read as convex elements they are refused, naming the element and the deviation; by default
 // they are the solids their faces bound (CGAL Nef polyhedra, even-odd rule). The contact of
-// elements 66 and 95 then overlaps as the file's solids do: scripts/mc_check.py (winding
+// elements 66 and 95 then overlaps as the file's solids do: scripts/mc-check (winding
 // numbers of the fan-triangulated faces, 8e6 samples, seed 1) gives 2.49e-7 with the 99%
 // interval [2.3871e-7, 2.59906e-7]; the hulls would overlap by 0.188 V̄.
 TEST(StructureReadUpstreamRun, NonConvexElementsOfRoof63AreEvaluatedAsTheirSolids) {

@@ -31,7 +31,7 @@ def step_colours(steps):
     """The colours of assembly steps 1..steps (sequential_colour(k, steps))."""
     return sorted({VIRIDIS[0 if steps <= 1 else k * 7 // (steps - 1)] for k in range(steps)})
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                "scripts"))
+                                "scripts", "lib"))
 from report_screenshot import page_state, view_pixels  # noqa: E402
 
 

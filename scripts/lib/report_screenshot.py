@@ -1,17 +1,12 @@
-#!/usr/bin/python3
-"""Opens a voussoir report.html in headless Chromium (from file://, no network) and saves a
-screenshot of its 3-D view; also what the page says about itself (data-* attributes of its
-body: ready, errors, the view's rectangle). Used by scripts/pictures and the ctest
+"""A voussoir report.html in headless Chromium (from file://, no network): what the page says
+about itself (data-* attributes of its body: ready, errors, the view's rectangle) and the
+pixels of its 3-D view. Used by scripts/report-screenshot, scripts/fig12 and the ctest
 ReportBrowser.
-
-    scripts/report_screenshot.py REPORT.html OUT.png [--colour template|error|distance|course]
 """
-import argparse
 import html
 import json
 import re
 import subprocess
-import sys
 import tempfile
 
 import matplotlib.image
@@ -47,23 +42,3 @@ def view_pixels(url, state):
     r = json.loads(state["canvas"])
     x0, y0 = int(r["left"]) + 2, int(r["top"]) + 2
     return image[y0:y0 + int(r["height"]) - 4, x0:x0 + int(r["width"]) - 4]
-
-
-def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("report")
-    p.add_argument("out")
-    p.add_argument("--colour", choices=["template", "error", "distance", "course"],
-                   default="template",
-                   help="course: by assembly step (a report with an assembly sequence)")
-    a = p.parse_args()
-    url = "file://" + a.report + ("" if a.colour == "template" else "#" + a.colour)
-    state = page_state(url)
-    if state.get("errors") != "0" or state.get("ready") != "yes":
-        sys.exit(f"{a.report}: the page did not run cleanly: {state}")
-    matplotlib.image.imsave(a.out, view_pixels(url, state))
-    print(f"wrote {a.out}")
-
-
-if __name__ == "__main__":
-    main()
