@@ -1,6 +1,8 @@
-"""Builds voussoir._core with the project's CMake (the module target only) for pip."""
+"""Builds voussoir._core with the project's CMake (the module target only) for pip; the
+package's version is the one of project() in CMakeLists.txt."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -9,6 +11,15 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = os.path.dirname(os.path.abspath(__file__))
+
+
+def project_version():
+    """VERSION of project(voussoir VERSION x.y.z ...) in CMakeLists.txt, the version's one source."""
+    with open(os.path.join(ROOT, "CMakeLists.txt"), encoding="utf-8") as f:
+        m = re.search(r"^project\(voussoir VERSION ([0-9][0-9.]*)", f.read(), re.MULTILINE)
+    if not m:
+        sys.exit("setup.py: no project(voussoir VERSION ...) in CMakeLists.txt")
+    return m.group(1)
 
 
 class CMakeBuild(build_ext):
@@ -29,6 +40,6 @@ class CMakeBuild(build_ext):
         shutil.copyfile(os.path.join(built, module), target)
 
 
-setup(packages=["voussoir"], package_dir={"": "python"},
+setup(version=project_version(), packages=["voussoir"], package_dir={"": "python"},
       ext_modules=[Extension("voussoir._core", sources=[])],
       cmdclass={"build_ext": CMakeBuild})

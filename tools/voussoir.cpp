@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
       "voussoir — masonry shell structures with discrete equivalence classes.\n"
       "Builds and evaluates shells of convex elements that share few template shapes\n"
       "(Chen et al., SIGGRAPH 2023), with exact contact/gap/overlap metrics."};
-  app.set_version_flag("--version", "voussoir 0.1.0");
+  app.set_version_flag("--version", "voussoir " VOUSSOIR_VERSION);  // project() in CMakeLists.txt
   app.footer(
       "Exit status: 0 success, 1 a threshold failed (--check), 2 bad input or arguments, "
       "3 internal error.\nRun 'voussoir SUBCOMMAND --help' for the options of a subcommand.");
