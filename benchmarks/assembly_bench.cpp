@@ -47,11 +47,12 @@ std::string evaluate_stage(bool pieces) {
   const Metrics m = evaluate(read_dome(pieces));
   std::string out = std::to_string(m.mean_element_volume);
   char buf[64];
-  for (const double x : {m.errors.c_avg, m.errors.c_max, m.errors.g_avg, m.errors.g_max,
-                         m.errors.o_avg, m.errors.o_max, m.mean_element_volume}) {
-    std::snprintf(buf, sizeof buf, " %a", x);
+  for (const ErrorDefinition& d : kErrors) {
+    std::snprintf(buf, sizeof buf, " %a", m.errors.*d.value);
     out += buf;
   }
+  std::snprintf(buf, sizeof buf, " %a", m.mean_element_volume);
+  out += buf;
   for (const ContactMetrics& c : m.contacts) {
     std::snprintf(buf, sizeof buf, " %a %a %a", c.contact_deg, c.gap, c.overlap);
     out += buf;

@@ -74,8 +74,8 @@ Structure read_input(const py::object& structure, const std::optional<std::strin
 
 py::dict errors_dict(const ErrorSummary& e) {
   py::dict d;
-  d["C_avg_deg"] = e.c_avg, d["C_max_deg"] = e.c_max, d["G_avg"] = e.g_avg, d["G_max"] = e.g_max;
-  d["O_avg"] = e.o_avg, d["O_max"] = e.o_max, d["eq3"] = e.eq3;
+  for (const ErrorDefinition& k : kErrors) d[py::str(std::string(k.json_key))] = e.*k.value;
+  d["eq3"] = e.eq3;
   return d;
 }
 

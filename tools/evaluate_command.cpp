@@ -51,15 +51,14 @@ Thresholds parse_thresholds(const std::string& text) {
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);
   }
-  double* slots[] = {&t.c_avg, &t.c_max, &t.g_avg, &t.g_max, &t.o_avg, &t.o_max};
-  const char* names[] = {"c_avg", "c_max", "g_avg", "g_max", "o_avg", "o_max"};
   if (items[0].find('=') == std::string_view::npos) {
-    if (items.size() != 6)
+    if (items.size() != kErrors.size())
       throw InputError("--thresholds", 0,
                        fmt::format("expected 6 comma-separated values (C_avg,C_max,G_avg,G_max,"
                                    "O_avg,O_max) or name=value pairs, got {}",
                                    items.size()));
-    for (int i = 0; i < 6; ++i) *slots[i] = parse_number(items[i], names[i]);
+    for (std::size_t i = 0; i < kErrors.size(); ++i)
+      t.*kErrors[i].threshold = parse_number(items[i], std::string(kErrors[i].name));
     return t;
   }
   for (std::string_view item : items) {
@@ -68,13 +67,16 @@ Thresholds parse_thresholds(const std::string& text) {
       throw InputError("--thresholds", 0, fmt::format("'{}' is not name=value", item));
     const std::string_view name = item.substr(0, eq);
     bool found = false;
-    for (int i = 0; i < 6; ++i)
-      if (name == names[i]) *slots[i] = parse_number(item.substr(eq + 1), names[i]), found = true;
-    if (!found)
+    for (const ErrorDefinition& d : kErrors)
+      if (name == d.name)
+        t.*d.threshold = parse_number(item.substr(eq + 1), std::string(d.name)), found = true;
+    if (!found) {
+      std::vector<std::string_view> names;
+      for (const ErrorDefinition& d : kErrors) names.push_back(d.name);
       throw InputError(
           "--thresholds", 0,
-          fmt::format("unknown threshold '{}' (use c_avg, c_max, g_avg, g_max, o_avg, o_max)",
-                      name));
+          fmt::format("unknown threshold '{}' (use {})", name, fmt::join(names, ", ")));
+    }
   }
   return t;
 }

@@ -118,8 +118,8 @@ bool check_reference(const std::vector<RowResult>& rows, const ordered_json& ref
       }
       if (ks_change < 0) continue;  // fewer templates: the errors describe another structure
       const ordered_json now_json = errors_json(v.rigorous);
-      for (int i = 0; i < 6; ++i) {
-        const char* k = voussoir::detail::error_keys()[i];
+      for (const voussoir::ErrorDefinition& d : voussoir::kErrors) {
+        const std::string k(d.json_key);
         if (x[k].is_null()) continue;
         const double ref_v = x[k].get<double>(), now = now_json[k].get<double>();
         const double slack = o.check_rel_tol * std::abs(ref_v) + 1e-300;

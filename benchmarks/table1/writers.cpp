@@ -96,63 +96,48 @@ std::string planarity_cell(const FidelityRecord& f) {
 
 // table1.csv holds the results, table1_times.csv the times (and what is derived from them),
 // so that two runs can be compared file by file (scripts/compare-outputs).
-const std::vector<std::string> kCsvColumns = {"row",
-                                              "fig",
-                                              "surface",
-                                              "tau",
-                                              "variant",
-                                              "status",
-                                              "input",
-                                              "N",
-                                              "K_E",
-                                              "K_D",
-                                              "K_F",
-                                              "K_S",
-                                              "K_F_before_merge",
-                                              "K_S_before_merge",
-                                              "N_over_K_S",
-                                              "C_avg_deg",
-                                              "C_max_deg",
-                                              "G_avg",
-                                              "G_max",
-                                              "O_avg",
-                                              "O_max",
-                                              "eq3",
-                                              "upstream_C_avg_deg",
-                                              "upstream_C_max_deg",
-                                              "upstream_G_avg",
-                                              "upstream_G_max",
-                                              "upstream_O_avg",
-                                              "upstream_O_max",
-                                              "upstream_eq3",
-                                              "distance_bound_h",
-                                              "planarity_bound_h",
-                                              "max_distance_h",
-                                              "mean_distance_h",
-                                              "worst_planarity_h",
-                                              "mean_planarity_h",
-                                              "faithful",
-                                              "authors_max_distance_h",
-                                              "authors_mean_distance_h",
-                                              "authors_fidelity_source",
-                                              "stopped_by_budget",
-                                              "merge_trials",
-                                              "merge_accepted",
-                                              "merge_contacts",
-                                              "paper_N",
-                                              "paper_K_E",
-                                              "paper_K_D",
-                                              "paper_K_F",
-                                              "paper_K_S",
-                                              "paper_N_over_K_S",
-                                              "paper_C_avg_deg",
-                                              "paper_C_max_deg",
-                                              "paper_G_avg",
-                                              "paper_G_max",
-                                              "paper_O_avg",
-                                              "paper_O_max",
-                                              "K_S_ours_over_paper",
-                                              "note"};
+/// The six error columns under a prefix ("", "upstream_", "paper_"), then its verdict.
+std::vector<std::string> error_columns(const std::string& prefix, bool with_verdict) {
+  std::vector<std::string> out;
+  for (const ErrorDefinition& d : kErrors) out.push_back(prefix + std::string(d.json_key));
+  if (with_verdict) out.push_back(prefix + "eq3");
+  return out;
+}
+
+const std::vector<std::string> kCsvColumns = [] {
+  std::vector<std::string> c;
+  const auto add = [&c](const std::vector<std::string>& more) {
+    c.insert(c.end(), more.begin(), more.end());
+  };
+  add({"row", "fig", "surface", "tau", "variant", "status", "input", "N", "K_E", "K_D", "K_F",
+       "K_S", "K_F_before_merge", "K_S_before_merge", "N_over_K_S"});
+  add(error_columns("", true));
+  add(error_columns("upstream_", true));
+  add({"distance_bound_h",
+       "planarity_bound_h",
+       "max_distance_h",
+       "mean_distance_h",
+       "worst_planarity_h",
+       "mean_planarity_h",
+       "faithful",
+       "authors_max_distance_h",
+       "authors_mean_distance_h",
+       "authors_fidelity_source",
+       "stopped_by_budget",
+       "merge_trials",
+       "merge_accepted",
+       "merge_contacts",
+       "paper_N",
+       "paper_K_E",
+       "paper_K_D",
+       "paper_K_F",
+       "paper_K_S",
+       "paper_N_over_K_S"});
+  add(error_columns("paper_", false));
+  add({"K_S_ours_over_paper", "note"});
+  return c;
+}();
+
 const std::vector<std::string> kTimeCsvColumns = {"row",
                                                   "surface",
                                                   "variant",
@@ -197,17 +182,13 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         {"paper_K_F", num(p.kf)},
         {"paper_K_S", num(p.ks)},
         {"paper_N_over_K_S", num(p.n_over_ks)},
-        {"paper_C_avg_deg", num(p.errors.c_avg)},
-        {"paper_C_max_deg", num(p.errors.c_max)},
-        {"paper_G_avg", num(p.errors.g_avg)},
-        {"paper_G_max", num(p.errors.g_max)},
-        {"paper_O_avg", num(p.errors.o_avg)},
-        {"paper_O_max", num(p.errors.o_max)},
         {"paper_optim_mesh_min", num(p.optim_mesh_min)},
         {"paper_optim_angle_min", num(p.optim_angle_min)},
         {"authors_max_distance_h", num(r.authors.max_distance)},
         {"authors_mean_distance_h", num(r.authors.mean_distance)},
         {"authors_fidelity_source", r.authors_source}};
+    for (const ErrorDefinition& d : kErrors)
+      base["paper_" + std::string(d.json_key)] = num(p.errors.*d.value);
     if (!r.skipped.empty()) {
       auto f = base;
       f["status"] = "skipped";
@@ -233,12 +214,8 @@ std::string make_csv(const std::vector<RowResult>& rows, const std::vector<std::
         if (v.ks > 0) f["N_over_K_S"] = num(static_cast<double>(v.n) / v.ks);
         auto put = [&](const std::string& prefix, const std::optional<ErrorSummary>& e) {
           if (!e) return;
-          f[prefix + "C_avg_deg"] = num(e->c_avg);
-          f[prefix + "C_max_deg"] = num(e->c_max);
-          f[prefix + "G_avg"] = num(e->g_avg);
-          f[prefix + "G_max"] = num(e->g_max);
-          f[prefix + "O_avg"] = num(e->o_avg);
-          f[prefix + "O_max"] = num(e->o_max);
+          for (const ErrorDefinition& d : kErrors)
+            f[prefix + std::string(d.json_key)] = num((*e).*d.value);
           f[prefix + "eq3"] = e->eq3 ? "1" : "0";
         };
         put("", v.rigorous);
@@ -432,15 +409,11 @@ std::string make_markdown(const std::vector<RowResult>& rows, const Options& o, 
 
   auto err = [](const std::optional<ErrorSummary>& e, int which) -> std::string {
     if (!e) return "–";
-    if (which == 0) return fixed(e->c_avg, 3) + " / " + fixed(e->c_max, 3);
-    if (which == 1) return fixed(e->g_avg, 4) + " / " + fixed(e->g_max, 4);
-    return fixed(e->o_avg, 4) + " / " + fixed(e->o_max, 4);
+    const ErrorQuantity& q = kErrorQuantities[which];
+    return fixed((*e).*error_definition(q.average).value, q.decimals) + " / " +
+           fixed((*e).*error_definition(q.largest).value, q.decimals);
   };
-  auto paper_err = [](const PaperRow& p, int which) -> std::string {
-    if (which == 0) return fixed(p.errors.c_avg, 3) + " / " + fixed(p.errors.c_max, 3);
-    if (which == 1) return fixed(p.errors.g_avg, 4) + " / " + fixed(p.errors.g_max, 4);
-    return fixed(p.errors.o_avg, 4) + " / " + fixed(p.errors.o_max, 4);
-  };
+  auto paper_err = [&err](const PaperRow& p, int which) { return err(p.errors, which); };
   auto row_name = [](const PaperRow& p) {
     return fmt::format("{} {} ({}, τ {})", p.index, p.surface, p.fig, p.tau);
   };

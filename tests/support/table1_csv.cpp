@@ -50,12 +50,8 @@ void parse_numbers(PaperRow& r) {
   r.kf = std::stoi(f.at("K_F"));
   r.ks = std::stoi(f.at("K_S"));
   r.n_over_ks = std::stod(f.at("N_over_K_S"));
-  r.errors.c_avg = std::stod(f.at("C_avg_deg"));
-  r.errors.c_max = std::stod(f.at("C_max_deg"));
-  r.errors.g_avg = std::stod(f.at("G_avg"));
-  r.errors.g_max = std::stod(f.at("G_max"));
-  r.errors.o_avg = std::stod(f.at("O_avg"));
-  r.errors.o_max = std::stod(f.at("O_max"));
+  for (const ErrorDefinition& d : kErrors)
+    r.errors.*d.value = std::stod(f.at(std::string(d.json_key)));
   r.optim_mesh_min = std::stod(f.at("optim_mesh_min"));
   r.optim_angle_min = std::stod(f.at("optim_angle_min"));
 }

@@ -228,19 +228,23 @@ std::string thresholds_table(const ShellFiles& s) {
   const ErrorSummary& e = s.errors;
   const Thresholds& t = s.thresholds;
   const ThresholdCheck p = check_thresholds(e, t);
-  const auto row = [](const char* name, double avg, double max, double ta, double tm, bool pa,
-                      bool pm) {
+  const auto row = [](const std::string& name, double avg, double max, double ta, double tm,
+                      bool pa, bool pm) {
     return fmt::format(
         "<tr><td>{}</td><td>{:.6g}</td><td>{:.6g}</td><td>{:g} / {:g}</td><td class='{}'>{}</td>"
         "</tr>",
         name, avg, max, ta, tm, pa && pm ? "pass" : "fail",
         pa && pm ? "pass" : (pa || pm ? "FAIL (one)" : "FAIL"));
   };
+  std::string rows;
+  for (const ErrorQuantity& q : kErrorQuantities) {
+    const ErrorDefinition &a = error_definition(q.average), &b = error_definition(q.largest);
+    rows += row(fmt::format("{} {} ({})", q.name, q.symbol, q.html_unit), e.*a.value, e.*b.value,
+                t.*a.threshold, t.*b.threshold, p.*a.pass, p.*b.pass);
+  }
   return "<table><tr><th>metric</th><th>average</th><th>max</th><th>threshold avg / max</th>"
          "<th>Eq. 3</th></tr>" +
-         row("contact C (°)", e.c_avg, e.c_max, t.c_avg, t.c_max, p.c_avg, p.c_max) +
-         row("gap G (/V̄)", e.g_avg, e.g_max, t.g_avg, t.g_max, p.g_avg, p.g_max) +
-         row("overlap O (/V̄)", e.o_avg, e.o_max, t.o_avg, t.o_max, p.o_avg, p.o_max) + "</table>";
+         rows + "</table>";
 }
 
 /// Text with &, < and > escaped for HTML (by hand: a three-character replacement).
@@ -522,15 +526,19 @@ BoxStats box_stats(std::vector<double> v) {
 }
 
 std::string error_box_plots_svg(const ShellFiles& s) {
-  std::vector<double> c, g, o;
-  for (const ContactMetrics& m : s.contacts)
-    c.push_back(m.contact_deg), g.push_back(m.gap), o.push_back(m.overlap);
-  const Thresholds& t = s.thresholds;
+  std::string panels;
+  for (std::size_t q = 0; q < kErrorQuantities.size(); ++q) {
+    const ErrorQuantity& quantity = kErrorQuantities[q];
+    std::vector<double> values;
+    for (const ContactMetrics& m : s.contacts) values.push_back(m.*kContactErrors[q]);
+    panels += box_panel(
+        fmt::format("{} {} ({})", quantity.name, quantity.symbol, quantity.html_unit), values,
+        s.thresholds.*error_definition(quantity.average).threshold,
+        s.thresholds.*error_definition(quantity.largest).threshold, 220 * static_cast<int>(q));
+  }
   return "<svg xmlns='http://www.w3.org/2000/svg' width='660' height='290' "
          "font-family='sans-serif' font-size='12'>" +
-         box_panel("contact C (°)", c, t.c_avg, t.c_max, 0) +
-         box_panel("gap G (/V̄)", g, t.g_avg, t.g_max, 220) +
-         box_panel("overlap O (/V̄)", o, t.o_avg, t.o_max, 440) + "</svg>";
+         panels + "</svg>";
 }
 
 std::string report_html(const ShellFiles& s) {

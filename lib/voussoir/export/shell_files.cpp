@@ -12,6 +12,7 @@
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/metrics/detail/error_json.h"
+#include "voussoir/metrics/report.h"
 #include "voussoir/optimize/detail/fidelity_json.h"
 
 namespace voussoir {
@@ -88,7 +89,12 @@ std::vector<double> worst_ratios(const ShellFiles& s) {
   std::vector<double> out(s.elements.size(), 0.0);
   const Thresholds& t = s.thresholds;
   for (const ContactMetrics& c : s.contacts) {
-    const double r = std::max({c.contact_deg / t.c_max, c.gap / t.g_max, c.overlap / t.o_max});
+    double r = 0;  // the first largest, as std::max of a list
+    for (std::size_t q = 0; q < kErrorQuantities.size(); ++q) {
+      const double ratio =
+          c.*kContactErrors[q] / t.*error_definition(kErrorQuantities[q].largest).threshold;
+      if (q == 0 || r < ratio) r = ratio;
+    }
     for (int e : c.element) out[e] = std::max(out[e], r);
   }
   return out;
@@ -137,12 +143,10 @@ Vec3 place(const std::array<double, 16>& m, Vec3 p) {
 std::string table1_line(const ShellFiles& s) {
   const double ks = static_cast<double>(s.templates.size());
   const ErrorSummary& e = s.errors;
-  return fmt::format(
-      "N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  C {:.3f}/{:.3f}  G {:.4f}/{:.4f}  "
-      "O {:.4f}/{:.4f}  ({}; Eq. 3 {}){}",
-      s.n, s.ke, s.kd, s.kf, s.templates.size(), s.n / ks, e.c_avg, e.c_max, e.g_avg, e.g_max,
-      e.o_avg, e.o_max, s.definition, e.eq3 ? "satisfied" : "NOT satisfied",
-      s.fidelity ? "  " + fidelity_text(*s.fidelity) : "");
+  return fmt::format("N {}  K_E {}  K_D {}  K_F {}  K_S {}  N/K_S {:.1f}  {}  ({}; Eq. 3 {}){}",
+                     s.n, s.ke, s.kd, s.kf, s.templates.size(), s.n / ks, errors_text(e, "  "),
+                     s.definition, e.eq3 ? "satisfied" : "NOT satisfied",
+                     s.fidelity ? "  " + fidelity_text(*s.fidelity) : "");
 }
 
 }  // namespace voussoir

@@ -124,20 +124,18 @@ std::string merge_summary_table(const MergeResult& r, const Metrics& after) {
   out += fmt::format("  {:<16} {:>12} {:>12}   {:>12} {:>12}   {:>16}   {}\n",
                      fmt::format("{} metrics", to_string(after.definition)), "before avg", "max",
                      "after avg", "max", "threshold avg/max", "Eq. 3");
-  auto row = [&](const char* name, double ba, double bm, double aa, double am, double ta, double tm,
-                 bool bpa, bool bpm, bool apa, bool apm) {
+  auto row = [&](const std::string& name, double ba, double bm, double aa, double am, double ta,
+                 double tm, bool bpa, bool bpm, bool apa, bool apm) {
     out += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>12.6g} {:>12.6g}   {:>16}   {} -> {}\n",
                        name, ba, bm, aa, am, fmt::format("{:g} / {:g}", ta, tm), verdict(bpa, bpm),
                        verdict(apa, apm));
   };
-  row("contact (deg)", before.errors.c_avg, before.errors.c_max, after.errors.c_avg,
-      after.errors.c_max, t.c_avg, t.c_max, before.pass.c_avg, before.pass.c_max, after.pass.c_avg,
-      after.pass.c_max);
-  row("gap (/V)", before.errors.g_avg, before.errors.g_max, after.errors.g_avg, after.errors.g_max,
-      t.g_avg, t.g_max, before.pass.g_avg, before.pass.g_max, after.pass.g_avg, after.pass.g_max);
-  row("overlap (/V)", before.errors.o_avg, before.errors.o_max, after.errors.o_avg,
-      after.errors.o_max, t.o_avg, t.o_max, before.pass.o_avg, before.pass.o_max, after.pass.o_avg,
-      after.pass.o_max);
+  for (const ErrorQuantity& q : kErrorQuantities) {
+    const ErrorDefinition &avg = error_definition(q.average), &max = error_definition(q.largest);
+    row(fmt::format("{} ({})", q.name, q.unit), before.errors.*avg.value, before.errors.*max.value,
+        after.errors.*avg.value, after.errors.*max.value, t.*avg.threshold, t.*max.threshold,
+        before.pass.*avg.pass, before.pass.*max.pass, after.pass.*avg.pass, after.pass.*max.pass);
+  }
   auto eq3 = [](const Metrics& m) { return m.pass.all() ? "satisfied" : "NOT satisfied"; };
   out += fmt::format("  Eq. 3: {} -> {}\n", eq3(before), eq3(after));
   return out;

@@ -6,38 +6,71 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "voussoir/metrics/detail/error_json.h"
 
 namespace voussoir {
 
+namespace {
+
+/// Whether every row of kErrors sits at its kind's index, and points at a quantity.
+constexpr bool table_in_order() {
+  for (std::size_t k = 0; k < kErrors.size(); ++k)
+    if (static_cast<std::size_t>(kErrors[k].kind) != k || kErrors[k].quantity < 0 ||
+        kErrors[k].quantity >= static_cast<int>(kErrorQuantities.size()))
+      return false;
+  return true;
+}
+static_assert(table_in_order(), "kErrors must list the errors in the order of ErrorKind");
+
+}  // namespace
+
+bool ThresholdCheck::all() const {
+  return std::all_of(kErrors.begin(), kErrors.end(),
+                     [this](const ErrorDefinition& d) { return this->*d.pass; });
+}
+
 ThresholdCheck check_thresholds(const ErrorSummary& e, const Thresholds& t) {
-  return {e.c_avg < t.c_avg, e.c_max < t.c_max, e.g_avg < t.g_avg,
-          e.g_max < t.g_max, e.o_avg < t.o_avg, e.o_max < t.o_max};
+  ThresholdCheck c;
+  for (const ErrorDefinition& d : kErrors) c.*d.pass = e.*d.value < t.*d.threshold;
+  return c;
 }
 
 double largest_threshold_ratio(const ErrorSummary& e, const Thresholds& t) {
-  return std::max({e.c_avg / t.c_avg, e.c_max / t.c_max, e.g_avg / t.g_avg, e.g_max / t.g_max,
-                   e.o_avg / t.o_avg, e.o_max / t.o_max});
+  // The first largest, as std::max of a list.
+  double largest = e.*kErrors[0].value / t.*kErrors[0].threshold;
+  for (const ErrorDefinition& d : kErrors)
+    if (largest < e.*d.value / t.*d.threshold) largest = e.*d.value / t.*d.threshold;
+  return largest;
 }
 
 namespace detail {
 
 namespace {
 
-/// The six JSON keys, in the order of the members of ErrorSummary and Thresholds.
-constexpr const char* kKeys[6] = {"C_avg_deg", "C_max_deg", "G_avg", "G_max", "O_avg", "O_max"};
+/// The six JSON keys, in order (for callers that want C strings).
+constexpr std::array<const char*, kErrors.size()> kKeys = [] {
+  std::array<const char*, kErrors.size()> keys{};
+  for (std::size_t k = 0; k < kErrors.size(); ++k) keys[k] = kErrors[k].json_key.data();
+  return keys;
+}();
 
+/// The member of `Six` (ErrorSummary, Thresholds or ThresholdCheck) that a row names.
 template <class Six>
-auto members(Six& s) {
-  return std::array{&s.c_avg, &s.c_max, &s.g_avg, &s.g_max, &s.o_avg, &s.o_max};
+auto member(const ErrorDefinition& d) {
+  if constexpr (std::is_same_v<Six, ErrorSummary>)
+    return d.value;
+  else if constexpr (std::is_same_v<Six, Thresholds>)
+    return d.threshold;
+  else
+    return d.pass;
 }
 
 template <class Six>
 nlohmann::ordered_json six_json(const Six& s) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  const auto values = members(s);
-  for (int k = 0; k < 6; ++k) j[kKeys[k]] = *values[k];
+  for (const ErrorDefinition& d : kErrors) j[kKeys[static_cast<int>(d.kind)]] = s.*member<Six>(d);
   return j;
 }
 
@@ -46,8 +79,7 @@ nlohmann::ordered_json six_json(const Six& s) {
 template <class Six>
 Six six_from_json(const nlohmann::json& j, std::string_view where, bool non_negative) {
   Six s;
-  const auto values = members(s);
-  for (int k = 0; k < 6; ++k) {
+  for (std::size_t k = 0; k < kErrors.size(); ++k) {
     if (!j.is_object() || !j.contains(kKeys[k]))
       throw std::invalid_argument(fmt::format("\"{}\" has no \"{}\"", where, kKeys[k]));
     const nlohmann::json& v = j[kKeys[k]];
@@ -56,7 +88,7 @@ Six six_from_json(const nlohmann::json& j, std::string_view where, bool non_nega
       throw std::invalid_argument(fmt::format("\"{}.{}\" must be a {}number, got {}", where,
                                               kKeys[k], non_negative ? "non-negative " : "finite ",
                                               v.dump()));
-    *values[k] = v.get<double>();
+    s.*member<Six>(kErrors[k]) = v.get<double>();
   }
   return s;
 }
@@ -84,14 +116,12 @@ Thresholds thresholds_from_json(const nlohmann::json& j, std::string_view where)
 }
 
 nlohmann::ordered_json threshold_check_json(const ThresholdCheck& c) {
-  const bool values[6] = {c.c_avg, c.c_max, c.g_avg, c.g_max, c.o_avg, c.o_max};
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (int k = 0; k < 6; ++k) j[kKeys[k]] = values[k];
+  nlohmann::ordered_json j = six_json(c);
   j["eq3"] = c.all();
   return j;
 }
 
-const char* const* error_keys() { return kKeys; }
+const char* const* error_keys() { return kKeys.data(); }
 
 }  // namespace detail
 }  // namespace voussoir

@@ -46,6 +46,10 @@ struct ContactMetrics {
   double overlap = 0;      ///< O_ij, fraction of the mean element volume
 };
 
+/// Each quantity of kErrorQuantities as one contact measures it, in that order.
+inline constexpr std::array<double ContactMetrics::*, kErrorQuantities.size()> kContactErrors{
+    &ContactMetrics::contact_deg, &ContactMetrics::gap, &ContactMetrics::overlap};
+
 /// The metrics of a structure. Every value is the double nearest to the exact value
 /// (volumes as exact rationals; angles correctly rounded through MPFR).
 struct Metrics {

@@ -99,15 +99,13 @@ std::string metrics_table(const Metrics& m) {
       m.mean_element_volume);
   s += fmt::format("  {:<16} {:>12} {:>12}   {:>16}   {}\n", "metric", "average", "max",
                    "threshold avg/max", "Eq. 3");
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "contact (deg)", m.errors.c_avg,
-                   m.errors.c_max, fmt::format("{:g} / {:g}", t.c_avg, t.c_max),
-                   verdict(m.pass.c_avg, m.pass.c_max));
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "gap (/V)", m.errors.g_avg,
-                   m.errors.g_max, fmt::format("{:g} / {:g}", t.g_avg, t.g_max),
-                   verdict(m.pass.g_avg, m.pass.g_max));
-  s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n", "overlap (/V)", m.errors.o_avg,
-                   m.errors.o_max, fmt::format("{:g} / {:g}", t.o_avg, t.o_max),
-                   verdict(m.pass.o_avg, m.pass.o_max));
+  for (const ErrorQuantity& q : kErrorQuantities) {
+    const ErrorDefinition &a = error_definition(q.average), &b = error_definition(q.largest);
+    s += fmt::format("  {:<16} {:>12.6g} {:>12.6g}   {:>16}   {}\n",
+                     fmt::format("{} ({})", q.name, q.unit), m.errors.*a.value, m.errors.*b.value,
+                     fmt::format("{:g} / {:g}", t.*a.threshold, t.*b.threshold),
+                     verdict(m.pass.*a.pass, m.pass.*b.pass));
+  }
   s += fmt::format("  Eq. 3: {}\n", m.pass.all() ? "satisfied" : "NOT satisfied");
   if (m.solid_elements > 0)
     s += fmt::format(
@@ -118,8 +116,13 @@ std::string metrics_table(const Metrics& m) {
 }
 
 std::string errors_text(const ErrorSummary& e, std::string_view separator) {
-  return fmt::format("C {:.3f}/{:.3f}{}G {:.4f}/{:.4f}{}O {:.4f}/{:.4f}", e.c_avg, e.c_max,
-                     separator, e.g_avg, e.g_max, separator, e.o_avg, e.o_max);
+  std::string out;
+  for (const ErrorQuantity& q : kErrorQuantities) {
+    if (!out.empty()) out += separator;
+    out += fmt::format("{} {:.{}f}/{:.{}f}", q.symbol, e.*error_definition(q.average).value,
+                       q.decimals, e.*error_definition(q.largest).value, q.decimals);
+  }
+  return out;
 }
 
 }  // namespace voussoir
