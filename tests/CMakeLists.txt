@@ -131,6 +131,20 @@ add_test(NAME CrashSafeOutputs COMMAND ${Python3_EXECUTABLE}
                                        ${PROJECT_SOURCE_DIR}/scripts/compare-outputs)
 set_tests_properties(CrashSafeOutputs PROPERTIES LABELS default TIMEOUT 300)
 
+# scripts/get-data from the local copy of the authors' data ($VOUSSOIR_DATA_DIR, else
+# data/upstream) into temporary directories: the copy verifies, a second run is a no-op, a copy
+# with one byte changed, a missing file, a fake archive, a missing source and a directory the
+# script did not write are refused, a tar.gz installs (tests/scripts/get_data_test.sh; skipped
+# without the data).
+add_test(NAME GetData COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/get_data_test.sh
+                              ${PROJECT_SOURCE_DIR})
+set_tests_properties(GetData PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# `voussoir --version` is the version of project() in the top CMakeLists.txt.
+add_test(NAME Version COMMAND voussoir_cli --version)
+set_tests_properties(Version PROPERTIES LABELS default
+                     PASS_REGULAR_EXPRESSION "^voussoir ${PROJECT_VERSION}[\r\n]*$")
+
 # The Nef agreement families (tests/geometry/nef_agreement_test.cpp) at 43 times their default
 # pair counts, 101 050 pairs in all, and the 10 019 non-convex pairs of
 # tests/geometry/solid_pieces_test.cpp, one test per family so that ctest -j runs them side by
