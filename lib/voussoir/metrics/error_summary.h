@@ -13,12 +13,18 @@ namespace voussoir {
 /// Eq. 3 thresholds (the paper's defaults). Contact in degrees; gap and overlap as fractions
 /// of the mean element volume.
 struct Thresholds {
+  /// The limits of C_avg, C_max, G_avg, G_max, O_avg and O_max.
+  ///@{
   double c_avg = 2, c_max = 10, g_avg = 0.005, g_max = 0.05, o_avg = 0.005, o_max = 0.05;
+  ///@}
 };
 
 /// Which Eq. 3 conditions hold (strict inequalities, as in the paper).
 struct ThresholdCheck {
+  /// Whether C_avg, C_max, G_avg, G_max, O_avg and O_max are below their limits.
+  ///@{
   bool c_avg = false, c_max = false, g_avg = false, g_max = false, o_avg = false, o_max = false;
+  ///@}
   /// Whether every condition holds.
   bool all() const;
 };
@@ -26,7 +32,11 @@ struct ThresholdCheck {
 /// Average and largest contact angle (degrees), gap and overlap (fractions of the mean element
 /// volume) of a structure, and whether Eq. 3 holds for them.
 struct ErrorSummary {
+  /// C_avg, C_max, G_avg, G_max, O_avg and O_max.
+  ///@{
   double c_avg = 0, c_max = 0, g_avg = 0, g_max = 0, o_avg = 0, o_max = 0;
+  ///@}
+  /// Whether Eq. 3 holds: every error below its threshold.
   bool eq3 = false;
 };
 
@@ -35,13 +45,14 @@ enum class ErrorKind { kContactAvg, kContactMax, kGapAvg, kGapMax, kOverlapAvg, 
 
 /// One error of Eq. 3: its names, its quantity and where it lives in the three structs.
 struct ErrorDefinition {
+  /// Which error.
   ErrorKind kind;
-  std::string_view name;      ///< as `--thresholds` names it: "c_avg"
-  std::string_view json_key;  ///< its key in every JSON and CSV file: "C_avg_deg"
-  int quantity;               ///< index into kErrorQuantities
-  double ErrorSummary::*value;
+  std::string_view name;          ///< as `--thresholds` names it: "c_avg"
+  std::string_view json_key;      ///< its key in every JSON and CSV file: "C_avg_deg"
+  int quantity;                   ///< index into kErrorQuantities
+  double ErrorSummary::*value;    ///< its member of ErrorSummary
   double Thresholds::*threshold;  ///< its limit; `Thresholds{}.*threshold` is the paper's
-  bool ThresholdCheck::*pass;
+  bool ThresholdCheck::*pass;     ///< its member of ThresholdCheck
 };
 
 /// The six errors, in order.
@@ -67,7 +78,10 @@ struct ErrorQuantity {
   std::string_view unit;       ///< in plain text: "deg", or "/V" (of the mean element volume)
   std::string_view html_unit;  ///< in the HTML report: "°" or "/V̄"
   int decimals;                ///< in compact lines and Table 1: 3 for degrees, 4 for volumes
+  /// Its two errors: the average and the largest.
+  ///@{
   ErrorKind average, largest;
+  ///@}
 };
 
 /// Contact, gap and overlap, in order.

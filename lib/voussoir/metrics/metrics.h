@@ -28,14 +28,18 @@ std::string_view to_string(MetricDefinition d);
 /// Parses "rigorous" / "upstream".
 std::optional<MetricDefinition> parse_metric_definition(std::string_view s);
 
+/// How evaluate() measures: the definition of the metrics and the thresholds of Eq. 3.
 struct MetricOptions {
+  /// The definition of the metrics.
   MetricDefinition definition = MetricDefinition::kRigorous;
+  /// The thresholds of Eq. 3.
   Thresholds thresholds;
 };
 
 /// The errors at one contact.
 struct ContactMetrics {
   int base_edge = -1;  ///< -1 for contacts found from the geometry (no base mesh)
+  /// The two elements.
   std::array<int, 2> element{-1, -1};
   std::array<int, 2> face{-1, -1};       ///< the facing faces (Element::faces)
   std::array<int, 2> component{-1, -1};  ///< the elements' connected components in the file
@@ -53,20 +57,29 @@ inline constexpr std::array<double ContactMetrics::*, kErrorQuantities.size()> k
 /// The metrics of a structure. Every value is the double nearest to the exact value
 /// (volumes as exact rationals; angles correctly rounded through MPFR).
 struct Metrics {
+  /// The definition of the metrics.
   MetricDefinition definition = MetricDefinition::kRigorous;
+  /// The thresholds of Eq. 3.
   Thresholds thresholds;
+  /// The number of elements.
   int element_count = 0;
+  /// The number of contacts.
   int contact_count = 0;
+  /// The number of edges of the base mesh, boundary included.
   int base_edge_count = 0;
   double mean_element_volume = 0;  ///< V̄, the mean element volume
   ErrorSummary errors;             ///< errors.eq3 == pass.all()
+  /// Which Eq. 3 conditions hold.
   ThresholdCheck pass;
+  /// The errors at each contact.
   std::vector<ContactMetrics> contacts;
   /// Contacts whose volumes double-double enclosures could not round correctly and that were
   /// recomputed with high-precision enclosures (refined), and of those the ones that needed
   /// exact rationals. Diagnostics: the results are exact either way.
+  ///@{
   int refined_contacts = 0;
   int exact_contacts = 0;
+  ///@}
   /// Non-convex elements evaluated as the solids their faces bound: as convex pieces
   /// (Element::pieces) or as CGAL Nef polyhedra (Element::solid).
   int solid_elements = 0;
