@@ -100,6 +100,11 @@ add_test(NAME CliDocs COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/script
                               --check --voussoir $<TARGET_FILE:voussoir_cli>)
 set_tests_properties(CliDocs PROPERTIES LABELS default)
 
+# The API reference from the public headers' /// comments (scripts/docs, Doxygen): fails on any
+# warning; skipped without doxygen.
+add_test(NAME ApiDocs COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs --out ${CMAKE_BINARY_DIR}/docs/api)
+set_tests_properties(ApiDocs PROPERTIES LABELS default SKIP_RETURN_CODE 77)
+
 # The installed package: cmake --install, then examples/evaluate built as a separate project
 # against it with find_package(voussoir), and run (scripts/check-install).
 add_test(NAME InstalledPackage COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-install ${CMAKE_BINARY_DIR})
