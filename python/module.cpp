@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "voussoir/build/build.h"
-#include "voussoir/merge/merge_clusters.h"
-#include "voussoir/merge/merge_report.h"
+#include "voussoir/io/base_mesh_file.h"
 #include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/merge/merge_clusters.h"
 #include "voussoir/metrics/metrics.h"
+#include "voussoir/pipeline/outputs.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/shell/assembly.h"
 
@@ -150,12 +151,10 @@ py::dict build_summary(const BuildResult& r) {
 
 py::dict build_py(const std::string& base_mesh, double thickness, int ke, int kd,
                   std::optional<std::string> out, bool merge, int target_templates,
-                  bool join_shapes) {
-  ObjReadOptions o;
-  o.require_manifold = true;
+                  bool join_shapes, const std::string& gltf) {
   BuildOptions b;
   b.thickness = thickness, b.edge_clusters = ke, b.dihedral_clusters = kd;
-  const PolyMesh mesh = read_obj(base_mesh, o).mesh;
+  const PolyMesh mesh = read_base_mesh(base_mesh).mesh;
   py::gil_scoped_release release;
   BuildResult r = build_shell(mesh, b);
   std::optional<MergeResult> merged;
@@ -163,17 +162,15 @@ py::dict build_py(const std::string& base_mesh, double thickness, int ke, int kd
   mo.target_templates = target_templates;
   mo.join_by_shape = join_shapes;
   if (merge || target_templates > 0) merged = merge_clusters(r, mo);
-  if (out) {
-    write_build_outputs(r, *out);
-    if (merged) write_merge_report(*out, *merged, mo, r.metrics);
-  }
+  if (out) write_build_directory(r, merged ? &*merged : nullptr, mo, *out, {gltf, false});
   py::gil_scoped_acquire acquire;
   return build_summary(r);
 }
 
 py::dict run_py(double thickness, std::optional<std::string> surface,
                 std::optional<std::string> tiling, std::optional<std::string> base_mesh,
-                double scale, int ke, int kd, std::optional<std::string> out) {
+                double scale, int ke, int kd, std::optional<std::string> out,
+                const std::string& gltf, bool report) {
   RunOptions o;
   // The equilibrium analysis needs CLP built in with its libm calls renamed (deterministic),
   // which only programs can link (lib/voussoir/CMakeLists.txt); use `voussoir analyze`.
@@ -181,9 +178,7 @@ py::dict run_py(double thickness, std::optional<std::string> surface,
   o.thickness = thickness;
   if (surface) o.surface = read_obj(*surface).mesh;
   if (base_mesh) {
-    ObjReadOptions read;
-    read.require_manifold = true;
-    o.base_mesh = read_obj(*base_mesh, read).mesh;
+    o.base_mesh = read_base_mesh(*base_mesh).mesh;
   } else if (tiling) {
     o.tiling_name = *tiling;
   } else {
@@ -193,7 +188,7 @@ py::dict run_py(double thickness, std::optional<std::string> surface,
   o.edge_clusters = ke, o.dihedral_clusters = kd;
   py::gil_scoped_release release;
   const RunResult r = run_pipeline(o);
-  if (out) write_run_outputs(o, r, *out);
+  if (out) write_run_directory(o, r, *out, {gltf, report});
   py::gil_scoped_acquire acquire;
   py::dict d = build_summary(r.build);
   d["summary_line"] = run_summary_line(r);
@@ -218,12 +213,15 @@ PYBIND11_MODULE(_core, m) {
         "bound for elements not convex within max_concavity), 'convex' or 'nef'.");
   m.def("build", &build_py, py::arg("base_mesh"), py::arg("thickness"), py::arg("ke") = 1,
         py::arg("kd") = 1, py::arg("out") = py::none(), py::arg("merge") = false,
-        py::arg("target_templates") = 0, py::arg("join_shapes") = true,
+        py::arg("target_templates") = 0, py::arg("join_shapes") = true, py::arg("gltf") = "",
         "`voussoir build` (and --merge): a base mesh OBJ to templates; writes the outputs to "
-        "`out` when given.");
+        "`out` when given (in one step, as the command does), and M' as glTF to `gltf`.");
   m.def("run", &run_py, py::arg("thickness"), py::arg("surface") = py::none(),
         py::arg("tiling") = py::none(), py::arg("base_mesh") = py::none(), py::arg("scale") = 1.0,
-        py::arg("ke") = 0, py::arg("kd") = 0, py::arg("out") = py::none(),
+        py::arg("ke") = 0, py::arg("kd") = 0, py::arg("out") = py::none(), py::arg("gltf") = "",
+        py::arg("report") = true,
         "`voussoir run`: the whole pipeline from a surface and an Archimedean tiling name, or "
-        "from a base mesh; ke = kd = 0 lets the outer loop choose them.");
+        "from a base mesh; ke = kd = 0 lets the outer loop choose them. Writes the outputs to "
+        "`out` when given (in one step, with report.html unless report is False, as the "
+        "command does), and M' as glTF to `gltf`.");
 }

@@ -136,22 +136,11 @@ int run_build(const BuildArgs& args) {
     if (requirement && !args.quiet) stand_text = stand_line(r.replaced, *requirement);
   }
   // Everything in --out is replaced in one step (a kill leaves the old result or the new).
-  std::string gltf_line;
-  write_directory_atomically(args.out, [&](const std::filesystem::path& stage) {
-    write_build_outputs(r, stage);
-    if (merged) {
-      write_merge_report(stage, *merged, merge_options, r.metrics);
-    } else {
-      std::error_code ec;  // a merge report of an earlier `build --merge` here no longer applies
-      std::filesystem::remove(stage / "merge.json", ec);
-    }
-    if (const auto to = staged(args.gltf, args.out, stage); !to.empty())
-      gltf_line = write_gltf_export(stage, args.gltf, to);
-  });
+  const OutputsWritten written = write_build_directory(r, merged ? &*merged : nullptr,
+                                                       merge_options, args.out, {args.gltf, false});
   if (!args.quiet) print_build_report(args, r, merged);
   fmt::print("{}", stand_text);
-  if (gltf_line.empty()) gltf_line = write_gltf_export(args.out, args.gltf);
-  if (!args.quiet) fmt::print("{}", gltf_line);
+  if (!args.quiet) fmt::print("{}", gltf_line(written.gltf));
   fmt::print("{}\n", build_summary_line(r));
   return kOk;
 }

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "voussoir/io/base_mesh_file.h"
 #include "voussoir/io/obj.h"
+#include "voussoir/pipeline/outputs.h"
 
 namespace voussoir::cli {
 
@@ -64,16 +66,11 @@ Runner add_report_command(CLI::App& app);
 /// Adds `analyze` (equilibrium, margin and assembly sequence of a structure) to the app.
 Runner add_analyze_command(CLI::App& app);
 
-/// Writes M' of the shell in `dir` as glTF to `gltf` (or, when given, to `write_to`, e.g. its
-/// place in a staging directory); returns the line that says so ("" when `gltf` is empty).
-std::string write_gltf_export(const std::filesystem::path& dir, const std::filesystem::path& gltf,
-                              const std::filesystem::path& write_to = {});
+/// The line that says which glTF file was written ("" when none was).
+std::string gltf_line(const std::optional<GltfWritten>& gltf);
 
-/// Where `file` goes in the staging directory `stage` of `out` (write_directory_atomically)
-/// when it lies inside `out`, so that it is replaced with the rest; empty when it lies
-/// elsewhere.
-std::filesystem::path staged(const std::filesystem::path& file, const std::filesystem::path& out,
-                             const std::filesystem::path& stage);
+/// Says on stderr that there is no report.html when the build has no three.js.
+void note_if_no_report();
 
 /// A validator for strictly positive, finite numbers with a short message (CLI11's own
 /// PositiveNumber prints the whole range of double).
@@ -216,11 +213,6 @@ inline std::unique_ptr<tbb::global_control> limit_threads(int threads) {
 /// overwritten).
 void ensure_not_an_input(const std::filesystem::path& output,
                          const std::vector<std::filesystem::path>& inputs);
-
-/// The base mesh in `path`, read as every command reads one: an OBJ file of manifold edges
-/// that analyze_base_mesh accepts, without overlapping faces (check_faces_do_not_overlap).
-/// Throws InputError naming the file and the line of the face concerned.
-ObjData read_base_mesh(const std::filesystem::path& path);
 
 /// Throws InputError naming --ke or --kd when there are more clusters than values to cluster:
 /// K_E above the number of edges of `mesh`, K_D above the number of its interior edges.

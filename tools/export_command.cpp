@@ -25,24 +25,18 @@ struct ExportArgs {
 
 }  // namespace
 
-std::string write_gltf_export(const std::filesystem::path& dir, const std::filesystem::path& gltf,
-                              const std::filesystem::path& write_to) {
-  if (gltf.empty()) return "";
-  const ShellFiles shell = read_shell_files(dir);
-  write_gltf(shell, write_to.empty() ? gltf : write_to);
+std::string gltf_line(const std::optional<GltfWritten>& gltf) {
+  if (!gltf) return "";
   return fmt::format(
       "wrote {} ({} elements, {} templates; scenes by template and by worst contact error)\n",
-      gltf.string(), shell.elements.size(), shell.templates.size());
+      gltf->path.string(), gltf->elements, gltf->templates);
 }
 
-std::filesystem::path staged(const std::filesystem::path& file, const std::filesystem::path& out,
-                             const std::filesystem::path& stage) {
-  namespace fs = std::filesystem;
-  if (file.empty()) return {};
-  const fs::path rel = fs::absolute(file).lexically_normal().lexically_relative(
-      fs::absolute(out).lexically_normal());
-  if (rel.empty() || *rel.begin() == "..") return {};
-  return stage / rel;
+void note_if_no_report() {
+  if (!report_available())
+    fmt::print(stderr,
+               "voussoir: note: no report.html: built without three.js (run "
+               "scripts/setup, which installs it with npm, and rebuild)\n");
 }
 
 Runner add_export_command(CLI::App& app) {
@@ -75,7 +69,8 @@ Runner add_export_command(CLI::App& app) {
     if (!args->gltf.empty()) check_output_file(args->gltf, "--gltf");
     if (!args->compas.empty()) check_output_file(args->compas, "--compas");
     if (!args->fabrication.empty()) check_output_directory(args->fabrication, "--fabrication");
-    const std::string line = write_gltf_export(args->dir, args->gltf);
+    const std::string line =
+        args->gltf.empty() ? "" : gltf_line(write_directory_gltf(args->dir, args->gltf));
     if (!args->quiet) fmt::print("{}", line);
     if (!args->fabrication.empty()) {
       const FabricationUnits units{args->units == "mm", args->mm_per_unit};

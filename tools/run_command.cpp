@@ -308,19 +308,6 @@ void print_run_report(const RunOptions& o, const RunResult& r, bool builtin,
 /// Above this uncovered fraction of the surface's parameter domain, run warns.
 constexpr double kUncoveredWarning = 0.02;
 
-/// Writes DIR/report.html and returns true, or says on stderr why it cannot (a build without
-/// three.js).
-bool write_run_report(const std::filesystem::path& dir) {
-  if (!report_available()) {
-    fmt::print(stderr,
-               "voussoir: note: no report.html: built without three.js (run "
-               "scripts/setup, which installs it with npm, and rebuild)\n");
-    return false;
-  }
-  write_report(dir);
-  return true;
-}
-
 /// Runs the pipeline as the arguments say, writes its outputs and prints its report.
 int run_command(const RunArgs& args) {
   const auto limit = limit_threads(args.threads);
@@ -343,23 +330,17 @@ int run_command(const RunArgs& args) {
   }
   // Everything in --out is replaced in one step: a run killed at any moment leaves the
   // previous complete result or this one, never a mix.
-  std::string gltf_line;
-  bool reported = false;
-  write_directory_atomically(args.out, [&](const std::filesystem::path& stage) {
-    write_run_outputs(o, r, stage);
-    if (const auto to = staged(args.gltf, args.out, stage); !to.empty())
-      gltf_line = write_gltf_export(stage, args.gltf, to);
-    if (!args.no_report) reported = write_run_report(stage);
-  });
+  if (!args.no_report) note_if_no_report();
+  const OutputsWritten written = write_run_directory(o, r, args.out, {args.gltf, !args.no_report});
   if (!args.quiet) print_run_report(o, r, builtin, args.out);
   if (r.remeshed && r.remeshed->uncovered_fraction > kUncoveredWarning)
     fmt::print(stderr,
                "voussoir: warning: the placed tiling leaves {:.1f}% of the surface uncovered (of "
                "its parameter domain); use a larger tiling patch, or a larger --scale\n",
                100 * r.remeshed->uncovered_fraction);
-  if (gltf_line.empty()) gltf_line = write_gltf_export(args.out, args.gltf);
-  if (!args.quiet) fmt::print("{}", gltf_line);
-  if (reported && !args.quiet) fmt::print("  wrote {}\n", (args.out / "report.html").string());
+  if (!args.quiet) fmt::print("{}", gltf_line(written.gltf));
+  if (written.report && !args.quiet)
+    fmt::print("  wrote {}\n", (args.out / "report.html").string());
   fmt::print("{}\n", run_summary_line(r));
   return kOk;
 }

@@ -73,22 +73,6 @@ void check_output_file(const fs::path& file, const std::string& option) {
   check_parent_is_directory(file, option);
 }
 
-ObjData read_base_mesh(const fs::path& path) {
-  ObjReadOptions read;
-  read.require_manifold = true;
-  ObjData data = read_obj(path, read);
-  try {
-    check_faces_do_not_overlap(analyze_base_mesh(data.mesh));
-  } catch (const BaseMeshError& e) {
-    const int face = e.face();
-    const bool known = face >= 0 && face < static_cast<int>(data.face_lines.size());
-    throw InputError(path.string(), known ? data.face_lines[face] : 0, e.what());
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path.string(), 0, e.what());
-  }
-  return data;
-}
-
 void check_thickness(double thickness, const PolyMesh& mesh, const std::string& what) {
   if (mesh.vertices.empty()) return;
   const auto [low, high] = bounding_box(mesh.vertices);

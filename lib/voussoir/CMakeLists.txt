@@ -25,6 +25,7 @@ add_library(voussoir
   geometry/rigid.cpp
   geometry/solid_pieces.cpp
   io/atomic_file.cpp
+  io/base_mesh_file.cpp
   io/blocks.cpp
   io/compas.cpp
   io/input_error.cpp
@@ -49,6 +50,7 @@ add_library(voussoir
   optimize/mesh_report.cpp
   optimize/optimize_mesh.cpp
   optimize/surface_projector.cpp
+  pipeline/outputs.cpp
   pipeline/run.cpp
   remesh/holes.cpp
   remesh/map_tiling.cpp

@@ -183,3 +183,41 @@ def test_compas_assembly_is_read_with_its_supports(tmp_path):
     assert m["element_names"] == ["stone 0", "stone 1"]
     assert m["supports"] == [0]
     assert m["summary"]["G_max"] == 0.0 and m["summary"]["O_max"] == 0.0
+
+
+def test_a_base_mesh_is_read_with_every_check_the_command_makes(tmp_path):
+    """build() and run() read a base mesh as `voussoir build` does: faces folded back onto
+    each other are refused, naming the file and the face's line."""
+    folded = os.path.join(ROOT, "tests", "bad_inputs", "folded_quads.obj")
+    for call in (lambda: voussoir.build(folded, thickness=0.1),
+                 lambda: voussoir.run(0.1, base_mesh=folded)):
+        with pytest.raises(voussoir.InputError, match=r"folded_quads\.obj:9: base mesh: face 1 "
+                                                      r"and face 2 are folded back"):
+            call()
+
+
+def test_build_and_run_write_the_directory_the_command_writes(tmp_path):
+    """The same files as `voussoir build --gltf` and `voussoir run --gltf` (report.html
+    included for run when the build has three.js), written in one step: no staging
+    directory is left beside them."""
+    base = tmp_path / "grid.obj"
+    dome_grid(base)
+    voussoir_bin = os.path.join(ROOT, os.environ.get("BUILD_DIR", "build"), "tools", "voussoir")
+    if not os.path.exists(voussoir_bin):
+        pytest.skip(f"no voussoir program at {voussoir_bin}")
+    voussoir.build(str(base), thickness=0.3, ke=1, kd=2, merge=True, out=str(tmp_path / "py"),
+                   gltf=str(tmp_path / "py" / "shell.glb"))
+    subprocess.run([voussoir_bin, "build", "--base-mesh", str(base), "--thickness", "0.3",
+                    "--ke", "1", "--kd", "2", "--merge", "--quiet", "--out",
+                    str(tmp_path / "cli"), "--gltf", str(tmp_path / "cli" / "shell.glb")],
+                   check=True, capture_output=True)
+    voussoir.run(0.3, base_mesh=str(base), ke=1, kd=2, out=str(tmp_path / "pyrun"))
+    subprocess.run([voussoir_bin, "run", "--base-mesh", str(base), "--thickness", "0.3",
+                    "--ke", "1", "--kd", "2", "--quiet", "--no-analyze", "--out",
+                    str(tmp_path / "clirun")], check=True, capture_output=True)
+    for py, cli in (("py", "cli"), ("pyrun", "clirun")):
+        files = sorted(p.name for p in (tmp_path / py).iterdir())
+        assert files == sorted(p.name for p in (tmp_path / cli).iterdir())
+        assert "build.json" in files
+    assert "shell.glb" in os.listdir(tmp_path / "py") and "merge.json" in os.listdir(tmp_path / "py")
+    assert not [p for p in os.listdir(tmp_path) if p.endswith(".staging")]
