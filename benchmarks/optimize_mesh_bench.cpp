@@ -63,7 +63,7 @@ BlobInput remeshed_blob(double scale) {
   if (!fs::exists(path)) return {};
   voussoir::RunOptions o;
   o.surface = voussoir::read_obj(path).mesh;
-  o.tiling_name = "6^3";
+  o.tiling = voussoir::NamedTiling{"6^3"};
   o.placement.scale = scale;
   o.thickness = 0.02;
   o.edge_clusters = 1;

@@ -180,7 +180,7 @@ py::dict run_py(double thickness, std::optional<std::string> surface,
   if (base_mesh) {
     o.base_mesh = read_base_mesh(*base_mesh).mesh;
   } else if (tiling) {
-    o.tiling_name = *tiling;
+    o.tiling = NamedTiling{*tiling};
   } else {
     throw py::value_error("give a base_mesh, or a surface and a tiling name");
   }

@@ -32,6 +32,7 @@ add_executable(voussoir_tests
   remesh/map_tiling_test.cpp
   remesh/parameterize_test.cpp
   remesh/surfaces_test.cpp
+  remesh/tiling_source_test.cpp
   remesh/tilings_test.cpp
   shell/assembly_test.cpp
   shell/augmented_angles_test.cpp

@@ -162,7 +162,7 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
     if (!args.tiling.empty() || !args.tiling_file.empty())
       throw InputError("--tiling", 0, "a tiling needs a --surface");
     o.surface = dome_surface();
-    o.tiling_name = kDefaultTiling;
+    o.tiling = NamedTiling{kDefaultTiling};
     o.placement.scale = args.scale > 0 ? args.scale : kDefaultScale;
     o.thickness = args.thickness > 0 ? args.thickness : kDefaultThickness;
     check_thickness(o.thickness, o.surface, "built-in dome");
@@ -182,11 +182,14 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
     check_thickness(o.thickness, *o.base_mesh, "base mesh");
   } else if (!args.tiling_file.empty()) {
     check_thickness(o.thickness, o.surface, "surface");
-    o.tiling = read_tiling(args.tiling_file);
+    PolyMesh tiling = read_tiling(args.tiling_file);
     inputs.push_back(args.tiling_file);
-    if (!args.repeat.empty()) {
-      o.repeat_tiling = true;
-      if (args.repeat != "auto") o.periods = parse_periods(args.repeat);
+    if (args.repeat.empty()) {
+      o.tiling = GivenTiling{std::move(tiling)};
+    } else {
+      o.tiling = RepeatedCell{std::move(tiling), args.repeat != "auto"
+                                                     ? std::optional(parse_periods(args.repeat))
+                                                     : std::nullopt};
     }
   } else if (!args.tiling.empty()) {
     try {
@@ -194,7 +197,7 @@ void read_run_input(const RunArgs& args, bool builtin, RunOptions& o,
     } catch (const std::invalid_argument& e) {
       throw InputError("--tiling", 0, e.what());
     }
-    o.tiling_name = args.tiling;
+    o.tiling = NamedTiling{args.tiling};
     check_thickness(o.thickness, o.surface, "surface");
   } else {
     throw InputError(

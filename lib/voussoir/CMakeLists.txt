@@ -52,11 +52,14 @@ add_library(voussoir
   optimize/surface_projector.cpp
   pipeline/outputs.cpp
   pipeline/run.cpp
+  remesh/archimedean_tiling.cpp
   remesh/holes.cpp
   remesh/map_tiling.cpp
   remesh/parameterize.cpp
+  remesh/periodic_tiling.cpp
   remesh/surfaces.cpp
-  remesh/tilings.cpp
+  remesh/tiling_file.cpp
+  remesh/tiling_source.cpp
   shell/assembly.cpp
   shell/augmented_angles.cpp
   shell/seamless.cpp

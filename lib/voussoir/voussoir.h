@@ -58,6 +58,7 @@
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
 #include "voussoir/remesh/surfaces.h"
+#include "voussoir/remesh/tiling_source.h"
 #include "voussoir/remesh/tilings.h"
 #include "voussoir/shell/assembly.h"
 #include "voussoir/shell/augmented_angles.h"

@@ -31,7 +31,7 @@ using testing::error_of;
 RunOptions small_dome() {
   RunOptions o;
   o.surface = dome_surface(10, 60, 12);
-  o.tiling_name = "4^4";
+  o.tiling = NamedTiling{"4^4"};
   o.placement.scale = 2;
   o.thickness = 0.5;
   return o;
@@ -189,7 +189,7 @@ TEST(RunPipeline, AQuadSurfaceIsTriangulatedOnReading) {
   // A surface exported as a quad mesh runs, as its triangulated() copy does, to the bit.
   RunOptions o;
   o.surface = testing::translation_surface(10, 0.04, 0.04);
-  o.tiling_name = "4^4";
+  o.tiling = NamedTiling{"4^4"};
   o.placement.scale = 1.5;
   o.thickness = 0.3;
   o.edge_clusters = 1, o.dihedral_clusters = 2;
@@ -232,7 +232,7 @@ TEST(RunPipeline, BaseMeshSkipsRemeshing) {
   o.thickness = 0.08;
   o.edge_clusters = 1;
   o.dihedral_clusters = 3;
-  o.tiling_name = "4^4";  // ignored with a base mesh
+  o.tiling = NamedTiling{"4^4"};  // ignored with a base mesh
   const RunResult r = run_pipeline(o);
   EXPECT_FALSE(r.parameterization.has_value());
   EXPECT_FALSE(r.remeshed.has_value());
@@ -357,7 +357,7 @@ TEST(RunPipeline, BadOptionsThrow) {
   }
   {
     RunOptions o = small_dome();
-    o.tiling_name.clear();
+    o.tiling = {};
     EXPECT_NE(fails(o).find("no tiling given"), std::string::npos);
   }
   {
@@ -372,7 +372,7 @@ TEST(RunPipeline, BadOptionsThrow) {
   }
   {
     RunOptions o = small_dome();
-    o.tiling_name = "5^5";
+    o.tiling = NamedTiling{"5^5"};
     EXPECT_NE(fails(o).find("unknown tiling '5^5'"), std::string::npos);
   }
 }

@@ -100,7 +100,7 @@ TEST(FillHoles, PolygonsOverTheHoleAreDropped) {
 TEST(FillHoles, ThePipelineRunsOnASurfaceWithAHole) {
   RunOptions o;
   o.surface = square_with_hole();
-  o.tiling_name = "4^4";
+  o.tiling = NamedTiling{"4^4"};
   o.placement.scale = 0.5;
   o.thickness = 0.1;
   o.edge_clusters = 1, o.dihedral_clusters = 1;

@@ -42,15 +42,6 @@ void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::stri
   s.emplace_back(stage, seconds);
 }
 
-/// The tiling moved so that its bounding box is centred on the origin.
-PolyMesh centred(PolyMesh tiling) {
-  if (tiling.vertices.empty()) throw std::invalid_argument("the tiling has no vertices");
-  const auto [lo, hi] = bounding_box(tiling.vertices);
-  const Vec3 c = 0.5 * (lo + hi);
-  for (Vec3& p : tiling.vertices) p = {p.x - c.x, p.y - c.y, 0};
-  return tiling;
-}
-
 /// The bounding box of the uv domain.
 std::pair<Uv, Uv> domain_box(const Parameterization& p) {
   Uv lo = p.uv.at(0), hi = lo;
@@ -96,7 +87,7 @@ void report(Progress* progress, const std::string& stage, const std::string& mes
 
 /// The tiling centred, scaled, rotated and moved in the uv plane as map_tiling() places it.
 PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement) {
-  PolyMesh placed = centred(tiling);
+  PolyMesh placed = centred_tiling(tiling);
   const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
   for (Vec3& p : placed.vertices) {
     const double x = placement.scale * p.x, y = placement.scale * p.y;
@@ -114,26 +105,11 @@ double tiling_reach(const RunOptions& o, double scale, Uv lo, Uv hi) {
   return (diagonal + 2 * shift) / scale;
 }
 
-/// The unit cell o.tiling repeated to cover the parameter domain [lo, hi] at any rotation and
-/// offset shift (in tiling units, about the cell's centre).
-PolyMesh repeated_cell(const RunOptions& o, double scale, Uv lo, Uv hi) {
-  std::optional<TilingPeriods> p = o.periods ? o.periods : rectangular_periods(o.tiling);
-  if (!p)
-    throw InputError("--repeat", 0,
-                     "the tiling file is not periodic by its bounding box (its tiles do not fill "
-                     "it, or four copies side by side do not fit together); give its two "
-                     "translations as --repeat X1,Y1,X2,Y2");
-  const double half = 0.5 * tiling_reach(o, scale, lo, hi);
-  const PolyMesh c = centred(o.tiling);
-  return repeat_tiling(c, *p, {-half, half, -half, half}, "--repeat");
-}
-
 /// Stage 1, remesh: ARAP parameterization of the surface, the tiling mapped through it.
 void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   const auto t = Clock::now();
   if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
-  if (o.tiling.faces.empty() && o.tiling_name.empty())
-    throw std::invalid_argument("no tiling given");
+  if (!has_tiling(o.tiling)) throw std::invalid_argument("no tiling given");
   report(progress, "remesh", "parameterizing the surface (ARAP)", false);
   const FilledSurface filled = fill_holes(o.surface);
   r.surface_holes = filled.holes;
@@ -144,15 +120,9 @@ void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   const auto [lo, hi] = domain_box(*r.parameterization);
   placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]),
                       o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
-  PolyMesh tiling = o.tiling;
-  if (!o.tiling_name.empty()) {
-    const double size = tiling_reach(o, placement.scale, lo, hi) + 4;
-    tiling = archimedean_tiling(o.tiling_name, size, size);
-  } else if (o.repeat_tiling) {
-    tiling = repeated_cell(o, placement.scale, lo, hi);
-  }
+  const PolyMesh tiling = tiling_covering(o.tiling, tiling_reach(o, placement.scale, lo, hi));
   r.tiling_placed = placed_tiling(tiling, placement);
-  r.remeshed = map_tiling(filled.mesh, *r.parameterization, centred(tiling), placement,
+  r.remeshed = map_tiling(filled.mesh, *r.parameterization, centred_tiling(tiling), placement,
                           filled.hole_triangles);
   r.base_mesh = r.remeshed->mesh;
   add_seconds(r.seconds, "remesh", since(t));

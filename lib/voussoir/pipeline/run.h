@@ -19,6 +19,7 @@
 #include "voussoir/progress.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
+#include "voussoir/remesh/tiling_source.h"
 #include "voussoir/remesh/tilings.h"
 
 namespace voussoir {
@@ -29,18 +30,10 @@ struct RunOptions {
   /// (remeshing skipped; then `surface` is optional and, if empty, the base mesh itself is the
   /// surface the optimisation stays close to).
   PolyMesh surface;
-  /// The tiling: an Archimedean tiling by name (remesh/tilings.h), generated large enough to
-  /// cover the parameter domain at any rotation, or a given tiling (e.g. read_tiling()).
-  ///@{
-  std::string tiling_name;
-  PolyMesh tiling;
-  ///@}
-  /// `tiling` is a periodic unit cell, to be repeated over the surface's parameter domain by
-  /// `periods`, or by its bounding box (rectangular_periods()) when they are not given.
-  ///@{
-  bool repeat_tiling = false;
-  std::optional<TilingPeriods> periods;
-  ///@}
+  /// The tiling (remesh/tiling_source.h): an Archimedean tiling by name, generated large
+  /// enough to cover the parameter domain at any rotation and offset; a given tiling (e.g.
+  /// read_tiling()); or a periodic unit cell repeated over the domain.
+  TilingSource tiling;
   /// The base mesh, instead of a surface and a tiling.
   std::optional<PolyMesh> base_mesh;
   /// Where the tiling goes in the parameter domain: its bounding box is first centred on the
