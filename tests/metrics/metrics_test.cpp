@@ -23,6 +23,7 @@
 #include "metrics_compare.h"
 #include "voussoir/geometry/dmath.h"
 #include "voussoir/io/input_error.h"
+#include "voussoir/metrics/detail/error_json.h"
 #include "voussoir/metrics/report.h"
 
 namespace voussoir {
@@ -596,6 +597,44 @@ TEST(MetricsReport, TableMentionsEq3) {
   EXPECT_NE(ok.find("Eq. 3: satisfied"), std::string::npos) << ok;
   const std::string bad = metrics_table(evaluate(two_cubes(0.25)));
   EXPECT_NE(bad.find("Eq. 3: NOT satisfied"), std::string::npos) << bad;
+}
+
+TEST(ErrorTable, EveryRowNamesItsOwnMembersKeyAndQuantity) {
+  // Distinct values per member, so a row pointing at another member is seen.
+  ErrorSummary e;
+  Thresholds t;
+  e.c_avg = 1, e.c_max = 2, e.g_avg = 3, e.g_max = 4, e.o_avg = 5, e.o_max = 6;
+  const std::vector<std::string> keys = {"C_avg_deg", "C_max_deg", "G_avg",
+                                         "G_max",     "O_avg",     "O_max"};
+  const std::vector<double> paper = {2, 10, 0.005, 0.05, 0.005, 0.05};
+  const nlohmann::ordered_json j = detail::error_json(e);
+  ASSERT_EQ(kErrors.size(), keys.size());
+  std::size_t k = 0;
+  for (auto it = j.begin(); it != j.end() && k < keys.size(); ++it, ++k) {
+    SCOPED_TRACE(keys[k]);
+    EXPECT_EQ(it.key(), keys[k]);
+    EXPECT_EQ(kErrors[k].json_key, keys[k]);
+    EXPECT_EQ(e.*kErrors[k].value, static_cast<double>(k + 1));
+    EXPECT_EQ(it.value().get<double>(), static_cast<double>(k + 1));
+    EXPECT_EQ(t.*kErrors[k].threshold, paper[k]);
+    const ErrorQuantity& q = kErrorQuantities[kErrors[k].quantity];
+    EXPECT_EQ(k % 2 == 0 ? q.average : q.largest, kErrors[k].kind);
+    EXPECT_EQ(std::string(q.symbol), keys[k].substr(0, 1));
+  }
+  const ErrorSummary back = detail::error_summary_from_json(nlohmann::json::parse(j.dump()));
+  for (const ErrorDefinition& d : kErrors) EXPECT_EQ(back.*d.value, e.*d.value) << d.name;
+  // Each row decides its own condition of Eq. 3, and the ratio is the largest.
+  for (const ErrorDefinition& d : kErrors) {
+    SCOPED_TRACE(std::string(d.name));
+    Thresholds loose;
+    for (const ErrorDefinition& other : kErrors) loose.*other.threshold = 100;
+    loose.*d.threshold = e.*d.value;  // equal: fails (strict)
+    const ThresholdCheck c = check_thresholds(e, loose);
+    for (const ErrorDefinition& other : kErrors) EXPECT_EQ(c.*other.pass, &other != &d);
+    EXPECT_FALSE(c.all());
+    EXPECT_EQ(largest_threshold_ratio(e, loose), 1.0);
+  }
+  EXPECT_EQ(errors_text(e), "C 1.000/2.000 G 3.0000/4.0000 O 5.0000/6.0000");
 }
 
 }  // namespace
