@@ -31,6 +31,7 @@ add_executable(voussoir_tests
   remesh/holes_test.cpp
   remesh/map_tiling_test.cpp
   remesh/parameterize_test.cpp
+  remesh/remesh_test.cpp
   remesh/surfaces_test.cpp
   remesh/tiling_source_test.cpp
   remesh/tilings_test.cpp

@@ -57,6 +57,7 @@ add_library(voussoir
   remesh/map_tiling.cpp
   remesh/parameterize.cpp
   remesh/periodic_tiling.cpp
+  remesh/remesh.cpp
   remesh/surfaces.cpp
   remesh/tiling_file.cpp
   remesh/tiling_source.cpp

@@ -57,6 +57,7 @@
 #include "voussoir/remesh/holes.h"
 #include "voussoir/remesh/map_tiling.h"
 #include "voussoir/remesh/parameterize.h"
+#include "voussoir/remesh/remesh.h"
 #include "voussoir/remesh/surfaces.h"
 #include "voussoir/remesh/tiling_source.h"
 #include "voussoir/remesh/tilings.h"

@@ -20,6 +20,7 @@
 #include "voussoir/optimize/detail/fidelity_json.h"
 #include "voussoir/optimize/mesh_report.h"
 #include "voussoir/remesh/holes.h"
+#include "voussoir/remesh/remesh.h"
 #include "voussoir/remesh/tilings.h"
 
 namespace voussoir {
@@ -40,14 +41,6 @@ void add_seconds(std::vector<std::pair<std::string, double>>& s, const std::stri
       return;
     }
   s.emplace_back(stage, seconds);
-}
-
-/// The bounding box of the uv domain.
-std::pair<Uv, Uv> domain_box(const Parameterization& p) {
-  Uv lo = p.uv.at(0), hi = lo;
-  for (const Uv& q : p.uv)
-    for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], q[i]), hi[i] = std::max(hi[i], q[i]);
-  return {lo, hi};
 }
 
 }  // namespace
@@ -85,45 +78,18 @@ void report(Progress* progress, const std::string& stage, const std::string& mes
   if (progress) progress->report({stage, 0, 0, message}, final);
 }
 
-/// The tiling centred, scaled, rotated and moved in the uv plane as map_tiling() places it.
-PolyMesh placed_tiling(const PolyMesh& tiling, const TilingPlacement& placement) {
-  PolyMesh placed = centred_tiling(tiling);
-  const dmath::SinCos a = dmath::sincos_deg(placement.rotation_deg);
-  for (Vec3& p : placed.vertices) {
-    const double x = placement.scale * p.x, y = placement.scale * p.y;
-    p = {a.cos * x - a.sin * y + placement.offset[0], a.sin * x + a.cos * y + placement.offset[1],
-         0};
-  }
-  return placed;
-}
-
-/// The width, in tiling units, of a square about the tiling's centre that covers the parameter
-/// domain [lo, hi] at any rotation and offset shift.
-double tiling_reach(const RunOptions& o, double scale, Uv lo, Uv hi) {
-  const double diagonal = dmath::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-  const double shift = dmath::hypot(o.placement.offset[0], o.placement.offset[1]);
-  return (diagonal + 2 * shift) / scale;
-}
-
 /// Stage 1, remesh: ARAP parameterization of the surface, the tiling mapped through it.
 void remesh(const RunOptions& o, RunResult& r, Progress* progress) {
   const auto t = Clock::now();
   if (o.surface.faces.empty()) throw std::invalid_argument("no surface and no base mesh given");
   if (!has_tiling(o.tiling)) throw std::invalid_argument("no tiling given");
   report(progress, "remesh", "parameterizing the surface (ARAP)", false);
-  const FilledSurface filled = fill_holes(o.surface);
-  r.surface_holes = filled.holes;
-  r.parameterization = parameterize_arap(filled.mesh);
-  TilingPlacement placement = o.placement;
-  if (!(placement.scale > 0) || !std::isfinite(placement.scale))
-    throw std::invalid_argument("the tiling scale must be a positive number");
-  const auto [lo, hi] = domain_box(*r.parameterization);
-  placement.offset = {o.placement.offset[0] + 0.5 * (lo[0] + hi[0]),
-                      o.placement.offset[1] + 0.5 * (lo[1] + hi[1])};
-  const PolyMesh tiling = tiling_covering(o.tiling, tiling_reach(o, placement.scale, lo, hi));
-  r.tiling_placed = placed_tiling(tiling, placement);
-  r.remeshed = map_tiling(filled.mesh, *r.parameterization, centred_tiling(tiling), placement,
-                          filled.hole_triangles);
+  PreparedSurface prepared = prepare_surface(o.surface);
+  r.surface_holes = prepared.filled.holes;
+  PlacedTiling placed = place_tiling(prepared, o.tiling, o.placement);
+  r.parameterization = std::move(prepared.parameterization);
+  r.tiling_placed = std::move(placed.tiling_placed);
+  r.remeshed = std::move(placed.mapped);
   r.base_mesh = r.remeshed->mesh;
   add_seconds(r.seconds, "remesh", since(t));
   report(progress, "remesh",
