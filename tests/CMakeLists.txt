@@ -129,6 +129,18 @@ add_test(NAME ReportBrowser COMMAND ${Python3_EXECUTABLE}
                                     $<TARGET_FILE:voussoir_cli>)
 set_tests_properties(ReportBrowser PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 400)
 
+# `voussoir studio` over HTTP: preview, uploads, bad requests and traversal attempts, a run with
+# its progress stream, cancelling, a failing run (tests/web/studio_api_test.py).
+add_test(NAME StudioApi COMMAND ${Python3_EXECUTABLE}
+                                ${CMAKE_CURRENT_SOURCE_DIR}/web/studio_api_test.py
+                                $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(StudioApi PROPERTIES LABELS default TIMEOUT 600)
+# The studio in headless Chromium (puppeteer-core): the preview, a scale change, a run of the
+# demo and its report, no console errors; skipped without node, puppeteer-core or chromium.
+add_test(NAME StudioBrowser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/studio_browser_test.sh
+                                    $<TARGET_FILE:voussoir_cli>)
+set_tests_properties(StudioBrowser PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # `voussoir run` killed with SIGKILL at 24 random moments (half of them while it writes) leaves
 # its output directory as the previous complete result or the new one, never a mix; a run
 # after a kill completes (tests/tools/crash_safe_test.py).

@@ -66,6 +66,9 @@ Runner add_report_command(CLI::App& app);
 /// Adds `analyze` (equilibrium, margin and assembly sequence of a structure) to the app.
 Runner add_analyze_command(CLI::App& app);
 
+/// Adds `studio` (the interactive design page and its local server) to the app.
+Runner add_studio_command(CLI::App& app);
+
 /// The line that says which glTF file was written ("" when none was).
 std::string gltf_line(const std::optional<GltfWritten>& gltf);
 

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
        {&cli::add_run_command, &cli::add_demo_command, &cli::add_evaluate_command,
         &cli::add_optimize_mesh_command, &cli::add_build_command, &cli::add_optimize_angles_command,
         &cli::add_tiling_command, &cli::add_surface_command, &cli::add_export_command,
-        &cli::add_report_command, &cli::add_analyze_command}) {
+        &cli::add_report_command, &cli::add_analyze_command, &cli::add_studio_command}) {
     const cli::Runner r = add(app);
     runners[app.get_subcommands({}).back()] = r;
   }

@@ -1,0 +1,111 @@
+// ctest StudioBrowser: Debian's chromium, driven headless by puppeteer-core (web/, npm; no
+// browser is downloaded), opens `voussoir studio`, sees the demo's preview, changes the scale
+// and sees the preview change, runs the demo, waits for it to finish, opens its report and
+// sees it coloured; no console errors anywhere. Exit 77 (skipped) without chromium or
+// puppeteer-core.
+//
+//   node tests/web/studio_browser_test.mjs VOUSSOIR_BINARY
+import {spawn} from 'node:child_process';
+import {existsSync, mkdtempSync, rmSync} from 'node:fs';
+import {createRequire} from 'node:module';
+import {tmpdir} from 'node:os';
+import path from 'node:path';
+import {fileURLToPath} from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const web = path.join(here, '..', '..', 'web');
+const chromium = '/usr/bin/chromium';
+let puppeteer;
+try {
+  puppeteer = createRequire(path.join(web, 'package.json'))('puppeteer-core');
+} catch {
+  console.log('SKIP: puppeteer-core is not installed (scripts/setup runs npm ci in web/)');
+  process.exit(77);
+}
+if (!existsSync(chromium)) {
+  console.log('SKIP: chromium not found (scripts/setup installs Debian\'s chromium)');
+  process.exit(77);
+}
+
+function startStudio(binary, workdir) {
+  const child = spawn(binary, ['studio', '--port', '0', '--workdir', workdir],
+                      {stdio: ['ignore', 'pipe', 'inherit']});
+  return new Promise((resolve, reject) => {
+    child.stdout.once('data', (data) => {
+      const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(String(data));
+      if (m) resolve({child, url: m[0]}); else reject(new Error(`studio said: ${data}`));
+    });
+    child.once('exit', (code) => reject(new Error(`the studio exited (${code})`)));
+  });
+}
+
+function check(condition, message) {
+  if (!condition) throw new Error(message);
+}
+
+async function main() {
+  const tmp = mkdtempSync(path.join(tmpdir(), 'studio-browser-'));
+  const {child, url} = await startStudio(process.argv[2], path.join(tmp, 'studio'));
+  const browser = await puppeteer.launch({
+    executablePath: chromium, headless: true, userDataDir: path.join(tmp, 'profile'),
+    args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1200,800']});
+  const errors = [];
+  // Chromium's software GL reports its own performance notes on the console; they are not the
+  // page's.
+  const driverNote = (text) => text.includes('GL Driver Message');
+  try {
+    const page = await browser.newPage();
+    await page.setViewport({width: 1200, height: 800});
+    page.on('console', (m) => {
+      if ((m.type() === 'error' || m.type() === 'warn') && !driverNote(m.text())) errors.push(m.text());
+    });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('response', (r) => { if (r.status() >= 400) errors.push(`HTTP ${r.status()} for ${r.url()}`); });
+    await page.goto(url);
+    await page.waitForFunction(() => Number(document.body.dataset.previews) >= 1, {timeout: 30000});
+    const kept = await page.evaluate(() => Number(document.body.dataset.kept));
+    check(kept === 188, `the demo's preview keeps ${kept} polygons, expected 188`);
+    // A larger scale: fewer, larger tiles.
+    await page.evaluate(() => {
+      const s = document.getElementById('scale');
+      s.value = String(Math.log10(2));
+      s.dispatchEvent(new Event('input'));
+    });
+    await page.waitForFunction((k) => Number(document.body.dataset.kept) !== k, {timeout: 30000}, kept);
+    const larger = await page.evaluate(() => Number(document.body.dataset.kept));
+    check(larger > 0 && larger < kept, `at scale 2 the preview keeps ${larger}`);
+    // Back to the demo's scale, and run it with K_E = K_D = 1.
+    await page.evaluate(() => {
+      const s = document.getElementById('scale');
+      s.value = String(Math.log10(1.2));
+      s.dispatchEvent(new Event('input'));
+      document.getElementById('ke').value = '1';
+      document.getElementById('kd').value = '1';
+    });
+    await page.waitForFunction((k) => Number(document.body.dataset.kept) === k, {timeout: 30000}, kept);
+    await page.click('#run');
+    await page.waitForFunction(() => document.body.dataset.runStatus, {timeout: 300000});
+    const status = await page.evaluate(() => document.body.dataset.runStatus);
+    check(status === 'done', `the run ended ${status}: ${await page.$eval('#log', (l) => l.textContent)}`);
+    const id = await page.evaluate(() => document.body.dataset.run);
+    await page.waitForSelector(`a[href="/runs/${id}/report.html"]`, {timeout: 30000});
+    // The run's report: its viewer finishes and colours M' by template.
+    const report = await browser.newPage();
+    report.on('console', (m) => {
+      if ((m.type() === 'error' || m.type() === 'warn') && !driverNote(m.text())) errors.push(m.text());
+    });
+    report.on('pageerror', (e) => errors.push(String(e)));
+    await report.goto(`${url}runs/${id}/report.html`);
+    await report.waitForFunction(() => document.body.dataset.ready === 'yes', {timeout: 60000});
+    check(await report.evaluate(() => document.body.dataset.errors) === '0', 'errors in the report');
+    console.log(`preview ${kept} -> ${larger} polygons; run ${id} ${status}; report ready`);
+  } finally {
+    await browser.close();
+    child.kill('SIGTERM');
+    rmSync(tmp, {recursive: true, force: true});
+  }
+  check(errors.length === 0, `console errors: ${errors.join(' | ')}`);
+  console.log('studio in the browser: all checks passed');
+}
+
+main().catch((e) => { console.error(String(e.stack || e)); process.exit(1); });
