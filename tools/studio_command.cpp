@@ -33,11 +33,6 @@ Runner add_studio_command(CLI::App& app) {
   return [args, megabytes, threads]() -> int {
     const auto limit = limit_threads(*threads);
     args->max_upload_bytes = static_cast<std::size_t>(*megabytes * (1 << 20));
-    if (args->host != "127.0.0.1" && args->host != "localhost" && args->host != "::1")
-      fmt::print(stderr,
-                 "voussoir: warning: the studio listens on {}: anyone who can reach this "
-                 "address can run jobs and read the workdir\n",
-                 args->host);
     return studio::serve_studio(*args);
   };
 }

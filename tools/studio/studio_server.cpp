@@ -94,7 +94,9 @@ class Workdir {
     fs::create_directories(root_ / "uploads", ec);
     fs::create_directories(root_ / "runs", ec);
     if (ec || !fs::is_directory(root_ / "runs"))
-      throw InputError(root_.string(), 0, "cannot make the studio's working directory");
+      throw InputError(root_.string(), 0,
+                       "cannot make the studio's working directory here (give --workdir a new "
+                       "or existing directory it may write into)");
   }
   fs::path upload(const std::string& name) const {
     if (!safe_name(name)) throw RequestError(400, fmt::format("bad upload name '{}'", name));
@@ -611,6 +613,11 @@ int serve_studio(const StudioOptions& options) {
         "--port", 0,
         fmt::format("cannot listen on {}:{} (in use, or not an address of this machine)",
                     options.host, options.port));
+  if (options.host != "127.0.0.1" && options.host != "localhost" && options.host != "::1")
+    fmt::print(stderr,
+               "voussoir: warning: the studio listens on {}: anyone who can reach this address "
+               "can run jobs and read the workdir\n",
+               options.host);
   fmt::print("voussoir studio: http://{}:{}/ (workdir {}); Ctrl-C stops it\n", options.host, port,
              fs::absolute(options.workdir).string());
   std::fflush(stdout);

@@ -15,7 +15,8 @@ namespace voussoir {
 struct PreparedSurface {
   FilledSurface filled;               ///< the surface with its holes closed (fill_holes)
   Parameterization parameterization;  ///< of filled.mesh
-  Uv lo{0, 0}, hi{0, 0};              ///< the bounding box of the uv domain
+  Uv lo{0, 0};                        ///< the uv domain's bounding box: its lower corner
+  Uv hi{0, 0};                        ///< and its upper corner
 };
 
 /// Closes the holes of the surface and parameterizes it. Throws std::invalid_argument for a
