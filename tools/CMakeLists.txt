@@ -10,7 +10,8 @@ target_link_libraries(voussoir_cli PRIVATE voussoir CLI11::CLI11 fmt::fmt TBB::t
 # and its page, embedded at configure time.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-target_link_libraries(voussoir_cli PRIVATE PkgConfig::HTTPLIB)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # the runs' zip downloads
+target_link_libraries(voussoir_cli PRIVATE PkgConfig::HTTPLIB PkgConfig::LIBZIP)
 target_include_directories(voussoir_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 include(${PROJECT_SOURCE_DIR}/cmake/embed_studio_page.cmake)
 voussoir_embed_studio_page(${CMAKE_CURRENT_BINARY_DIR}/studio/studio_page.cpp

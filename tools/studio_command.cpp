@@ -1,6 +1,4 @@
 // `voussoir studio`: design a shell interactively in the browser (tools/studio/).
-#include <fmt/format.h>
-
 #include <memory>
 
 #include "commands.h"

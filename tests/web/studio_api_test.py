@@ -17,6 +17,8 @@ import tempfile
 import time
 import urllib.error
 import urllib.request
+import zipfile
+import io
 
 DEMO = {"surface": {"kind": "dome", "parameters": {}}, "tiling": {"name": "4^4"}, "scale": 1.2,
         "rotation": 0, "offset": [0, 0]}
@@ -126,6 +128,16 @@ def check(studio, workdir, tmp):
     up = studio.json("/api/upload?kind=surface&name=quads.obj", quad.encode())
     assert up["upload"] == "quads.obj" and up["faces"] == 18  # triangulated on reading
     assert studio.json("/api/options")["tilings"] == options["tilings"]
+    off = "OFF\n16 9 0\n" + quad.replace("v ", "").split("f ")[0] + "".join(
+        f"4 {j * 4 + i} {j * 4 + i + 1} {j * 4 + i + 5} {j * 4 + i + 4}\n" for j in range(3) for i in range(3))
+    assert studio.json("/api/upload?kind=surface&name=quads.off", off.encode())["faces"] == 18
+    assert studio.json("/api/upload?kind=base-mesh&name=grid.obj", quad.encode())["faces"] == 9
+    error_of(studio, "/api/upload?kind=base-mesh&name=folded.obj",
+             open(os.path.join(os.path.dirname(__file__), "..", "bad_inputs", "folded_quads.obj"),
+                  "rb").read(), 400)
+    assert not os.path.exists(os.path.join(workdir, "uploads", "folded.obj"))
+    given = studio.json("/api/preview", {"surface": {"base_mesh": "grid.obj"}})
+    assert given["given_base_mesh"] and given["kept"] == 9
 
     # A run of the demo, its progress streamed, its files served.
     run = studio.json("/api/runs", dict(DEMO, thickness=0.5, ke=1, kd=1), expect=201)["id"]
@@ -162,16 +174,27 @@ def check(studio, workdir, tmp):
     assert "stands" in row["equilibrium"], row
     got, sheet = studio.request(f"/runs/{run}/fabrication/fabrication_sheet.md")
     assert got == 200 and sheet, got
+    got, stl = studio.request(f"/runs/{run}/fabrication/templates/template_000.stl")
+    assert got == 200 and len(stl) > 84, got
+    got, raw = studio.request(f"/api/runs/{run}/zip")
+    names = zipfile.ZipFile(io.BytesIO(raw)).namelist()
+    assert got == 200 and "run-0001/run.json" in names and "run-0001/report.html" in names, names
+    assert studio.request(f"/api/runs/{failing}/zip")[0] == 404
+    # A run from an uploaded base mesh (remeshing skipped).
+    given_run = studio.json("/api/runs", {"surface": {"base_mesh": "grid.obj"}, "thickness": 0.3,
+                                          "ke": 1, "kd": 1}, expect=201)["id"]
+    _, end = studio.events(given_run)
+    assert end["status"] == "done" and end["summary"].startswith("N 9 "), end
 
 
 def check_restart(studio):
     """A studio started again on the same workdir lists the earlier runs and numbers new ones
     after them (no run directory is written over)."""
     runs = studio.json("/api/runs")
-    assert [r["id"] for r in runs] == [1, 2, 3, 4], runs
+    assert [r["id"] for r in runs] == [1, 2, 3, 4, 5], runs
     assert runs[0]["status"] == "done" and runs[0]["row"]["result"]["N"] == 188, runs[0]
-    assert all(r["status"] == "stopped" for r in runs[1:]), runs
-    assert studio.json("/api/runs", dict(DEMO, scale=1e-4, thickness=0.5), expect=201)["id"] == 5
+    assert all(r["status"] == "stopped" for r in runs[1:4]) and runs[4]["status"] == "done", runs
+    assert studio.json("/api/runs", dict(DEMO, scale=1e-4, thickness=0.5), expect=201)["id"] == 6
 
 
 if __name__ == "__main__":

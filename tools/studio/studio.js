@@ -23,6 +23,7 @@ async function api(path, body, method, headers) {
 // --- the request the controls describe ----------------------------------------------------
 
 function surfaceRequest() {
+  if (state.baseMeshUpload) return {base_mesh: state.baseMeshUpload};
   if (state.surfaceUpload) return {upload: state.surfaceUpload};
   const parameters = {};
   for (const input of $('surface-params').querySelectorAll('input'))
@@ -118,7 +119,7 @@ function uvTransform(p) {
 function drawUv() {
   const p = state.preview, c = $('uv').getContext('2d');
   c.clearRect(0, 0, $('uv').width, $('uv').height);
-  if (!p) return;
+  if (!p || !p.surface_uv) return;
   const t = uvTransform(p), uv = p.surface_uv.uv;
   c.fillStyle = '#e8e8e8';
   for (const f of p.surface_uv.faces) {
@@ -138,7 +139,7 @@ function drawUv() {
 
 let drag = null;
 $('uv').addEventListener('pointerdown', (e) => {
-  if (!state.preview) return;
+  if (!state.preview || !state.preview.surface_uv) return;
   drag = {x: e.clientX, y: e.clientY, u: Number($('offset-u').value), v: Number($('offset-v').value),
           scale: uvTransform(state.preview).scale};
   $('uv').setPointerCapture(e.pointerId);
@@ -166,7 +167,9 @@ async function requestPreview() {
     showMesh(p.base_mesh);
     drawUv();
     const d = p.dropped;
-    $('preview-stats').textContent =
+    if (p.given_base_mesh) {
+      $('preview-stats').textContent = `the base mesh as given: ${p.kept} polygons (remeshing skipped)`;
+    } else $('preview-stats').textContent =
         `${p.kept} polygons kept; dropped ${d.outside} outside, ${d.holes} over holes, ` +
         `${d.disconnected + d.pinched} disconnected or pinched; ` +
         `${(100 * p.uncovered_fraction).toFixed(1)}% of the surface uncovered; ` +
@@ -231,7 +234,8 @@ async function refreshRuns() {
     const link = r.status === 'done'
         ? ` <a href="/runs/${r.id}/report.html" target="_blank">report</a> ` +
           `<a href="/runs/${r.id}/shell.glb">glTF</a> <a href="/runs/${r.id}/run.json">run.json</a> ` +
-          `<a href="/runs/${r.id}/fabrication/fabrication_sheet.md">fabrication sheet</a>`
+          `<a href="/runs/${r.id}/fabrication/fabrication_sheet.md">fabrication sheet</a> ` +
+          `<a href="/api/runs/${r.id}/zip">zip</a>`
         : '';
     const x = r.row && r.row.result, e = r.row && r.row.equilibrium;
     const cells = x
@@ -279,13 +283,19 @@ async function init() {
   $('tiling').value = '4^4';  // the demo's
   showSurfaceParameters(options.surfaces);
   $('surface').addEventListener('change', () => {
-    state.surfaceUpload = null; framed = false; showSurfaceParameters(options.surfaces); requestPreview();
+    state.surfaceUpload = null; state.baseMeshUpload = null; framed = false; showSurfaceParameters(options.surfaces); requestPreview();
   });
   $('tiling').addEventListener('change', () => { state.tilingUpload = null; requestPreview(); });
   for (const id of ['scale', 'rotation', 'offset-u', 'offset-v', 'repeat'])
     $(id).addEventListener('input', requestPreview);
   $('surface-file').addEventListener('change', async (e) => {
-    try { state.surfaceUpload = await upload(e.target.files[0], 'surface'); framed = false; requestPreview(); }
+    try {
+      state.surfaceUpload = await upload(e.target.files[0], 'surface');
+      state.baseMeshUpload = null; framed = false; requestPreview();
+    } catch (err) { showError(err.message); }
+  });
+  $('base-mesh-file').addEventListener('change', async (e) => {
+    try { state.baseMeshUpload = await upload(e.target.files[0], 'base-mesh'); framed = false; requestPreview(); }
     catch (err) { showError(err.message); }
   });
   $('tiling-file').addEventListener('change', async (e) => {

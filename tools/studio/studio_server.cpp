@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 #include <httplib.h>
+#include <zip.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -14,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <thread>
@@ -25,6 +28,8 @@
 #include "voussoir/export/fabrication.h"
 #include "voussoir/export/shell_files.h"
 #include "voussoir/io/atomic_file.h"
+#include "voussoir/io/base_mesh_file.h"
+#include "voussoir/io/blocks.h"
 #include "voussoir/io/input_error.h"
 #include "voussoir/io/obj.h"
 #include "voussoir/pipeline/outputs.h"
@@ -104,12 +109,12 @@ class Workdir {
   }
   fs::path runs() const { return root_ / "runs"; }
   fs::path run(int id) const { return runs() / fmt::format("run-{:04d}", id); }
-  /// A file of run `id` named by a request: at most two checked path parts, inside the run.
+  /// A file of run `id` named by a request: at most three checked path parts, inside the run.
   fs::path run_file(int id, const std::string& rel) const {
     fs::path out = run(id);
     int parts = 0;
     for (const auto& part : fs::path(rel)) {
-      if (!safe_name(part.string()) || ++parts > 2)
+      if (!safe_name(part.string()) || ++parts > 3)
         throw RequestError(404, fmt::format("no such file '{}'", rel));
       out /= part;
     }
@@ -120,14 +125,26 @@ class Workdir {
   fs::path root_;
 };
 
+/// A surface file (OBJ, OFF, PLY or STL by its extension), polygons triangulated.
+PolyMesh read_surface(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".obj") return triangulated(read_obj(path).mesh);
+  if (ext == ".off" || ext == ".ply" || ext == ".stl") return triangulated(read_blocks(path).mesh);
+  throw RequestError(400, "a surface is an .obj, .off, .ply or .stl file");
+}
+
+/// The base mesh a request names ({"base_mesh": NAME}), or none.
+std::optional<PolyMesh> base_mesh_of(const json& surface, const Workdir& dir) {
+  if (!surface.is_object() || !surface.contains("base_mesh")) return std::nullopt;
+  return read_base_mesh(dir.upload(surface.value("base_mesh", ""))).mesh;
+}
+
 /// The surface a request names: {"kind": "dome", "parameters": {...}} or {"upload": NAME}.
 PolyMesh surface_of(const json& j, const Workdir& dir) {
   if (!j.is_object()) throw RequestError(400, "\"surface\" must be an object");
   try {
-    if (j.contains("upload")) {
-      const ObjData d = read_obj(dir.upload(j.value("upload", "")));
-      return triangulated(d.mesh);
-    }
+    if (j.contains("upload")) return read_surface(dir.upload(j.value("upload", "")));
     SurfaceParameters parameters;
     const json given = j.value("parameters", json::object());  // kept alive for the loop
     if (!given.is_object()) throw RequestError(400, "\"parameters\" must be an object");
@@ -206,6 +223,12 @@ class SurfaceCache {
 /// The preview of a placement: the mapped base mesh, the placed tiling and its fate in uv, the
 /// surface's uv triangles, coverage, dropped polygons and the ARAP distortion.
 json preview(const json& request, SurfaceCache& cache, const Workdir& dir) {
+  if (const auto base = base_mesh_of(request.value("surface", json::object()), dir))
+    return {{"base_mesh", mesh_json(*base)},
+            {"kept", base->faces.size()},
+            {"dropped", {{"outside", 0}, {"holes", 0}, {"disconnected", 0}, {"pinched", 0}}},
+            {"uncovered_fraction", 0},
+            {"given_base_mesh", true}};
   const auto surface = cache.get(request.value("surface", json::object()), dir);
   PlacedTiling placed;
   try {
@@ -273,9 +296,13 @@ class JobProgress : public Progress {
 /// Runs the options a request gives, as `voussoir run` would with them.
 RunOptions run_options(const json& r, const Workdir& dir) {
   RunOptions o;
-  o.surface = surface_of(r.value("surface", json::object()), dir);
-  o.tiling = tiling_of(r.value("tiling", json::object()), dir);
-  o.placement = placement_of(r);
+  if (auto base = base_mesh_of(r.value("surface", json::object()), dir)) {
+    o.base_mesh = std::move(base);  // remeshing skipped; the base mesh is its own surface
+  } else {
+    o.surface = surface_of(r.value("surface", json::object()), dir);
+    o.tiling = tiling_of(r.value("tiling", json::object()), dir);
+    o.placement = placement_of(r);
+  }
   o.thickness = number(r, "thickness", 0);
   if (!(o.thickness > 0)) throw RequestError(400, "give the thickness (model units)");
   o.edge_clusters = static_cast<int>(number(r, "ke", 0));
@@ -446,6 +473,33 @@ class Jobs {
   bool stopping_ = false;
 };
 
+/// The run's directory as a zip archive (libzip), written to `scratch`, read and removed.
+std::string zipped(const fs::path& run, const fs::path& scratch) {
+  int error = 0;
+  zip_t* z = zip_open(scratch.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+  if (!z) throw std::runtime_error("cannot make the zip archive");
+  for (const auto& entry : fs::recursive_directory_iterator(run)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name =
+        (run.filename() / entry.path().lexically_relative(run)).generic_string();
+    zip_source_t* source = zip_source_file(z, entry.path().c_str(), 0, -1);
+    if (!source || zip_file_add(z, name.c_str(), source, ZIP_FL_ENC_UTF_8) < 0) {
+      if (source) zip_source_free(source);
+      zip_discard(z);
+      throw std::runtime_error(fmt::format("cannot add {} to the zip archive", name));
+    }
+  }
+  if (zip_close(z) != 0) {
+    zip_discard(z);
+    throw std::runtime_error("cannot write the zip archive");
+  }
+  std::ifstream in(scratch, std::ios::binary);
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  fs::remove(scratch, ec);
+  return data;
+}
+
 int run_id(const httplib::Request& req) {
   try {
     return std::stoi(req.matches[1].str());
@@ -516,15 +570,20 @@ void add_api_routes(httplib::Server& svr, const Workdir& dir, SurfaceCache& cach
              const std::string name = req.get_param_value("name");
              const std::string kind = req.get_param_value("kind");
              const fs::path path = dir.upload(name);
-             if (path.extension() != ".obj") throw RequestError(400, "upload an .obj file");
+             // Read as the studio will read it, from a scratch copy; kept only when it reads.
+             const fs::path scratch = dir.upload("scratch-" + name);
+             write_file_atomically(scratch, req.body);
              PolyMesh mesh;
              try {
-               mesh = kind == "tiling" ? parse_tiling(req.body, name)
-                                       : triangulated(parse_obj(req.body, name, {}).mesh);
-             } catch (const std::invalid_argument& e) {
-               throw RequestError(400, e.what());
+               mesh = kind == "tiling"      ? read_tiling(scratch)
+                      : kind == "base-mesh" ? read_base_mesh(scratch).mesh
+                                            : read_surface(scratch);
+             } catch (...) {
+               std::error_code ec;
+               fs::remove(scratch, ec);
+               throw;
              }
-             write_file_atomically(path, req.body);
+             fs::rename(scratch, path);
              send_json(res, {{"upload", name},
                              {"vertices", mesh.vertices.size()},
                              {"faces", mesh.faces.size()}});
@@ -571,6 +630,17 @@ void add_api_routes(httplib::Server& svr, const Workdir& dir, SurfaceCache& cach
                   sink.done();
                   return true;
                 });
+          }));
+  svr.Get(R"(/api/runs/(\d+)/zip)",
+          guarded([&dir, &jobs](const httplib::Request& req, httplib::Response& res) {
+            const int id = run_id(req);
+            if (jobs.state(*jobs.find(id))["status"] != "done")
+              throw RequestError(404, fmt::format("run {} has no results", id));
+            const fs::path run = dir.run(id);
+            res.set_content(zipped(run, dir.runs() / fmt::format(".run-{:04d}.zip", id)),
+                            "application/zip");
+            res.set_header("Content-Disposition",
+                           fmt::format("attachment; filename=\"{}.zip\"", run.filename().string()));
           }));
   svr.Get(
       R"(/runs/(\d+)/(.+))", guarded([&dir](const httplib::Request& req, httplib::Response& res) {
