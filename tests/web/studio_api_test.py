@@ -174,7 +174,7 @@ def check(studio, workdir, tmp):
     assert "stands" in row["equilibrium"], row
     got, sheet = studio.request(f"/runs/{run}/fabrication/fabrication_sheet.md")
     assert got == 200 and sheet, got
-    got, stl = studio.request(f"/runs/{run}/fabrication/templates/template_000.stl")
+    got, stl = studio.request(f"/runs/{run}/fabrication/templates/template_001.stl")
     assert got == 200 and len(stl) > 84, got
     got, raw = studio.request(f"/api/runs/{run}/zip")
     names = zipfile.ZipFile(io.BytesIO(raw)).namelist()
