@@ -158,6 +158,16 @@ inline std::vector<Vec3> regular_polygon(Vec3 centre, int sides, double r, doubl
   return p;
 }
 
+/// Whether two meshes have the same faces and bit-identical vertices.
+inline bool same_mesh(const PolyMesh& a, const PolyMesh& b) {
+  if (a.faces != b.faces || a.vertices.size() != b.vertices.size()) return false;
+  for (std::size_t v = 0; v < a.vertices.size(); ++v)
+    if (a.vertices[v].x != b.vertices[v].x || a.vertices[v].y != b.vertices[v].y ||
+        a.vertices[v].z != b.vertices[v].z)
+      return false;
+  return true;
+}
+
 /// An nx x ny grid of w x h rectangles in the plane z = 0, counter-clockwise about +z; face
 /// j * nx + i is [i w, (i+1) w] x [j h, (j+1) h], its vertex 0 at the lower left.
 inline PolyMesh rect_grid(int nx, int ny, double w = 1, double h = 1) {

@@ -7,20 +7,14 @@
 
 #include <stdexcept>
 
+#include "fixtures.h"
 #include "voussoir/pipeline/run.h"
 #include "voussoir/remesh/surfaces.h"
 
 namespace voussoir {
 namespace {
 
-bool same_mesh(const PolyMesh& a, const PolyMesh& b) {
-  if (a.faces != b.faces || a.vertices.size() != b.vertices.size()) return false;
-  for (std::size_t v = 0; v < a.vertices.size(); ++v)
-    if (a.vertices[v].x != b.vertices[v].x || a.vertices[v].y != b.vertices[v].y ||
-        a.vertices[v].z != b.vertices[v].z)
-      return false;
-  return true;
-}
+using testing::same_mesh;
 
 TEST(Remesh, APreparedSurfaceServesEveryPlacement) {
   const PolyMesh dome = dome_surface(10, 60, 12);

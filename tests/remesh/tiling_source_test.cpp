@@ -13,14 +13,7 @@
 namespace voussoir {
 namespace {
 
-bool same_mesh(const PolyMesh& a, const PolyMesh& b) {
-  if (a.faces != b.faces || a.vertices.size() != b.vertices.size()) return false;
-  for (std::size_t v = 0; v < a.vertices.size(); ++v)
-    if (a.vertices[v].x != b.vertices[v].x || a.vertices[v].y != b.vertices[v].y ||
-        a.vertices[v].z != b.vertices[v].z)
-      return false;
-  return true;
-}
+using testing::same_mesh;
 
 TEST(TilingSource, EachSourceGivesItsTiling) {
   // An Archimedean tiling is generated reach + 4 wide.
