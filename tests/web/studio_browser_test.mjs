@@ -53,14 +53,18 @@ async function main() {
   // Chromium's software GL reports its own performance notes on the console; they are not the
   // page's.
   const driverNote = (text) => text.includes('GL Driver Message');
-  try {
-    const page = await browser.newPage();
-    await page.setViewport({width: 1200, height: 800});
+  // Console errors and warnings, uncaught errors and failed requests of a page.
+  const watch = (page) => {
     page.on('console', (m) => {
       if ((m.type() === 'error' || m.type() === 'warn') && !driverNote(m.text())) errors.push(m.text());
     });
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('response', (r) => { if (r.status() >= 400) errors.push(`HTTP ${r.status()} for ${r.url()}`); });
+  };
+  try {
+    const page = await browser.newPage();
+    await page.setViewport({width: 1200, height: 800});
+    watch(page);
     await page.goto(url);
     await page.waitForFunction(() => Number(document.body.dataset.previews) >= 1, {timeout: 30000});
     const kept = await page.evaluate(() => Number(document.body.dataset.kept));
@@ -91,10 +95,7 @@ async function main() {
     await page.waitForSelector(`a[href="/runs/${id}/report.html"]`, {timeout: 30000});
     // The run's report: its viewer finishes and colours M' by template.
     const report = await browser.newPage();
-    report.on('console', (m) => {
-      if ((m.type() === 'error' || m.type() === 'warn') && !driverNote(m.text())) errors.push(m.text());
-    });
-    report.on('pageerror', (e) => errors.push(String(e)));
+    watch(report);
     await report.goto(`${url}runs/${id}/report.html`);
     await report.waitForFunction(() => document.body.dataset.ready === 'yes', {timeout: 60000});
     check(await report.evaluate(() => document.body.dataset.errors) === '0', 'errors in the report');

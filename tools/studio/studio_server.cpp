@@ -220,13 +220,21 @@ class SurfaceCache {
   std::deque<std::pair<std::string, std::shared_ptr<const PreparedSurface>>> entries_;
 };
 
+/// The tiles map_tiling() dropped, by reason.
+json dropped_json(const MappedBaseMesh& m) {
+  return {{"outside", m.dropped_outside},
+          {"holes", m.dropped_holes},
+          {"disconnected", m.dropped_disconnected},
+          {"pinched", m.dropped_nonmanifold}};
+}
+
 /// The preview of a placement: the mapped base mesh, the placed tiling and its fate in uv, the
 /// surface's uv triangles, coverage, dropped polygons and the ARAP distortion.
 json preview(const json& request, SurfaceCache& cache, const Workdir& dir) {
   if (const auto base = base_mesh_of(request.value("surface", json::object()), dir))
     return {{"base_mesh", mesh_json(*base)},
             {"kept", base->faces.size()},
-            {"dropped", {{"outside", 0}, {"holes", 0}, {"disconnected", 0}, {"pinched", 0}}},
+            {"dropped", dropped_json(MappedBaseMesh{})},
             {"uncovered_fraction", 0},
             {"given_base_mesh", true}};
   const auto surface = cache.get(request.value("surface", json::object()), dir);
@@ -246,11 +254,7 @@ json preview(const json& request, SurfaceCache& cache, const Workdir& dir) {
           {"tiling_fate", m.tiling_fate},
           {"surface_uv", {{"uv", uv}, {"faces", surface->filled.mesh.faces}}},
           {"kept", m.kept},
-          {"dropped",
-           {{"outside", m.dropped_outside},
-            {"holes", m.dropped_holes},
-            {"disconnected", m.dropped_disconnected},
-            {"pinched", m.dropped_nonmanifold}}},
+          {"dropped", dropped_json(m)},
           {"uncovered_fraction", m.uncovered_fraction},
           {"distortion",
            {{"sigma_min", d.sigma_min},
@@ -473,6 +477,12 @@ class Jobs {
   bool stopping_ = false;
 };
 
+/// The bytes of a file.
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 /// The run's directory as a zip archive (libzip), written to `scratch`, read and removed.
 std::string zipped(const fs::path& run, const fs::path& scratch) {
   int error = 0;
@@ -493,8 +503,7 @@ std::string zipped(const fs::path& run, const fs::path& scratch) {
     zip_discard(z);
     throw std::runtime_error("cannot write the zip archive");
   }
-  std::ifstream in(scratch, std::ios::binary);
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string data = file_bytes(scratch);
   std::error_code ec;
   fs::remove(scratch, ec);
   return data;
@@ -642,16 +651,14 @@ void add_api_routes(httplib::Server& svr, const Workdir& dir, SurfaceCache& cach
             res.set_header("Content-Disposition",
                            fmt::format("attachment; filename=\"{}.zip\"", run.filename().string()));
           }));
-  svr.Get(
-      R"(/runs/(\d+)/(.+))", guarded([&dir](const httplib::Request& req, httplib::Response& res) {
-        const fs::path file = dir.run_file(run_id(req), req.matches[2].str());
-        std::error_code ec;
-        if (!fs::is_regular_file(file, ec))
-          throw RequestError(404, fmt::format("no such file '{}'", req.matches[2].str()));
-        std::ifstream in(file, std::ios::binary);
-        std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        res.set_content(data, content_type(file));
-      }));
+  svr.Get(R"(/runs/(\d+)/(.+))",
+          guarded([&dir](const httplib::Request& req, httplib::Response& res) {
+            const fs::path file = dir.run_file(run_id(req), req.matches[2].str());
+            std::error_code ec;
+            if (!fs::is_regular_file(file, ec))
+              throw RequestError(404, fmt::format("no such file '{}'", req.matches[2].str()));
+            res.set_content(file_bytes(file), content_type(file));
+          }));
 }
 
 }  // namespace
