@@ -3,7 +3,8 @@
 placement, and a changed scale changing it; bad requests (an unknown tiling, a bad upload, an
 oversized body, paths that try to leave the workdir) answered with a JSON error while the server
 keeps serving; a run of the demo with its progress streamed as server-sent events, its report,
-glTF and run.json served; a queued run cancelled, a running one cancelled, and a failing run
+glTF and run.json served, the 3-D view's data of a run; bad merge options refused and a
+fixed template count reaching the merge; a queued run cancelled, a running one cancelled, and a failing run
 recorded as failed.
 
     tests/web/studio_api_test.py VOUSSOIR_BINARY
@@ -180,11 +181,23 @@ def check(studio, workdir, tmp):
     names = zipfile.ZipFile(io.BytesIO(raw)).namelist()
     assert got == 200 and "run-0001/run.json" in names and "run-0001/report.html" in names, names
     assert studio.request(f"/api/runs/{failing}/zip")[0] == 404
-    # A run from an uploaded base mesh (remeshing skipped).
+    # The data the page's 3-D view draws: every element with a colour per colouring.
+    view = studio.json(f"/api/runs/{run}/view")
+    assert len(view["elements"]) == 188 and len(view["templates"]) == row["result"]["K_S"], view.keys()
+    for key in ("template_colour", "error_colour", "distance_colour"):
+        assert all(e[key].startswith("#") for e in view["elements"]), key
+    assert studio.request(f"/api/runs/{failing}/view")[0] == 404
+    # Merge options: bad values refused, good ones reach the merge.
+    for bad in ({"modify_candidates": -1}, {"target_templates": 1.5}, {"fixed_boundary": "yes"}):
+        error_of(studio, "/api/runs", dict(DEMO, thickness=0.5, **bad), 400)
+    # A run from an uploaded base mesh (remeshing skipped), with exactly two templates.
     given_run = studio.json("/api/runs", {"surface": {"base_mesh": "grid.obj"}, "thickness": 0.3,
-                                          "ke": 1, "kd": 1}, expect=201)["id"]
+                                          "ke": 1, "kd": 1, "target_templates": 2,
+                                          "fixed_boundary": True}, expect=201)["id"]
     _, end = studio.events(given_run)
     assert end["status"] == "done" and end["summary"].startswith("N 9 "), end
+    given_row = studio.json(f"/api/runs")[-1]["row"]["result"]
+    assert given_row["K_S"] == 2, given_row
 
 
 def check_restart(studio):

@@ -1,8 +1,8 @@
 // ctest StudioBrowser: Debian's chromium, driven headless by puppeteer-core (web/, npm; no
 // browser is downloaded), opens `voussoir studio`, sees the demo's preview, changes the scale
-// and sees the preview change, runs the demo, waits for it to finish, opens its report and
-// sees it coloured; no console errors anywhere. Exit 77 (skipped) without chromium or
-// puppeteer-core.
+// and sees the preview change, runs the demo, waits for it to finish, sees it coloured by
+// template and by error in the studio's view, opens its report; no console errors anywhere.
+// Exit 77 (skipped) without chromium or puppeteer-core.
 //
 //   node tests/web/studio_browser_test.mjs VOUSSOIR_BINARY
 import {spawn} from 'node:child_process';
@@ -41,6 +41,42 @@ function startStudio(binary, workdir) {
 
 function check(condition, message) {
   if (!condition) throw new Error(message);
+}
+
+// The studio's view coloured `by`: how many of its pixels are coloured (saturated: not the
+// white background, the grey preview or dark edges) and how many of those have the hue of
+// one of the colours the run's view data gives for that colouring (within 12°; the lights are
+// white and grey, so they change lightness, not hue), and the hues seen (30° bins).
+async function viewHues(page, id, by) {
+  await page.waitForFunction((b) => document.body.dataset.colouring === b, {timeout: 10000}, by);
+  await new Promise((r) => setTimeout(r, 300));  // a few frames
+  return page.evaluate(async (runId, colouring) => {
+    const hue = (r, g, b) => {
+      const max = Math.max(r, g, b), min = Math.min(r, g, b), d = max - min;
+      if (max === 0 || d / max < 0.25 || max < 40) return null;
+      const h = max === r ? (g - b) / d : max === g ? 2 + (b - r) / d : 4 + (r - g) / d;
+      return (60 * h + 360) % 360;
+    };
+    const data = await (await fetch(`/api/runs/${runId}/view`)).json();
+    const wanted = [...new Set(data.elements.map((e) => e[`${colouring}_colour`]))].map((c) =>
+      hue(parseInt(c.slice(1, 3), 16), parseInt(c.slice(3, 5), 16), parseInt(c.slice(5, 7), 16)));
+    const canvas = document.querySelector('#view3d canvas');
+    const copy = document.createElement('canvas');
+    copy.width = canvas.width; copy.height = canvas.height;
+    const c = copy.getContext('2d');
+    c.drawImage(canvas, 0, 0);
+    const px = c.getImageData(0, 0, copy.width, copy.height).data;
+    let shell = 0, matching = 0;
+    const bins = new Set();
+    for (let i = 0; i < px.length; i += 4) {
+      const h = hue(px[i], px[i + 1], px[i + 2]);
+      if (h === null) continue;
+      ++shell;
+      bins.add(Math.floor(h / 30));
+      if (wanted.some((w) => w !== null && Math.min(Math.abs(h - w), 360 - Math.abs(h - w)) < 12)) ++matching;
+    }
+    return {shell, matching, hues: [...bins].sort((a, b) => a - b)};
+  }, id, by);
 }
 
 async function main() {
@@ -93,13 +129,26 @@ async function main() {
     check(status === 'done', `the run ended ${status}: ${await page.$eval('#log', (l) => l.textContent)}`);
     const id = await page.evaluate(() => document.body.dataset.run);
     await page.waitForSelector(`a[href="/runs/${id}/report.html"]`, {timeout: 30000});
+    // The finished run in the studio's own 3-D view: coloured by template, then by error, each
+    // pixel of the shell in a colour that the run's view data gives its elements.
+    await page.waitForFunction((i) => document.body.dataset.shown === i, {timeout: 30000}, id);
+    const byTemplate = await viewHues(page, id, 'template');
+    await page.click('#view-mode input[value=error]');
+    const byError = await viewHues(page, id, 'error');
+    for (const [name, v] of [['template', byTemplate], ['error', byError]])
+      check(v.shell > 2000 && v.matching / v.shell > 0.97,
+            `coloured by ${name}: ${v.matching} of ${v.shell} coloured pixels in its colours`);
+    check(byTemplate.hues.join() !== byError.hues.join(),
+          `the colourings look the same: ${byTemplate.hues} and ${byError.hues}`);
     // The run's report: its viewer finishes and colours M' by template.
     const report = await browser.newPage();
     watch(report);
     await report.goto(`${url}runs/${id}/report.html`);
     await report.waitForFunction(() => document.body.dataset.ready === 'yes', {timeout: 60000});
     check(await report.evaluate(() => document.body.dataset.errors) === '0', 'errors in the report');
-    console.log(`preview ${kept} -> ${larger} polygons; run ${id} ${status}; report ready`);
+    console.log(`preview ${kept} -> ${larger} polygons; run ${id} ${status}; view coloured by ` +
+                `template (${byTemplate.matching}/${byTemplate.shell} px) and error ` +
+                `(${byError.matching}/${byError.shell} px); report ready`);
   } finally {
     await browser.close();
     child.kill('SIGTERM');

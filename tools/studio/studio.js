@@ -43,7 +43,8 @@ function placement() {
 
 // --- the 3-D view -----------------------------------------------------------------------
 
-const renderer = new THREE.WebGLRenderer({antialias: true});
+// The drawing buffer is kept so that the browser test can read the view's colours.
+const renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
 $('view3d').appendChild(renderer.domElement);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xffffff);
@@ -79,14 +80,23 @@ function polygonGeometry(mesh) {
   return {faces, edges};
 }
 
-function showMesh(mesh) {
+function replaceObject(object) {
   if (meshObject) scene.remove(meshObject);
-  const {faces, edges} = polygonGeometry(mesh);
-  meshObject = new THREE.Group();
-  meshObject.add(new THREE.Mesh(faces, new THREE.MeshStandardMaterial(
-      {color: 0xcc6677, side: THREE.DoubleSide, flatShading: true})));
-  meshObject.add(new THREE.LineSegments(edges, new THREE.LineBasicMaterial({color: 0x333333})));
+  meshObject = object;
   scene.add(meshObject);
+}
+
+// The preview in grey (colours are for results), its polygons outlined.
+function showMesh(mesh) {
+  const {faces, edges} = polygonGeometry(mesh);
+  const group = new THREE.Group();
+  group.add(new THREE.Mesh(faces, new THREE.MeshStandardMaterial(
+      {color: 0xbbbbbb, side: THREE.DoubleSide, flatShading: true})));
+  group.add(new THREE.LineSegments(edges, new THREE.LineBasicMaterial({color: 0x333333})));
+  replaceObject(group);
+  state.shown = null;
+  $('view-mode').textContent = 'preview';
+  delete document.body.dataset.shown;
   if (!framed && faces.attributes.position.count > 0) {
     faces.computeBoundingSphere();
     const s = faces.boundingSphere;
@@ -94,6 +104,51 @@ function showMesh(mesh) {
     camera.position.set(s.center.x + 1.6 * s.radius, s.center.y - 1.6 * s.radius, s.center.z + 1.4 * s.radius);
     framed = true;
   }
+}
+
+// --- a run's shell in the 3-D view, coloured as its report colours it ----------------------
+
+const COLOURINGS = [['template', 'template'], ['error', 'worst contact error'],
+                    ['distance', 'distance to the surface'], ['course', 'assembly step'],
+                    ['equilibrium', 'equilibrium']];
+
+// Each template one InstancedMesh, an instance per element at its transform (row-major).
+function shellObject(data) {
+  const group = new THREE.Group();
+  for (const t of data.templates) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(t.positions, 3));
+    g.setAttribute('normal', new THREE.Float32BufferAttribute(t.normals, 3));
+    const members = data.elements.filter((e) => e.template === t.id);
+    const mesh = new THREE.InstancedMesh(g, new THREE.MeshLambertMaterial(), members.length);
+    members.forEach((e, i) => mesh.setMatrixAt(i, new THREE.Matrix4().fromArray(e.transform).transpose()));
+    mesh.userData.members = members;
+    group.add(mesh);
+  }
+  return group;
+}
+
+function colourRun(by) {
+  for (const mesh of state.shown.object.children) {
+    mesh.userData.members.forEach((e, i) => mesh.setColorAt(i, new THREE.Color(e[`${by}_colour`])));
+    mesh.instanceColor.needsUpdate = true;
+  }
+  document.body.dataset.colouring = by;
+}
+
+async function showRun(id) {
+  const data = await api(`/api/runs/${id}/view`);
+  const object = shellObject(data);
+  replaceObject(object);
+  state.shown = {id, object};
+  const first = data.elements[0] || {};
+  const available = COLOURINGS.filter(([key]) => `${key}_colour` in first);
+  $('view-mode').innerHTML = `run ${id} by ` + available.map(([key, label], k) =>
+      `<label><input type="radio" name="colouring" value="${key}" ${k ? '' : 'checked'}> ${label}</label>`).join('');
+  for (const input of $('view-mode').querySelectorAll('input'))
+    input.addEventListener('change', () => colourRun(input.value));
+  colourRun('template');
+  document.body.dataset.shown = String(id);
 }
 
 function animate() {
@@ -193,13 +248,21 @@ function log(line) {
   $('log').scrollTop = $('log').scrollHeight;
 }
 
+function mergeRequest() {
+  return {merge: $('merge').checked, modify_candidates: Number($('modify-candidates').value),
+          target_candidates: Number($('target-candidates').value),
+          target_templates: Number($('target-templates').value),
+          fixed_boundary: $('fixed-boundary').checked, merge_polygons: $('merge-polygons').checked,
+          join_shapes: $('join-shapes').checked};
+}
+
 async function startRun() {
   $('log').textContent = '';
   try {
     const request = {surface: surfaceRequest(), tiling: tilingRequest(), ...placement(),
                      thickness: Number($('thickness').value), ke: Number($('ke').value),
-                     kd: Number($('kd').value), join_shapes: $('join-shapes').checked,
-                     require_stand: $('require-stand').checked};
+                     kd: Number($('kd').value), require_stand: $('require-stand').checked,
+                     ...mergeRequest()};
     const {id} = await api('/api/runs', request);
     state.job = id;
     $('cancel').disabled = false;
@@ -215,9 +278,10 @@ async function startRun() {
       const s = JSON.parse(m.data);
       log(`run ${id} ${s.status}${s.error ? ': ' + s.error : ''}`);
       if (s.summary) log(s.summary);
-      document.body.dataset.runStatus = s.status;
       $('cancel').disabled = true;
       refreshRuns();
+      if (s.status === 'done') showRun(id).catch((e) => showError(e.message));
+      document.body.dataset.runStatus = s.status;
     });
     refreshRuns();
   } catch (e) {
@@ -232,7 +296,8 @@ async function refreshRuns() {
       '<th>stands</th><th></th></tr>';
   const rows = runs.map((r) => {
     const link = r.status === 'done'
-        ? ` <a href="/runs/${r.id}/report.html" target="_blank">report</a> ` +
+        ? `<button data-view="${r.id}">view</button> ` +
+          `<a href="/runs/${r.id}/report.html" target="_blank">report</a> ` +
           `<a href="/runs/${r.id}/shell.glb">glTF</a> <a href="/runs/${r.id}/run.json">run.json</a> ` +
           `<a href="/runs/${r.id}/fabrication/fabrication_sheet.md">fabrication sheet</a> ` +
           `<a href="/api/runs/${r.id}/zip">zip</a>`
@@ -305,6 +370,9 @@ async function init() {
   $('run').addEventListener('click', startRun);
   $('cancel').addEventListener('click', () => state.job && api(`/api/runs/${state.job}/cancel`, {}));
   $('compare-button').addEventListener('click', compare);
+  $('run-table').addEventListener('click', (e) => {
+    if (e.target.dataset.view) showRun(Number(e.target.dataset.view)).catch((err) => showError(err.message));
+  });
   await requestPreview();
   refreshRuns();
 }

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <deque>
@@ -26,6 +27,7 @@
 #include "voussoir/analysis/requirement.h"
 #include "voussoir/export/detail/web_sources.h"
 #include "voussoir/export/fabrication.h"
+#include "voussoir/export/report.h"
 #include "voussoir/export/shell_files.h"
 #include "voussoir/io/atomic_file.h"
 #include "voussoir/io/base_mesh_file.h"
@@ -81,6 +83,22 @@ double number(const json& j, const char* key, double fallback) {
   if (!j[key].is_number() || !std::isfinite(j[key].get<double>()))
     throw RequestError(400, fmt::format("\"{}\" must be a number", key));
   return j[key].get<double>();
+}
+
+/// The whole number j[key] (at least `least`), or `fallback` when absent.
+int whole_number(const json& j, const char* key, int fallback, int least) {
+  const double x = number(j, key, fallback);
+  if (x != std::floor(x) || x < least || x > 1e9)
+    throw RequestError(400, fmt::format("\"{}\" must be a whole number >= {}", key, least));
+  return static_cast<int>(x);
+}
+
+/// The boolean j[key], or `fallback` when absent.
+bool flag(const json& j, const char* key, bool fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_boolean())
+    throw RequestError(400, fmt::format("\"{}\" must be true or false", key));
+  return j[key].get<bool>();
 }
 
 /// Flat arrays of a mesh for the page: vertices [x, y, z, ...], faces [[i, j, k, ...], ...].
@@ -297,6 +315,20 @@ class JobProgress : public Progress {
   std::condition_variable& changed_;
 };
 
+/// The merge options a request gives, as `voussoir run`'s merge flags set them:
+/// modify_candidates (m) and target_candidates (n), 0 = all; target_templates (K, 0 = off);
+/// fixed_boundary, merge_polygons, join_shapes.
+MergeOptions merge_options_of(const json& r) {
+  MergeOptions m;
+  m.modify_candidates = whole_number(r, "modify_candidates", m.modify_candidates, 0);
+  m.target_candidates = whole_number(r, "target_candidates", m.target_candidates, 0);
+  m.target_templates = whole_number(r, "target_templates", 0, 0);
+  m.change_boundary_sides = !flag(r, "fixed_boundary", false);
+  m.merge_polygon_clusters = flag(r, "merge_polygons", false);
+  m.join_by_shape = flag(r, "join_shapes", true);
+  return m;
+}
+
 /// Runs the options a request gives, as `voussoir run` would with them.
 RunOptions run_options(const json& r, const Workdir& dir) {
   RunOptions o;
@@ -314,10 +346,10 @@ RunOptions run_options(const json& r, const Workdir& dir) {
   if ((o.edge_clusters > 0) != (o.dihedral_clusters > 0) || o.edge_clusters < 0 ||
       o.dihedral_clusters < 0)
     throw RequestError(400, "give both K_E and K_D (at least 1), or neither (the outer loop)");
-  o.merge.join_by_shape = r.value("join_shapes", true);
-  o.merge_clusters = r.value("merge", true);
-  o.max_attempts = static_cast<int>(number(r, "max_attempts", o.max_attempts));
-  if (r.value("require_stand", false)) o.require_stand = StandRequirement{};
+  o.merge_clusters = flag(r, "merge", true);
+  o.merge = merge_options_of(r);
+  o.max_attempts = whole_number(r, "max_attempts", o.max_attempts, 1);
+  if (flag(r, "require_stand", false)) o.require_stand = StandRequirement{};
   return o;
 }
 
@@ -640,12 +672,21 @@ void add_api_routes(httplib::Server& svr, const Workdir& dir, SurfaceCache& cach
                   return true;
                 });
           }));
+  // The directory of a run that has results (a 404 for one that is not done).
+  const auto finished = [&dir, &jobs](const httplib::Request& req) {
+    const int id = run_id(req);
+    if (jobs.state(*jobs.find(id))["status"] != "done")
+      throw RequestError(404, fmt::format("run {} has no results", id));
+    return dir.run(id);
+  };
+  svr.Get(R"(/api/runs/(\d+)/view)",
+          guarded([finished](const httplib::Request& req, httplib::Response& res) {
+            res.set_content(report_view_json(read_shell_files(finished(req))), "application/json");
+          }));
   svr.Get(R"(/api/runs/(\d+)/zip)",
-          guarded([&dir, &jobs](const httplib::Request& req, httplib::Response& res) {
+          guarded([&dir, finished](const httplib::Request& req, httplib::Response& res) {
+            const fs::path run = finished(req);
             const int id = run_id(req);
-            if (jobs.state(*jobs.find(id))["status"] != "done")
-              throw RequestError(404, fmt::format("run {} has no results", id));
-            const fs::path run = dir.run(id);
             res.set_content(zipped(run, dir.runs() / fmt::format(".run-{:04d}.zip", id)),
                             "application/zip");
             res.set_header("Content-Disposition",

@@ -541,6 +541,12 @@ std::string error_box_plots_svg(const ShellFiles& s) {
          panels + "</svg>";
 }
 
+std::string report_view_json(const ShellFiles& s) {
+  const nlohmann::json analysis = read_analysis(s.dir);
+  return data_json(s, element_courses(analysis, s.elements.size()),
+                   element_equilibrium(analysis, s.elements.size()), distance_scale(s.dir));
+}
+
 std::string report_html(const ShellFiles& s) {
   if (!report_available())
     throw std::runtime_error(

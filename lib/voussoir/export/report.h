@@ -32,6 +32,13 @@ BoxStats box_stats(std::vector<double> values);
 /// average and maximum thresholds as dashed lines, as an SVG element.
 std::string error_box_plots_svg(const ShellFiles& shell);
 
+/// The data the report's 3-D view draws, as JSON: per template its flat-shaded triangles
+/// (positions, normals), per element its template, transform and one colour per colouring
+/// (`template_colour`, `error_colour`, and `distance_colour`, `course_colour`,
+/// `equilibrium_colour` when the shell has them), and the contacts' C, G and O. The studio
+/// draws it in its own page.
+std::string report_view_json(const ShellFiles& shell);
+
 /// The report of the shell in `shell.dir`, with `run`'s attempts when DIR/run.json has them.
 /// Throws std::runtime_error when !report_available().
 std::string report_html(const ShellFiles& shell);
