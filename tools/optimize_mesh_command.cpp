@@ -98,8 +98,9 @@ Runner add_optimize_mesh_command(CLI::App& app) {
       "optimize-mesh",
       "Optimise a base mesh (§5.1): move its vertices so that edge lengths fall into K_E tight\n"
       "clusters and dihedral angles into K_D (E1, alternating with optimal re-clustering), then\n"
-      "pull the polygons of each cluster to their template's diagonals (E2), keeping the faces\n"
-      "planar and the vertices on the surface (boundary vertices on the boundary). Writes\n"
+      "pull the polygons of each cluster onto rigid copies of their template (E2; the paper's\n"
+      "fan diagonals with --e2-diagonals), keeping the faces planar and the vertices on the\n"
+      "surface (boundary vertices on the boundary). Writes\n"
       "--out/base_mesh_optimized.obj (same faces and vertex order as the input; feed it to\n"
       "`voussoir build`) and --out/optimize_mesh.json.");
   cmd->add_option("--base-mesh", args->base_mesh,
