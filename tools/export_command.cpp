@@ -28,8 +28,8 @@ struct ExportArgs {
 std::string gltf_line(const std::optional<GltfWritten>& gltf) {
   if (!gltf) return "";
   return fmt::format(
-      "wrote {} ({} elements, {} templates; scenes by template and by worst contact error)\n",
-      gltf->path.string(), gltf->elements, gltf->templates);
+      "wrote {} ({} elements, {} template{}; scenes by template and by worst contact error)\n",
+      gltf->path.string(), gltf->elements, gltf->templates, gltf->templates == 1 ? "" : "s");
 }
 
 void note_if_no_report() {
