@@ -52,7 +52,7 @@ const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
 camera.up.set(0, 0, 1);
 const controls = new OrbitControls(camera, renderer.domElement);
 scene.add(new THREE.HemisphereLight(0xffffff, 0x888888, 2.5));
-let meshObject = null, framed = false;
+let meshObject = null, framed = null;  // the bounding sphere the camera was pointed at
 
 function resize() {
   const box = $('view3d').getBoundingClientRect();
@@ -97,13 +97,22 @@ function showMesh(mesh) {
   state.shown = null;
   $('view-mode').textContent = 'preview';
   delete document.body.dataset.shown;
-  if (!framed && faces.attributes.position.count > 0) {
-    faces.computeBoundingSphere();
-    const s = faces.boundingSphere;
-    controls.target.copy(s.center);
-    camera.position.set(s.center.x + 1.6 * s.radius, s.center.y - 1.6 * s.radius, s.center.z + 1.4 * s.radius);
-    framed = true;
-  }
+  if (!framed && faces.attributes.position.count > 0) frame(group);
+}
+
+// Points the camera at the object from above and to the side; remembers what it framed.
+function frame(object) {
+  const s = new THREE.Box3().setFromObject(object).getBoundingSphere(new THREE.Sphere());
+  controls.target.copy(s.center);
+  camera.position.set(s.center.x + 1.6 * s.radius, s.center.y - 1.6 * s.radius, s.center.z + 1.4 * s.radius);
+  framed = s;
+}
+
+// Whether the object lies far from what the camera framed (a run of another surface).
+function outOfFrame(object) {
+  const s = new THREE.Box3().setFromObject(object).getBoundingSphere(new THREE.Sphere());
+  return !framed || s.center.distanceTo(framed.center) > 0.5 * framed.radius ||
+         s.radius > 2 * framed.radius || s.radius < 0.5 * framed.radius;
 }
 
 // --- a run's shell in the 3-D view, coloured as its report colours it ----------------------
@@ -133,6 +142,7 @@ function colourRun(by) {
     mesh.userData.members.forEach((e, i) => mesh.setColorAt(i, new THREE.Color(e[`${by}_colour`])));
     mesh.instanceColor.needsUpdate = true;
   }
+  for (const legend of $('view-legend').querySelectorAll('[data-legend]')) legend.hidden = legend.dataset.legend !== by;
   document.body.dataset.colouring = by;
 }
 
@@ -140,11 +150,14 @@ async function showRun(id) {
   const data = await api(`/api/runs/${id}/view`);
   const object = shellObject(data);
   replaceObject(object);
+  if (outOfFrame(object)) frame(object);
   state.shown = {id, object};
   const first = data.elements[0] || {};
   const available = COLOURINGS.filter(([key]) => `${key}_colour` in first);
   $('view-mode').innerHTML = `run ${id} by ` + available.map(([key, label], k) =>
       `<label><input type="radio" name="colouring" value="${key}" ${k ? '' : 'checked'}> ${label}</label>`).join('');
+  $('view-mode').insertAdjacentHTML('beforeend', '<div id="view-legend"></div>');
+  $('view-legend').innerHTML = data.legends;  // the report's, from the server's own numbers
   for (const input of $('view-mode').querySelectorAll('input'))
     input.addEventListener('change', () => colourRun(input.value));
   colourRun('template');
@@ -336,7 +349,7 @@ function showSurfaceParameters(kinds) {
   $('surface-params').innerHTML = Object.entries(kind.parameters).map(([name, value]) =>
       `<label>${name} <input type="number" step="any" data-name="${name}" value="${value}"></label>`).join('');
   for (const input of $('surface-params').querySelectorAll('input'))
-    input.addEventListener('change', () => { framed = false; requestPreview(); });
+    input.addEventListener('change', () => { framed = null; requestPreview(); });
 }
 
 async function init() {
@@ -348,7 +361,7 @@ async function init() {
   $('tiling').value = '4^4';  // the demo's
   showSurfaceParameters(options.surfaces);
   $('surface').addEventListener('change', () => {
-    state.surfaceUpload = null; state.baseMeshUpload = null; framed = false; showSurfaceParameters(options.surfaces); requestPreview();
+    state.surfaceUpload = null; state.baseMeshUpload = null; framed = null; showSurfaceParameters(options.surfaces); requestPreview();
   });
   $('tiling').addEventListener('change', () => { state.tilingUpload = null; requestPreview(); });
   for (const id of ['scale', 'rotation', 'offset-u', 'offset-v', 'repeat'])
@@ -356,11 +369,11 @@ async function init() {
   $('surface-file').addEventListener('change', async (e) => {
     try {
       state.surfaceUpload = await upload(e.target.files[0], 'surface');
-      state.baseMeshUpload = null; framed = false; requestPreview();
+      state.baseMeshUpload = null; framed = null; requestPreview();
     } catch (err) { showError(err.message); }
   });
   $('base-mesh-file').addEventListener('change', async (e) => {
-    try { state.baseMeshUpload = await upload(e.target.files[0], 'base-mesh'); framed = false; requestPreview(); }
+    try { state.baseMeshUpload = await upload(e.target.files[0], 'base-mesh'); framed = null; requestPreview(); }
     catch (err) { showError(err.message); }
   });
   $('tiling-file').addEventListener('change', async (e) => {

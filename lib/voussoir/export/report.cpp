@@ -134,8 +134,8 @@ double distance_scale(const std::filesystem::path& dir) {
   return 0.5;
 }
 
-std::string data_json(const ShellFiles& s, const ElementCourses& courses,
-                      const ElementEquilibrium& equilibrium, double scale) {
+ordered_json view_data(const ShellFiles& s, const ElementCourses& courses,
+                       const ElementEquilibrium& equilibrium, double scale) {
   ordered_json templates = ordered_json::array(), elements = ordered_json::array(),
                contacts = ordered_json::array();
   for (const TemplateShape& t : s.templates) templates.push_back(template_json(t));
@@ -168,8 +168,7 @@ std::string data_json(const ShellFiles& s, const ElementCourses& courses,
   for (const ContactMetrics& c : s.contacts)
     contacts.push_back(
         {{"elements", c.element}, {"C", c.contact_deg}, {"G", c.gap}, {"O", c.overlap}});
-  return ordered_json{{"templates", templates}, {"elements", elements}, {"contacts", contacts}}
-      .dump();
+  return {{"templates", templates}, {"elements", elements}, {"contacts", contacts}};
 }
 
 double quantile(const std::vector<double>& sorted, double q) {
@@ -543,8 +542,12 @@ std::string error_box_plots_svg(const ShellFiles& s) {
 
 std::string report_view_json(const ShellFiles& s) {
   const nlohmann::json analysis = read_analysis(s.dir);
-  return data_json(s, element_courses(analysis, s.elements.size()),
-                   element_equilibrium(analysis, s.elements.size()), distance_scale(s.dir));
+  const ElementCourses courses = element_courses(analysis, s.elements.size());
+  const ElementEquilibrium equilibrium = element_equilibrium(analysis, s.elements.size());
+  const double scale = distance_scale(s.dir);
+  ordered_json j = view_data(s, courses, equilibrium, scale);
+  j["legends"] = legends(s, courses, scale) + equilibrium_legend(equilibrium);
+  return j.dump();
 }
 
 std::string report_html(const ShellFiles& s) {
@@ -588,7 +591,7 @@ std::string report_html(const ShellFiles& s) {
       "licence, © three.js authors) is inlined below; the page needs no network.</small></p>",
       detail::three_version());
   h += "<script type='application/json' id='voussoir-data'>" +
-       data_json(s, courses, equilibrium, scale) + "</script>";
+       view_data(s, courses, equilibrium, scale).dump() + "</script>";
   h += "<script type='text/plain' id='three-module'>" + detail::three_module_source() +
        "</script><script type='text/plain' id='three-orbit'>" +
        detail::three_orbit_controls_source() + "</script>";
