@@ -252,8 +252,7 @@ void BM_Blob10k(benchmark::State& state) {
   const fs::path path = data_dir() / "Model_remeshed" / "Blob_6^3_F10011.obj";
   if (!fs::exists(path))
     return state.SkipWithError(
-        ("missing " + path.string() + ": run scripts/get-data or set VOUSSOIR_DATA_DIR")
-            .c_str());
+        ("missing " + path.string() + ": run scripts/get-data or set VOUSSOIR_DATA_DIR").c_str());
   voussoir::ObjReadOptions read;
   read.require_manifold = true;
   voussoir::PolyMesh mesh;
