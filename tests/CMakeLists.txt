@@ -183,3 +183,29 @@ add_test(NAME OuterLoopSkipsUnbuildableAttempts
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/outer_loop_long_test.py
                  $<TARGET_FILE:voussoir_cli>)
 set_tests_properties(OuterLoopSkipsUnbuildableAttempts PROPERTIES LABELS long TIMEOUT 3600)
+
+# The design studies (workflows/, scripts/study; tests/workflows/study_test.py): study files with
+# mistakes refused with their messages (StudyYaml); workflows/small.yaml run end to end: its
+# aggregate, a rerun that runs nothing, a study killed and resumed, a failing run recorded and
+# --rerun-failed (StudyEndToEnd, under a minute); every shipped study dry-run locally and with
+# the slurm and generic profiles (StudyDryRuns); small.yaml through the generic profile and the
+# Slurm executor with fake schedulers that record each job's request (StudyScheduler). Skipped
+# without snakemake (StudyDryRuns also without the authors' data).
+foreach(test StudyYaml:yaml StudyEndToEnd:end-to-end StudyDryRuns:dry-runs
+             StudyScheduler:scheduler)
+  string(REPLACE ":" ";" test "${test}")
+  list(GET test 0 name)
+  list(GET test 1 part)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE}
+                                ${CMAKE_CURRENT_SOURCE_DIR}/workflows/study_test.py
+                                $<TARGET_FILE:voussoir_cli> ${part})
+  set_tests_properties(${name} PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+# workflows/table1.yaml against voussoir_table1 row for row on the --quick rows (21 to 24, ours
+# and theirs-mesh; tests/workflows/table1_agreement.py; about 20 s; skipped without the data).
+if(VOUSSOIR_BUILD_BENCHMARKS)
+  add_test(NAME Table1Study COMMAND ${Python3_EXECUTABLE}
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/workflows/table1_agreement.py
+                                    $<TARGET_FILE:voussoir_cli> $<TARGET_FILE:voussoir_table1>)
+  set_tests_properties(Table1Study PROPERTIES LABELS default SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
