@@ -264,6 +264,12 @@ def test_dry_runs(voussoir, tmp):
                 check(f"wildcards: id={r.id}\n" in log, f"{label}: no job {r.id}")
                 check(f"mem_mb={r.mem_mb}," in log and f"runtime={r.runtime}" in log,
                       f"{label}: {r.id}'s resources not printed")
+                # Locally the runs share this machine's cores; on a cluster each job asks
+                # for its own threads.
+                threads = r.threads if profile else min(r.threads, len(os.sched_getaffinity(0)))
+                job = [b for b in log.split("\nrule ") if f"wildcards: id={r.id}\n" in b]
+                check(job and f" --threads {threads} " in job[0],
+                      f"{label}: {r.id} does not run on {threads} threads")
             check(log.count(f"{voussoir} run ") >= len(runs), f"{label}: commands not printed")
         print(f"dry-runs: {name}.yaml, {len(runs)} runs: local, slurm, generic")
     return have_data
