@@ -8,7 +8,7 @@ written to a temporary file by the voussoir binary to be measured (milliseconds)
 
 resources_for(N) is the rule docs/studies.md states, from the measurements of
 docs/hardening.md (build + evaluate: 48 MiB at N 1 077, 1.8 GiB at N 56 877) and
-docs/reproducing.md (Fig. 16's Blob at N 6 276 took most of its 48 minutes merging), with
+docs/reproducing.md (Fig. 16's Blob at N 6 276: 10.6 min, most of it merging), with
 room for the mesh optimisation, the exhaustive merge and the equilibrium's LPs.
 """
 
