@@ -186,6 +186,11 @@ def check(studio, workdir, tmp):
     assert len(view["elements"]) == 188 and len(view["templates"]) == row["result"]["K_S"], view.keys()
     for key in ("template_colour", "error_colour", "distance_colour"):
         assert all(e[key].startswith("#") for e in view["elements"]), key
+    # Every colouring offered, as the report offers them, has a colour on every element.
+    offered = [key for key, _ in view["colourings"]]
+    assert offered[:3] == ["template", "error", "distance"], offered
+    for key in offered:
+        assert all(f"{key}_colour" in e for e in view["elements"]), key
     assert studio.request(f"/api/runs/{failing}/view")[0] == 404
     # Merge options: bad values refused, good ones reach the merge.
     for bad in ({"modify_candidates": -1}, {"target_templates": 1.5}, {"fixed_boundary": "yes"}):

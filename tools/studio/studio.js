@@ -100,9 +100,13 @@ function showMesh(mesh) {
   if (!framed && faces.attributes.position.count > 0) frame(group);
 }
 
+function boundingSphere(object) {
+  return new THREE.Box3().setFromObject(object).getBoundingSphere(new THREE.Sphere());
+}
+
 // Points the camera at the object from above and to the side; remembers what it framed.
 function frame(object) {
-  const s = new THREE.Box3().setFromObject(object).getBoundingSphere(new THREE.Sphere());
+  const s = boundingSphere(object);
   controls.target.copy(s.center);
   camera.position.set(s.center.x + 1.6 * s.radius, s.center.y - 1.6 * s.radius, s.center.z + 1.4 * s.radius);
   framed = s;
@@ -110,16 +114,12 @@ function frame(object) {
 
 // Whether the object lies far from what the camera framed (a run of another surface).
 function outOfFrame(object) {
-  const s = new THREE.Box3().setFromObject(object).getBoundingSphere(new THREE.Sphere());
+  const s = boundingSphere(object);
   return !framed || s.center.distanceTo(framed.center) > 0.5 * framed.radius ||
          s.radius > 2 * framed.radius || s.radius < 0.5 * framed.radius;
 }
 
 // --- a run's shell in the 3-D view, coloured as its report colours it ----------------------
-
-const COLOURINGS = [['template', 'template'], ['error', 'worst contact error'],
-                    ['distance', 'distance to the surface'], ['course', 'assembly step'],
-                    ['equilibrium', 'equilibrium']];
 
 // Each template one InstancedMesh, an instance per element at its transform (row-major).
 function shellObject(data) {
@@ -152,9 +152,8 @@ async function showRun(id) {
   replaceObject(object);
   if (outOfFrame(object)) frame(object);
   state.shown = {id, object};
-  const first = data.elements[0] || {};
-  const available = COLOURINGS.filter(([key]) => `${key}_colour` in first);
-  $('view-mode').innerHTML = `run ${id} by ` + available.map(([key, label], k) =>
+  // The colourings the run has, as its report offers them.
+  $('view-mode').innerHTML = `run ${id} by ` + data.colourings.map(([key, label], k) =>
       `<label><input type="radio" name="colouring" value="${key}" ${k ? '' : 'checked'}> ${label}</label>`).join('');
   $('view-mode').insertAdjacentHTML('beforeend', '<div id="view-legend"></div>');
   $('view-legend').innerHTML = data.legends;  // the report's, from the server's own numbers

@@ -540,12 +540,39 @@ std::string error_box_plots_svg(const ShellFiles& s) {
          panels + "</svg>";
 }
 
+namespace {
+
+/// The colourings the 3-D view offers, in the order the report lists them: (value, label).
+std::vector<std::pair<std::string, std::string>> colourings(const ShellFiles& s,
+                                                            const ElementCourses& courses,
+                                                            const ElementEquilibrium& equilibrium) {
+  std::vector<std::pair<std::string, std::string>> c = {{"template", "template"},
+                                                        {"error", "worst contact error"}};
+  if (s.fidelity) c.emplace_back("distance", "distance to the surface");
+  if (courses.steps > 0) c.emplace_back("course", "assembly step");
+  if (!equilibrium.value.empty())
+    c.emplace_back("equilibrium", equilibrium.stands ? "eccentricity" : "where it fails");
+  return c;
+}
+
+/// The report's radio buttons choosing the colouring (the first checked).
+std::string colouring_radios(const std::vector<std::pair<std::string, std::string>>& c) {
+  std::string h;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    h += fmt::format("{}<label><input type='radio' name='colour' value='{}'{}> {}</label>",
+                     k ? " " : "", c[k].first, k ? "" : " checked", c[k].second);
+  return h;
+}
+
+}  // namespace
+
 std::string report_view_json(const ShellFiles& s) {
   const nlohmann::json analysis = read_analysis(s.dir);
   const ElementCourses courses = element_courses(analysis, s.elements.size());
   const ElementEquilibrium equilibrium = element_equilibrium(analysis, s.elements.size());
   const double scale = distance_scale(s.dir);
   ordered_json j = view_data(s, courses, equilibrium, scale);
+  j["colourings"] = colourings(s, courses, equilibrium);
   j["legends"] = legends(s, courses, scale) + equilibrium_legend(equilibrium);
   return j.dump();
 }
@@ -563,24 +590,13 @@ std::string report_html(const ShellFiles& s) {
       "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>voussoir report: {0}"
       "</title><style>{1}</style></head><body data-ready='no'>{2}<h1>voussoir report: {0}</h1>"
       "<p class='line'>{3}</p>{4}<h2>The shell</h2><p>Drag to turn, scroll to zoom, "
-      "right-drag to pan; hover an element for its template and contacts. Colour by "
-      "<label><input type='radio' name='colour' value='template' checked> template</label> "
-      "<label><input type='radio' name='colour' value='error'> worst contact error</label>{8}{7}{9}"
+      "right-drag to pan; hover an element for its template and contacts. Colour by {7}"
       "</p>{5}<div id='view'><div id='tip' hidden></div></div>"
       "<h2>Per-contact errors</h2>{6}",
       fmt::format("{} elements, {} templates", s.n, s.templates.size()), kStyle, kErrorHooks,
       table1_line(s), thresholds_table(s),
       legends(s, courses, scale) + equilibrium_legend(equilibrium), error_box_plots_svg(s),
-      courses.steps > 0
-          ? " <label><input type='radio' name='colour' value='course'> assembly step</label>"
-          : "",
-      !s.fidelity ? ""
-                  : " <label><input type='radio' name='colour' value='distance'> distance "
-                    "to the surface</label>",
-      equilibrium.value.empty()
-          ? ""
-          : fmt::format(" <label><input type='radio' name='colour' value='equilibrium'> {}</label>",
-                        equilibrium.stands ? "eccentricity" : "where it fails"));
+      colouring_radios(colourings(s, courses, equilibrium)));
   h += equilibrium_section(analysis);
   h += tiling_plan_svg(s.dir);
   h += attempts_table(s.dir);

@@ -35,8 +35,9 @@ std::string error_box_plots_svg(const ShellFiles& shell);
 /// The data the report's 3-D view draws, as JSON: per template its flat-shaded triangles
 /// (positions, normals), per element its template, transform and one colour per colouring
 /// (`template_colour`, `error_colour`, and `distance_colour`, `course_colour`,
-/// `equilibrium_colour` when the shell has them), the contacts' C, G and O, and the report's
-/// legends (HTML, one `data-legend` block per colouring). The studio draws it in its page.
+/// `equilibrium_colour` when the shell has them), the contacts' C, G and O, the colourings
+/// as the report offers them (`colourings`: [value, label] pairs) and its legends (HTML, one
+/// `data-legend` block per colouring). The studio draws it in its page.
 std::string report_view_json(const ShellFiles& shell);
 
 /// The report of the shell in `shell.dir`, with `run`'s attempts when DIR/run.json has them.
