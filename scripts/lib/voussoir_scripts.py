@@ -1,4 +1,4 @@
-"""Where things are, and OBJ reading, for the Python commands of scripts/ (the bash ones have
+"""Where things are, OBJ reading and atomic writes, for the Python commands of scripts/ (the bash ones have
 the same paths in scripts/lib/common.sh):
 
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "lib"))
@@ -7,6 +7,7 @@ the same paths in scripts/lib/common.sh):
 Standard library only.
 """
 
+import math
 import os
 from typing import Callable, List, NamedTuple
 
@@ -80,4 +81,27 @@ def _index(token: str, vertex_count: int) -> int:
 def face_count(path) -> int:
     """The number of `f` lines of an OBJ file."""
     return len(read_obj(path).faces)
+
+
+def mean_side_length(vertices, faces) -> float:
+    """The mean length in the xy plane of every side of every face (a side shared by two faces
+    counts twice), in face order: a tiling's edge length, as scripts/fig12 and the studies
+    scale tiling files by it."""
+    total, count = 0.0, 0
+    for face in faces:
+        for k in range(len(face)):
+            a, b = vertices[face[k]], vertices[face[(k + 1) % len(face)]]
+            total += math.hypot(a[0] - b[0], a[1] - b[1])
+            count += 1
+    return total / count
+
+
+def write_text_atomically(path, text):
+    """Writes text to path in one step (a temporary file beside it, renamed over it), making
+    its folder when needed: a reader sees the old file or the whole new one."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8", newline="") as f:
+        f.write(text)
+    os.replace(tmp, path)
 

@@ -23,6 +23,10 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "scripts", "lib"))
+from voussoir_scripts import write_text_atomically  # noqa: E402
+
 
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -63,15 +67,6 @@ def error_message(log_path, code):
     if code < 0:
         return f"killed by signal {-code} ({signal.Signals(-code).name})"
     return lines[-1] if lines else f"exit status {code}"
-
-
-def write_json_atomically(path, value):
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(value, f, indent=1)
-        f.write("\n")
-    os.replace(tmp, path)
 
 
 def run(command, log_path):
@@ -116,7 +111,7 @@ def main():
     record["max_rss_mb"] = round(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024, 1)
     if "--threads" in a.command:
         record["threads"] = int(a.command[a.command.index("--threads") + 1])
-    write_json_atomically(a.record, record)
+    write_text_atomically(a.record, json.dumps(record, indent=1) + "\n")
     return 0
 
 

@@ -38,6 +38,7 @@ import urllib.parse
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "scripts", "lib"))
 import run_json  # noqa: E402
+from voussoir_scripts import write_text_atomically  # noqa: E402
 
 AXES = ("surface", "tiling", "scale", "edge", "rotate", "offset", "thickness", "clusters",
         "merge")
@@ -135,21 +136,14 @@ def csv_text(rows, columns):
     return out.getvalue()
 
 
-def write_text(path, text):
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8", newline="") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def write(study, out, partial=False):
     """Writes the aggregate files into out; returns (done, failed, missing) counts."""
     rows, times = rows_of(study, out)
     front = set(pareto_front(rows))
     for r in rows:
         r["pareto"] = r["id"] in front
-    write_text(os.path.join(out, "study.csv"), csv_text(rows, COLUMNS))
-    write_text(os.path.join(out, "pareto.csv"),
+    write_text_atomically(os.path.join(out, "study.csv"), csv_text(rows, COLUMNS))
+    write_text_atomically(os.path.join(out, "pareto.csv"),
                csv_text([r for r in rows if r["pareto"]], COLUMNS))
     summary = {"study": study.name, "description": study.description,
                "pareto_front": {"objectives": list(OBJECTIVES),
@@ -157,12 +151,12 @@ def write(study, out, partial=False):
                                 "ids": [r["id"] for r in rows if r["pareto"]]},
                "left_out": study.dropped, "partial": partial,
                "runs": [{c: r.get(c) for c in COLUMNS} for r in rows]}
-    write_text(os.path.join(out, "study.json"), json.dumps(summary, indent=1) + "\n")
-    write_text(os.path.join(out, "study_times.csv"),
+    write_text_atomically(os.path.join(out, "study.json"), json.dumps(summary, indent=1) + "\n")
+    write_text_atomically(os.path.join(out, "study_times.csv"),
                csv_text(times, ("id", "status", "seconds", "max_rss_mb", "mem_mb_asked",
                                 "threads")))
     plots = write_plots(rows, os.path.join(out, "plots"))
-    write_text(os.path.join(out, "index.html"), index_html(study, rows, plots, partial))
+    write_text_atomically(os.path.join(out, "index.html"), index_html(study, rows, plots, partial))
     counts = [sum(r["status"] == s for r in rows) for s in ("done", "failed", "missing")]
     return tuple(counts)
 

@@ -20,7 +20,7 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "scripts", "lib"))
-from voussoir_scripts import read_obj  # noqa: E402
+from voussoir_scripts import mean_side_length, read_obj  # noqa: E402
 
 
 def resources_for(n):
@@ -69,14 +69,10 @@ def mesh_measures(path):
     vertices, faces = read_obj(path)
     if not faces:
         raise ValueError(f"{path}: no faces")
-    total, sides, length = 0.0, 0, 0.0
-    for face in faces:
-        points = [vertices[i] for i in face]
-        total += polygon_area(points)
-        for a, b in zip(points, points[1:] + points[:1]):
-            length += math.hypot(a[0] - b[0], a[1] - b[1])
-            sides += 1
-    return total, total / len(faces), length / sides, len(faces)
+    total = 0.0
+    for face in faces:  # in order (not sum(), whose float rounding differs across Pythons)
+        total += polygon_area([vertices[i] for i in face])
+    return total, total / len(faces), mean_side_length(vertices, faces), len(faces)
 
 
 class Sizes:
