@@ -83,6 +83,12 @@ def face_count(path) -> int:
     return len(read_obj(path).faces)
 
 
+def upstream_run_dir(data) -> str:
+    """The authors' code run on our machines: $VOUSSOIR_UPSTREAM_RUN_DIR, else upstream-run/
+    beside the data directory `data` (as tests/support/data_dirs.h)."""
+    return os.environ.get("VOUSSOIR_UPSTREAM_RUN_DIR") or os.path.join(data, "..", "upstream-run")
+
+
 def mean_side_length(vertices, faces) -> float:
     """The mean length in the xy plane of every side of every face (a side shared by two faces
     counts twice), in face order: a tiling's edge length, as scripts/fig12 and the studies

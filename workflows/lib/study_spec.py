@@ -74,7 +74,7 @@ def load(path, voussoir, data_dir=None, upstream_run_dir=None):
     """The study of a YAML file, checked and expanded (StudyError on any problem). voussoir:
     the binary (it lists the built-in surfaces and tilings, and writes them to be measured);
     data_dir: {data} (default: voussoir_scripts.data_dir()); upstream_run_dir: {upstream_run}
-    (default: {data}/../upstream-run)."""
+    (default: $VOUSSOIR_UPSTREAM_RUN_DIR, else {data}/../upstream-run)."""
     path = os.path.abspath(path)
     try:
         with open(path, encoding="utf-8") as f:
@@ -96,7 +96,7 @@ class Checker:
         data_dir = data_dir or voussoir_scripts.data_dir()
         self.placeholders = {
             "data": data_dir,
-            "upstream_run": upstream_run_dir or os.path.join(data_dir, "..", "upstream-run"),
+            "upstream_run": upstream_run_dir or voussoir_scripts.upstream_run_dir(data_dir),
             "study": os.path.dirname(path)}
         self._catalogue = None
         self._sizes = study_sizes.Sizes(voussoir)
